@@ -1,0 +1,62 @@
+# edwards: statistical mechanics of jammed granular matter.
+cmake_minimum_required(VERSION 3.20)
+project(edwards VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+option(EDWARDS_NATIVE "Tune for this machine's CPU (-march=native)" OFF)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(GSL REQUIRED)
+find_package(NLopt REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+
+# Engine version and git hash, recorded in every summary.json.
+execute_process(COMMAND git rev-parse --short=12 HEAD
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+  OUTPUT_VARIABLE EDWARDS_GIT_HASH OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT EDWARDS_GIT_HASH)
+  set(EDWARDS_GIT_HASH "unknown")
+endif()
+configure_file(include/edwards/core/Version.hpp.in
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/edwards/core/Version.hpp @ONLY)
+
+# The library: everything under src/ except the command-line front end.
+file(GLOB_RECURSE EDWARDS_LIB_SOURCES CONFIGURE_DEPENDS src/*.cpp)
+list(FILTER EDWARDS_LIB_SOURCES EXCLUDE REGEX "/src/cli/")
+add_library(edwards STATIC ${EDWARDS_LIB_SOURCES})
+add_library(edwards::edwards ALIAS edwards)
+target_include_directories(edwards PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>)
+target_include_directories(edwards SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
+target_link_libraries(edwards PUBLIC Eigen3::Eigen GSL::gsl NLopt::nlopt
+  ${HDF5_C_LIBRARIES} tomlplusplus::tomlplusplus fmt::fmt
+  nlohmann_json::nlohmann_json Threads::Threads)
+target_compile_options(edwards PUBLIC -Wall -Wextra)
+if(EDWARDS_NATIVE)
+  target_compile_options(edwards PUBLIC -march=native)
+endif()
+
+file(GLOB EDWARDS_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
+add_executable(edwards_cli ${EDWARDS_CLI_SOURCES})
+set_target_properties(edwards_cli PROPERTIES OUTPUT_NAME edwards)
+target_link_libraries(edwards_cli PRIVATE edwards::edwards CLI11::CLI11)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()
+
+# Benchmarks: built on demand (`cmake --build build --target bench`), never run by ctest.
+add_subdirectory(tests/bench EXCLUDE_FROM_ALL)

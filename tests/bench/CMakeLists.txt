@@ -1,0 +1,10 @@
+# Benchmarks: `cmake --build build --target bench` builds them; run ./build/tests/bench/edwards_bench.
+file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(bench_sources)
+  add_executable(edwards_bench ${bench_sources})
+  target_link_libraries(edwards_bench PRIVATE edwards::edwards CLI11::CLI11)
+  target_compile_definitions(edwards_bench PRIVATE EDWARDS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_custom_target(bench DEPENDS edwards_bench)
+else()
+  add_custom_target(bench)
+endif()
