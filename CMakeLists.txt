@@ -1,6 +1,6 @@
 # edwards: statistical mechanics of jammed granular matter.
 cmake_minimum_required(VERSION 3.20)
-project(edwards VERSION 0.1.0 LANGUAGES CXX)
+project(edwards VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
