@@ -1,0 +1,112 @@
+// Pressure-controlled isotropic compression: box rescaling steps, each relaxed by FIRE.
+#pragma once
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "edwards/box/PeriodicBox.hpp"
+#include "edwards/core/Material.hpp"
+#include "edwards/integrate/Fire.hpp"
+
+namespace edwards {
+
+struct CompressionParams {
+    double pressure;               ///< target static pressure [G]
+    double pressure_tol = 1e-4;    ///< |P - P_t| / P_t at the end
+    double max_log_step = 0.01;    ///< largest |d ln L| per cycle
+    double relax_tol = 1e-6;       ///< FIRE force tolerance of the intermediate relaxations
+    int max_cycles = 5000;
+    FireParams fire;               ///< force_tol here is the final tolerance
+};
+
+struct CompressionResult {
+    bool converged = false;
+    int cycles = 0;
+    long fire_iterations = 0;
+    double pressure = 0;   ///< static pressure at the end [G]
+    double residual = 0;   ///< max |F_i| / mean contact force at the end
+    ForceTotals totals;
+    std::vector<double> phi_history, pressure_history;  ///< one entry per cycle
+};
+
+/// Static (contact) pressure P = tr(sum_c r_c (x) F_c) / (3 V) [G].
+inline double static_pressure(const ForceTotals& t, double volume) {
+    return t.virial.trace() / (3.0 * volume);
+}
+
+/// Bring a packing to the target static pressure: affine isotropic rescaling
+/// of the box by d ln L, chosen by a secant step on ln P versus ln L (a fixed
+/// compression step while the packing is unjammed), each followed by FIRE
+/// relaxation at fixed box; ends with a tight relaxation and pressure check.
+///
+/// Why a quench-and-rescale loop rather than a barostat inside FIRE: it never
+/// overshoots into large overlaps, every cycle is a mechanically relaxed state
+/// (so its pressure is the one of a packing, not of a transient), and the
+/// secant on ln P converges in a handful of cycles above jamming.
+template <class FF>
+CompressionResult compress_to_pressure(Particles& p, PeriodicBox& box, FF& ff,
+                                       const CompressionParams& prm) {
+    CompressionResult res;
+    double solid = 0;
+    for (double r : p.radius) solid += sphere_volume(r);
+    FireParams loose = prm.fire;
+    loose.force_tol = prm.relax_tol;
+
+    auto relax = [&](const FireParams& fp) {
+        FireResult fr = fire_minimize(p, box, ff, fp);
+        res.fire_iterations += fr.iterations;
+        res.totals = fr.totals;
+        res.residual = fr.residual;
+        return fr.converged;
+    };
+    auto rescale = [&](double dlnL) {
+        const double s = std::exp(dlnL);
+        box.scale(s);
+        for (auto& x : p.x) x *= s;
+        ff.list().invalidate();
+    };
+
+    relax(loose);
+    double lnL_prev = 0, lnP_prev = 0;
+    bool have_prev = false;
+    for (res.cycles = 0; res.cycles < prm.max_cycles; ++res.cycles) {
+        const double P = static_pressure(res.totals, box.volume());
+        res.pressure = P;
+        res.phi_history.push_back(solid / box.volume());
+        res.pressure_history.push_back(P);
+        const double lnL = std::log(box.lengths().x());
+        if (std::abs(P / prm.pressure - 1) < prm.pressure_tol) {
+            // Tighten the relaxation; accept if the pressure is still within tolerance.
+            const bool ok = relax(prm.fire);
+            res.pressure = static_pressure(res.totals, box.volume());
+            if (ok && std::abs(res.pressure / prm.pressure - 1) < prm.pressure_tol) {
+                res.converged = true;
+                break;
+            }
+            continue;
+        }
+        double dlnL;
+        if (P <= 1e-6 * prm.pressure) {
+            dlnL = -prm.max_log_step;
+            have_prev = false;
+        } else {
+            const double lnP = std::log(P);
+            // Hertz packings: P ~ (phi - phi_c)^{3/2}, so ln P is steep in ln L near jamming.
+            double slope = -150.0;
+            if (have_prev && lnL != lnL_prev) {
+                const double sec = (lnP - lnP_prev) / (lnL - lnL_prev);
+                if (sec < 0) slope = sec;
+            }
+            dlnL = (std::log(prm.pressure) - lnP) / slope;
+            dlnL = std::clamp(dlnL, -prm.max_log_step, prm.max_log_step);
+            lnL_prev = lnL;
+            lnP_prev = lnP;
+            have_prev = true;
+        }
+        rescale(dlnL);
+        relax(loose);
+    }
+    return res;
+}
+
+}  // namespace edwards

@@ -1,0 +1,29 @@
+// Velocity Verlet step for translations and (frictional models) rotations.
+#pragma once
+#include "edwards/contact/ForceField.hpp"
+#include "edwards/core/Particles.hpp"
+
+namespace edwards {
+
+/// Half kick of translations and rotations by h (forces and torques as stored).
+inline void half_kick(Particles& p, double h) {
+    for (std::size_t i = 0; i < p.size(); ++i) p.v[i] += (h / p.mass[i]) * p.f[i];
+    for (std::size_t i = 0; i < p.omega.size(); ++i) p.omega[i] += (h / p.inertia(i)) * p.torque[i];
+}
+
+/// One velocity Verlet step of length dt in a non-sheared box. Expects p.f
+/// (and p.torque) to hold the forces of the current positions; leaves those of
+/// the new ones. Velocity-dependent forces are evaluated with the half-step
+/// velocities v(t + dt/2), as LAMMPS `fix nve/sphere` does; springs advance by
+/// v_t dt once per step.
+template <class FF, class Box>
+ForceTotals verlet_step(Particles& p, Box& box, FF& ff, double dt) {
+    half_kick(p, 0.5 * dt);
+    for (std::size_t i = 0; i < p.size(); ++i) p.x[i] += dt * p.v[i];
+    ff.update(p, box);
+    const ForceTotals t = ff.compute(p, box, dt);
+    half_kick(p, 0.5 * dt);
+    return t;
+}
+
+}  // namespace edwards

@@ -1,0 +1,261 @@
+// Cell list plus Verlet half list with skin, periodic images stored per pair; O(N) build.
+#pragma once
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "edwards/box/LeesEdwardsBox.hpp"
+#include "edwards/box/PeriodicBox.hpp"
+#include "edwards/core/Error.hpp"
+#include "edwards/core/Particles.hpp"
+#include "edwards/neighbor/ImageTable.hpp"
+
+namespace edwards {
+
+/// Verlet half list in CSR form: the partners of i are j[start[i] .. start[i+1]),
+/// each with the index of the periodic image of j it interacts with. A pair is
+/// listed when r < R_i + R_j + skin at build time.
+///
+/// Rebuild criterion. Between builds positions are not wrapped, so images are
+/// fixed. Write x_i(t) = s x_i(b) + s d_gamma y_i(b) e_x + a_i, with s the isotropic
+/// box scale and d_gamma the strain since the build: a_i is the non-affine
+/// displacement. A pair separation then changes by a_i - a_j plus an affine part
+/// bounded by (|1 - s| + |d_gamma|) (2 R_max + skin) (also across the sheared
+/// y faces, where the image offset grows by d_gamma Ly exactly as the affine
+/// field does). The list is rebuilt before 2 max|a_i| plus that bound reaches
+/// the skin, so no contact is ever missed.
+class NeighborList {
+public:
+    explicit NeighborList(double skin, std::size_t sort_threshold = 20000)
+        : m_skin(skin), m_sort_threshold(sort_threshold) {
+        if (!(skin > 0) || !std::isfinite(skin))
+            throw InputError(fmt::format("NeighborList: skin must be in (0, inf), got {}", skin));
+    }
+
+    double skin() const { return m_skin; }
+    std::size_t pair_count() const { return m_j.size(); }
+    std::size_t builds() const { return m_builds; }
+    const std::vector<std::uint32_t>& start() const { return m_start; }
+    const std::vector<std::uint32_t>& partner() const { return m_j; }
+    const std::vector<std::uint16_t>& image_index() const { return m_img; }
+    const ImageTable& images() const { return m_images; }
+    /// Particles are reordered by cell at a build when N >= this (cache locality).
+    void set_sort_threshold(std::size_t n) { m_sort_threshold = n; }
+    /// True if the last build() reordered the particles.
+    bool reordered() const { return m_reordered; }
+
+    /// Force a rebuild at the next update() (e.g. after particles were moved by hand).
+    void invalidate() { m_valid = false; }
+
+    /// Rebuild if needed; refresh the image shifts for the current box. Returns true on rebuild.
+    template <class Box>
+    bool update(Particles& p, const Box& box) {
+        if (!m_valid || needs_rebuild(p, box)) {
+            build(p, box);
+            return true;
+        }
+        refresh(box);
+        return false;
+    }
+
+    /// Recompute the image shifts for the current box (after a step that changed
+    /// the shear offset or the box size without a rebuild).
+    template <class Box>
+    void refresh(const Box& box) { refresh_shifts(box); }
+
+    template <class Box>
+    bool needs_rebuild(const Particles& p, const Box& box) const {
+        if (!m_valid || p.size() != m_x_build.size()) return true;
+        const double s = box.lengths().x() / m_L_build.x();
+        const double dg = strain_of(box) - m_strain_build;
+        const double reach = 2.0 * m_rmax + m_skin;
+        const double affine = (std::abs(1.0 - s) + std::abs(dg)) * reach;
+        if (affine >= m_skin) return true;
+        const double limit = 0.5 * (m_skin - affine);
+        const double limit2 = limit * limit;
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            const Vec3& xb = m_x_build[i];
+            Vec3 a = p.x[i] - s * xb;
+            a.x() -= s * dg * xb.y();
+            if (a.squaredNorm() >= limit2) return true;
+        }
+        return false;
+    }
+
+    /// Wrap positions into the box, optionally sort particles by cell, and rebuild.
+    template <class Box>
+    void build(Particles& p, const Box& box);
+
+private:
+    template <class Box>
+    static double strain_of(const Box& box) {
+        if constexpr (Box::sheared) return box.strain(); else return 0.0;
+    }
+    template <class Box>
+    static double offset_of(const Box& box) {
+        if constexpr (Box::sheared) return box.offset(); else return 0.0;
+    }
+    template <class Box>
+    void refresh_shifts(const Box& box) {
+        if constexpr (Box::sheared) {
+            // Continue the offset from its value at the build (it is stored modulo Lx).
+            const double Lx = box.lengths().x();
+            double d = box.offset() - m_offset_build * box.lengths().x() / m_L_build.x();
+            d -= Lx * std::round(d / Lx);
+            m_images.update(box, m_offset_build * box.lengths().x() / m_L_build.x() + d);
+        } else if (box.lengths() != m_L_shifts) {
+            m_images.update(box, 0.0);
+            m_L_shifts = box.lengths();
+        }
+    }
+
+    double m_skin;
+    std::size_t m_sort_threshold;
+    bool m_valid = false;
+    bool m_reordered = false;
+    std::size_t m_builds = 0;
+    double m_rmax = 0;
+    std::vector<std::uint32_t> m_start, m_j;
+    std::vector<std::uint16_t> m_img;
+    ImageTable m_images;
+    std::vector<Vec3> m_x_build;
+    Vec3 m_L_build = Vec3::Ones();
+    Vec3 m_L_shifts = Vec3::Zero();
+    double m_strain_build = 0;
+    double m_offset_build = 0;
+    // cell list scratch
+    std::vector<std::uint32_t> m_cell_of, m_cell_start, m_cell_items;
+};
+
+template <class Box>
+void NeighborList::build(Particles& p, const Box& box) {
+    const std::size_t n = p.size();
+    const Vec3 L = box.lengths();
+    m_rmax = p.max_radius();
+    const double rc = 2.0 * m_rmax + m_skin;
+
+    for (std::size_t i = 0; i < n; ++i) box.wrap(p.x[i], p.image[i]);
+
+    Eigen::Vector3i nc, reach;
+    Vec3 w;
+    for (int d = 0; d < 3; ++d) {
+        nc[d] = std::max(1, static_cast<int>(std::floor(L[d] / rc)));
+        w[d] = L[d] / nc[d];
+        reach[d] = static_cast<int>(std::ceil(rc / w[d] - 1e-12));
+        if (reach[d] > 2)
+            throw InputError(fmt::format(
+                "NeighborList: box length {} along axis {} is below half the interaction range {}; "
+                "the system is too small for its particles", L[d], d, rc));
+    }
+    const std::size_t ncell = static_cast<std::size_t>(nc.x()) * nc.y() * nc.z();
+    auto cell_coords = [&](const Vec3& x) {
+        Eigen::Vector3i c;
+        for (int d = 0; d < 3; ++d) c[d] = std::min(nc[d] - 1, static_cast<int>(x[d] / w[d]));
+        return c;
+    };
+    auto cell_index = [&](const Eigen::Vector3i& c) {
+        return (static_cast<std::size_t>(c.x()) * nc.y() + c.y()) * nc.z() + c.z();
+    };
+
+    auto bin = [&]() {
+        m_cell_of.resize(n);
+        m_cell_start.assign(ncell + 1, 0);
+        for (std::size_t i = 0; i < n; ++i) {
+            m_cell_of[i] = static_cast<std::uint32_t>(cell_index(cell_coords(p.x[i])));
+            ++m_cell_start[m_cell_of[i] + 1];
+        }
+        for (std::size_t c = 0; c < ncell; ++c) m_cell_start[c + 1] += m_cell_start[c];
+        m_cell_items.resize(n);
+        std::vector<std::uint32_t> fill(m_cell_start.begin(), m_cell_start.end() - 1);
+        for (std::size_t i = 0; i < n; ++i) m_cell_items[fill[m_cell_of[i]]++] = static_cast<std::uint32_t>(i);
+    };
+    bin();
+    m_reordered = false;
+    if (n >= m_sort_threshold) {
+        // Cell order (items are already grouped by cell, in index order within a cell).
+        p.permute(m_cell_items);
+        m_reordered = true;
+        bin();
+    }
+
+    // The image table for the build-time box; shifts include the current offset.
+    const double offset = offset_of(box);
+    m_images.update(box, offset);
+    m_L_shifts = L;
+
+    m_start.assign(n + 1, 0);
+    m_j.clear();
+    m_img.clear();
+    m_j.reserve(n * 8);
+    m_img.reserve(n * 8);
+
+    struct Target { std::uint32_t cell; std::uint16_t image; };
+    std::vector<Target> stencil;
+    std::size_t stencil_cell = ncell;  // none yet
+    const double sk = m_skin;
+
+    for (std::size_t i = 0; i < n; ++i) {
+        const Eigen::Vector3i ci = cell_coords(p.x[i]);
+        const std::size_t cidx = cell_index(ci);
+        if (cidx != stencil_cell) {
+            stencil.clear();
+            for (int b = -reach.y(); b <= reach.y(); ++b) {
+                const int ry = ci.y() + b;
+                const int iy = static_cast<int>(std::floor(static_cast<double>(ry) / nc.y()));
+                const int cy = ry - iy * nc.y();
+                // x range of cells whose (image-shifted) particles can be within rc.
+                const double sx = iy * offset;
+                const int x_lo = static_cast<int>(std::floor((ci.x() * w.x() - rc - sx) / w.x()));
+                const int x_hi = static_cast<int>(std::floor(((ci.x() + 1) * w.x() + rc - sx) / w.x()));
+                const int xa = (iy == 0) ? ci.x() - reach.x() : x_lo;
+                const int xb = (iy == 0) ? ci.x() + reach.x() : x_hi;
+                for (int rx = xa; rx <= xb; ++rx) {
+                    const int ix = static_cast<int>(std::floor(static_cast<double>(rx) / nc.x()));
+                    const int cx = rx - ix * nc.x();
+                    for (int c = -reach.z(); c <= reach.z(); ++c) {
+                        const int rz = ci.z() + c;
+                        const int iz = static_cast<int>(std::floor(static_cast<double>(rz) / nc.z()));
+                        const int cz = rz - iz * nc.z();
+                        const Eigen::Vector3i img(ix, iy, iz);
+                        if (!ImageTable::representable(img))
+                            throw InputError("NeighborList: periodic image beyond reach; box too small");
+                        stencil.push_back({static_cast<std::uint32_t>(
+                                               cell_index(Eigen::Vector3i(cx, cy, cz))),
+                                           ImageTable::index(img)});
+                    }
+                }
+            }
+            stencil_cell = cidx;
+        }
+        const Vec3 xi = p.x[i];
+        const double ri = p.radius[i];
+        for (const Target& t : stencil) {
+            const Vec3& s = m_images.shift(t.image);
+            const bool zero_image = t.image == ImageTable::zero_index;
+            for (std::uint32_t q = m_cell_start[t.cell]; q < m_cell_start[t.cell + 1]; ++q) {
+                const std::uint32_t j = m_cell_items[q];
+                if (j < i) continue;
+                if (j == i && (zero_image || t.image < ImageTable::zero_index)) continue;
+                const Vec3 dr = xi - p.x[j] - s;
+                const double cut = ri + p.radius[j] + sk;
+                if (dr.squaredNorm() < cut * cut) {
+                    m_j.push_back(j);
+                    m_img.push_back(t.image);
+                }
+            }
+        }
+        m_start[i + 1] = static_cast<std::uint32_t>(m_j.size());
+    }
+
+    m_x_build = p.x;
+    m_L_build = L;
+    m_strain_build = strain_of(box);
+    m_offset_build = offset;
+    m_valid = true;
+    ++m_builds;
+}
+
+}  // namespace edwards
