@@ -1,0 +1,139 @@
+// Tests of write_file_atomic and TempPath: no temporaries left, final content complete.
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <system_error>
+
+#include <fmt/format.h>
+
+#include "edwards/io/AtomicFile.hpp"
+
+namespace fs = std::filesystem;
+using edwards::TempPath;
+using edwards::write_file_atomic;
+
+namespace {
+
+/// A fresh empty directory under the system temp dir, removed afterwards.
+struct ScratchDir {
+    fs::path path;
+    explicit ScratchDir(const std::string& tag)
+        : path(fs::temp_directory_path() / fmt::format("edwards_test_{}_{}", tag, ::getpid())) {
+        fs::remove_all(path);
+        fs::create_directories(path);
+    }
+    ~ScratchDir() {
+        std::error_code ignored;
+        fs::remove_all(path, ignored);
+    }
+};
+
+std::set<std::string> entries(const fs::path& dir) {
+    std::set<std::string> names;
+    for (const auto& entry : fs::directory_iterator(dir))
+        names.insert(entry.path().filename().string());
+    return names;
+}
+
+std::string slurp(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+}  // namespace
+
+TEST_CASE("write_file_atomic writes the content and leaves no temporary", "[io][atomic]") {
+    ScratchDir dir("atomic_write");
+    const fs::path target = dir.path / "out.txt";
+    std::string content = "first line\n";
+    content.push_back('\0');  // binary-safe
+    content += std::string(100000, 'x');
+
+    write_file_atomic(target, content);
+    CHECK(slurp(target) == content);
+    CHECK(entries(dir.path) == std::set<std::string>{"out.txt"});
+
+    write_file_atomic(target, "replaced");  // an existing file is replaced
+    CHECK(slurp(target) == "replaced");
+    CHECK(entries(dir.path) == std::set<std::string>{"out.txt"});
+
+    write_file_atomic(target, "");
+    CHECK(fs::file_size(target) == 0);
+}
+
+TEST_CASE("write_file_atomic into a missing directory throws and creates nothing", "[io][atomic]") {
+    ScratchDir dir("atomic_missing");
+    CHECK_THROWS_AS(write_file_atomic(dir.path / "no_such_dir" / "out.txt", "x"),
+                    std::system_error);
+    CHECK(entries(dir.path).empty());
+}
+
+TEST_CASE("TempPath names a sibling with the pid", "[io][atomic]") {
+    ScratchDir dir("temppath_name");
+    const TempPath temp(dir.path / "run.h5");
+    CHECK(temp.final_path() == dir.path / "run.h5");
+    CHECK(temp.temp() == dir.path / fmt::format("run.h5.tmp.{}", ::getpid()));
+    CHECK_FALSE(temp.committed());
+}
+
+TEST_CASE("TempPath not committed leaves no final file and no temporary", "[io][atomic]") {
+    ScratchDir dir("temppath_discard");
+    const fs::path target = dir.path / "data.bin";
+    {
+        TempPath temp(target);
+        std::ofstream(temp.temp()) << "partial";
+        REQUIRE(fs::exists(temp.temp()));
+    }
+    CHECK_FALSE(fs::exists(target));
+    CHECK(entries(dir.path).empty());
+
+    // An existing final file survives an abandoned rewrite untouched.
+    write_file_atomic(target, "good");
+    {
+        TempPath temp(target);
+        std::ofstream(temp.temp()) << "half-written";
+    }
+    CHECK(slurp(target) == "good");
+    CHECK(entries(dir.path) == std::set<std::string>{"data.bin"});
+}
+
+TEST_CASE("TempPath commit renames into place", "[io][atomic]") {
+    ScratchDir dir("temppath_commit");
+    const fs::path target = dir.path / "data.bin";
+    TempPath temp(target);
+    std::ofstream(temp.temp()) << "complete";
+    temp.commit();
+    CHECK(temp.committed());
+    CHECK(slurp(target) == "complete");
+    CHECK(entries(dir.path) == std::set<std::string>{"data.bin"});
+    CHECK_THROWS_AS(temp.commit(), std::logic_error);
+}
+
+TEST_CASE("TempPath commit without a written temporary throws", "[io][atomic]") {
+    ScratchDir dir("temppath_nofile");
+    TempPath temp(dir.path / "never.txt");
+    CHECK_THROWS_AS(temp.commit(), std::system_error);
+    CHECK_FALSE(temp.committed());
+    CHECK(entries(dir.path).empty());
+}
+
+TEST_CASE("A moved TempPath is owned once", "[io][atomic]") {
+    ScratchDir dir("temppath_move");
+    const fs::path target = dir.path / "moved.txt";
+    TempPath outer(dir.path / "other.txt");
+    {
+        TempPath inner(target);
+        std::ofstream(inner.temp()) << "payload";
+        outer = std::move(inner);  // the moved-from object must not delete the file
+    }
+    REQUIRE(fs::exists(outer.temp()));
+    outer.commit();
+    CHECK(slurp(target) == "payload");
+    CHECK(entries(dir.path) == std::set<std::string>{"moved.txt"});
+}
