@@ -1,0 +1,32 @@
+// Writing summary.json and the small value/unit helpers it is built from.
+#include "edwards/io/Summary.hpp"
+
+#include <system_error>
+#include <utility>
+
+#include <fmt/format.h>
+
+#include "edwards/io/AtomicFile.hpp"
+
+namespace edwards {
+
+void write_summary(const std::filesystem::path& dir, nlohmann::json summary) {
+    std::error_code error;
+    std::filesystem::create_directories(dir, error);
+    if (error)
+        throw std::system_error(error,
+                                fmt::format("write_summary: cannot create '{}'", dir.string()));
+    std::string text = summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
+    text += '\n';
+    write_file_atomic(dir / "summary.json", text);
+}
+
+nlohmann::json value_with_error(double value, double error, std::string unit) {
+    return {{"value", value}, {"error", error}, {"unit", std::move(unit)}};
+}
+
+nlohmann::json value_with_unit(double value, std::string unit) {
+    return {{"value", value}, {"unit", std::move(unit)}};
+}
+
+}  // namespace edwards
