@@ -30,7 +30,7 @@ double restitution_from_damping(double gamma_n) {
         throw InputError(fmt::format("ViscousDamping: gamma_n must be in [0, inf), got {}", gamma_n));
     double g = gamma_n;
     gsl_odeiv2_system sys{rhs, nullptr, 2, &g};
-    const double h = 2e-4;  // contact lasts ~3.2 scaled time units
+    const double h = 1e-3;  // contact lasts ~3.2 scaled time units; rk8pd is exact to ~1e-13 here
     gsl_odeiv2_driver* d = gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, h, 1e-13, 0.0);
     double y[2] = {0.0, 1.0}, s = 0.0;
     double prev[2] = {0.0, 1.0};
@@ -62,7 +62,7 @@ double damping_from_restitution(double e) {
     if (e == 1.0) return 0.0;
     double lo = 0.0, hi = 1.0;
     while (restitution_from_damping(hi) > e) hi *= 2.0;
-    for (int it = 0; it < 60 && hi - lo > 1e-12 * hi; ++it) {
+    for (int it = 0; it < 60 && hi - lo > 1e-11 * hi; ++it) {
         const double mid = 0.5 * (lo + hi);
         (restitution_from_damping(mid) > e ? lo : hi) = mid;
     }

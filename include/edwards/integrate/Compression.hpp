@@ -2,6 +2,7 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "edwards/box/PeriodicBox.hpp"
@@ -52,8 +53,11 @@ CompressionResult compress_to_pressure(Particles& p, PeriodicBox& box, FF& ff,
     FireParams loose = prm.fire;
     loose.force_tol = prm.relax_tol;
 
+    // An unjammed state is recognised without waiting for the last overlap to vanish.
+    const double floor = 1e-7 * prm.pressure * 3.0 * box.volume();
+    auto unjammed = [&](const ForceTotals& t) { return t.virial.trace() < floor; };
     auto relax = [&](const FireParams& fp) {
-        FireResult fr = fire_minimize(p, box, ff, fp);
+        FireResult fr = fire_minimize(p, box, ff, fp, unjammed);
         res.fire_iterations += fr.iterations;
         res.totals = fr.totals;
         res.residual = fr.residual;
@@ -67,6 +71,8 @@ CompressionResult compress_to_pressure(Particles& p, PeriodicBox& box, FF& ff,
     };
 
     relax(loose);
+    // The root in ln L is bracketed by [lo, hi]: P > P_t at lo, P < P_t at hi.
+    double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
     double lnL_prev = 0, lnP_prev = 0;
     bool have_prev = false;
     for (res.cycles = 0; res.cycles < prm.max_cycles; ++res.cycles) {
@@ -83,11 +89,13 @@ CompressionResult compress_to_pressure(Particles& p, PeriodicBox& box, FF& ff,
                 res.converged = true;
                 break;
             }
+            if (!ok) break;  // FIRE could not reach the force tolerance: report, do not loop
             continue;
         }
-        double dlnL;
+        (P > prm.pressure ? lo : hi) = lnL;
+        double target;
         if (P <= 1e-6 * prm.pressure) {
-            dlnL = -prm.max_log_step;
+            target = lnL - prm.max_log_step;  // unjammed: compress by a fixed step
             have_prev = false;
         } else {
             const double lnP = std::log(P);
@@ -97,13 +105,16 @@ CompressionResult compress_to_pressure(Particles& p, PeriodicBox& box, FF& ff,
                 const double sec = (lnP - lnP_prev) / (lnL - lnL_prev);
                 if (sec < 0) slope = sec;
             }
-            dlnL = (std::log(prm.pressure) - lnP) / slope;
-            dlnL = std::clamp(dlnL, -prm.max_log_step, prm.max_log_step);
+            const double step = std::clamp((std::log(prm.pressure) - lnP) / slope, -prm.max_log_step,
+                                           prm.max_log_step);
+            target = lnL + step;
             lnL_prev = lnL;
             lnP_prev = lnP;
             have_prev = true;
         }
-        rescale(dlnL);
+        // Safeguard: stay strictly inside the bracket (bisect otherwise).
+        if (std::isfinite(lo) && std::isfinite(hi) && !(target > lo && target < hi)) target = 0.5 * (lo + hi);
+        rescale(target - lnL);
         relax(loose);
     }
     return res;

@@ -46,8 +46,11 @@ inline double relative_residual(const Particles& p, const ForceTotals& t) {
 /// Minimise (relax) at fixed box. For frictional models this is damped
 /// dynamics of the full frictional law (springs advance with the motion), so the
 /// end state is a mechanically stable frictional packing. Velocities are zero on exit.
-template <class FF, class Box>
-FireResult fire_minimize(Particles& p, Box& box, FF& ff, const FireParams& prm) {
+/// `stop(totals)` may end the minimisation early (e.g. once a packing is clearly
+/// unjammed); the result then counts as converged.
+template <class FF, class Box, class Stop = bool (*)(const ForceTotals&)>
+FireResult fire_minimize(Particles& p, Box& box, FF& ff, const FireParams& prm,
+                         Stop stop = [](const ForceTotals&) { return false; }) {
     const std::size_t n = p.size();
     for (auto& v : p.v) v.setZero();
     for (auto& w : p.omega) w.setZero();
@@ -59,7 +62,8 @@ FireResult fire_minimize(Particles& p, Box& box, FF& ff, const FireParams& prm) 
     for (long it = 0; it < prm.max_iterations; ++it) {
         res.residual = relative_residual(p, res.totals);
         res.iterations = it;
-        if (res.residual < prm.force_tol || (res.totals.contacts == 0 && res.residual == 0)) {
+        if (res.residual < prm.force_tol || (res.totals.contacts == 0 && res.residual == 0) ||
+            stop(res.totals)) {
             res.converged = true;
             break;
         }

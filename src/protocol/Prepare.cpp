@@ -1,0 +1,105 @@
+// The prepare protocol: random start, pressure-controlled compression, packing analysis.
+#include "edwards/protocol/Prepare.hpp"
+
+#include <chrono>
+
+#include "edwards/analysis/ContactNetwork.hpp"
+#include "edwards/core/Packing.hpp"
+#include "edwards/integrate/Compression.hpp"
+#include "edwards/integrate/TimeStep.hpp"
+
+namespace edwards {
+
+FireParams fire_params_for_pressure(double pressure, double E_star, double force_tol) {
+    const double tc = hertz_contact_time(pressure, 0.5, sphere_volume(0.5), E_star);
+    FireParams f;
+    f.dt_max = 0.1 * tc;
+    f.dt_start = 0.02 * tc;
+    f.dt_min = 1e-4 * tc;
+    f.force_tol = force_tol;
+    f.max_iterations = 400000;
+    return f;
+}
+
+namespace {
+
+template <class Model>
+PackingReport compress(Particles& p, PeriodicBox& box, const Model& model, const PrepareConfig& cfg,
+                       double P_target, int min_contacts) {
+    const auto t0 = std::chrono::steady_clock::now();
+    ForceField<Model, PeriodicBox> ff(model, cfg.skin);
+    ff.set_overlap_limit(2.0);  // the random start may overlap; compression keeps overlaps small
+    const ReducedElastic el(cfg.material.poisson_ratio);
+    CompressionParams cp;
+    cp.pressure = P_target;
+    cp.pressure_tol = cfg.pressure_tol;
+    cp.fire = fire_params_for_pressure(P_target, el.E_star, cfg.force_tol);
+    const CompressionResult cr = compress_to_pressure(p, box, ff, cp);
+
+    PackingReport r;
+    double solid = 0;
+    for (double R : p.radius) solid += sphere_volume(R);
+    r.phi = solid / box.volume();
+    r.pressure = cr.pressure;
+    r.stress = cr.totals.virial / box.volume();
+    const ContactStatistics cs = contact_statistics(p, ff.list(), min_contacts);
+    r.Z = cs.Z;
+    r.Z_without_rattlers = cs.Z_without_rattlers;
+    r.rattler_fraction = cs.rattler_fraction;
+    r.energy_per_particle = cr.totals.energy / p.size();
+    r.max_overlap_ratio = cr.totals.max_overlap_ratio;
+    r.residual = cr.residual;
+    r.box_length = box.lengths().x();
+    r.converged = cr.converged;
+    r.cycles = cr.cycles;
+    r.fire_iterations = cr.fire_iterations;
+    r.phi_history = cr.phi_history;
+    r.pressure_history = cr.pressure_history;
+    r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return r;
+}
+
+}  // namespace
+
+std::vector<PreparedPacking> run_prepare(const PrepareConfig& cfg) {
+    cfg.material.validate();
+    const Units units(cfg.material);
+    const ReducedElastic el(cfg.material.poisson_ratio);
+    RandomPackingSpec spec;
+    spec.n = cfg.n;
+    spec.small_fraction = cfg.small_fraction;
+    spec.radius_ratio = cfg.material.radius_ratio;
+    spec.phi = cfg.phi_start;
+    spec.seed = cfg.seed;
+
+    std::vector<PreparedPacking> out;
+    Particles p;
+    PeriodicBox box = make_random_packing(spec, p);
+    const Particles start = p;
+    const PeriodicBox start_box = box;
+    if (cfg.frictional) {
+        p.enable_rotation();
+    }
+    for (double P_Pa : cfg.pressures_Pa) {
+        if (cfg.route == "independent") {
+            p = start;
+            box = start_box;
+            if (cfg.frictional) p.enable_rotation();
+        }
+        const double P = P_Pa / units.stress;
+        PackingReport r;
+        if (cfg.frictional) {
+            const double gamma = damping_from_restitution(cfg.restitution);
+            FrictionalContact model{HertzNormal{el.E_star}, ViscousDamping{gamma, gamma},
+                                    MindlinTangential{el.G_star, cfg.mu}};
+            r = compress(p, box, model, cfg, P, 2);
+        } else {
+            r = compress(p, box, FrictionlessContact{HertzNormal{el.E_star}}, cfg, P, 4);
+        }
+        r.target_pressure_Pa = P_Pa;
+        out.push_back({r, p, box});
+    }
+    return out;
+}
+
+}  // namespace edwards
