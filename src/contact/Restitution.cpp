@@ -31,14 +31,15 @@ double restitution_from_damping(double gamma_n) {
     double g = gamma_n;
     gsl_odeiv2_system sys{rhs, nullptr, 2, &g};
     const double h = 1e-3;  // contact lasts ~3.2 scaled time units; rk8pd is exact to ~1e-13 here
-    gsl_odeiv2_driver* d = gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, h, 1e-13, 0.0);
-    double y[2] = {0.0, 1.0}, s = 0.0;
+    gsl_odeiv2_step* stepper = gsl_odeiv2_step_alloc(gsl_odeiv2_step_rk8pd, 2);
+    double y[2] = {0.0, 1.0}, yerr[2], s = 0.0;
     double prev[2] = {0.0, 1.0};
     double e = 0.0;
-    for (int k = 0; k < 1000000; ++k) {
+    for (int k = 0; k < 100000; ++k) {
         prev[0] = y[0];
         prev[1] = y[1];
-        gsl_odeiv2_driver_apply_fixed_step(d, &s, h, 1, y);
+        if (gsl_odeiv2_step_apply(stepper, s, h, y, yerr, nullptr, nullptr, &sys) != GSL_SUCCESS) break;
+        s += h;
         if (y[1] < 0 && (y[0] <= 0 || scaled_force(y[0], y[1], g) <= 0)) {
             // Locate the end of contact inside the step by bisection on the state.
             double lo = 0, hi = 1;
@@ -52,7 +53,7 @@ double restitution_from_damping(double gamma_n) {
             break;
         }
     }
-    gsl_odeiv2_driver_free(d);
+    gsl_odeiv2_step_free(stepper);
     return e;
 }
 
