@@ -1,15 +1,45 @@
 // The `edwards` command line: a thin layer over the library.
+#include <cstdio>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
 
+#include "edwards/core/Error.hpp"
 #include "edwards/core/Version.hpp"
+#include "edwards/protocol/Run.hpp"
+
+namespace {
+
+void add_run_command(CLI::App& app, edwards::RunOptions& opt, std::string& scene) {
+    CLI::App* run = app.add_subcommand("run", "Run a protocol scene file (TOML)");
+    run->add_option("scene", scene, "Scene file, e.g. protocols/prepare.toml")->required();
+    run->add_option("--out,-o", opt.out_dir, "Output directory (summary.json, run.h5)")->required();
+    run->add_option("--set", opt.overrides, "Override a scene key: --set prepare.n=200 (repeatable)");
+    run->add_option("--seed", opt.seed, "Random seed (overrides the scene's `seed`)");
+    run->add_flag("--quiet,-q", opt.quiet, "No progress line on stderr");
+    run->add_flag("--overwrite", opt.overwrite, "Replace an existing summary.json in --out");
+    run->callback([&] {
+        try {
+            edwards::run_scene(scene, opt);
+        } catch (const edwards::InputError& e) {
+            std::fprintf(stderr, "edwards run: %s\n", e.what());
+            throw CLI::RuntimeError(2);
+        } catch (const edwards::PhysicsError& e) {
+            std::fprintf(stderr, "edwards run: simulation stopped: %s\n", e.what());
+            throw CLI::RuntimeError(3);
+        }
+    });
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
     CLI::App app{"edwards: statistical mechanics of jammed granular matter"};
     app.set_version_flag("--version", std::string(edwards::version) + " (" + edwards::git_hash + ")");
-    app.require_subcommand(0, 1);
+    app.require_subcommand(1);
+    edwards::RunOptions run_options;
+    std::string scene;
+    add_run_command(app, run_options, scene);
     CLI11_PARSE(app, argc, argv);
-    if (app.get_subcommands().empty()) std::cout << app.help();
     return 0;
 }

@@ -92,7 +92,15 @@ CompressionResult compress_to_pressure(Particles& p, PeriodicBox& box, FF& ff,
             if (!ok) break;  // FIRE could not reach the force tolerance: report, do not loop
             continue;
         }
-        (P > prm.pressure ? lo : hi) = lnL;
+        // A measurement that contradicts the bracket means the structure changed
+        // (frictional packings are path dependent): drop the stale end.
+        if (P > prm.pressure) {
+            if (lnL >= hi) hi = std::numeric_limits<double>::infinity();
+            lo = lnL;
+        } else {
+            if (lnL <= lo) lo = -std::numeric_limits<double>::infinity();
+            hi = lnL;
+        }
         double target;
         if (P <= 1e-6 * prm.pressure) {
             target = lnL - prm.max_log_step;  // unjammed: compress by a fixed step

@@ -1,0 +1,37 @@
+// Running a scene file: validation, dispatch to its protocol, outputs in the run directory.
+#pragma once
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "edwards/core/Material.hpp"
+
+namespace edwards {
+
+class Scene;
+
+struct RunOptions {
+    std::filesystem::path out_dir;
+    std::vector<std::string> overrides;     ///< --set key=value
+    std::optional<std::uint64_t> seed;      ///< --seed N
+    bool quiet = false;
+    bool overwrite = false;                 ///< replace an existing DIR/summary.json
+};
+
+/// Read and validate the scene (every key, before any computation), run its
+/// protocol, write DIR/summary.json and DIR/run.h5. Returns the summary.
+/// Throws InputError for bad input (the output directory is then not touched).
+nlohmann::json run_scene(const std::filesystem::path& scene_file, const RunOptions& options);
+
+/// The [material] block of a scene (SI), defaults as in Material.
+Material read_material(Scene& scene);
+/// Engine identification for summary.json.
+nlohmann::json engine_info();
+/// Mean and standard error of a sample (error NaN, written as null, for n < 2).
+std::pair<double, double> mean_and_error(const std::vector<double>& x);
+
+}  // namespace edwards

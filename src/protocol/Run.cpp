@@ -1,0 +1,91 @@
+// Scene dispatch: validate everything, then run the protocol and write the run directory.
+#include "edwards/protocol/Run.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <ctime>
+
+#include <fmt/format.h>
+
+#include "edwards/core/Error.hpp"
+#include "edwards/core/Version.hpp"
+#include "edwards/io/H5Output.hpp"
+#include "edwards/io/Scene.hpp"
+#include "edwards/io/Summary.hpp"
+#include "edwards/protocol/PrepareProtocol.hpp"
+
+namespace edwards {
+
+Material read_material(Scene& s) {
+    Material m;
+    m.shear_modulus = s.get_double("material.shear_modulus", m.shear_modulus, Range::positive());
+    m.poisson_ratio = s.get_double("material.poisson_ratio", m.poisson_ratio, Range::open(-1, 0.5));
+    m.density = s.get_double("material.density", m.density, Range::positive());
+    m.radius_large = s.get_double("material.radius_large", m.radius_large, Range::positive());
+    m.radius_ratio = s.get_double("material.radius_ratio", m.radius_ratio, Range::left_open(0, 1));
+    return m;
+}
+
+nlohmann::json engine_info() {
+    return {{"name", "edwards"}, {"version", version}, {"git_hash", git_hash}};
+}
+
+std::pair<double, double> mean_and_error(const std::vector<double>& x) {
+    if (x.empty()) return {NAN, NAN};
+    double m = 0;
+    for (double v : x) m += v;
+    m /= x.size();
+    if (x.size() < 2) return {m, NAN};
+    double s2 = 0;
+    for (double v : x) s2 += (v - m) * (v - m);
+    return {m, std::sqrt(s2 / (x.size() - 1) / x.size())};
+}
+
+namespace {
+nlohmann::json units_info(const Material& m) {
+    const Units u(m);
+    return {{"length", value_with_unit(u.length, "m")},  {"stress", value_with_unit(u.stress, "Pa")},
+            {"mass", value_with_unit(u.mass(), "kg")},    {"time", value_with_unit(u.time(), "s")},
+            {"energy", value_with_unit(u.energy(), "J")}, {"force", value_with_unit(u.force(), "N")},
+            {"note", "reduced units: length d_L = 2 R_L, stress G, density rho"}};
+}
+}  // namespace
+
+nlohmann::json run_scene(const std::filesystem::path& scene_file, const RunOptions& opt) {
+    const auto t0 = std::chrono::steady_clock::now();
+    Scene scene = Scene::from_file(scene_file);
+    for (const auto& o : opt.overrides) scene.set_override(o);
+    if (opt.seed) scene.set_override(fmt::format("seed={}", *opt.seed));
+    const std::string protocol = scene.get_string("protocol", std::nullopt, {"prepare"});
+    scene.get_string("description", "");
+
+    // Every key is read and checked before anything is computed or written.
+    PrepareScene prepare;
+    if (protocol == "prepare") prepare = read_prepare_scene(scene);
+    scene.finish();
+
+    if (opt.out_dir.empty()) throw InputError("edwards run: --out DIR is required");
+    if (std::filesystem::exists(opt.out_dir / "summary.json") && !opt.overwrite)
+        throw InputError(fmt::format("edwards run: '{}' already holds a summary.json; choose another --out "
+                                     "or pass --overwrite (nothing was written)", opt.out_dir.string()));
+    std::filesystem::create_directories(opt.out_dir);
+
+    H5Output h5(opt.out_dir / "run.h5");
+    nlohmann::json results;
+    if (protocol == "prepare") results = run_prepare_protocol(prepare, opt.out_dir, h5, opt.quiet);
+
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    h5.write_attribute("/", "protocol", protocol);
+    h5.close();
+    nlohmann::json summary = {{"engine", engine_info()},
+                              {"protocol", protocol},
+                              {"scene_file", scene_file.string()},
+                              {"scene", scene.resolved()},
+                              {"units", units_info(read_material(scene))},
+                              {"results", results},
+                              {"wall_seconds", wall}};
+    write_summary(opt.out_dir, summary);
+    return summary;
+}
+
+}  // namespace edwards
