@@ -65,7 +65,8 @@ set +e
 rc=$?
 set -e
 if [[ -n ${LAMMPS_KEEP:-} ]]; then
-  mkdir -p "$LAMMPS_KEEP" && cp "$screen" "$work/stdout.txt" "$LAMMPS_KEEP"/ 2>/dev/null || true
+  mkdir -p "$LAMMPS_KEEP" 2>/dev/null || true
+  cp "$screen" "$work/stdout.txt" "$LAMMPS_KEEP"/ 2>/dev/null || true
 fi
 
 loop=$(grep '^Loop time of' "$screen" 2>/dev/null | tail -n 1 || true)
