@@ -43,7 +43,8 @@ target_include_directories(edwards SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(edwards PUBLIC Eigen3::Eigen GSL::gsl NLopt::nlopt
   ${HDF5_C_LIBRARIES} tomlplusplus::tomlplusplus fmt::fmt
   nlohmann_json::nlohmann_json Threads::Threads)
-target_compile_options(edwards PUBLIC -Wall -Wextra)
+# -fno-math-errno lets sqrt compile to one instruction (the engine never reads errno).
+target_compile_options(edwards PUBLIC -Wall -Wextra -fno-math-errno)
 if(EDWARDS_NATIVE)
   target_compile_options(edwards PUBLIC -march=native)
 endif()

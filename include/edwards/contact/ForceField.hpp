@@ -58,10 +58,16 @@ public:
     }
 
     /// Forces (and torques) into p.f (p.torque); tangential springs advance by
-    /// v_t dt_history (pass 0 to evaluate without advancing them).
-    ForceTotals compute(Particles& p, const Box& box, double dt_history);
+    /// v_t dt_history (pass 0 to evaluate without advancing them). The virial
+    /// (9 products per contact) is accumulated only when `virial` is true; the
+    /// energy and contact count always are.
+    ForceTotals compute(Particles& p, const Box& box, double dt_history, bool virial = true) {
+        return virial ? compute_impl<true>(p, box, dt_history) : compute_impl<false>(p, box, dt_history);
+    }
 
 private:
+    template <bool Virial>
+    ForceTotals compute_impl(Particles& p, const Box& box, double dt_history);
     struct Saved {
         std::int64_t a, b;  // ids, a < b
         Vec3 xi;            // oriented as the spring of a relative to b
@@ -79,7 +85,8 @@ private:
 };
 
 template <class Model, class Box>
-ForceTotals ForceField<Model, Box>::compute(Particles& p, const Box& box, double dt_history) {
+template <bool Virial>
+ForceTotals ForceField<Model, Box>::compute_impl(Particles& p, const Box& box, double dt_history) {
     const std::size_t n = p.size();
     for (std::size_t i = 0; i < n; ++i) p.f[i].setZero();
     if constexpr (Model::needs_rotation)
@@ -147,7 +154,7 @@ ForceTotals ForceField<Model, Box>::compute(Particles& p, const Box& box, double
             fn_sum += fn;
             fi += F;
             p.f[j] -= F;
-            virial.noalias() += dr * F.transpose();
+            if constexpr (Virial) virial.noalias() += dr * F.transpose();
         }
         p.f[i] += fi;
     }

@@ -15,13 +15,13 @@ inline void half_kick(Particles& p, double h) {
 /// (and p.torque) to hold the forces of the current positions; leaves those of
 /// the new ones. Velocity-dependent forces are evaluated with the half-step
 /// velocities v(t + dt/2), as LAMMPS `fix nve/sphere` does; springs advance by
-/// v_t dt once per step.
+/// v_t dt once per step. The virial is computed only when `observe` is true.
 template <class FF, class Box>
-ForceTotals verlet_step(Particles& p, Box& box, FF& ff, double dt) {
+ForceTotals verlet_step(Particles& p, Box& box, FF& ff, double dt, bool observe = true) {
     half_kick(p, 0.5 * dt);
     for (std::size_t i = 0; i < p.size(); ++i) p.x[i] += dt * p.v[i];
     ff.update(p, box);
-    const ForceTotals t = ff.compute(p, box, dt);
+    const ForceTotals t = ff.compute(p, box, dt, observe);
     half_kick(p, 0.5 * dt);
     return t;
 }

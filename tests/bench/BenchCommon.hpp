@@ -1,0 +1,33 @@
+// Shared helpers of the benchmarks: jammed test packings, timing, LAMMPS runs.
+#pragma once
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "edwards/box/PeriodicBox.hpp"
+#include "edwards/core/Material.hpp"
+#include "edwards/core/Particles.hpp"
+#include "edwards/io/Configuration.hpp"
+
+namespace edwards::bench {
+
+/// A frictionless packing of n0 spheres prepared at pressure P_Pa, tiled `tiles`^3 times
+/// (a periodic tiling of a jammed packing is itself jammed): N = n0 tiles^3.
+void jammed_packing(std::size_t n0, int tiles, double P_Pa, std::uint64_t seed, Particles& p, PeriodicBox& box);
+
+/// SI configuration of a packing (velocities included) for LAMMPS.
+Configuration to_si(const Particles& p, const PeriodicBox& box, const Units& u);
+
+/// Run tests/bench/lammps/run_lammps.sh; nullopt (with a note on stderr) if lmp is missing or fails.
+std::optional<nlohmann::json> run_lammps(const std::filesystem::path& data, const std::string& model, double dt_s,
+                                         double skin_m, long steps, const std::string& cpu);
+
+inline double seconds_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace edwards::bench

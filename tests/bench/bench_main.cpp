@@ -1,0 +1,14 @@
+// edwards_bench: benchmarks run on demand, printing figures (never part of ctest).
+#include <CLI/CLI.hpp>
+
+namespace edwards::bench {
+void add_force_benchmark(CLI::App& app);
+}
+
+int main(int argc, char** argv) {
+    CLI::App app{"edwards benchmarks (figures on stdout; ratios against LAMMPS when lmp is installed)"};
+    app.require_subcommand(1);
+    edwards::bench::add_force_benchmark(app);
+    CLI11_PARSE(app, argc, argv);
+    return 0;
+}
