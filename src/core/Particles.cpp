@@ -18,6 +18,7 @@ void Particles::add(const Vec3& position, double r, double m, int sp) {
         omega.push_back(Vec3::Zero());
         torque.push_back(Vec3::Zero());
     }
+    if (!f_ext.empty()) f_ext.push_back(Vec3::Zero());
 }
 
 void Particles::enable_rotation() {
@@ -51,6 +52,7 @@ void Particles::permute(const std::vector<std::uint32_t>& order) {
     apply(image, order);
     apply(omega, order);
     apply(torque, order);
+    apply(f_ext, order);
 }
 
 Vec3 Particles::momentum() const {

@@ -25,6 +25,11 @@ public:
     LeesEdwardsBox(const Vec3& L, double shear_rate) : PeriodicBox(L), m_rate(shear_rate) {}
 
     double shear_rate() const { return m_rate; }
+    /// Isotropic rescaling (pressure control under shear): the image offset scales with the box.
+    void scale(double s) {
+        PeriodicBox::scale(s);
+        m_offset *= s;
+    }
     void set_shear_rate(double r) { m_rate = r; }
     /// x shift of the image above, in [0, Lx).
     double offset() const { return m_offset; }

@@ -24,6 +24,7 @@ struct Particles {
     std::vector<Eigen::Vector3i> image;    ///< periodic images crossed (for unwrapping)
     std::vector<Vec3> omega;    ///< angular velocities [1/t0]; empty unless rotational
     std::vector<Vec3> torque;   ///< torques [G d_L^3]; empty unless rotational
+    std::vector<Vec3> f_ext;    ///< constant external forces [G d_L^2]; empty unless a scene applies them
 
     std::size_t size() const { return x.size(); }
     bool rotational() const { return !omega.empty() || (size() == 0 && m_rotational); }

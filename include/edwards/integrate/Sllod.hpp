@@ -1,0 +1,49 @@
+// SLLOD step for simple shear in a Lees-Edwards box (peculiar velocities, streaming u = rate * y e_x).
+#pragma once
+#include "edwards/box/LeesEdwardsBox.hpp"
+#include "edwards/contact/ForceField.hpp"
+#include "edwards/integrate/VelocityVerlet.hpp"
+
+namespace edwards {
+
+/// SLLOD equations of motion (Evans & Morriss, Statistical Mechanics of Nonequilibrium
+/// Liquids, ch. 6) with peculiar velocities c_i = v_i - u(y_i), u(y) = rate y e_x:
+///   dx/dt = c + rate y e_x,   dc/dt = F/m + F_ext/m - rate c_y e_x,   dw/dt = tau / I.
+/// Split as: half kick (forces, then the SLLOD term), drift (streaming with the
+/// mid-step y), box offset advance, force evaluation (velocity-dependent contact
+/// forces use the relative velocity c_i - c_j + rate dr_y e_x, i.e. the velocity
+/// jump gamma_dot L across the sheared faces is included), half kick (SLLOD term,
+/// then forces). Second order, and with dissipation through the contacts only
+/// (no thermostat) it is the athermal sheared granular flow.
+template <class FF>
+ForceTotals sllod_step(Particles& p, LeesEdwardsBox& box, FF& ff, double dt, bool observe = true) {
+    const double rate = box.shear_rate();
+    const double h = 0.5 * dt;
+    const bool ext = !p.f_ext.empty();
+    auto kick_forces = [&] {
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            Vec3 f = p.f[i];
+            if (ext) f += p.f_ext[i];
+            p.v[i] += (h / p.mass[i]) * f;
+        }
+        for (std::size_t i = 0; i < p.omega.size(); ++i) p.omega[i] += (h / p.inertia(i)) * p.torque[i];
+    };
+    auto kick_sllod = [&] {
+        for (auto& c : p.v) c.x() -= h * rate * c.y();
+    };
+    kick_forces();
+    kick_sllod();
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const double y_mid = p.x[i].y() + h * p.v[i].y();
+        p.x[i] += dt * p.v[i];
+        p.x[i].x() += dt * rate * y_mid;
+    }
+    box.advance(dt);
+    ff.update(p, box);
+    const ForceTotals t = ff.compute(p, box, dt, observe);
+    kick_sllod();
+    kick_forces();
+    return t;
+}
+
+}  // namespace edwards

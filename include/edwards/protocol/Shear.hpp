@@ -1,0 +1,63 @@
+// The shear stage: constant-volume Lees-Edwards shear of a prepared packing, with tracers under a force.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "edwards/box/PeriodicBox.hpp"
+#include "edwards/core/Material.hpp"
+#include "edwards/core/Particles.hpp"
+
+namespace edwards {
+
+/// A set of tracers pulled along +z by a constant force (reduced units G d_L^2).
+/// Members: species (-1 = any) and a random fraction of them, or explicit ids.
+struct TracerSet {
+    std::string name;
+    int species = -1;
+    double fraction = 1.0;
+    std::vector<std::int64_t> ids;  ///< if not empty, exactly these particles
+    double force = 0.0;             ///< F along z on each member [G d_L^2]
+};
+
+struct ShearConfig {
+    Material material;
+    bool frictional = false;
+    double mu = 0.3;
+    double restitution = 0.5;        ///< sets gamma_n (and gamma_t) of ViscousDamping
+    double pressure_Pa = 10e6;       ///< target of the pressure-controlled pre-shear stage
+    double shear_rate = 1e-5;        ///< gamma_dot [1/t0]
+    double dt_fraction = 0.04;       ///< dt = dt_fraction * Hertz contact time at pressure_Pa
+    double skin = 0.1;               ///< [d_L]
+    double preshear_strain = 1.0;    ///< pressure-controlled stage (0: none)
+    double barostat_time = 200.0;    ///< Berendsen time of the pre-shear stage, in contact times
+    double equilibration_strain = 0.5;  ///< constant-volume transient discarded
+    double measure_strain = 5.0;     ///< constant-volume measurement
+    int samples = 2000;              ///< samples over the measurement
+    std::vector<TracerSet> tracers;
+    std::uint64_t seed = 1;
+};
+
+/// Raw record of a shear run, reduced units; sample k at time t[k] since the measurement began.
+struct ShearRecord {
+    double dt = 0, dt_sample = 0, shear_rate = 0;
+    double phi = 0, volume = 0;      ///< of the measured (constant-volume) state
+    double preshear_phi_start = 0;   ///< phi before the pressure-controlled stage
+    double preshear_pressure_end = 0;
+    long steps = 0;
+    std::vector<double> t, energy, pressure, pressure_static, shear_stress, Z, strain;
+    std::vector<std::vector<double>> T_k;            ///< [species][sample], (m/3)<|c|^2>
+    std::vector<Mat3> stress;                        ///< total stress tensor per sample (positive compressive)
+    std::vector<std::vector<double>> z;              ///< [id][sample] unwrapped z
+    std::vector<int> species;                        ///< by id
+    std::vector<int> tracer_set;                     ///< by id: index into cfg.tracers, -1 if none
+    double wall_seconds = 0;
+};
+
+/// Shear a prepared packing (positions, radii, masses; spins allocated if frictional).
+ShearRecord run_shear(const ShearConfig& cfg, Particles p, const PeriodicBox& box);
+
+/// Members of each tracer set (ids), drawn reproducibly from cfg.seed; sets are disjoint.
+std::vector<std::vector<std::int64_t>> assign_tracers(const ShearConfig& cfg, const Particles& p);
+
+}  // namespace edwards

@@ -1,0 +1,193 @@
+// Shear stage: pre-shear under pressure control, constant-volume transient, measurement.
+#include "edwards/protocol/Shear.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "edwards/contact/ForceField.hpp"
+#include "edwards/core/Error.hpp"
+#include "edwards/core/Random.hpp"
+#include "edwards/integrate/Sllod.hpp"
+#include "edwards/integrate/TimeStep.hpp"
+
+namespace edwards {
+
+std::vector<std::vector<std::int64_t>> assign_tracers(const ShearConfig& cfg, const Particles& p) {
+    Random rng(cfg.seed ^ 0x7472616365727321ULL);
+    std::vector<char> taken(p.size(), 0);
+    std::vector<std::size_t> by_id(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i) by_id[static_cast<std::size_t>(p.id[i])] = i;
+    std::vector<std::vector<std::int64_t>> sets;
+    for (const TracerSet& ts : cfg.tracers) {
+        std::vector<std::int64_t> members;
+        if (!ts.ids.empty()) {
+            for (auto id : ts.ids) {
+                if (id < 0 || id >= static_cast<std::int64_t>(p.size()))
+                    throw InputError(fmt::format("TracerSet '{}': id {} outside [0, {})", ts.name, id, p.size()));
+                if (taken[id]) throw InputError(fmt::format("TracerSet '{}': id {} is already a tracer", ts.name, id));
+                members.push_back(id);
+            }
+        } else {
+            std::vector<std::int64_t> pool;
+            for (std::size_t id = 0; id < p.size(); ++id)
+                if (!taken[id] && (ts.species < 0 || p.species[by_id[id]] == ts.species))
+                    pool.push_back(static_cast<std::int64_t>(id));
+            // Partial Fisher-Yates with the engine's portable generator.
+            const std::size_t k = static_cast<std::size_t>(std::llround(ts.fraction * pool.size()));
+            for (std::size_t a = 0; a < k; ++a) {
+                const std::size_t b = a + static_cast<std::size_t>(rng.uniform() * (pool.size() - a));
+                std::swap(pool[a], pool[std::min(b, pool.size() - 1)]);
+                members.push_back(pool[a]);
+            }
+            std::sort(members.begin(), members.end());
+        }
+        if (members.empty()) throw InputError(fmt::format("TracerSet '{}': no particle selected", ts.name));
+        for (auto id : members) taken[id] = 1;
+        sets.push_back(members);
+    }
+    return sets;
+}
+
+namespace {
+
+double solid_volume(const Particles& p) {
+    double s = 0;
+    for (double r : p.radius) s += sphere_volume(r);
+    return s;
+}
+
+Mat3 kinetic_tensor(const Particles& p) {
+    Mat3 k = Mat3::Zero();
+    for (std::size_t i = 0; i < p.size(); ++i) k.noalias() += p.mass[i] * p.v[i] * p.v[i].transpose();
+    return k;
+}
+
+template <class Model>
+ShearRecord shear(const ShearConfig& cfg, Particles& p, const PeriodicBox& box0, const Model& model) {
+    const auto wall0 = std::chrono::steady_clock::now();
+    const Units u(cfg.material);
+    const ReducedElastic el(cfg.material.poisson_ratio);
+    const double P_t = cfg.pressure_Pa / u.stress;
+    const double tc = hertz_contact_time(P_t, 0.5, sphere_volume(0.5), el.E_star);
+    const double dt = cfg.dt_fraction * tc;
+    LeesEdwardsBox box(box0.lengths(), cfg.shear_rate);
+    ForceField<Model, LeesEdwardsBox> ff(model, cfg.skin);
+    for (auto& v : p.v) v.setZero();  // start on the affine profile (peculiar velocity zero)
+    for (auto& w : p.omega) w.setZero();
+
+    ShearRecord rec;
+    rec.dt = dt;
+    rec.shear_rate = cfg.shear_rate;
+    rec.preshear_phi_start = solid_volume(p) / box.volume();
+
+    // External forces on tracers along z; the others carry the compensating force (total zero).
+    const auto sets = assign_tracers(cfg, p);
+    rec.tracer_set.assign(p.size(), -1);
+    double total = 0;
+    std::size_t n_tr = 0;
+    for (std::size_t s = 0; s < sets.size(); ++s)
+        for (auto id : sets[s]) {
+            rec.tracer_set[id] = static_cast<int>(s);
+            total += cfg.tracers[s].force;
+            ++n_tr;
+        }
+    if (n_tr > 0 && total != 0.0) {
+        if (n_tr == p.size()) throw InputError("ShearConfig: every particle is a tracer; nothing can compensate the force");
+        p.f_ext.assign(p.size(), Vec3::Zero());
+        const double comp = -total / static_cast<double>(p.size() - n_tr);
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            const int s = rec.tracer_set[p.id[i]];
+            p.f_ext[i].z() = s >= 0 ? cfg.tracers[s].force : comp;
+        }
+    }
+    rec.species.resize(p.size());
+    int n_species = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        rec.species[p.id[i]] = p.species[i];
+        n_species = std::max(n_species, p.species[i] + 1);
+    }
+
+    ff.update(p, box);
+    ForceTotals ft = ff.compute(p, box, 0.0);
+    auto pressure_now = [&](const ForceTotals& t) {
+        return (t.virial.trace() + kinetic_tensor(p).trace()) / (3.0 * box.volume());
+    };
+    auto steps_for = [&](double strain) { return static_cast<long>(std::ceil(strain / (cfg.shear_rate * dt))); };
+
+    // 1. Pressure-controlled pre-shear (Berendsen-type isotropic rescaling): brings the packing
+    // to the target pressure in its sheared steady state before the constant-volume measurement.
+    const long n_pre = cfg.preshear_strain > 0 ? steps_for(cfg.preshear_strain) : 0;
+    const double tau = cfg.barostat_time * tc;
+    double P_avg = pressure_now(ft);
+    for (long k = 0; k < n_pre; ++k) {
+        ft = sllod_step(p, box, ff, dt, true);
+        const double P = pressure_now(ft);
+        P_avg += (P - P_avg) * std::min(1.0, dt / (0.05 * tau));  // smooth the instantaneous pressure
+        double ds = (dt / tau) * (P_avg - P_t) / (3.0 * P_t);
+        ds = std::clamp(ds, -1e-5, 1e-5);
+        const double s = 1.0 + ds;
+        box.scale(s);
+        for (auto& x : p.x) x *= s;
+    }
+    rec.preshear_pressure_end = P_avg;
+
+    // 2. Constant-volume transient, 3. measurement.
+    const long n_eq = steps_for(cfg.equilibration_strain);
+    for (long k = 0; k < n_eq; ++k) ft = sllod_step(p, box, ff, dt, false);
+    const long n_meas = std::max<long>(cfg.samples, steps_for(cfg.measure_strain));
+    const long every = std::max<long>(1, n_meas / cfg.samples);
+    rec.dt_sample = every * dt;
+    rec.phi = solid_volume(p) / box.volume();
+    rec.volume = box.volume();
+    rec.z.assign(p.size(), {});
+    rec.T_k.assign(n_species, {});
+    const double Lz = box.lengths().z();
+    const double strain0 = box.strain();
+    for (long k = 1; k <= every * cfg.samples; ++k) {
+        const bool sample = (k % every) == 0;
+        ft = sllod_step(p, box, ff, dt, sample);
+        if (!sample) continue;
+        const Mat3 kin = kinetic_tensor(p);
+        const Mat3 sigma = (ft.virial + kin) / box.volume();
+        rec.t.push_back(k * dt);
+        rec.strain.push_back(box.strain() - strain0);
+        rec.energy.push_back(ft.energy);
+        rec.stress.push_back(sigma);
+        rec.pressure.push_back(sigma.trace() / 3.0);
+        rec.pressure_static.push_back(ft.virial.trace() / (3.0 * box.volume()));
+        // Shear stress: -sigma_xy (the flow pulls the top layer along +x).
+        rec.shear_stress.push_back(-sigma(0, 1));
+        rec.Z.push_back(2.0 * ft.contacts / p.size());
+        std::vector<double> ek(n_species, 0.0);
+        std::vector<int> cnt(n_species, 0);
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            rec.z[p.id[i]].push_back(p.x[i].z() + p.image[i].z() * Lz);
+            ek[p.species[i]] += p.mass[i] * p.v[i].squaredNorm() / 3.0;
+            ++cnt[p.species[i]];
+        }
+        for (int s = 0; s < n_species; ++s) rec.T_k[s].push_back(cnt[s] ? ek[s] / cnt[s] : 0.0);
+    }
+    rec.steps = n_pre + n_eq + every * cfg.samples;
+    rec.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    return rec;
+}
+
+}  // namespace
+
+ShearRecord run_shear(const ShearConfig& cfg, Particles p, const PeriodicBox& box) {
+    cfg.material.validate();
+    const ReducedElastic el(cfg.material.poisson_ratio);
+    const double gamma = damping_from_restitution(cfg.restitution);
+    if (cfg.frictional) {
+        if (!p.rotational()) p.enable_rotation();
+        return shear(cfg, p, box,
+                     FrictionalContact{HertzNormal{el.E_star}, ViscousDamping{gamma, gamma},
+                                       MindlinTangential{el.G_star, cfg.mu}});
+    }
+    return shear(cfg, p, box, DampedContact{HertzNormal{el.E_star}, ViscousDamping{gamma, 0.0}});
+}
+
+}  // namespace edwards
