@@ -11,8 +11,9 @@
 #
 # Environment: LMP (executable, default lmp), LAMMPS_WARMUP (untimed steps, default 100),
 #   LAMMPS_MU (default 0.3), LAMMPS_COR (tsuji restitution-like coefficient, default 0.5),
-#   LAMMPS_RAMP (auto|yes|no, default auto: impose vx = erate*(y - y_mid) unless the data file
-#   carries nonzero velocities), LAMMPS_KEEP (directory: keep the generated screen output there).
+#   LAMMPS_RAMP (with SHEAR_ERATE: yes (default) = the file's velocities are peculiar, as edwards
+#   writes them, and the profile vx = erate*(y - y_mid) is added; no = they are lab-frame, kept as they are),
+#   LAMMPS_KEEP (directory: keep LAMMPS's screen output there).
 set -euo pipefail
 
 die() { echo "run_lammps.sh: $*" >&2; exit 1; }
@@ -26,7 +27,6 @@ lmp=${LMP:-lmp}
 warmup=${LAMMPS_WARMUP:-100}
 mu=${LAMMPS_MU:-0.3}
 cor=${LAMMPS_COR:-0.5}
-ramp_mode=${LAMMPS_RAMP:-auto}
 
 num='^[+-]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][+-]?[0-9]+)?$'
 [[ -r $data ]] || die "cannot read data file '$data'"
@@ -39,15 +39,9 @@ awk -v a="$dt" -v b="$skin" 'BEGIN { exit !(a > 0 && b > 0) }' || die "DT and SK
 command -v "$lmp" >/dev/null 2>&1 ||
   die "LAMMPS executable '$lmp' not found (Debian/Ubuntu: apt-get install -y lammps; or set LMP=/path/to/lmp)"
 
-# Does the data file carry nonzero velocities? (then they are kept and no shear profile is imposed)
-has_vel=$(awk '/^[ \t]*Velocities/ { inv = 1; next }
-               inv && /^[ \t]*[A-Za-z]/ { inv = 0 }
-               inv && NF >= 4 && ($2 != 0 || $3 != 0 || $4 != 0) { print 1; exit }
-               END { }' "$data")
-case $ramp_mode in
-  auto) ramp=$([[ $has_vel == 1 ]] && echo 0 || echo 1) ;;
+case ${LAMMPS_RAMP:-yes} in
   yes) ramp=1 ;; no) ramp=0 ;;
-  *) die "LAMMPS_RAMP must be auto, yes or no, not '$ramp_mode'" ;;
+  *) die "LAMMPS_RAMP must be yes or no, not '${LAMMPS_RAMP}'" ;;
 esac
 
 data_abs=$(cd "$(dirname "$data")" && pwd)/$(basename "$data")
