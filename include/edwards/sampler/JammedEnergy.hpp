@@ -1,0 +1,370 @@
+// E_jammed = c sum_a |F_a|^2 over the frictionless Hertz forces, its exact gradient -2c H F, and H products.
+#pragma once
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include <Eigen/Core>
+#include <fmt/format.h>
+
+#include "edwards/contact/HertzNormal.hpp"
+#include "edwards/core/Error.hpp"
+#include "edwards/core/Particles.hpp"
+#include "edwards/core/Random.hpp"
+#include "edwards/neighbor/NeighborList.hpp"
+
+namespace edwards {
+
+/// The constant c of E_jammed = c sum_a |F_a|^2: c = 1 / k_ref [1/(G d_L)], with
+/// k_ref = k_n(delta_ref) = (3/2) K delta_ref^{1/2} the Hertz normal stiffness of a
+/// large-large contact (R* = d_L/4) carrying the force f = P d_L^2 of the scene's
+/// pressure P [G]. Then E_jammed is an energy [G d_L^3]: the energy a reference
+/// contact spring would store if it carried the residual forces.
+///
+/// Why c does not matter at T_aux -> 0: c enters the sampled weight
+/// exp(-E/T* - c sum|F|^2 / T_aux) only through T_aux / c, so changing c is the
+/// same as rescaling T_aux. In the limit T_aux -> 0 the weight concentrates on the
+/// force-balanced states nu (F = 0) and, by Laplace's method, each of them gets
+/// exp(-E_nu / T*) (pi T_aux / c)^{m/2} / prod' |lambda_nu| (m non-zero modes of H,
+/// prod' over them): the c-dependent factor is common to all states and cancels in
+/// every average. What c does set is how far from balance the states at a finite
+/// T_aux are: near a balanced state E_jammed ~ c dx^T H^2 dx, so the equipartition
+/// value <E_jammed> ~ (m/2) T_aux does not depend on c, the width of dx does.
+inline double jammed_energy_constant(double pressure, double E_star) {
+    const double f = pressure;  // P d_L^2 with d_L = 1
+    const double R_eff = 0.25;  // two large spheres, R = 1/2
+    const double K = 4.0 / 3.0 * E_star * std::sqrt(R_eff);
+    const double delta = std::pow(f / K, 2.0 / 3.0);
+    return 1.0 / (1.5 * K * std::sqrt(delta));
+}
+
+/// Totals of one E_jammed evaluation (reduced units).
+struct JammedTotals {
+    double energy = 0;            ///< Hertz elastic energy E [G d^3]
+    double jammed_energy = 0;     ///< E_jammed = c sum_a |F_a|^2 [G d^3]
+    double potential = 0;         ///< U = w E + E_jammed, w the weight of compute() [G d^3]
+    std::size_t contacts = 0;     ///< pairs with delta > 0
+    double normal_force_sum = 0;  ///< sum over contacts of F_n [G d^2]
+    double max_force = 0;         ///< max_a |F_a| [G d^2]
+    double max_overlap_ratio = 0; ///< max delta / min(R_i, R_j)
+
+    /// Mean contact force [G d^2] (0 without contacts).
+    double mean_contact_force() const { return contacts ? normal_force_sum / double(contacts) : 0.0; }
+};
+
+/// Laplacians (sum over all 3N coordinates of the second derivatives), for the
+/// configurational temperature <|grad U|^2> / <lap U>.
+struct JammedLaplacian {
+    double energy = 0;         ///< lap E = tr H [G d]
+    double jammed_energy = 0;  ///< lap E_jammed = 2c [tr H^2 + sum_a F_a . lap F_a] [G d]
+};
+
+/// One contact of the last force pass, as the H pass needs it: the pair block is
+/// k_ij = k_n n n^T - (F_n / r) (I - n n^T) (HertzNormal::stiffness_block).
+struct JammedContact {
+    std::uint32_t i, j;
+    Vec3 n;          ///< (x_i - x_j - shift) / r
+    double kn;       ///< k_n = dF_n/d delta [G d]
+    double f_over_r; ///< F_n / r [G d]
+};
+
+/// E_jammed and its gradient for frictionless Hertz spheres in a box (PeriodicBox
+/// or LeesEdwardsBox), with F_a = -dE/dx_a the net Hertz force on a and H the
+/// Hessian of E (H_ii = sum_j k_ij, H_ij = -k_ij per contact):
+///   E_jammed = c sum_a |F_a|^2,
+///   dE_jammed/dx_b = -2c (H F)_b,  (H F)_b = sum_{contacts (b,j)} k_bj (F_b - F_j)
+/// (exact, since dF_a/dx_b = -H_ab and H is symmetric). compute() does one force
+/// pass over the neighbour list, which stores every contact's n, k_n, F_n/r, then
+/// one pass over those contacts for H F; U = w E + E_jammed has the force
+/// -grad U = w F + 2c H F. The same contact store gives H-vector products
+/// (hessian_product) and the dense H (dense_hessian).
+///
+/// Precision near balanced states. F_a is a small difference of contact forces of
+/// size f. Each contact force carries the rounding of its separation,
+/// dr = (x_i - x_j) - shift, about eps L (L the box length; the positions themselves
+/// are only that exact), i.e. an error k_n eps L per contact: that is the round-off
+/// floor of F_a (see round_off_floor()). The per-particle sums are accumulated with
+/// compensated (Knuth two-sum) addition, so that summing z contact forces adds
+/// about eps |F_a| instead of eps z f: the computed F_a is then a property of the
+/// configuration, independent of the pair order, down to that floor. (At 10 MPa the
+/// plain-sum error eps z f is already ~100 times below k_n eps L; the compensation
+/// costs a few flops per contact and keeps the floor clean at any pressure.)
+///
+/// The list never reorders particles (callers keep per-particle state).
+template <class Box>
+class JammedEnergy {
+public:
+    /// `law`: the Hertz law; `c` [1/(G d)] > 0 (see jammed_energy_constant); `skin` [d_L].
+    JammedEnergy(HertzNormal law, double c, double skin) : m_law(law), m_c(c), m_list(skin) {
+        if (!(c > 0) || !std::isfinite(c))
+            throw InputError(fmt::format("JammedEnergy: c must be in (0, inf), got {}", c));
+        m_list.set_sort_threshold(std::numeric_limits<std::size_t>::max());
+    }
+
+    double c() const { return m_c; }
+    const HertzNormal& law() const { return m_law; }
+    NeighborList& list() { return m_list; }
+    const NeighborList& list() const { return m_list; }
+    /// Overlaps beyond this fraction of the smaller radius stop the run (PhysicsError).
+    void set_overlap_limit(double fraction) { m_overlap_limit = fraction; }
+    /// Plain instead of compensated per-particle sums (for the benchmark and tests).
+    void set_compensated(bool on) { m_compensated = on; }
+
+    /// Bring the neighbour list up to date (wraps positions on a rebuild). Returns true on rebuild.
+    bool update(Particles& p, const Box& box) { return m_list.update(p, box); }
+
+    /// Force pass and H F pass at the current positions (list up to date). Writes
+    /// p.f = -grad U = w F + 2c H F for U = w E + E_jammed (w = T_aux / T*, >= 0).
+    JammedTotals compute(Particles& p, double w) {
+        JammedTotals t = forces(p);
+        hessian_product(m_F, m_HF);
+        const double two_c = 2.0 * m_c;
+        for (std::size_t a = 0; a < p.size(); ++a) p.f[a] = w * m_F[a] + two_c * m_HF[a];
+        t.potential = w * t.energy + t.jammed_energy;
+        return t;
+    }
+
+    /// Force pass only: F_a (hertz_forces()), E, E_jammed and the contact store; p is not written.
+    JammedTotals forces(const Particles& p) {
+        return m_compensated ? force_pass<true>(p) : force_pass<false>(p);
+    }
+
+    /// out = H v using the contacts of the last force pass (v, out: one Vec3 per particle).
+    void hessian_product(const std::vector<Vec3>& v, std::vector<Vec3>& out) const {
+        out.assign(v.size(), Vec3::Zero());
+        for (const JammedContact& k : m_contacts) {
+            const Vec3 d = v[k.i] - v[k.j];
+            const double dn = k.n.dot(d);
+            const Vec3 g = ((k.kn + k.f_over_r) * dn) * k.n - k.f_over_r * d;
+            out[k.i] += g;
+            out[k.j] -= g;
+        }
+    }
+
+    /// Net Hertz forces F_a of the last force pass [G d^2].
+    const std::vector<Vec3>& hertz_forces() const { return m_F; }
+    /// (H F)_a of the last compute() [G^2 d^3].
+    const std::vector<Vec3>& hf() const { return m_HF; }
+    /// Contacts of the last force pass.
+    const std::vector<JammedContact>& contacts() const { return m_contacts; }
+
+    /// The dense Hessian H of E (3N x 3N, coordinates x0,y0,z0,x1,...) from the last force pass.
+    Eigen::MatrixXd dense_hessian(std::size_t n) const {
+        Eigen::MatrixXd H = Eigen::MatrixXd::Zero(3 * n, 3 * n);
+        for (const JammedContact& k : m_contacts) {
+            if (k.i == k.j) continue;  // a particle touching its own image: blocks cancel
+            const Mat3 nn = k.n * k.n.transpose();
+            const Mat3 b = k.kn * nn - k.f_over_r * (Mat3::Identity() - nn);
+            H.block<3, 3>(3 * k.i, 3 * k.i) += b;
+            H.block<3, 3>(3 * k.j, 3 * k.j) += b;
+            H.block<3, 3>(3 * k.i, 3 * k.j) -= b;
+            H.block<3, 3>(3 * k.j, 3 * k.i) -= b;
+        }
+        return H;
+    }
+
+    /// Exact Laplacians of E and E_jammed at the positions of the last force pass.
+    /// With f(dr) = F_n n the pair force on i, lap_dr f = -(V''' + 2V''/r - 2V'/r^2) n,
+    /// V' = -F_n, V'' = k_n, V''' = -k_n / (2 delta) (Hertz), and
+    /// lap E_jammed = 2c [sum_ab |H_ab|_F^2 + sum_pairs 2 (F_i - F_j) . lap_dr f_ij].
+    JammedLaplacian laplacian(const Particles& p) const;
+
+    /// Round-off floor of E_jammed at the current positions: c <sum_a |dF_a|^2> over
+    /// `samples` copies of the configuration with every coordinate moved by one ulp in
+    /// a random direction (the positions' own resolution). A balanced state cannot be
+    /// resolved below it. The list must be up to date; state of *this is restored.
+    double round_off_floor(const Particles& p, Random& rng, int samples = 4);
+
+private:
+    template <bool Compensated>
+    JammedTotals force_pass(const Particles& p);
+    [[noreturn]] void fail(const Particles& p, std::size_t i, std::size_t j, double delta) const;
+
+    HertzNormal m_law;
+    double m_c;
+    NeighborList m_list;
+    double m_overlap_limit = 0.5;
+    bool m_compensated = true;
+    std::vector<Vec3> m_F, m_comp, m_HF;
+    std::vector<JammedContact> m_contacts;
+};
+
+namespace jammed_detail {
+/// a += b with the rounding error of the addition accumulated into comp (Knuth two-sum).
+inline void two_sum_add(double& a, double& comp, double b) {
+    const double s = a + b;
+    const double bp = s - a;
+    comp += (a - (s - bp)) + (b - bp);
+    a = s;
+}
+inline void two_sum_add(Vec3& a, Vec3& comp, const Vec3& b) {
+    two_sum_add(a.x(), comp.x(), b.x());
+    two_sum_add(a.y(), comp.y(), b.y());
+    two_sum_add(a.z(), comp.z(), b.z());
+}
+}  // namespace jammed_detail
+
+template <class Box>
+template <bool Compensated>
+JammedTotals JammedEnergy<Box>::force_pass(const Particles& p) {
+    const std::size_t n = p.size();
+    m_F.assign(n, Vec3::Zero());
+    if constexpr (Compensated) m_comp.assign(n, Vec3::Zero());
+    m_contacts.clear();
+    const auto& start = m_list.start();
+    const auto& partner = m_list.partner();
+    const auto& img = m_list.image_index();
+    const ImageTable& images = m_list.images();
+    double energy = 0, fn_sum = 0, worst = 0;
+
+    for (std::size_t i = 0; i < n; ++i) {
+        const Vec3 xi = p.x[i];
+        const double Ri = p.radius[i];
+        Vec3 fi = Vec3::Zero(), ci = Vec3::Zero();
+        for (std::uint32_t q = start[i]; q < start[i + 1]; ++q) {
+            const std::uint32_t j = partner[q];
+            const Vec3 dr = (xi - p.x[j]) - images.shift(img[q]);
+            const double Rj = p.radius[j];
+            const double sigma = Ri + Rj;
+            const double r2 = dr.squaredNorm();
+            if (r2 >= sigma * sigma) continue;
+            const double r = std::sqrt(r2);
+            const double delta = sigma - r;
+            const Vec3 nrm = dr / r;
+            const auto hz = m_law.evaluate(delta, Ri * Rj / sigma);
+            energy += hz.energy;
+            fn_sum += hz.force;
+            worst = std::max(worst, delta / std::min(Ri, Rj));
+            const Vec3 F = hz.force * nrm;
+            if constexpr (Compensated) {
+                jammed_detail::two_sum_add(fi, ci, F);
+                jammed_detail::two_sum_add(m_F[j], m_comp[j], Vec3(-F));
+            } else {
+                fi += F;
+                m_F[j] -= F;
+            }
+            m_contacts.push_back({static_cast<std::uint32_t>(i), j, nrm, hz.stiffness, hz.force / r});
+        }
+        if constexpr (Compensated) {
+            jammed_detail::two_sum_add(m_F[i], m_comp[i], fi);
+            m_comp[i] += ci;
+        } else {
+            m_F[i] += fi;
+        }
+    }
+    JammedTotals t;
+    double sum2 = 0, fmax2 = 0;
+    for (std::size_t a = 0; a < n; ++a) {
+        if constexpr (Compensated) m_F[a] += m_comp[a];
+        const double f2 = m_F[a].squaredNorm();
+        sum2 += f2;
+        fmax2 = std::max(fmax2, f2);
+    }
+    t.energy = energy;
+    t.jammed_energy = m_c * sum2;
+    t.potential = t.jammed_energy;
+    t.contacts = m_contacts.size();
+    t.normal_force_sum = fn_sum;
+    t.max_force = std::sqrt(fmax2);
+    t.max_overlap_ratio = worst;
+    if (!(worst <= m_overlap_limit) || !std::isfinite(sum2) || !std::isfinite(energy)) {
+        for (std::size_t i = 0; i < n; ++i)
+            for (std::uint32_t q = start[i]; q < start[i + 1]; ++q) {
+                const std::uint32_t j = partner[q];
+                const Vec3 dr = p.x[i] - p.x[j] - images.shift(img[q]);
+                const double delta = p.radius[i] + p.radius[j] - dr.norm();
+                if (!std::isfinite(delta) || delta / std::min(p.radius[i], p.radius[j]) > m_overlap_limit)
+                    fail(p, i, j, delta);
+            }
+        throw PhysicsError("JammedEnergy: non-finite force or energy (no single pair identified)");
+    }
+    return t;
+}
+
+template <class Box>
+JammedLaplacian JammedEnergy<Box>::laplacian(const Particles& p) const {
+    const std::size_t n = p.size();
+    const auto& start = m_list.start();
+    const auto& partner = m_list.partner();
+    const auto& img = m_list.image_index();
+    const ImageTable& images = m_list.images();
+    std::vector<Mat3> diag(n, Mat3::Zero());
+    std::vector<Mat3> off;             // off-diagonal blocks of the partners of i, grouped by j
+    std::vector<std::int64_t> slot(n, -1);
+    std::vector<std::uint32_t> touched;
+    double trH = 0, off2 = 0, third = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        off.clear();
+        touched.clear();
+        const double Ri = p.radius[i];
+        for (std::uint32_t q = start[i]; q < start[i + 1]; ++q) {
+            const std::uint32_t j = partner[q];
+            const Vec3 dr = (p.x[i] - p.x[j]) - images.shift(img[q]);
+            const double Rj = p.radius[j];
+            const double sigma = Ri + Rj;
+            const double r2 = dr.squaredNorm();
+            if (r2 >= sigma * sigma || j == i) continue;
+            const double r = std::sqrt(r2);
+            const double delta = sigma - r;
+            const Vec3 nrm = dr / r;
+            const auto hz = m_law.evaluate(delta, Ri * Rj / sigma);
+            const Mat3 b = HertzNormal::stiffness_block(hz, nrm, r);
+            trH += 2.0 * b.trace();
+            diag[i] += b;
+            diag[j] += b;
+            if (slot[j] < 0) {
+                slot[j] = static_cast<std::int64_t>(off.size());
+                off.push_back(Mat3::Zero());
+                touched.push_back(j);
+            }
+            off[static_cast<std::size_t>(slot[j])] += b;
+            // lap_dr f = -(V''' + 2 V''/r - 2 V'/r^2) n with V' = -F_n, V'' = k_n, V''' = -k_n/(2 delta).
+            const double s = -(-hz.stiffness / (2.0 * delta) + 2.0 * hz.stiffness / r + 2.0 * hz.force / r2);
+            third += 2.0 * s * nrm.dot(m_F[i] - m_F[j]);
+        }
+        for (std::size_t k = 0; k < touched.size(); ++k) {
+            off2 += 2.0 * off[k].squaredNorm();
+            slot[touched[k]] = -1;
+        }
+    }
+    double diag2 = 0;
+    for (const Mat3& d : diag) diag2 += d.squaredNorm();
+    return {trH, 2.0 * m_c * (diag2 + off2 + third)};
+}
+
+template <class Box>
+double JammedEnergy<Box>::round_off_floor(const Particles& p, Random& rng, int samples) {
+    const std::vector<Vec3> F0 = m_F;
+    const std::vector<JammedContact> c0 = m_contacts;
+    Particles q = p;
+    double acc = 0;
+    for (int s = 0; s < samples; ++s) {
+        for (std::size_t a = 0; a < p.size(); ++a)
+            for (int d = 0; d < 3; ++d) {
+                const double x = p.x[a][d];
+                const double to = (rng.bits() & 1u) ? std::numeric_limits<double>::infinity()
+                                                     : -std::numeric_limits<double>::infinity();
+                q.x[a][d] = std::nextafter(x, to);
+            }
+        forces(q);
+        double sum2 = 0;
+        for (std::size_t a = 0; a < p.size(); ++a) sum2 += (m_F[a] - F0[a]).squaredNorm();
+        acc += m_c * sum2;
+    }
+    m_F = F0;
+    m_contacts = c0;
+    return acc / samples;
+}
+
+template <class Box>
+void JammedEnergy<Box>::fail(const Particles& p, std::size_t i, std::size_t j, double delta) const {
+    throw PhysicsError(fmt::format(
+        "JammedEnergy: pair (id {}, id {}) has overlap delta = {:.6g} d = {:.4g} of the smaller radius "
+        "(limit {}); positions ({:.6g}, {:.6g}, {:.6g}) and ({:.6g}, {:.6g}, {:.6g})",
+        p.id[i], p.id[j], delta, delta / std::min(p.radius[i], p.radius[j]), m_overlap_limit, p.x[i].x(),
+        p.x[i].y(), p.x[i].z(), p.x[j].x(), p.x[j].y(), p.x[j].z()));
+}
+
+}  // namespace edwards
