@@ -13,13 +13,14 @@ namespace edwards {
 /// Velocities in the configuration are ignored: the stress is the contact
 /// (virial) part only, with no kinetic term.
 struct EvaluationResult {
-    double energy = 0;            ///< E = sum_c (2/5) K delta^{5/2} [J]
-    std::vector<Vec3> forces;     ///< net contact force on each particle, in the configuration's order [N]
-    Mat3 stress = Mat3::Zero();   ///< sum_c r_ij (x) F_ij / V [Pa], positive in compression; row = r, column = F
-    double pressure = 0;          ///< trace(stress) / 3 [Pa]
-    std::size_t contacts = 0;     ///< pairs (periodic images counted separately) with delta > 0
-    double volume = 0;            ///< box volume V = ax by cz [m^3]
-    double max_overlap_ratio = 0; ///< max over contacts of delta / min(R_i, R_j) [-]
+    double energy = 0;         ///< E = sum_c (2/5) K delta^{5/2} [J]
+    std::vector<Vec3> forces;  ///< net contact force on each particle, in the configuration's order [N]
+    /// sum_c r_ij (x) F_ij / V [Pa], positive in compression; row index from r, column from F
+    Mat3 stress = Mat3::Zero();
+    double pressure = 0;           ///< trace(stress) / 3 [Pa]
+    std::size_t contacts = 0;      ///< pairs (periodic images counted separately) with delta > 0
+    double volume = 0;             ///< box volume V = ax by cz [m^3]
+    double max_overlap_ratio = 0;  ///< max over contacts of delta / min(R_i, R_j) [-]
 };
 
 /// Hertz law as in PHYSICS.md section 2: F_n = (4/3) E* sqrt(R*) delta^{3/2},
