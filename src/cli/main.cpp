@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "EvalCommand.hpp"
 #include "edwards/core/Error.hpp"
 #include "edwards/core/Version.hpp"
 #include "edwards/protocol/Run.hpp"
@@ -40,6 +41,7 @@ int main(int argc, char** argv) {
     edwards::RunOptions run_options;
     std::string scene;
     add_run_command(app, run_options, scene);
+    add_eval_command(app);
     CLI11_PARSE(app, argc, argv);
     return 0;
 }
