@@ -104,9 +104,11 @@ ShearRecord shear(const ShearConfig& cfg, Particles& p, const PeriodicBox& box0,
         }
     }
     rec.species.resize(p.size());
+    rec.mass.resize(p.size());
     int n_species = 0;
     for (std::size_t i = 0; i < p.size(); ++i) {
         rec.species[p.id[i]] = p.species[i];
+        rec.mass[p.id[i]] = p.mass[i];
         n_species = std::max(n_species, p.species[i] + 1);
     }
 

@@ -199,14 +199,10 @@ TEST_CASE("Mindlin history follows a rigid rotation of the pair that turns the n
     }
 }
 
-TEST_CASE("Mindlin history follows a rigid rotation of the pair about any axis (with twist)",
-          "[!shouldfail]") {
-    // KNOWN LIBRARY BUG (reported; remove [!shouldfail] once fixed): ForceField::compute
-    // only projects the spring onto the current tangent plane (MindlinTangential::rotate_history),
-    // which carries it along when n turns but not when the pair turns about n itself (twist
-    // component Omega . n). The spring then stays fixed in the lab while the pair rotates:
-    // about n by 90 degrees, F_t ends 90 degrees off (measured 1.5708 rad); about (1, 1, 1)
-    // in the (n, t1, t2) frame, 0.91 rad off. Same bounds as the no-twist case.
+TEST_CASE("Mindlin history follows a rigid rotation of the pair about any axis (with twist)") {
+    // The spring is carried along when n turns (projection) and when the pair turns about n
+    // itself (the twist rotation by (w_i + w_j) . n dt / 2). Before the twist rotation was added,
+    // a 90 degree turn about n left F_t 90 degrees off. Same bounds as the no-twist case.
     const double angle = 0.5 * std::numbers::pi;
     for (const Vec3& axis : {Vec3(1, 0, 0), Vec3(1, 1, 1)}) {
         const RigidTurn r = rigid_rotation(axis, angle, 900);

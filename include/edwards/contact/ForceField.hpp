@@ -137,6 +137,9 @@ ForceTotals ForceField<Model, Box>::compute_impl(Particles& p, const Box& box, d
                     const Vec3 vt = vrel - vn * nrm - (li * p.omega[i] + lj * p.omega[j]).cross(nrm);
                     Vec3& xi = m_xi[q];
                     MindlinTangential::rotate_history(xi, nrm);
+                    // The contact frame also turns with the mean spin about the normal (twist).
+                    const double twist = 0.5 * (p.omega[i] + p.omega[j]).dot(nrm) * dt_history;
+                    if (twist != 0.0) xi = Eigen::AngleAxisd(twist, nrm) * xi;
                     xi += vt * dt_history;
                     const double kt = m_model.tangential.stiffness(delta, R_eff);
                     Vec3 fd = Vec3::Zero();

@@ -12,7 +12,8 @@ namespace edwards {
 ///   F_t = -k_t xi (on i), and if |F_t| > mu F_n the spring is rescaled so that
 ///   |F_t| = mu F_n exactly (sliding, direction kept).
 /// Before each use xi is rotated into the current tangent plane (projected and
-/// rescaled to its previous length), so a rigid rotation of the pair rotates it.
+/// rescaled to its previous length) and about the normal by the mean twist
+/// (w_i + w_j) . n dt / 2, so a rigid rotation of the pair about any axis rotates it.
 /// The contact-point velocity uses the lever arms l_i = R_i - delta/2:
 ///   v_t = v_rel - (v_rel . n) n - (l_i w_i + l_j w_j) x n,
 /// so that a rigidly rotating pair has v_t = 0 exactly. Torque on i and on j:

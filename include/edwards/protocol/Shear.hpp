@@ -50,6 +50,7 @@ struct ShearRecord {
     std::vector<Mat3> stress;                        ///< total stress tensor per sample (positive compressive)
     std::vector<std::vector<double>> z;              ///< [id][sample] unwrapped z
     std::vector<int> species;                        ///< by id
+    std::vector<double> mass;                        ///< by id
     std::vector<int> tracer_set;                     ///< by id: index into cfg.tracers, -1 if none
     double wall_seconds = 0;
 };
