@@ -1,4 +1,5 @@
 // The `edwards` command line: a thin layer over the library.
+#include <cstdint>
 #include <cstdio>
 #include <iostream>
 
@@ -16,7 +17,8 @@ void add_run_command(CLI::App& app, edwards::RunOptions& opt, std::string& scene
     run->add_option("scene", scene, "Scene file, e.g. protocols/prepare.toml")->required();
     run->add_option("--out,-o", opt.out_dir, "Output directory (summary.json, run.h5)")->required();
     run->add_option("--set", opt.overrides, "Override a scene key: --set prepare.n=200 (repeatable)");
-    run->add_option("--seed", opt.seed, "Random seed (overrides the scene's `seed`)");
+    run->add_option("--seed", opt.seed, "Random seed (overrides the scene's `seed`)")
+        ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{INT64_MAX}));
     run->add_flag("--quiet,-q", opt.quiet, "No progress line on stderr");
     run->add_flag("--overwrite", opt.overwrite, "Replace an existing summary.json in --out");
     run->callback([&] {
@@ -28,6 +30,9 @@ void add_run_command(CLI::App& app, edwards::RunOptions& opt, std::string& scene
         } catch (const edwards::PhysicsError& e) {
             std::fprintf(stderr, "edwards run: simulation stopped: %s\n", e.what());
             throw CLI::RuntimeError(3);
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "edwards run: %s\n", e.what());
+            throw CLI::RuntimeError(1);
         }
     });
 }
@@ -42,6 +47,13 @@ int main(int argc, char** argv) {
     std::string scene;
     add_run_command(app, run_options, scene);
     add_eval_command(app);
-    CLI11_PARSE(app, argc, argv);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::RuntimeError& e) {
+        return e.get_exit_code();  // from a command: message already printed
+    } catch (const CLI::ParseError& e) {
+        const int code = app.exit(e);  // prints help, version or the usage error
+        return code == 0 ? 0 : 2;      // bad command line: an input error
+    }
     return 0;
 }

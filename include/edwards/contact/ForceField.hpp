@@ -97,7 +97,7 @@ ForceTotals ForceField<Model, Box>::compute_impl(Particles& p, const Box& box, d
     const auto& partner = m_list.partner();
     const auto& img = m_list.image_index();
     const ImageTable& images = m_list.images();
-    double energy = 0, e_t = 0, worst = 0, fn_sum = 0;
+    double energy = 0, e_t = 0, worst = 0, fn_sum = 0, f_check = 0;
     std::size_t contacts = 0;
     Mat3 virial = Mat3::Zero();
 
@@ -130,7 +130,11 @@ ForceTotals ForceField<Model, Box>::compute_impl(Particles& p, const Box& box, d
                 const double m_eff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
                 const Vec3 vrel = p.v[i] - p.v[j] + box.streaming_difference(dr);
                 const double vn = vrel.dot(nrm);
-                if constexpr (Model::damped) fn = std::max(0.0, fn + m_model.damping.normal(m_eff, hz.stiffness, vn));
+                if constexpr (Model::damped) {
+                    // Contacts never pull; written so that a NaN propagates (std::max would hide it).
+                    const double total = fn + m_model.damping.normal(m_eff, hz.stiffness, vn);
+                    fn = total < 0.0 ? 0.0 : total;
+                }
                 F = fn * nrm;
                 if constexpr (Model::needs_history) {
                     const double li = Ri - 0.5 * delta, lj = Rj - 0.5 * delta;
@@ -155,6 +159,7 @@ ForceTotals ForceField<Model, Box>::compute_impl(Particles& p, const Box& box, d
                 F = fn * nrm;
             }
             fn_sum += fn;
+            f_check += F.x() + F.y() + F.z();  // cheap non-finite detector when the virial is off
             fi += F;
             p.f[j] -= F;
             if constexpr (Virial) virial.noalias() += dr * F.transpose();
@@ -167,18 +172,22 @@ ForceTotals ForceField<Model, Box>::compute_impl(Particles& p, const Box& box, d
     t.contacts = contacts;
     t.normal_force_sum = fn_sum;
     t.max_overlap_ratio = worst;
-    if (!(worst <= m_overlap_limit) || !std::isfinite(energy) || !virial.allFinite()) {
-        // Find the offending pair for the message (cold path).
-        for (std::size_t i = 0; i < n; ++i)
-            for (std::uint32_t q = start[i]; q < start[i + 1]; ++q) {
-                const std::uint32_t j = partner[q];
-                const Vec3 dr = p.x[i] - p.x[j] - images.shift(img[q]);
-                const double delta = p.radius[i] + p.radius[j] - dr.norm();
-                if (!std::isfinite(delta) || delta / std::min(p.radius[i], p.radius[j]) > m_overlap_limit ||
-                    !p.f[i].allFinite())
-                    fail(p, i, j, delta);
-            }
-        throw PhysicsError("ForceField: non-finite force or energy (no single pair identified)");
+    if (!(worst <= m_overlap_limit) || !std::isfinite(energy) || !std::isfinite(f_check) || !virial.allFinite()) {
+        // Cold path: name the offending pair. First a pair beyond the overlap limit (coincident
+        // pairs included), then a pair with a non-finite separation, then a non-finite force.
+        for (int pass = 0; pass < 3; ++pass)
+            for (std::size_t i = 0; i < n; ++i)
+                for (std::uint32_t q = start[i]; q < start[i + 1]; ++q) {
+                    const std::uint32_t j = partner[q];
+                    const Vec3 dr = p.x[i] - p.x[j] - images.shift(img[q]);
+                    const double delta = p.radius[i] + p.radius[j] - dr.norm();
+                    const bool bad = pass == 0 ? delta / std::min(p.radius[i], p.radius[j]) > m_overlap_limit
+                                   : pass == 1 ? !std::isfinite(delta)
+                                               : delta > 0 && (!p.f[i].allFinite() || !p.f[j].allFinite());
+                    if (bad) fail(p, i, j, delta);
+                }
+        throw PhysicsError("ForceField: non-finite force or energy (no single pair identified; "
+                           "check velocities and positions for NaN)");
     }
     return t;
 }
