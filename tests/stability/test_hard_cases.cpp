@@ -219,10 +219,9 @@ TEST_CASE("Coincident particles and overlaps beyond the limit are refused, namin
         INFO(msg);
         REQUIRE_FALSE(msg.empty());
         CHECK(msg.find("id " + std::to_string(p.id[0])) != std::string::npos);
-        // KNOWN BUG (reported, not fixed here): the cold-path search in ForceField::compute_impl
-        // (include/edwards/contact/ForceField.hpp, the `!p.f[i].allFinite()` term) blames the first
-        // listed partner of a particle whose summed force is NaN, here the non-touching pair (0, 2).
-        if (!names_pair(msg, p.id[0], p.id[4])) WARN("PhysicsError names the wrong pair: " << msg);
+        // The cold-path search looks for pairs beyond the overlap limit first, so the coincident
+        // pair is named, not a non-touching neighbour of one of its particles (an earlier bug).
+        CHECK(names_pair(msg, p.id[0], p.id[4]));
     }
 }
 
@@ -436,14 +435,9 @@ TEST_CASE("A non-finite velocity in a contact stops the run") {
     };
     // Frictional law: the NaN reaches the tangential force and the virial.
     CHECK(throws(frictional_model(), true, true));
-    // KNOWN BUG (reported): with the virial off (compute(..., false), verlet_step/sllod_step with
-    // observe = false, used by src/protocol/Shear.cpp) the only non-finite checks left are the
-    // energy and the overlap, which do not see a NaN force: the run continues with NaN forces.
-    if (!throws(frictional_model(), true, false))
-        WARN("frictional NaN force not detected when the virial is off (ForceField::compute_impl<false>)");
-    // KNOWN BUG (reported): std::max(0.0, fn + damping) turns a NaN damping force into 0, so a
-    // NaN velocity silently gives a zero contact force under DampedContact.
+    // With the virial off (verlet_step/sllod_step with observe = false) a NaN force is still
+    // detected (a running sum of the pair forces), and the damping clamp lets a NaN through.
+    CHECK(throws(frictional_model(), true, false));
     const DampedContact damped{HertzNormal{k_glass.E_star}, ViscousDamping{1.0, 1.0}};
-    if (!throws(damped, false, true))
-        WARN("DampedContact: a NaN velocity gives a zero normal force and no PhysicsError");
+    CHECK(throws(damped, false, true));
 }

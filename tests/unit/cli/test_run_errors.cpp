@@ -292,10 +292,8 @@ TEST_CASE("edwards run: an unusable --out or --seed is refused, not a crash") {
         INFO("stderr: " << r.err);
         CHECK(r.status != 0);
         CHECK(read_text(file) == "not a directory\n");
-        // KNOWN BUG (reported): std::filesystem::create_directories in src/protocol/Run.cpp:71
-        // throws filesystem_error, which main.cpp does not catch: std::terminate, exit 134.
-        if (r.status != 2)
-            WARN("--out on a regular file: exit " << r.status << " instead of 2; stderr: " << r.err);
+        // An unusable --out is an input error naming the path (it once aborted with exit 134).
+        CHECK(r.status == 2);
     }
     SECTION("--seed -1") {
         const fs::path out = tmp / "out";
@@ -304,9 +302,8 @@ TEST_CASE("edwards run: an unusable --out or --seed is refused, not a crash") {
         INFO("stderr: " << r.err);
         CHECK(r.status == 2);
         CHECK_FALSE(fs::exists(out));
-        // KNOWN BUG (reported): CLI11 wraps -1 into the uint64 18446744073709551615, which is no
-        // TOML integer, so the scene reports `got string "18446744073709551615"` for 'seed'.
-        if (r.err.find("-1") == std::string::npos) WARN("--seed -1 is reported as: " << r.err);
+        // The value is named as given (CLI11 once wrapped -1 into 18446744073709551615).
+        CHECK(r.err.find("-1") != std::string::npos);
     }
 }
 
