@@ -151,10 +151,13 @@ public:
     const std::vector<JammedContact>& contacts() const { return m_contacts; }
 
     /// The dense Hessian H of E (3N x 3N, coordinates x0,y0,z0,x1,...) from the last force pass.
-    Eigen::MatrixXd dense_hessian(std::size_t n) const {
+    /// With `skip` (one flag per particle), contacts that touch a flagged particle are left out: the
+    /// Hessian of the rest of the network (rattlers removed keeps the translations exact zero modes).
+    Eigen::MatrixXd dense_hessian(std::size_t n, const std::vector<std::uint8_t>* skip = nullptr) const {
         Eigen::MatrixXd H = Eigen::MatrixXd::Zero(3 * n, 3 * n);
         for (const JammedContact& k : m_contacts) {
             if (k.i == k.j) continue;  // a particle touching its own image: blocks cancel
+            if (skip && ((*skip)[k.i] || (*skip)[k.j])) continue;
             const Mat3 nn = k.n * k.n.transpose();
             const Mat3 b = k.kn * nn - k.f_over_r * (Mat3::Identity() - nn);
             H.block<3, 3>(3 * k.i, 3 * k.i) += b;

@@ -1,0 +1,514 @@
+// The flat sampler of jammed states: Langevin MD on U = (T_aux/T*) E + E_jammed along an annealing path.
+#pragma once
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <vector>
+
+#include <Eigen/Eigenvalues>
+#include <fmt/format.h>
+
+#include "edwards/analysis/ContactNetwork.hpp"
+#include "edwards/core/Error.hpp"
+#include "edwards/core/Particles.hpp"
+#include "edwards/integrate/Fire.hpp"
+#include "edwards/integrate/Langevin.hpp"
+#include "edwards/integrate/Schedule.hpp"
+#include "edwards/sampler/JammedEnergy.hpp"
+
+namespace edwards {
+
+/// Parameters of the sampler dynamics (reduced units).
+struct SamplerParams {
+    double friction = 0.1;          ///< Langevin gamma [1/t0]
+    /// dt = dt_safety * 2 / omega_max, omega_max^2 the largest eigenvalue of
+    /// M^{-1/2} [w H + 2c H^2] M^{-1/2} (the Hessian of U without its F . grad grad F
+    /// term, which vanishes at balance): BAOAB is stable for omega dt < 2, and
+    /// 0.2 keeps the stiffest mode at omega dt = 0.4 (its full-step kinetic temperature
+    /// then reads 1 - (omega dt)^2/4, 4% low; the configurations stay exact in the
+    /// harmonic limit) with a margin of 25 in the stiffness for the neglected term
+    /// and the power-iteration estimate.
+    double dt_safety = 0.2;
+    double dt_max = std::numeric_limits<double>::infinity();  ///< cap on dt [t0]
+    /// If > 0: this dt [t0] throughout, no adaptation. (The adaptive dt depends on the state at
+    /// each re-estimate; at N >~ 30 omega_max is a bulk property that hardly fluctuates, so the
+    /// bias is negligible, but an exactness test on a two-body system wants a fixed step.)
+    double dt_fixed = 0;
+    long dt_interval = 1000;        ///< steps between re-estimates of omega_max (and whenever w grew by 10%)
+    int power_iterations = 30;      ///< for the first estimate; later ones warm start with a third as many
+    long sample_interval = 1000;    ///< steps between samples
+    double moving_threshold = 1e-3; ///< displacement between samples that makes a particle "moving" [d_L]
+    bool configurational_temperature = true;  ///< compute lap U at samples (one more contact pass)
+};
+
+/// One sample of the observables (reduced units; energies and temperatures [G d^3]).
+struct SamplerSample {
+    long step = 0;               ///< steps since the start of the path
+    double time = 0;             ///< [t0] since the start of the path
+    double T_star = 0, T_aux = 0;  ///< set-point of the last step
+    double E = 0;                ///< Hertz elastic energy
+    double E_jammed = 0;         ///< c sum |F_a|^2
+    double U = 0;                ///< (T_aux/T*) E + E_jammed
+    double T_kin = 0;            ///< sum m v^2 / 3N
+    double T_conf = 0;           ///< |grad U|^2 / lap U of this configuration (average numerator and
+                                 ///< denominator separately for the estimator)
+    double grad2 = 0, laplacian = 0;  ///< |grad U|^2 [G^2 d^4], lap U [G d]
+    double moving_fraction = 0;  ///< fraction of particles displaced by more than moving_threshold since the previous sample
+    double Z = 0;                ///< 2 contacts / N
+    double residual = 0;         ///< max_a |F_a| / mean contact force
+    double dt = 0;               ///< time step in use [t0]
+};
+
+/// How the T_aux = 0 descent ends in a force-balanced state.
+enum class DescentMethod {
+    jammed,     ///< minimise E_jammed only (reaches F = 0 if the state is in the basin of a balanced one)
+    energy,     ///< quench E (FIRE to a minimum of E), then polish E_jammed to its floor
+    automatic,  ///< jammed; if E_jammed stays above the floor (a minimum of |F|^2 with F != 0), energy
+};
+
+/// Settings of the T_aux = 0 descent (T_aux -> 0 exactly: U -> E_jammed).
+struct DescentParams {
+    DescentMethod method = DescentMethod::automatic;
+    /// FIRE on E_jammed until max_a |F_a| < fire_force_tol * mean contact force (or the budget ends).
+    /// Its Hessian is ~2c H^2, so FIRE converges slowly (condition number squared): a short budget.
+    long fire_max_iterations = 2000;
+    double fire_force_tol = 1e-7;
+    /// Then Levenberg-Marquardt (Gauss-Newton near balance) on F(x) = 0 in the eigenbasis of the
+    /// dense H (modes with |lambda| <= newton_zero_tol lambda_max are left alone); dense, so only
+    /// for 3N <= newton_max_dof. Each step moves no particle by more than newton_max_step [d_L].
+    /// It stops early when 5 iterations gain less than 10% (stagnation).
+    bool newton = true;
+    int newton_max_iterations = 50;
+    std::size_t newton_max_dof = 6000;
+    double newton_zero_tol = 1e-10;
+    double newton_max_step = 1e-3;
+    /// "At the floor": E_jammed <= floor_factor * round_off_floor().
+    double floor_factor = 100;
+    /// The energy quench: FIRE on E to max |F_a| < quench_force_tol * mean contact force.
+    double quench_force_tol = 1e-10;
+    long quench_max_iterations = 1000000;
+};
+
+struct DescentResult {
+    double E_start = 0, E_jammed_start = 0, residual_start = 0;  ///< before [G d^3, G d^3, -]
+    long fire_iterations = 0;       ///< FIRE on E_jammed
+    int newton_iterations = 0;      ///< Levenberg-Marquardt iterations (all stages)
+    bool quenched = false;          ///< the energy quench ran
+    long quench_iterations = 0;
+    double E_jammed_before_quench = 0, residual_before_quench = 0;
+    double E = 0, E_jammed = 0;     ///< at the end [G d^3]
+    double residual = 0;            ///< max |F_a| / mean contact force at the end
+    double floor = 0;               ///< round-off floor of E_jammed at the end [G d^3]
+    bool at_floor = false;          ///< E_jammed <= floor_factor * floor
+};
+
+/// Eigenvalues of the dense Hessian H of E at a state, rattlers removed.
+struct HessianReport {
+    std::size_t dof = 0;         ///< 3 (N - rattlers)
+    std::size_t rattlers = 0;    ///< fewer than 4 backbone contacts, removed iteratively
+    int negative = 0;            ///< eigenvalues < -zero_tol * lambda_max
+    int zero = 0;                ///< |lambda| <= zero_tol * lambda_max (3 expected: the translations)
+    double zero_tol = 0;
+    double lambda_max = 0;       ///< [G d]
+    std::vector<double> lowest;  ///< up to 10 lowest eigenvalues [G d]
+    double Z_without_rattlers = 0;
+};
+
+/// Langevin (BAOAB) MD at temperature T_aux on U = w E + E_jammed, w = T_aux / T*,
+/// whose canonical weight is exp(-U/T_aux) = exp(-E/T* - E_jammed/T_aux), the flat
+/// sampler of jammed states (PHYSICS.md section 4). The force is
+/// -grad U = w F + 2c H F (JammedEnergy). The set-points come from a Schedule; the
+/// time step from the stiffness of U (SamplerParams::dt_safety), re-chosen along
+/// the path. descend() is the limit T_aux = 0 (minimise E_jammed); hessian() counts
+/// the negative eigenvalues of H at an end state (is it a packing or a saddle?).
+///
+/// The sampler owns its state (particles, box, velocities, noise), so a branch is a
+/// copy of the trunk's sampler with a new noise seed (reseed()).
+template <class Box>
+class EdwardsSampler {
+public:
+    EdwardsSampler(Particles p, Box box, HertzNormal law, double c, double skin, SamplerParams prm,
+                   std::uint64_t seed)
+        : m_p(std::move(p)), m_box(box), m_energy(law, c, skin), m_prm(prm), m_thermo(prm.friction, seed) {
+        if (!(prm.dt_safety > 0 && prm.dt_safety < 1))
+            throw InputError(fmt::format("EdwardsSampler: dt_safety must be in (0, 1), got {}", prm.dt_safety));
+        if (prm.sample_interval < 1 || prm.dt_interval < 1)
+            throw InputError("EdwardsSampler: sample_interval and dt_interval must be >= 1");
+        if (m_p.size() < 2) throw InputError("EdwardsSampler: needs at least 2 particles");
+        m_energy.update(m_p, m_box);
+        m_totals = m_energy.compute(m_p, m_w);
+        m_prev_x = m_p.x;
+        m_mode.assign(m_p.size(), Vec3::Zero());
+    }
+
+    const Particles& particles() const { return m_p; }
+    Particles& particles() { return m_p; }
+    const Box& box() const { return m_box; }
+    JammedEnergy<Box>& energy() { return m_energy; }
+    const SamplerParams& params() const { return m_prm; }
+    /// Totals at the current state with the current weight w.
+    const JammedTotals& totals() const { return m_totals; }
+    double time_step() const { return m_dt; }
+    double time() const { return m_time; }
+    /// New noise stream (for a branch that starts from this state).
+    void reseed(std::uint64_t seed) { m_thermo = LangevinBAOAB(m_prm.friction, seed); }
+    /// Maxwell-Boltzmann velocities at temperature T [G d^3] from the noise stream.
+    void thermalize(double T) { draw_velocities(m_p, T, m_thermo.noise()); }
+
+    /// Run `path` from step 0 to its end; a sample every sample_interval steps is appended to `out`;
+    /// `progress(step)` (if set) is called at every sample.
+    void run(const Schedule& path, std::vector<SamplerSample>& out,
+             const std::function<void(long)>& progress = nullptr) {
+        const long total = path.total_steps();
+        m_prev_x = m_p.x;
+        double t_path = 0;
+        long since_dt = m_prm.dt_interval;  // estimate at the first step
+        double w_dt = -1;
+        for (long s = 0; s < total; ++s) {
+            const TemperaturePoint pt = path.value(s);
+            set_weight(pt.T_aux / pt.T_star);
+            if (since_dt >= m_prm.dt_interval || m_w > 1.1 * w_dt) {
+                choose_time_step();
+                w_dt = m_w;
+                since_dt = 0;
+            }
+            ++since_dt;
+            const double w = m_w;
+            m_totals = m_thermo.step(m_p, m_dt, pt.T_aux, [&](Particles& q) {
+                m_energy.update(q, m_box);
+                return m_energy.compute(q, w);
+            });
+            t_path += m_dt;
+            m_time += m_dt;
+            if ((s + 1) % m_prm.sample_interval == 0 || s + 1 == total) {
+                out.push_back(sample(s + 1, t_path, pt));
+                if (progress) progress(s + 1);
+            }
+        }
+    }
+
+    /// The observables now, at set-point pt (displacements since the previous sample).
+    SamplerSample sample(long step, double time, const TemperaturePoint& pt) {
+        SamplerSample o;
+        o.step = step;
+        o.time = time;
+        o.T_star = pt.T_star;
+        o.T_aux = pt.T_aux;
+        o.E = m_totals.energy;
+        o.E_jammed = m_totals.jammed_energy;
+        o.U = m_totals.potential;
+        o.T_kin = kinetic_temperature(m_p);
+        const std::size_t n = m_p.size();
+        if (m_prm.configurational_temperature) {
+            const JammedLaplacian lap = m_energy.laplacian(m_p);
+            double g2 = 0;
+            for (std::size_t a = 0; a < n; ++a) g2 += m_p.f[a].squaredNorm();
+            o.grad2 = g2;
+            o.laplacian = m_w * lap.energy + lap.jammed_energy;
+            o.T_conf = o.laplacian != 0 ? g2 / o.laplacian : 0.0;
+        }
+        std::size_t moving = 0;
+        const double th2 = m_prm.moving_threshold * m_prm.moving_threshold;
+        for (std::size_t a = 0; a < n; ++a) {
+            if (m_box.minimum_image(m_p.x[a] - m_prev_x[a]).squaredNorm() > th2) ++moving;
+        }
+        m_prev_x = m_p.x;
+        o.moving_fraction = double(moving) / double(n);
+        o.Z = 2.0 * double(m_totals.contacts) / double(n);
+        const double fbar = m_totals.mean_contact_force();
+        o.residual = fbar > 0 ? m_totals.max_force / fbar : m_totals.max_force;
+        o.dt = m_dt;
+        return o;
+    }
+
+    /// Set w = T_aux / T* and recompose the force of the current positions for it.
+    void set_weight(double w) {
+        if (w == m_w) return;
+        m_w = w;
+        const auto& F = m_energy.hertz_forces();
+        const auto& HF = m_energy.hf();
+        const double two_c = 2.0 * m_energy.c();
+        for (std::size_t a = 0; a < m_p.size(); ++a) m_p.f[a] = w * F[a] + two_c * HF[a];
+        m_totals.potential = w * m_totals.energy + m_totals.jammed_energy;
+    }
+
+    /// omega_max^2 = largest eigenvalue of M^{-1/2} (a H + b H^2) M^{-1/2} [1/t0^2], by power
+    /// iteration (warm started from the previous dominant vector) with H products over the
+    /// contacts of the last force pass. U has a = w, b = 2c.
+    double omega_max_squared(double a, double b, int iterations) {
+        const std::size_t n = m_p.size();
+        bool fresh = true;
+        for (const auto& v : m_mode)
+            if (v.squaredNorm() > 0) fresh = false;
+        if (fresh) {
+            NormalGenerator g(0x5eed);
+            for (auto& v : m_mode) g.fill3(v);
+        }
+        std::vector<Vec3> z(n), hz, hhz;
+        double lambda = 0;
+        for (int it = 0; it < iterations; ++it) {
+            double norm2 = 0;
+            for (const auto& v : m_mode) norm2 += v.squaredNorm();
+            const double inv = 1.0 / std::sqrt(norm2);
+            for (std::size_t k = 0; k < n; ++k) z[k] = (inv / std::sqrt(m_p.mass[k])) * m_mode[k];
+            m_energy.hessian_product(z, hz);
+            if (b != 0) m_energy.hessian_product(hz, hhz);
+            double ray = 0;
+            for (std::size_t k = 0; k < n; ++k) {
+                const Vec3 y = (b != 0 ? Vec3(a * hz[k] + b * hhz[k]) : Vec3(a * hz[k])) / std::sqrt(m_p.mass[k]);
+                ray += y.dot(m_mode[k]) * inv;
+                m_mode[k] = y;
+            }
+            lambda = ray;
+        }
+        return std::max(lambda, 0.0);
+    }
+
+    /// Re-choose dt from omega_max (SamplerParams::dt_safety); returns it [t0].
+    double choose_time_step() {
+        if (m_prm.dt_fixed > 0) return m_dt = m_prm.dt_fixed;
+        const int it = m_dt > 0 ? std::max(3, m_prm.power_iterations / 3) : m_prm.power_iterations;
+        const double w2 = omega_max_squared(m_w, 2.0 * m_energy.c(), it);
+        double dt = w2 > 0 ? m_prm.dt_safety * 2.0 / std::sqrt(w2) : m_prm.dt_max;
+        if (!std::isfinite(dt)) {
+            if (!std::isfinite(m_prm.dt_max))
+                throw PhysicsError("EdwardsSampler: no contacts and no dt_max: the time step is undefined");
+            dt = m_prm.dt_max;
+        }
+        m_dt = std::min(dt, m_prm.dt_max);
+        return m_dt;
+    }
+
+    /// T_aux -> 0 exactly: minimise E_jammed (FIRE on E_jammed, then Levenberg-Marquardt on F = 0);
+    /// with DescentMethod::automatic, a state that stays above the round-off floor (a minimum of
+    /// |F|^2 with F != 0, or a basin too flat to finish) is quenched in E and polished. Velocities
+    /// are zero afterwards; the weight w becomes 0.
+    DescentResult descend(const DescentParams& prm);
+
+    /// Dense Hessian of E at the current state, rattlers (fewer than 4 contacts, iteratively)
+    /// removed; eigenvalues with |lambda| <= zero_tol lambda_max count as zero modes.
+    HessianReport hessian(double zero_tol = 1e-9) {
+        m_energy.update(m_p, m_box);
+        m_energy.forces(m_p);
+        const ContactStatistics cs = contact_statistics(m_p, m_energy.list(), 4);
+        const Eigen::MatrixXd H = m_energy.dense_hessian(m_p.size(), &cs.rattler);
+        std::vector<Eigen::Index> keep;
+        for (std::size_t a = 0; a < m_p.size(); ++a)
+            if (!cs.rattler[a])
+                for (int d = 0; d < 3; ++d) keep.push_back(static_cast<Eigen::Index>(3 * a + d));
+        HessianReport r;
+        r.rattlers = m_p.size() - keep.size() / 3;
+        r.dof = keep.size();
+        r.zero_tol = zero_tol;
+        r.Z_without_rattlers = cs.Z_without_rattlers;
+        if (keep.empty()) return r;
+        Eigen::MatrixXd Hb(keep.size(), keep.size());
+        for (std::size_t a = 0; a < keep.size(); ++a)
+            for (std::size_t b = 0; b < keep.size(); ++b) Hb(a, b) = H(keep[a], keep[b]);
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Hb, Eigen::EigenvaluesOnly);
+        const Eigen::VectorXd& ev = es.eigenvalues();
+        r.lambda_max = ev.cwiseAbs().maxCoeff();
+        const double tol = zero_tol * r.lambda_max;
+        for (Eigen::Index k = 0; k < ev.size(); ++k) {
+            if (ev[k] < -tol) ++r.negative;
+            else if (ev[k] <= tol) ++r.zero;
+            if (k < 10) r.lowest.push_back(ev[k]);
+        }
+        return r;
+    }
+
+private:
+    double residual_of(const JammedTotals& t) const {
+        const double fbar = t.mean_contact_force();
+        return fbar > 0 ? t.max_force / fbar : t.max_force;
+    }
+    void minimise_jammed(const DescentParams& prm, DescentResult& res);
+    void quench_energy(const DescentParams& prm, DescentResult& res);
+
+    Particles m_p;
+    Box m_box;
+    JammedEnergy<Box> m_energy;
+    SamplerParams m_prm;
+    LangevinBAOAB m_thermo;
+    JammedTotals m_totals;
+    double m_w = 0;
+    double m_dt = 0;
+    double m_time = 0;
+    std::vector<Vec3> m_prev_x;
+    std::vector<Vec3> m_mode;  ///< power-iteration vector (mass weighted)
+};
+
+namespace sampler_detail {
+
+/// fire_minimize's view of E_jammed: p.f = 2c H F = -grad E_jammed (the FIRE residual then reads
+/// |2c H F|; the caller stops on max |F_a| instead).
+template <class Box>
+struct JammedDescentField {
+    JammedEnergy<Box>& energy;
+    JammedTotals last{};
+    bool update(Particles& p, const Box& box) { return energy.update(p, box); }
+    ForceTotals compute(Particles& p, const Box&, double, bool = true) {
+        last = energy.compute(p, 0.0);
+        ForceTotals t;
+        t.energy = last.jammed_energy;
+        t.contacts = last.contacts;
+        t.normal_force_sum = last.normal_force_sum;
+        t.max_overlap_ratio = last.max_overlap_ratio;
+        return t;
+    }
+};
+
+/// fire_minimize's view of E: p.f = F (compensated sums, the same forces as the sampler's).
+template <class Box>
+struct EnergyField {
+    JammedEnergy<Box>& energy;
+    bool update(Particles& p, const Box& box) { return energy.update(p, box); }
+    ForceTotals compute(Particles& p, const Box&, double, bool = true) {
+        const JammedTotals j = energy.forces(p);
+        for (std::size_t a = 0; a < p.size(); ++a) p.f[a] = energy.hertz_forces()[a];
+        ForceTotals t;
+        t.energy = j.energy;
+        t.contacts = j.contacts;
+        t.normal_force_sum = j.normal_force_sum;
+        t.max_overlap_ratio = j.max_overlap_ratio;
+        return t;
+    }
+};
+
+}  // namespace sampler_detail
+
+template <class Box>
+void EdwardsSampler<Box>::minimise_jammed(const DescentParams& prm, DescentResult& res) {
+    m_energy.update(m_p, m_box);
+    m_totals = m_energy.compute(m_p, 0.0);
+    if (prm.fire_max_iterations > 0 && residual_of(m_totals) >= prm.fire_force_tol) {
+        const double w2 = omega_max_squared(0.0, 2.0 * m_energy.c(), m_prm.power_iterations);
+        FireParams fp;
+        fp.dt_max = w2 > 0 ? 1.0 / std::sqrt(w2) : 1.0;  // semi-implicit Euler: stable below 2 / omega
+        fp.dt_start = 0.1 * fp.dt_max;
+        fp.dt_min = 1e-4 * fp.dt_max;
+        fp.max_step = 1e-3;
+        fp.max_iterations = prm.fire_max_iterations;
+        fp.force_tol = 0;  // the stop criterion below decides
+        sampler_detail::JammedDescentField<Box> field{m_energy};
+        const double tol = prm.fire_force_tol;
+        auto stop = [&](const ForceTotals&) { return residual_of(field.last) < tol; };
+        const FireResult fr = fire_minimize(m_p, m_box, field, fp, stop);
+        res.fire_iterations += fr.iterations;
+    }
+
+    const std::size_t dof = 3 * m_p.size();
+    if (prm.newton && dof <= prm.newton_max_dof) {
+        // Levenberg-Marquardt on the residual F (Jacobian -H): (H^2 + mu I) dx = H F, solved in the
+        // eigenbasis of H (one dense decomposition per iteration, any number of mu trials). mu -> 0 is
+        // Gauss-Newton, dx = H^+ F, quadratic near a balanced state; a large mu is a short gradient
+        // step on E_jammed (-grad E_jammed = 2c H F). Zero modes of H (translations, rattlers) get no
+        // step. Steps longer than newton_max_step are scaled down; a trial that overlaps beyond the
+        // limit counts as a failure.
+        double mu_rel = 1e-6;
+        std::vector<double> history;
+        for (int it = 0; it < prm.newton_max_iterations; ++it) {
+            m_energy.update(m_p, m_box);
+            m_totals = m_energy.forces(m_p);
+            const double Ej = m_totals.jammed_energy;
+            if (Ej == 0) break;
+            // Stagnation (a minimum of |F|^2 with F != 0): less than 10% gained over 5 iterations.
+            history.push_back(Ej);
+            if (history.size() > 5 && Ej > 0.9 * history[history.size() - 6]) break;
+            const Eigen::MatrixXd H = m_energy.dense_hessian(m_p.size());
+            Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(H);
+            const Eigen::VectorXd& ev = es.eigenvalues();
+            const double lmax = ev.cwiseAbs().maxCoeff();
+            const double tol = prm.newton_zero_tol * lmax;
+            Eigen::VectorXd F(dof);
+            const auto& Fa = m_energy.hertz_forces();
+            for (std::size_t a = 0; a < m_p.size(); ++a) F.segment<3>(3 * a) = Fa[a];
+            const Eigen::VectorXd proj = es.eigenvectors().transpose() * F;
+            const std::vector<Vec3> x0 = m_p.x;
+            bool improved = false;
+            for (int trial = 0; trial < 40 && !improved; ++trial) {
+                const double mu = mu_rel * lmax * lmax;
+                Eigen::VectorXd y(ev.size());
+                for (Eigen::Index k = 0; k < ev.size(); ++k)
+                    y[k] = std::abs(ev[k]) > tol ? ev[k] * proj[k] / (ev[k] * ev[k] + mu) : 0.0;
+                Eigen::VectorXd dx = es.eigenvectors() * y;
+                double dmax = 0;
+                for (std::size_t a = 0; a < m_p.size(); ++a) dmax = std::max(dmax, dx.segment<3>(3 * a).norm());
+                if (dmax > prm.newton_max_step) dx *= prm.newton_max_step / dmax;
+                for (std::size_t a = 0; a < m_p.size(); ++a) m_p.x[a] = x0[a] + dx.segment<3>(3 * a);
+                try {
+                    m_energy.update(m_p, m_box);
+                    improved = m_energy.forces(m_p).jammed_energy < Ej;
+                } catch (const PhysicsError&) {
+                    improved = false;
+                }
+                if (improved) mu_rel = std::max(mu_rel * 0.1, 1e-30);
+                else mu_rel *= 10;
+            }
+            ++res.newton_iterations;
+            if (!improved) {
+                m_p.x = x0;  // no step lowers E_jammed: at the round-off floor (or stuck)
+                m_energy.list().invalidate();
+                m_energy.update(m_p, m_box);
+                break;
+            }
+        }
+    }
+    m_energy.update(m_p, m_box);
+    m_totals = m_energy.compute(m_p, 0.0);
+}
+
+template <class Box>
+void EdwardsSampler<Box>::quench_energy(const DescentParams& prm, DescentResult& res) {
+    m_energy.update(m_p, m_box);
+    m_energy.forces(m_p);
+    const double w2 = omega_max_squared(1.0, 0.0, m_prm.power_iterations);
+    FireParams fp;
+    fp.dt_max = w2 > 0 ? 1.0 / std::sqrt(w2) : 1.0;
+    fp.dt_start = 0.1 * fp.dt_max;
+    fp.dt_min = 1e-4 * fp.dt_max;
+    fp.max_step = 1e-2;
+    fp.max_iterations = prm.quench_max_iterations;
+    fp.force_tol = prm.quench_force_tol;
+    sampler_detail::EnergyField<Box> field{m_energy};
+    const FireResult fr = fire_minimize(m_p, m_box, field, fp);
+    res.quench_iterations = fr.iterations;
+    res.quenched = true;
+}
+
+template <class Box>
+DescentResult EdwardsSampler<Box>::descend(const DescentParams& prm) {
+    DescentResult res;
+    set_weight(0.0);
+    m_energy.update(m_p, m_box);
+    m_totals = m_energy.compute(m_p, 0.0);
+    res.E_start = m_totals.energy;
+    res.E_jammed_start = m_totals.jammed_energy;
+    res.residual_start = residual_of(m_totals);
+    Random rng(12345);
+    auto at_floor = [&] {
+        res.floor = m_energy.round_off_floor(m_p, rng, 4);
+        return m_totals.jammed_energy <= prm.floor_factor * res.floor;
+    };
+    if (prm.method != DescentMethod::energy) minimise_jammed(prm, res);
+    res.at_floor = at_floor();
+    if (!res.at_floor && prm.method != DescentMethod::jammed) {
+        res.E_jammed_before_quench = m_totals.jammed_energy;
+        res.residual_before_quench = residual_of(m_totals);
+        quench_energy(prm, res);
+        DescentParams polish = prm;
+        polish.fire_max_iterations = 0;
+        minimise_jammed(polish, res);
+        res.at_floor = at_floor();
+    }
+    for (auto& v : m_p.v) v.setZero();
+    res.E = m_totals.energy;
+    res.E_jammed = m_totals.jammed_energy;
+    res.residual = residual_of(m_totals);
+    m_prev_x = m_p.x;
+    return res;
+}
+
+}  // namespace edwards
