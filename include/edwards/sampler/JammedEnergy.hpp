@@ -82,15 +82,17 @@ struct JammedContact {
 /// (hessian_product) and the dense H (dense_hessian).
 ///
 /// Precision near balanced states. F_a is a small difference of contact forces of
-/// size f. Each contact force carries the rounding of its separation,
-/// dr = (x_i - x_j) - shift, about eps L (L the box length; the positions themselves
-/// are only that exact), i.e. an error k_n eps L per contact: that is the round-off
-/// floor of F_a (see round_off_floor()). The per-particle sums are accumulated with
-/// compensated (Knuth two-sum) addition, so that summing z contact forces adds
-/// about eps |F_a| instead of eps z f: the computed F_a is then a property of the
-/// configuration, independent of the pair order, down to that floor. (At 10 MPa the
-/// plain-sum error eps z f is already ~100 times below k_n eps L; the compensation
-/// costs a few flops per contact and keeps the floor clean at any pressure.)
+/// size f. Each contact force carries the rounding of its separation: dr is formed as
+/// (x_i - x_j) - shift, the difference of the two positions first (exact by Sterbenz's
+/// lemma for nearby coordinates, else within eps L), so each contact force is as exact
+/// as the positions themselves allow, k_n eps L (L the box length). That is the
+/// round-off floor of F_a, which no arithmetic can beat (see round_off_floor()). The
+/// plain per-particle sum adds at most about eps z f (z contacts): smaller than the
+/// floor by 1.5 (L/delta)/z, about 100 at 10 MPa and N = 200 and more for larger N or
+/// lower pressure. Compensated (Knuth two-sum) per-particle sums, which reduce the sum
+/// error to eps |F_a|, are therefore optional (set_compensated(true)): the tests find
+/// E_jammed at a FIRE-balanced state identical with and without them, and they cost
+/// 1.8 times the force pass.
 ///
 /// The list never reorders particles (callers keep per-particle state).
 template <class Box>
@@ -109,8 +111,9 @@ public:
     const NeighborList& list() const { return m_list; }
     /// Overlaps beyond this fraction of the smaller radius stop the run (PhysicsError).
     void set_overlap_limit(double fraction) { m_overlap_limit = fraction; }
-    /// Plain instead of compensated per-particle sums (for the benchmark and tests).
+    /// Compensated (two-sum) instead of plain per-particle force sums (default: plain; see above).
     void set_compensated(bool on) { m_compensated = on; }
+    bool compensated() const { return m_compensated; }
 
     /// Bring the neighbour list up to date (wraps positions on a rebuild). Returns true on rebuild.
     bool update(Particles& p, const Box& box) { return m_list.update(p, box); }
@@ -189,7 +192,7 @@ private:
     double m_c;
     NeighborList m_list;
     double m_overlap_limit = 0.5;
-    bool m_compensated = true;
+    bool m_compensated = false;
     std::vector<Vec3> m_F, m_comp, m_HF;
     std::vector<JammedContact> m_contacts;
 };

@@ -253,10 +253,16 @@ TEST_CASE("JammedEnergy: reaches its round-off floor at a FIRE-balanced state") 
     CHECK(floor > 0);
     CHECK(floor < 1e-22 * t.energy);
     CHECK(t.jammed_energy < 10 * floor);
-    // Plain and compensated sums agree at the floor (the contact forces' rounding dominates here).
+    // Compensated and plain (default) sums agree at the floor: the contact forces' rounding dominates.
+    je.set_compensated(true);
+    const JammedTotals tc = je.forces(p);
+    CHECK(std::abs(tc.jammed_energy - t.jammed_energy) < floor);
+    // The rounding of plain sums (the force loop's p.f from FIRE) against compensated ones: far below the floor.
+    double sum_err2 = 0;
+    for (std::size_t a = 0; a < p.size(); ++a) sum_err2 += (je.hertz_forces()[a] - p.f[a]).squaredNorm();
+    INFO("c sum |F_plain - F_compensated|^2 = " << c * sum_err2);
+    CHECK(c * sum_err2 < 0.1 * floor);
     je.set_compensated(false);
-    const JammedTotals tp = je.forces(p);
-    CHECK(std::abs(tp.jammed_energy - t.jammed_energy) < floor);
     // Away from balance E_jammed is 1e20 times larger: the floor is no limitation for sampling.
     Particles q = perturbed(1e-4, 23);
     je.update(q, box);
