@@ -1,0 +1,201 @@
+// The anneal protocol: preparation, unit mapping, trunk and branches on threads, descent and Hessian of the end states.
+#include "edwards/protocol/Anneal.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <optional>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "edwards/core/Error.hpp"
+#include "edwards/integrate/TimeStep.hpp"
+
+namespace edwards {
+
+std::string to_string(EnergyUnit unit) {
+    switch (unit) {
+        case EnergyUnit::seed: return "seed";
+        case EnergyUnit::G_d3: return "G_d3";
+        case EnergyUnit::J: return "J";
+    }
+    return "?";
+}
+
+double energy_unit_in_reduced(EnergyUnit unit, double seed_mean_energy, double E_prepared, const Units& u) {
+    switch (unit) {
+        case EnergyUnit::seed: return E_prepared / seed_mean_energy;
+        case EnergyUnit::G_d3: return 1.0;
+        case EnergyUnit::J: return 1.0 / u.energy();
+    }
+    return NAN;
+}
+
+namespace {
+
+/// Independent noise streams per (replica, branch): splitmix64 of the combined key.
+std::uint64_t stream_seed(std::uint64_t seed, int replica, int branch) {
+    std::uint64_t z = seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(replica) * 0xD1B54A32D192ED03ull +
+                      static_cast<std::uint64_t>(branch + 1) * 0x8CB92BA72F3D8DD7ull;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+}
+
+std::vector<ScheduleSegment> scaled(std::vector<ScheduleSegment> segs, double unit) {
+    for (auto& g : segs) {
+        g.to.T_star *= unit;
+        g.to.T_aux *= unit;
+    }
+    return segs;
+}
+
+std::vector<Vec3> wrapped_positions(const Particles& p, const PeriodicBox& box) {
+    std::vector<Vec3> xs;
+    xs.reserve(p.size());
+    for (const Vec3& x0 : p.x) {
+        Vec3 x = x0;
+        Eigen::Vector3i img = Eigen::Vector3i::Zero();
+        box.wrap(x, img);
+        xs.push_back(x);
+    }
+    return xs;
+}
+
+/// Run jobs 0..n-1 on `threads` threads; rethrow the first failure.
+template <class Job>
+void parallel_for(std::size_t n, int threads, const Job& job, const std::function<void()>& poll) {
+    const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+    const unsigned nt = std::max(1u, std::min<unsigned>(threads > 0 ? unsigned(threads) : hw, unsigned(n)));
+    std::atomic<std::size_t> next{0}, done{0};
+    std::vector<std::exception_ptr> errors(n);
+    auto worker = [&] {
+        for (std::size_t k; (k = next++) < n;) {
+            try {
+                job(k);
+            } catch (...) {
+                errors[k] = std::current_exception();
+            }
+            ++done;
+        }
+    };
+    std::vector<std::thread> pool;
+    for (unsigned t = 0; t < nt; ++t) pool.emplace_back(worker);
+    while (done < n) {
+        if (poll) poll();
+        std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    }
+    for (auto& t : pool) t.join();
+    for (auto& e : errors)
+        if (e) std::rethrow_exception(e);
+}
+
+}  // namespace
+
+AnnealResult run_anneal(const AnnealConfig& cfg, const std::function<void(long, long)>& progress) {
+    const auto t_start = std::chrono::steady_clock::now();
+    if (cfg.prepare.frictional)
+        throw InputError("run_anneal: the flat sampler needs a conservative (frictionless) packing");
+    if (cfg.prepare.pressures_Pa.size() != 1)
+        throw InputError(fmt::format("run_anneal: exactly one preparation pressure is needed, got {}",
+                                     cfg.prepare.pressures_Pa.size()));
+    if (cfg.replicas < 1) throw InputError(fmt::format("run_anneal: replicas must be >= 1, got {}", cfg.replicas));
+
+    AnnealResult res;
+    auto prepared = run_prepare(cfg.prepare);
+    res.packing = prepared.at(0);
+    if (!res.packing.report.converged)
+        throw PhysicsError("run_anneal: the preparation did not converge (pressure or force tolerance)");
+    const Units u(cfg.prepare.material);
+    const ReducedElastic el(cfg.prepare.material.poisson_ratio);
+    const double P = cfg.prepare.pressures_Pa[0] / u.stress;
+    const std::size_t n = res.packing.particles.size();
+    res.E_prepared = res.packing.report.energy_per_particle * double(n);
+    res.energy_unit = energy_unit_in_reduced(cfg.energy_unit, cfg.seed_mean_energy, res.E_prepared, u);
+    res.c = cfg.c_factor * jammed_energy_constant(P, el.E_star);
+    res.contact_time = hertz_contact_time(P, 0.5, sphere_volume(0.5), el.E_star);
+    res.friction = cfg.friction_per_contact_time / res.contact_time;
+
+    const double unit = res.energy_unit;
+    const Schedule trunk({cfg.trunk_start.T_star * unit, cfg.trunk_start.T_aux * unit}, scaled(cfg.trunk, unit));
+    std::vector<ScheduleBranch> branches;
+    for (const auto& b : cfg.branches) branches.push_back({b.name, Schedule(trunk.end(), scaled(b.segments, unit)), b.descent});
+    res.schedule = ScheduleTree(trunk, branches);
+
+    SamplerParams sp = cfg.sampler;
+    sp.friction = res.friction;
+    const HertzNormal law{el.E_star};
+    const int R = cfg.replicas;
+    const std::size_t B = branches.size();
+    long per_replica = trunk.total_steps();
+    for (const auto& b : branches) per_replica += b.path.total_steps();
+    res.total_steps = per_replica * R;
+
+    std::atomic<long> steps_done{0};
+    auto poll = [&] {
+        if (progress) progress(steps_done.load(), res.total_steps);
+    };
+    auto counter = [&steps_done](long& last) {
+        return [&steps_done, &last](long step) {
+            steps_done += step - last;
+            last = step;
+        };
+    };
+
+    // Phase 1: the trunk of every replica.
+    res.replicas.resize(static_cast<std::size_t>(R));
+    std::vector<std::optional<EdwardsSampler<PeriodicBox>>> at_trunk_end(static_cast<std::size_t>(R));
+    parallel_for(
+        static_cast<std::size_t>(R), cfg.threads,
+        [&](std::size_t r) {
+            const auto t0 = std::chrono::steady_clock::now();
+            AnnealReplicaResult& rr = res.replicas[r];
+            rr.replica = static_cast<int>(r);
+            rr.noise_seed = stream_seed(cfg.prepare.seed, static_cast<int>(r), -1);
+            EdwardsSampler<PeriodicBox> s(res.packing.particles, res.packing.box, law, res.c, cfg.skin, sp,
+                                          rr.noise_seed);
+            s.thermalize(trunk.start().T_aux);
+            long last = 0;
+            s.run(trunk, rr.trunk, counter(last));
+            rr.trunk_positions = wrapped_positions(s.particles(), s.box());
+            rr.trunk_wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            at_trunk_end[r].emplace(std::move(s));
+        },
+        poll);
+
+    // Phase 2: every (replica, branch) from its replica's trunk end state, with its own noise stream.
+    for (auto& rr : res.replicas) rr.branches.resize(B);
+    parallel_for(
+        static_cast<std::size_t>(R) * B, cfg.threads,
+        [&](std::size_t k) {
+            const std::size_t r = k / B, b = k % B;
+            const auto t0 = std::chrono::steady_clock::now();
+            EdwardsSampler<PeriodicBox> s = *at_trunk_end[r];
+            s.reseed(stream_seed(cfg.prepare.seed, static_cast<int>(r), static_cast<int>(b)));
+            AnnealBranchResult& br = res.replicas[r].branches[b];
+            br.name = branches[b].name;
+            long last = 0;
+            s.run(branches[b].path, br.series, counter(last));
+            br.E_annealed = s.totals().energy;
+            std::vector<double> tail;
+            const std::size_t first = br.series.size() - std::min(br.series.size(), static_cast<std::size_t>(std::ceil(
+                                                              cfg.tail_fraction * double(br.series.size()))));
+            for (std::size_t q = first; q < br.series.size(); ++q) tail.push_back(br.series[q].E);
+            br.E_tail = blocked_error(tail, 8);
+            if (branches[b].descent) {
+                br.descent = s.descend(cfg.descent);
+                br.descended = true;
+            }
+            br.hessian = s.hessian(cfg.hessian_zero_tol);
+            br.positions = wrapped_positions(s.particles(), s.box());
+            br.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        },
+        poll);
+    poll();
+    res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    return res;
+}
+
+}  // namespace edwards

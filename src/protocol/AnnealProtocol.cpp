@@ -1,0 +1,403 @@
+// Anneal protocol: scene keys (schedule in a stated energy unit), run, run.h5 series and end states, results json.
+#include "edwards/protocol/AnnealProtocol.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include <fmt/format.h>
+
+#include "edwards/core/Progress.hpp"
+#include "edwards/io/H5Output.hpp"
+#include "edwards/io/Scene.hpp"
+#include "edwards/io/Summary.hpp"
+#include "edwards/protocol/Run.hpp"
+
+namespace edwards {
+
+namespace {
+
+Interpolation read_interpolation(Scene& s, const std::string& key, const std::string& def) {
+    return s.get_string(key, def, {"log", "linear"}) == "log" ? Interpolation::log : Interpolation::linear;
+}
+
+/// One waypoint: T_star or T_star_over_T_eff (else T* stays), T_aux or T_aux_over_T_star (else T_aux stays).
+TemperaturePoint read_point(Scene& s, const std::string& table, const TemperaturePoint& prev, double T_eff) {
+    TemperaturePoint p = prev;
+    const bool abs_s = s.has(table + ".T_star"), rel_s = s.has(table + ".T_star_over_T_eff");
+    if (abs_s && rel_s)
+        throw InputError(fmt::format("scene file '{}': table '{}' gives both T_star and T_star_over_T_eff; give one",
+                                     s.source(), table));
+    if (abs_s) p.T_star = s.get_double(table + ".T_star", std::nullopt, Range::positive());
+    if (rel_s) p.T_star = T_eff * s.get_double(table + ".T_star_over_T_eff", std::nullopt, Range::positive());
+    const bool abs_a = s.has(table + ".T_aux"), rel_a = s.has(table + ".T_aux_over_T_star");
+    if (abs_a && rel_a)
+        throw InputError(fmt::format("scene file '{}': table '{}' gives both T_aux and T_aux_over_T_star; give one",
+                                     s.source(), table));
+    if (abs_a) p.T_aux = s.get_double(table + ".T_aux", std::nullopt, Range::non_negative());
+    if (rel_a) p.T_aux = p.T_star * s.get_double(table + ".T_aux_over_T_star", std::nullopt, Range::non_negative());
+    return p;
+}
+
+/// The segments of `table` (its sub-tables, in file order), starting from `start`.
+std::vector<ScheduleSegment> read_segments(Scene& s, const std::string& table, TemperaturePoint start, double T_eff,
+                                           double steps_scale) {
+    std::vector<ScheduleSegment> segs;
+    for (const auto& name : s.table_keys(table)) {
+        const std::string t = table + "." + name;
+        ScheduleSegment g;
+        g.name = name;
+        const std::int64_t steps = s.get_int(t + ".steps", std::nullopt, IntRange::non_negative());
+        g.steps = steps == 0 ? 0 : std::max<long>(1, std::lround(double(steps) * steps_scale));
+        g.to = read_point(s, t, start, T_eff);
+        const std::string interp = s.get_string(t + ".interpolation", "log", {"log", "linear"});
+        g.T_star_interpolation = read_interpolation(s, t + ".T_star_interpolation", interp);
+        g.T_aux_interpolation = read_interpolation(s, t + ".T_aux_interpolation", interp);
+        segs.push_back(g);
+        start = g.to;
+    }
+    return segs;
+}
+
+DescentMethod read_descent_method(Scene& s) {
+    const std::string m = s.get_string("anneal.descent.method", "automatic", {"automatic", "jammed", "energy"});
+    if (m == "jammed") return DescentMethod::jammed;
+    if (m == "energy") return DescentMethod::energy;
+    return DescentMethod::automatic;
+}
+
+const char* descent_name(const AnnealBranchResult& b) {
+    if (!b.descended) return "none";
+    return b.descent.quenched ? "E_jammed + energy quench" : "E_jammed";
+}
+
+}  // namespace
+
+AnnealScene read_anneal_scene(Scene& s) {
+    AnnealScene c;
+    AnnealConfig& a = c.config;
+    PrepareConfig& p = a.prepare;
+    p.material = read_material(s);
+    p.seed = static_cast<std::uint64_t>(s.get_int("seed", 1, IntRange::non_negative()));
+    p.n = static_cast<std::size_t>(s.get_int("prepare.n", 200, IntRange::between(2, 100000)));
+    p.small_fraction = s.get_double("prepare.small_fraction", 0.5, Range::closed(0, 1));
+    p.pressures_Pa = {1e6 * s.get_double("prepare.pressure_MPa", 10, Range::left_open(0, 1e4))};
+    p.frictional = false;
+    p.phi_start = s.get_double("prepare.phi_start", 0.3, Range::open(0, 0.45));
+    p.pressure_tol = s.get_double("prepare.pressure_tol", 1e-4, Range::left_open(0, 1e-3));
+    p.force_tol = s.get_double("prepare.force_tol", 1e-9, Range::left_open(0, 1e-2));
+    p.skin = s.get_double("prepare.skin", 0.1, Range::left_open(0, 1));
+
+    const std::string unit = s.get_string("anneal.energy_unit", "seed", {"seed", "G_d3", "J"});
+    a.energy_unit = unit == "seed" ? EnergyUnit::seed : unit == "G_d3" ? EnergyUnit::G_d3 : EnergyUnit::J;
+    a.seed_mean_energy = s.get_double("anneal.seed_mean_energy", 8.4e-4, Range::positive());
+    c.T_eff = s.get_double("anneal.T_eff", 2.8e-5, Range::positive());
+    if (s.has("anneal.sheared_mean_energy"))
+        c.sheared_mean_energy = s.get_double("anneal.sheared_mean_energy", std::nullopt, Range::positive());
+    else if (a.energy_unit == EnergyUnit::seed)
+        c.sheared_mean_energy = a.seed_mean_energy;
+    if (s.has("anneal.sheared_energy_std"))
+        c.sheared_energy_std = s.get_double("anneal.sheared_energy_std", std::nullopt, Range::positive());
+    c.steps_scale = s.get_double("anneal.steps_scale", 1.0, Range::left_open(0, 100));
+    a.replicas = static_cast<int>(s.get_int("anneal.replicas", 2, IntRange::between(1, 1000)));
+    a.threads = static_cast<int>(s.get_int("anneal.threads", 0, IntRange::between(0, 1024)));
+    a.c_factor = s.get_double("anneal.c_factor", 1.0, Range::positive());
+    a.friction_per_contact_time = s.get_double("anneal.friction", 0.5, Range::positive());
+    a.sampler.dt_safety = s.get_double("anneal.dt_safety", 0.2, Range::open(0, 1));
+    a.sampler.dt_interval = s.get_int("anneal.dt_interval", 1000, IntRange::positive());
+    a.sampler.moving_threshold = s.get_double("anneal.moving_threshold", 1e-3, Range::positive());
+    const std::int64_t sample_interval = s.get_int("anneal.sample_interval", 0, IntRange::non_negative());
+    const std::int64_t samples_per_leg = s.get_int("anneal.samples_per_leg", 200, IntRange::positive());
+    a.tail_fraction = s.get_double("anneal.tail_fraction", 0.1, Range::left_open(0, 1));
+    a.skin = s.get_double("anneal.skin", 0.1, Range::left_open(0, 1));
+    a.hessian_zero_tol = s.get_double("anneal.hessian_zero_tol", 1e-9, Range::open(0, 1e-3));
+    a.descent.method = read_descent_method(s);
+    a.descent.fire_max_iterations = s.get_int("anneal.descent.fire_iterations", 2000, IntRange::non_negative());
+    a.descent.newton = s.get_bool("anneal.descent.newton", true);
+    a.descent.floor_factor = s.get_double("anneal.descent.floor_factor", 100, Range::at_least(1));
+    a.descent.quench_force_tol = s.get_double("anneal.descent.quench_force_tol", 1e-10, Range::left_open(0, 1e-3));
+
+    // The schedule, in the scene's energy unit.
+    if (!s.has("anneal.trunk"))
+        throw InputError(fmt::format("scene file '{}': table [anneal.trunk] (start point and segments) is missing",
+                                     s.source()));
+    if (!s.has("anneal.trunk.T_star") && !s.has("anneal.trunk.T_star_over_T_eff"))
+        throw InputError(fmt::format("scene file '{}': [anneal.trunk] needs the start point: T_star (or "
+                                     "T_star_over_T_eff) and T_aux (or T_aux_over_T_star)", s.source()));
+    a.trunk_start = read_point(s, "anneal.trunk", TemperaturePoint{1.0, 0.0}, c.T_eff);
+    a.trunk = read_segments(s, "anneal.trunk", a.trunk_start, c.T_eff, c.steps_scale);
+    const Schedule trunk(a.trunk_start, a.trunk);
+    std::vector<ScheduleBranch> branches;
+    for (const auto& name : s.table_keys("anneal.branches")) {
+        const std::string t = "anneal.branches." + name;
+        AnnealBranchSpec b;
+        b.name = name;
+        b.descent = s.get_bool(t + ".descent", true);
+        b.segments = read_segments(s, t, trunk.end(), c.T_eff, c.steps_scale);
+        branches.push_back({b.name, Schedule(trunk.end(), b.segments), b.descent});
+        a.branches.push_back(std::move(b));
+    }
+    if (a.branches.empty())
+        throw InputError(fmt::format("scene file '{}': [anneal.branches] has no branch (e.g. [anneal.branches.path1] "
+                                     "with a segment [anneal.branches.path1.cool])", s.source()));
+    const ScheduleTree tree(trunk, branches);  // validates every path
+    long longest = 0;
+    for (const auto& g : a.trunk) longest = std::max(longest, g.steps);
+    for (const auto& b : a.branches)
+        for (const auto& g : b.segments) longest = std::max(longest, g.steps);
+    a.sampler.sample_interval =
+        sample_interval > 0 ? sample_interval : std::max<long>(1, longest / static_cast<long>(samples_per_leg));
+    return c;
+}
+
+nlohmann::json run_anneal_protocol(const AnnealScene& cfg, const std::filesystem::path& out_dir, H5Output& h5,
+                                   bool quiet) {
+    (void)out_dir;  // everything goes to run.h5 and summary.json
+    const AnnealConfig& a = cfg.config;
+    const Units u(a.prepare.material);
+    Progress progress("anneal", 0, !quiet);
+    const AnnealResult res = run_anneal(a, [&](long done, long total) {
+        progress.update(done, fmt::format("of {} MD steps", total));
+    });
+    progress.finish();
+
+    const double unit_G = res.energy_unit;          // one scene unit in G d^3
+    const double unit_J = unit_G * u.energy();      // ... in J
+    const std::string uname = to_string(a.energy_unit);
+    auto in_unit = [&](double reduced) { return reduced / unit_G; };
+    const std::size_t n = res.packing.particles.size();
+
+    // run.h5: the prepared packing, series per (replica, branch) in SI, end states.
+    {
+        const auto& pk = res.packing;
+        std::vector<double> radii, species;
+        for (std::size_t k = 0; k < n; ++k) {
+            radii.push_back(pk.particles.radius[k]);
+            species.push_back(pk.particles.species[k]);
+        }
+        std::vector<Vec3> xs;
+        for (const Vec3& x0 : pk.particles.x) {
+            Vec3 x = x0;
+            Eigen::Vector3i img = Eigen::Vector3i::Zero();
+            pk.box.wrap(x, img);
+            xs.push_back(x);
+        }
+        h5.trajectory("anneal_prepared").append(0, 0.0, xs, nullptr, pk.box.matrix().transpose());
+        h5.write_series("particles/anneal_prepared", "radius", radii, "d_L");
+        h5.write_series("particles/anneal_prepared", "species", species, "1");
+    }
+    h5.write_attribute("observables/anneal", "energy_unit", uname);
+    h5.write_attribute("observables/anneal", "energy_unit_in_J", unit_J);
+    h5.write_attribute("observables/anneal", "note",
+                       "energies and temperatures in J (k_B = 1, T as an energy); divide by energy_unit_in_J for "
+                       "the scene's unit; time and dt in s; particle order = the prepared packing's");
+    auto write_series = [&](const std::string& group, const std::vector<SamplerSample>& ss) {
+        std::vector<double> step, time, Ts, Ta, E, Ej, U, Tk, Tc, mv, Z, res_, dt;
+        for (const auto& o : ss) {
+            step.push_back(double(o.step));
+            time.push_back(o.time * u.time());
+            Ts.push_back(o.T_star * u.energy());
+            Ta.push_back(o.T_aux * u.energy());
+            E.push_back(o.E * u.energy());
+            Ej.push_back(o.E_jammed * u.energy());
+            U.push_back(o.U * u.energy());
+            Tk.push_back(o.T_kin * u.energy());
+            Tc.push_back(o.T_conf * u.energy());
+            mv.push_back(o.moving_fraction);
+            Z.push_back(o.Z);
+            res_.push_back(o.residual);
+            dt.push_back(o.dt * u.time());
+        }
+        h5.write_series(group, "step", step, "1");
+        h5.write_series(group, "time", time, "s");
+        h5.write_series(group, "T_star", Ts, "J");
+        h5.write_series(group, "T_aux", Ta, "J");
+        h5.write_series(group, "E", E, "J");
+        h5.write_series(group, "E_jammed", Ej, "J");
+        h5.write_series(group, "U", U, "J");
+        h5.write_series(group, "T_kin", Tk, "J");
+        h5.write_series(group, "T_conf", Tc, "J");
+        h5.write_series(group, "moving_fraction", mv, "1");
+        h5.write_series(group, "Z", Z, "1");
+        h5.write_series(group, "residual_force", res_, "1");
+        h5.write_series(group, "dt", dt, "s");
+    };
+    for (const auto& rr : res.replicas) {
+        const std::string base = fmt::format("observables/anneal/r{}", rr.replica);
+        write_series(base + "/trunk", rr.trunk);
+        const long trunk_steps = res.schedule.trunk.total_steps();
+        h5.trajectory(fmt::format("anneal_r{}_trunk_end", rr.replica))
+            .append(trunk_steps, rr.trunk.empty() ? 0.0 : rr.trunk.back().time, rr.trunk_positions, nullptr,
+                    res.packing.box.matrix().transpose());
+        for (const auto& b : rr.branches) {
+            write_series(base + "/" + b.name, b.series);
+            h5.trajectory(fmt::format("anneal_r{}_{}", rr.replica, b.name))
+                .append(trunk_steps + (b.series.empty() ? 0 : b.series.back().step),
+                        b.series.empty() ? 0.0 : b.series.back().time, b.positions, nullptr,
+                        res.packing.box.matrix().transpose());
+        }
+    }
+
+    // Results.
+    const double E_prep = res.E_prepared;
+    nlohmann::json paths = nlohmann::json::array();
+    std::string table = fmt::format("{:<10} {:>12} {:>9} {:>24} {:>10} {:>24} {:>14} {:>10} {:>9}\n", "path",
+                                    fmt::format("T* [{}]", uname), "T*/T_eff", fmt::format("final E [{}]", uname),
+                                    "E/E_prep", fmt::format("annealed E [{}]", uname), "negative eig.", "quenched",
+                                    "vs shear");
+    for (std::size_t b = 0; b < a.branches.size(); ++b) {
+        std::vector<double> Ef, Ea, Etail;
+        nlohmann::json reps = nlohmann::json::array();
+        std::vector<int> negatives;
+        int quenched = 0;
+        for (const auto& rr : res.replicas) {
+            const AnnealBranchResult& br = rr.branches[b];
+            const double E_end = br.descended ? br.descent.E : br.E_annealed;
+            Ef.push_back(in_unit(E_end));
+            Ea.push_back(in_unit(br.E_annealed));
+            Etail.push_back(in_unit(br.E_tail.mean));
+            negatives.push_back(br.hessian.negative);
+            quenched += br.descended && br.descent.quenched;
+            nlohmann::json d = nullptr;
+            if (br.descended)
+                d = {{"method", descent_name(br)},
+                     {"E_jammed_start", value_with_unit(br.descent.E_jammed_start * u.energy(), "J")},
+                     {"residual_start", br.descent.residual_start},
+                     {"E_jammed_end", value_with_unit(br.descent.E_jammed * u.energy(), "J")},
+                     {"round_off_floor", value_with_unit(br.descent.floor * u.energy(), "J")},
+                     {"at_round_off_floor", br.descent.at_floor},
+                     {"residual_end", br.descent.residual},
+                     {"quenched", br.descent.quenched},
+                     {"E_jammed_before_quench", value_with_unit(br.descent.E_jammed_before_quench * u.energy(), "J")},
+                     {"residual_before_quench", br.descent.residual_before_quench},
+                     {"lm_iterations", br.descent.newton_iterations},
+                     {"fire_iterations", br.descent.fire_iterations},
+                     {"quench_iterations", br.descent.quench_iterations}};
+            reps.push_back({{"replica", rr.replica},
+                            {"noise_seed", rr.noise_seed},
+                            {"E_final", value_with_unit(in_unit(E_end), uname)},
+                            {"E_final_J", value_with_unit(E_end * u.energy(), "J")},
+                            {"E_annealed", value_with_unit(in_unit(br.E_annealed), uname)},
+                            {"E_tail", value_with_error(in_unit(br.E_tail.mean), in_unit(br.E_tail.error), uname)},
+                            {"descent", d},
+                            {"hessian",
+                             {{"negative_eigenvalues", br.hessian.negative},
+                              {"zero_modes", br.hessian.zero},
+                              {"zero_modes_expected", 3},
+                              {"zero_tolerance_relative", br.hessian.zero_tol},
+                              {"rattlers", br.hessian.rattlers},
+                              {"dof", br.hessian.dof},
+                              {"lambda_max", value_with_unit(br.hessian.lambda_max * u.stress * u.length, "N/m")},
+                              {"lowest_eigenvalues", {{"value", br.hessian.lowest}, {"unit", "G d_L"}}},
+                              {"Z_without_rattlers", br.hessian.Z_without_rattlers}}},
+                            {"residual_end", br.series.empty() ? NAN : br.series.back().residual},
+                            {"wall_seconds", br.wall_seconds}});
+        }
+        const auto [ef, efe] = mean_and_error(Ef);
+        const auto [ea, eae] = mean_and_error(Ea);
+        const auto [et, ete] = mean_and_error(Etail);
+        const TemperaturePoint end = res.schedule.branches[b].path.end();
+        nlohmann::json vs = nullptr;
+        std::string verdict = "-";
+        if (cfg.sheared_mean_energy) {
+            const double m = *cfg.sheared_mean_energy;
+            vs = {{"sheared_mean_energy", value_with_unit(m, uname)}, {"relative_difference", (ef - m) / m}};
+            if (cfg.sheared_energy_std) {
+                const double z = (ef - m) / *cfg.sheared_energy_std;
+                vs["z_score"] = z;
+                vs["inside_sheared_distribution"] = std::abs(z) <= 2.0;
+                verdict = std::abs(z) <= 2.0 ? "inside" : "outside";
+            } else {
+                vs["inside_sheared_distribution"] = nullptr;
+                vs["note"] = "the width of the sheared E distribution is not given (anneal.sheared_energy_std, "
+                             "from the shear module); only the relative difference is reported";
+                verdict = fmt::format("{:+.1f}%", 100 * (ef - m) / m);
+            }
+        }
+        paths.push_back({{"name", a.branches[b].name},
+                         {"T_star_final", value_with_unit(in_unit(end.T_star), uname)},
+                         {"T_star_final_over_T_eff", in_unit(end.T_star) / cfg.T_eff},
+                         {"T_aux_final", value_with_unit(in_unit(end.T_aux), uname)},
+                         {"descent", a.branches[b].descent},
+                         {"E_final", value_with_error(ef, efe, uname)},
+                         {"E_final_J", value_with_error(ef * unit_J, efe * unit_J, "J")},
+                         {"E_final_over_E_prepared", ef * unit_G / E_prep},
+                         {"E_annealed", value_with_error(ea, eae, uname)},
+                         {"E_tail", value_with_error(et, ete, uname)},
+                         {"error_note", "errors: standard error over replicas (independent noise streams from the "
+                                        "same packing; null for one replica); E_tail: mean over the last tail_fraction "
+                                        "of the path, before the descent"},
+                         {"negative_eigenvalues", negatives},
+                         {"quenched_replicas", quenched},
+                         {"vs_shear", vs},
+                         {"replicas", reps}});
+        std::string neg;
+        for (int x : negatives) {
+            if (!neg.empty()) neg += ',';
+            neg += std::to_string(x);
+        }
+        table += fmt::format("{:<10} {:>12.4g} {:>9.3g} {:>13.5g} +- {:<8.2g} {:>10.5f} {:>13.5g} +- {:<8.2g} {:>14} "
+                             "{:>6}/{:<3} {:>9}\n",
+                             a.branches[b].name, in_unit(end.T_star), in_unit(end.T_star) / cfg.T_eff, ef,
+                             std::isnan(efe) ? 0.0 : efe, ef * unit_G / E_prep, ea, std::isnan(eae) ? 0.0 : eae, neg,
+                             quenched, res.replicas.size(), verdict);
+    }
+
+    double dt_min = INFINITY, dt_max = 0;
+    for (const auto& rr : res.replicas) {
+        for (const auto& o : rr.trunk) dt_min = std::min(dt_min, o.dt), dt_max = std::max(dt_max, o.dt);
+        for (const auto& b : rr.branches)
+            for (const auto& o : b.series) dt_min = std::min(dt_min, o.dt), dt_max = std::max(dt_max, o.dt);
+    }
+    const Units& U0 = u;
+    std::string definition;
+    switch (a.energy_unit) {
+        case EnergyUnit::seed:
+            definition = fmt::format("the seed's unitless numbers: 1 unit = E_prepared / seed_mean_energy = {:.6g} G d^3 / "
+                                     "{:g}; i.e. the prepared packing's Hertz energy is the seed's sheared <E>",
+                                     E_prep, a.seed_mean_energy);
+            break;
+        case EnergyUnit::G_d3: definition = "the engine's reduced energy G d_L^3"; break;
+        case EnergyUnit::J: definition = "joule"; break;
+    }
+    const double k_ref = a.c_factor / res.c;
+    nlohmann::json out = {
+        {"energy_unit",
+         {{"name", uname}, {"in_J", unit_J}, {"in_G_d3", unit_G}, {"definition", definition}}},
+        {"T_eff", value_with_unit(cfg.T_eff, uname)},
+        {"steps_scale", cfg.steps_scale},
+        {"prepared",
+         {{"N", n},
+          {"phi", res.packing.report.phi},
+          {"pressure", value_with_unit(res.packing.report.pressure * U0.stress, "Pa")},
+          {"E", value_with_unit(in_unit(E_prep), uname)},
+          {"E_J", value_with_unit(E_prep * U0.energy(), "J")},
+          {"Z", res.packing.report.Z},
+          {"residual_force", res.packing.report.residual}}},
+        {"jammed_energy_constant",
+         {{"c", value_with_unit(res.c / (U0.stress * U0.length), "m/N")},
+          {"k_ref", value_with_unit(k_ref * U0.stress * U0.length, "N/m")},
+          {"definition", "E_jammed = c sum_a |F_a|^2, c = c_factor / k_ref, k_ref the Hertz stiffness of a large-large "
+                         "contact carrying P d_L^2"}}},
+        {"contact_time", value_with_unit(res.contact_time * U0.time(), "s")},
+        {"friction", value_with_unit(res.friction / U0.time(), "1/s")},
+        {"time_step", {{"min", dt_min * U0.time()}, {"max", dt_max * U0.time()}, {"unit", "s"}}},
+        {"moving_fraction_definition",
+         fmt::format("fraction of particles displaced by more than {} d_L between consecutive samples (every {} "
+                     "steps)", a.sampler.moving_threshold, a.sampler.sample_interval)},
+        {"paths", paths},
+        {"md_steps", res.total_steps},
+        {"atom_steps_per_second", double(res.total_steps) * double(n) / res.wall_seconds},
+        {"wall_seconds", res.wall_seconds},
+        {"table", table}};
+    std::fputs(table.c_str(), stdout);
+    std::fputs(fmt::format("final E after T_aux -> 0 (descent); +- standard error over {} replicas; E_prep = prepared "
+                           "packing = {:.6g} {}; negative eig. = negative eigenvalues of the Hessian per replica "
+                           "(rattlers and translations discounted)\n",
+                           res.replicas.size(), in_unit(E_prep), uname)
+                   .c_str(),
+               stdout);
+    return out;
+}
+
+}  // namespace edwards

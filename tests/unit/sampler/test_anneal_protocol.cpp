@@ -1,0 +1,116 @@
+// The anneal protocol: scene keys and their validation, a small run end to end (series, end states, results).
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+
+#include "edwards/io/H5Output.hpp"
+#include "edwards/io/Scene.hpp"
+#include "edwards/protocol/AnnealProtocol.hpp"
+
+using namespace edwards;
+using Catch::Matchers::Contains;
+
+namespace {
+
+const char* small_scene = R"(
+protocol = "anneal"
+seed = 4
+[prepare]
+n = 32
+pressure_MPa = 10
+[anneal]
+energy_unit = "seed"
+T_eff = 2.8e-5
+steps_scale = 0.0001
+replicas = 2
+threads = 2
+[anneal.trunk]
+T_star = 3.4e-2
+T_aux = 3e-8
+[anneal.trunk.equilibrate]
+steps = 40_000_000
+[anneal.trunk.anneal]
+steps = 40_000_000
+T_star = 3.4e-4
+T_aux = 3e-10
+[anneal.branches.path1.cool]
+steps = 40_000_000
+T_star_over_T_eff = 1.0
+T_aux = 3e-14
+[anneal.branches.path3]
+descent = false
+[anneal.branches.path3.cool]
+steps = 20_000_000
+T_aux_over_T_star = 1e-9
+interpolation = "linear"
+)";
+
+}  // namespace
+
+TEST_CASE("AnnealProtocol: scene keys map to a schedule in the stated unit, steps scaled") {
+    Scene s = Scene::from_string(small_scene, "small");
+    s.get_string("protocol", std::nullopt);
+    const AnnealScene a = read_anneal_scene(s);
+    s.finish();
+    const AnnealConfig& c = a.config;
+    CHECK(c.energy_unit == EnergyUnit::seed);
+    CHECK(c.trunk_start.T_star == 3.4e-2);
+    REQUIRE(c.trunk.size() == 2);
+    CHECK(c.trunk[0].steps == 4000);
+    CHECK(c.trunk[0].to.T_aux == 3e-8);  // a segment without T keys keeps the previous point
+    CHECK(c.trunk[1].to.T_star == 3.4e-4);
+    REQUIRE(c.branches.size() == 2);
+    CHECK(c.branches[0].name == "path1");
+    CHECK(c.branches[0].descent);
+    CHECK(c.branches[0].segments[0].to.T_star == Approx(2.8e-5));  // T_star_over_T_eff = 1
+    CHECK(c.branches[1].segments[0].to.T_star == 3.4e-4);           // T* kept
+    CHECK(c.branches[1].segments[0].to.T_aux == Approx(3.4e-13));   // relative to T*
+    CHECK(c.branches[1].segments[0].T_aux_interpolation == Interpolation::linear);
+    CHECK_FALSE(c.branches[1].descent);
+    REQUIRE(a.sheared_mean_energy);
+    CHECK(*a.sheared_mean_energy == 8.4e-4);  // the seed's sheared <E> in the seed unit
+}
+
+TEST_CASE("AnnealProtocol: bad schedules are refused before anything runs") {
+    auto refuse = [](const std::string& extra, const std::string& what) {
+        Scene s = Scene::from_string(std::string(small_scene) + extra, "bad");
+        s.get_string("protocol", std::nullopt);
+        CHECK_THROWS_WITH(read_anneal_scene(s), Contains(what));
+    };
+    refuse("[anneal.branches.path4.cool]\nsteps = 10\nT_star = 1e-3\nT_star_over_T_eff = 2.0\n", "both T_star");
+    refuse("[anneal.branches.path4.cool]\nsteps = 10\nT_aux = 0.0\n", "linear");
+    Scene s = Scene::from_string("protocol = \"anneal\"\n[anneal]\nsteps_scale = 1.0\n", "empty");
+    CHECK_THROWS_WITH(read_anneal_scene(s), Contains("anneal.trunk"));
+}
+
+TEST_CASE("AnnealProtocol: a small run writes series, end states and per-path results") {
+    Scene s = Scene::from_string(small_scene, "small");
+    s.get_string("protocol", std::nullopt);
+    const AnnealScene a = read_anneal_scene(s);
+    s.finish();
+    const auto dir = std::filesystem::temp_directory_path() / "edwards_test_anneal";
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    nlohmann::json r;
+    {
+        H5Output h5(dir / "run.h5");
+        r = run_anneal_protocol(a, dir, h5, true);
+        h5.close();
+    }
+    CHECK(std::filesystem::exists(dir / "run.h5"));
+    REQUIRE(r["paths"].size() == 2);
+    const auto& p1 = r["paths"][0];
+    CHECK(p1["name"] == "path1");
+    CHECK(p1["E_final"]["unit"] == "seed");
+    CHECK(p1["replicas"].size() == 2);
+    for (const auto& rep : p1["replicas"]) {
+        CHECK(rep["descent"]["at_round_off_floor"] == true);
+        CHECK(rep["descent"]["residual_end"].get<double>() < 1e-9);
+        CHECK(rep["hessian"]["zero_modes"] == 3);
+    }
+    CHECK(r["paths"][1]["replicas"][0]["descent"].is_null());
+    // The prepared packing's energy is seed_mean_energy seed units by construction.
+    CHECK(r["prepared"]["E"]["value"].get<double>() == Approx(8.4e-4));
+    CHECK(r["md_steps"].get<long>() == 2 * (4000 + 4000 + 4000 + 2000));
+    std::filesystem::remove_all(dir);
+}
