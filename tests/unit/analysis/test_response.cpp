@@ -1,0 +1,249 @@
+// The D / chi / T_eff estimator on synthetic drift-diffusion with known D and chi F: coverage, F = 0, window,
+// kurtosis.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <vector>
+
+#include "SyntheticTracers.hpp"
+#include "edwards/analysis/Response.hpp"
+#include "edwards/core/Error.hpp"
+
+using edwards::estimate_response;
+using edwards::ResponseEstimate;
+using edwards::ResponseOptions;
+using edwards::test::drift_diffusion;
+using edwards::test::WalkParams;
+
+namespace {
+bool covers(const edwards::BootstrapValue& e, double truth, double k) {
+    return std::abs(e.value - truth) <= k * e.error;
+}
+}  // namespace
+
+// Coverage over 40 seeds, 20 tracers of 2000 samples (D = 0.5, chi F = 0.05 per sample, F = 2):
+// the estimator must contain the truth within its 95% interval, +- t_{19,0.975} = 2.09 errors
+// (errors from 20 units follow Student's t), in about 95% of seeds. With p = 0.95, 34 or more of 40
+// (>= 85%) fail with probability 0.3% (binomial); with p = 0.92 still only 4%. The upper bound 100%
+// cannot show inflated errors (all 40 covered has probability 13% at p = 0.95), so the 1-sigma
+// coverage is also required in [50%, 85%]: for the nominal 68% the binomial tails outside are 0.6%
+// and 0.4%, while errors inflated by 1.5x would cover 87%.
+// Measured (400 seeds, same setup): 95% intervals cover D 94.3%, chi 96.5%, T_eff 95.8%; plain
+// 1.96-sigma intervals 93.3%, 95.3%, 93.8%.
+TEST_CASE("estimate_response recovers D, chi and T_eff within its errors in ~95% of seeds") {
+    WalkParams p;
+    const double F = 2.0, chi = p.v / F, T = p.D / chi;
+    const int seeds = 40;
+    int c95[4] = {0, 0, 0, 0}, c68[4] = {0, 0, 0, 0};
+    double max_param_diff = 0;
+    for (int s = 0; s < seeds; ++s) {
+        const ResponseEstimate r = estimate_response(drift_diffusion(p, 1000 + s), F);
+        const double k = edwards::t_quantile_95(r.n_units);
+        const edwards::BootstrapValue* e[4] = {&r.D, &r.chi, &r.T_eff, &r.T_eff_parametric};
+        const double truth[4] = {p.D, chi, T, T};
+        for (int q = 0; q < 4; ++q) {
+            c95[q] += covers(*e[q], truth[q], k);
+            c68[q] += covers(*e[q], truth[q], 1.0);
+        }
+        // The Einstein relation two ways: the parametric slope and D/chi agree far inside the errors.
+        max_param_diff =
+            std::max(max_param_diff, std::abs(r.T_eff_parametric.value - r.T_eff.value) / r.T_eff.error);
+        CHECK(r.window.linear);
+    }
+    const char* names[4] = {"D", "chi", "T_eff", "T_eff_parametric"};
+    for (int q = 0; q < 4; ++q) {
+        INFO(names[q] << ": 95% coverage " << c95[q] << "/40, 1-sigma " << c68[q] << "/40");
+        CHECK(c95[q] >= 34);
+        CHECK(c68[q] >= 20);
+        CHECK(c68[q] <= 34);
+    }
+    INFO("largest |T_eff_parametric - T_eff| / T_eff_err: " << max_param_diff);
+    CHECK(max_param_diff < 0.2);
+}
+
+TEST_CASE("an unforced set gives D only; a set without drift gives chi consistent with 0") {
+    WalkParams p;
+    p.v = 0;
+    const auto set = drift_diffusion(p, 4242);
+    const ResponseEstimate r0 = estimate_response(set, 0.0);
+    CHECK(covers(r0.D, p.D, 2.09));
+    CHECK(std::isnan(r0.chi.value));
+    CHECK(std::isnan(r0.T_eff.value));
+    CHECK(std::isnan(r0.T_eff_parametric.value));
+    CHECK(std::isfinite(r0.drift_velocity.error));
+    CHECK(covers(r0.drift_velocity, 0.0, 2.09));
+    CHECK(r0.window.start_mean_lag == 0);
+    const auto j = edwards::to_json(r0);
+    CHECK(j["chi"].is_number());  // NaN here; write_summary turns it into null
+    CHECK(std::isnan(j["chi"].get<double>()));
+
+    const ResponseEstimate r1 = estimate_response(set, 1.5);
+    CHECK(covers(r1.chi, 0.0, 2.09));
+    CHECK(r1.chi.error > 0);
+    CHECK(r1.D.value == Approx(r0.D.value).epsilon(0.05));  // the window may differ by the <dz> onset
+}
+
+TEST_CASE("the fit window starts after a cage transient, and D is the long-time slope") {
+    // Walk plus a cage: <dz^2>_c = 2 D t + 2 s^2 (1 - exp(-t / tau)); at short times the slope is
+    // 2 D (1 + s^2 / (D tau)) = 3.5 x 2 D, it relaxes within a few tau = 20 samples.
+    WalkParams p;
+    p.n_samples = 8000;
+    p.cage_variance = 25.0;
+    p.cage_time = 20.0;
+    const ResponseEstimate r = estimate_response(drift_diffusion(p, 99), 2.0);
+    INFO("window " << r.window.first_lag << " .. " << r.window.last_lag << ", D " << r.D.value << " +- "
+                   << r.D.error);
+    CHECK(r.window.automatic);
+    CHECK(r.window.linear);
+    CHECK(r.window.first_lag >= 20);
+    CHECK(r.window.last_lag == 800);
+    CHECK(covers(r.D, p.D, 2.09));
+    CHECK(covers(r.chi, p.v / 2.0, 2.09));
+    // The fit over the whole range instead would be far off: the cage doubles the apparent D at lag 10.
+    ResponseOptions o;
+    o.fit_window = {1, 10};
+    const ResponseEstimate early = estimate_response(drift_diffusion(p, 99), 2.0, o);
+    CHECK_FALSE(early.window.automatic);
+    CHECK(early.D.value > 2 * p.D);
+}
+
+TEST_CASE("unequal lengths, missing samples and position noise still give D and chi") {
+    WalkParams p;
+    p.length_spread = 0.5;
+    p.position_noise = 1.0;  // adds 2 to <dz^2>_c at every lag, absorbed by the intercept
+    auto set = drift_diffusion(p, 5);
+    for (std::size_t i = 0; i < set.size(); ++i)
+        for (std::size_t k = 7 * i; k < set.z[i].size(); k += 97) set.z[i][k] = NAN;
+    set.begin.assign(set.size(), 3);
+    set.end.resize(set.size());
+    for (std::size_t i = 0; i < set.size(); ++i) set.end[i] = set.z[i].size() - 2;
+    const ResponseEstimate r = estimate_response(set, 2.0);
+    CHECK(covers(r.D, p.D, 2.09));
+    CHECK(covers(r.chi, p.v / 2.0, 2.09));
+    CHECK(r.msd_intercept == Approx(2.0).margin(4 * r.D.error * r.window.t_last));
+    CHECK(r.curves.n_tracers.back() <= set.size());
+}
+
+TEST_CASE("the displacement distribution: Gaussian kurtosis 0, Laplace kurtosis 3") {
+    WalkParams p;
+    p.v = 0;
+    ResponseOptions o;
+    o.distribution_lags = {1, 10, 100};
+    const ResponseEstimate g = estimate_response(drift_diffusion(p, 17), 1.0, o);
+    REQUIRE(g.distributions.size() == 3);
+    for (const auto& d : g.distributions) {
+        INFO("lag " << d.lag << ": kurtosis " << d.excess_kurtosis << " +- " << d.excess_kurtosis_err);
+        CHECK(std::abs(d.excess_kurtosis) < 3 * d.excess_kurtosis_err);
+        CHECK(std::abs(d.skewness) < 3 * d.skewness_err);
+        CHECK(d.variance == Approx(2 * p.D * d.t).epsilon(0.25));
+        double integral = 0;
+        for (std::size_t k = 0; k < d.density.size(); ++k)
+            integral += d.density[k] * (d.bin_edges[k + 1] - d.bin_edges[k]);
+        CHECK(integral == Approx(1.0 - static_cast<double>(d.n_outside) / d.n_displacements).margin(1e-9));
+        CHECK(d.density[d.density.size() / 2] == Approx(d.gaussian[d.density.size() / 2]).epsilon(0.1));
+    }
+    // Laplace steps (excess kurtosis 3 per step, 3/t after t steps): lag 1 shows it clearly.
+    edwards::Random rng(3);
+    edwards::TrajectorySet lap;
+    for (int i = 0; i < 20; ++i) {
+        std::vector<double> z(2000);
+        double x = 0;
+        for (auto& zi : z) {
+            zi = x;
+            const double u = rng.uniform() - 0.5;
+            x += (u < 0 ? 1 : -1) * std::log(1 - 2 * std::abs(u));
+        }
+        lap.z.push_back(z);
+    }
+    const ResponseEstimate l = estimate_response(lap, 0.0, o);
+    CHECK(l.distributions[0].excess_kurtosis ==
+          Approx(3.0).margin(4 * l.distributions[0].excess_kurtosis_err));
+    CHECK(l.distributions[0].excess_kurtosis > 5 * l.distributions[0].excess_kurtosis_err);
+    CHECK(l.distributions[1].excess_kurtosis ==
+          Approx(0.3).margin(4 * l.distributions[1].excess_kurtosis_err));
+}
+
+TEST_CASE("linear response: chi independent of F, and a nonlinear chi(F) is caught") {
+    WalkParams p;
+    std::vector<ResponseEstimate> lin, nonlin;
+    const double chi = 0.025;
+    for (int k = 0; k < 3; ++k) {
+        const double F = 1.0 + k;
+        p.v = chi * F;
+        lin.push_back(estimate_response(drift_diffusion(p, 300 + k), F));
+        p.v = chi * F * (1 + 0.8 * k);  // chi grows with F
+        nonlin.push_back(estimate_response(drift_diffusion(p, 400 + k), F));
+    }
+    lin.push_back(estimate_response(drift_diffusion(p, 310), 0.0));  // an unforced set: D only
+    const auto c = edwards::check_linear_response(lin);
+    CHECK(c.F.size() == 3);
+    CHECK(c.linear);
+    CHECK(c.chi_constant.mean == Approx(chi).margin(3 * c.chi_constant.error));
+    CHECK(c.D_constant.dof == 3);
+    CHECK(c.D_constant.p_value > 0.01);
+    const auto n = edwards::check_linear_response(nonlin);
+    CHECK_FALSE(n.linear);
+    CHECK(n.chi_slope > 2 * n.chi_slope_err);
+    const auto j = edwards::to_json(c);
+    CHECK(j["units"]["chi"] == "s/kg");
+}
+
+TEST_CASE("bootstrap units: groups of tracers and time blocks") {
+    WalkParams p;
+    auto set = drift_diffusion(p, 8);
+    ResponseOptions o;
+    o.fit_window = {2, 200};  // the automatic window depends on the errors, hence on the units
+    const ResponseEstimate per_tracer = estimate_response(set, 2.0, o);
+    o.time_blocks = 4;
+    const ResponseEstimate blocks = estimate_response(set, 2.0, o);
+    CHECK(blocks.n_units == 80);
+    CHECK(blocks.D.value == Approx(per_tracer.D.value).epsilon(1e-12));  // same estimate, other errors
+    CHECK(blocks.D.error == Approx(per_tracer.D.error).epsilon(0.5));
+    set.unit.resize(set.size());
+    for (std::size_t i = 0; i < set.size(); ++i) set.unit[i] = i / 2;  // pairs resampled together
+    o.time_blocks = 1;
+    const ResponseEstimate pairs = estimate_response(set, 2.0, o);
+    CHECK(pairs.n_units == 10);
+    CHECK(pairs.chi.value == Approx(per_tracer.chi.value).epsilon(1e-12));
+    set.unit[0] = 42;
+    CHECK_THROWS_WITH(estimate_response(set, 2.0), Catch::Contains("unused"));
+}
+
+TEST_CASE("estimate_response refuses what it cannot estimate") {
+    WalkParams p;
+    p.n_tracers = 1;
+    CHECK_THROWS_WITH(estimate_response(drift_diffusion(p, 1), 1.0), Catch::Contains("at least 2 tracers"));
+    p.n_tracers = 3;
+    p.n_samples = 50;  // a tenth is 5 lags
+    CHECK_THROWS_WITH(estimate_response(drift_diffusion(p, 1), 1.0), Catch::Contains("too short"));
+    p.n_samples = 500;
+    auto set = drift_diffusion(p, 1);
+    CHECK_THROWS_AS(estimate_response(set, NAN), edwards::InputError);
+    set.z[1][3] = INFINITY;
+    CHECK_THROWS_WITH(estimate_response(set, 1.0), Catch::Contains("tracer 1 sample 3 is infinite"));
+    set.z[1][3] = 0;
+    set.dt = -1;
+    CHECK_THROWS_WITH(estimate_response(set, 1.0), Catch::Contains("dt must be"));
+    set.dt = 1;
+    ResponseOptions o;
+    o.fit_window = {5, 6};
+    CHECK_THROWS_WITH(estimate_response(set, 1.0, o), Catch::Contains("fewer than 3 lags"));
+}
+
+TEST_CASE("to_json writes every number with its unit") {
+    WalkParams p;
+    const auto r = estimate_response(drift_diffusion(p, 2), 2.0);
+    edwards::ResponseUnits u;
+    u.diffusion = "d_L^2/t0";
+    const auto j = edwards::to_json(r, u);
+    for (const char* key : {"D", "D_err", "chi", "chi_err", "T_eff", "T_eff_err", "T_eff_parametric",
+                            "T_eff_parametric_err", "drift_velocity", "F", "dt"}) {
+        INFO(key);
+        CHECK(j[key].is_number());
+        CHECK(j["units"].contains(key));
+    }
+    CHECK(j["units"]["D"] == "d_L^2/t0");
+    CHECK(j["n_tracers"] == 20);
+    CHECK(j["fit_window"]["t_first"].get<double>() == r.window.t_first);
+    CHECK(j["kurtosis"].size() == r.distributions.size());
+    CHECK(j["curves"]["t"].size() == r.curves.t.size());
+}
