@@ -108,7 +108,7 @@ void add_analyze_command(CLI::App& app, std::ostream& out, std::ostream& err) {
         ->type_name("S");
     cmd->add_option("--fit-window", args->fit_window, "Fit window T1 T2 [s] (default: automatic)")
         ->expected(2)
-        ->type_name("T1 T2");
+        ->type_name("S");
     cmd->add_option("--bootstrap", args->bootstrap, "Bootstrap replicates (default 1000)")->type_name("N");
     cmd->add_option("--seed", args->seed, "Bootstrap seed")->type_name("N");
     cmd->add_flag("--overwrite", args->overwrite, "Replace an existing summary.json in --out");

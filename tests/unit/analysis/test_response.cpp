@@ -27,8 +27,9 @@ bool covers(const edwards::BootstrapValue& e, double truth, double k) {
 // cannot show inflated errors (all 40 covered has probability 13% at p = 0.95), so the 1-sigma
 // coverage is also required in [50%, 85%]: for the nominal 68% the binomial tails outside are 0.6%
 // and 0.4%, while errors inflated by 1.5x would cover 87%.
-// Measured (400 seeds, same setup): 95% intervals cover D 94.3%, chi 96.5%, T_eff 95.8%; plain
-// 1.96-sigma intervals 93.3%, 95.3%, 93.8%.
+// Measured with these seeds: 95% intervals cover D 39, chi 36, T_eff 37, T_eff_parametric 37 of 40;
+// 1 sigma 25, 27, 23, 23. On 400 other seeds (5000-5399): 95% intervals 94.3%, 96.0%, 94.8%,
+// 94.8%; plain 1.96 sigma 94.0%, 95.5%, 94.0%, 94.0%; 1 sigma 67.8%, 71.0%, 67.3%, 67.3%.
 TEST_CASE("estimate_response recovers D, chi and T_eff within its errors in ~95% of seeds") {
     WalkParams p;
     const double F = 2.0, chi = p.v / F, T = p.D / chi;
