@@ -22,8 +22,8 @@ bool covers(const edwards::BootstrapValue& e, double truth, double k) {
 
 // Coverage over 40 seeds, 20 tracers of 2000 samples (D = 0.5, chi F = 0.05 per sample, F = 2):
 // the estimator must contain the truth within its 95% interval, +- t_{19,0.975} = 2.09 errors
-// (errors from 20 units follow Student's t), in about 95% of seeds. With p = 0.95, 34 or more of 40
-// (>= 85%) fail with probability 0.3% (binomial); with p = 0.92 still only 4%. The upper bound 100%
+// (errors from 20 units follow Student's t), in about 95% of seeds. Requiring >= 34 of 40 (85%):
+// with p = 0.95, fewer happen with probability 0.3% (binomial); with p = 0.92 still only 4%. The upper bound 100%
 // cannot show inflated errors (all 40 covered has probability 13% at p = 0.95), so the 1-sigma
 // coverage is also required in [50%, 85%]: for the nominal 68% the binomial tails outside are 0.6%
 // and 0.4%, while errors inflated by 1.5x would cover 87%.
