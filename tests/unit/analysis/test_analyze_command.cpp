@@ -238,7 +238,7 @@ TEST_CASE("analyze tracers: bad flags exit 2 with the flag named, before anythin
     CHECK_FALSE(fs::exists(out / "summary.json"));
 }
 
-TEST_CASE("analyze tracers: CSV errors exit 2 with file, line and column; F = 0 gives D only") {
+TEST_CASE("analyze tracers: CSV errors exit 2 with file, line and column, and F = 0 gives D only") {
     TempDir dir("csv");
     std::string csv = seed_like_csv(5, false);
     const std::size_t pos =

@@ -61,7 +61,7 @@ TEST_CASE("estimate_response recovers D, chi and T_eff within its errors in ~95%
     CHECK(max_param_diff < 0.2);
 }
 
-TEST_CASE("an unforced set gives D only; a set without drift gives chi consistent with 0") {
+TEST_CASE("an unforced set gives D only, and a set without drift gives chi consistent with 0") {
     WalkParams p;
     p.v = 0;
     const auto set = drift_diffusion(p, 4242);
