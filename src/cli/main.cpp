@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "AnalyzeCommand.hpp"
 #include "EvalCommand.hpp"
 #include "edwards/core/Error.hpp"
 #include "edwards/core/Version.hpp"
@@ -47,6 +48,7 @@ int main(int argc, char** argv) {
     std::string scene;
     add_run_command(app, run_options, scene);
     add_eval_command(app);
+    add_analyze_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::RuntimeError& e) {

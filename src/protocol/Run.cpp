@@ -13,6 +13,8 @@
 #include "edwards/io/Scene.hpp"
 #include "edwards/io/Summary.hpp"
 #include "edwards/protocol/PrepareProtocol.hpp"
+#include "edwards/protocol/AnnealProtocol.hpp"
+#include "edwards/protocol/ShearProtocol.hpp"
 
 namespace edwards {
 
@@ -56,12 +58,16 @@ nlohmann::json run_scene(const std::filesystem::path& scene_file, const RunOptio
     Scene scene = Scene::from_file(scene_file);
     for (const auto& o : opt.overrides) scene.set_override(o);
     if (opt.seed) scene.set_override(fmt::format("seed={}", *opt.seed));
-    const std::string protocol = scene.get_string("protocol", std::nullopt, {"prepare"});
+    const std::string protocol = scene.get_string("protocol", std::nullopt, {"prepare", "shear", "anneal"});
     scene.get_string("description", "");
 
     // Every key is read and checked before anything is computed or written.
     PrepareScene prepare;
+    ShearScene shear;
+    AnnealScene anneal;
     if (protocol == "prepare") prepare = read_prepare_scene(scene);
+    if (protocol == "shear") shear = read_shear_scene(scene);
+    if (protocol == "anneal") anneal = read_anneal_scene(scene);
     scene.finish();
 
     if (opt.out_dir.empty()) throw InputError("--out DIR is required");
@@ -77,6 +83,8 @@ nlohmann::json run_scene(const std::filesystem::path& scene_file, const RunOptio
     H5Output h5(opt.out_dir / "run.h5");
     nlohmann::json results;
     if (protocol == "prepare") results = run_prepare_protocol(prepare, opt.out_dir, h5, opt.quiet);
+    if (protocol == "shear") results = run_shear_protocol(shear, opt.out_dir, h5, opt.quiet);
+    if (protocol == "anneal") results = run_anneal_protocol(anneal, opt.out_dir, h5, opt.quiet);
 
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     h5.write_attribute("/", "protocol", protocol);

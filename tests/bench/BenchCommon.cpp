@@ -55,11 +55,12 @@ Configuration to_si(const Particles& p, const PeriodicBox& box, const Units& u) 
 }
 
 std::optional<nlohmann::json> run_lammps(const std::filesystem::path& data, const std::string& model, double dt_s,
-                                         double skin_m, long steps, const std::string& cpu) {
+                                         double skin_m, long steps, const std::string& cpu,
+                                         const std::string& shear_erate) {
     const std::string script = std::string(EDWARDS_SOURCE_DIR) + "/tests/bench/lammps/run_lammps.sh";
     const std::string cmd = (cpu.empty() ? std::string() : "taskset -c " + cpu + " ") + "bash " + script + " " +
                             data.string() + " " + model + " " + fmt_double(dt_s) + " " + fmt_double(skin_m) + " " +
-                            std::to_string(steps);
+                            std::to_string(steps) + (shear_erate.empty() ? "" : " " + shear_erate);
     std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), pclose);
     if (!pipe) return std::nullopt;
     std::string out;

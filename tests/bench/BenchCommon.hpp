@@ -24,7 +24,8 @@ Configuration to_si(const Particles& p, const PeriodicBox& box, const Units& u);
 
 /// Run tests/bench/lammps/run_lammps.sh; nullopt (with a note on stderr) if lmp is missing or fails.
 std::optional<nlohmann::json> run_lammps(const std::filesystem::path& data, const std::string& model, double dt_s,
-                                         double skin_m, long steps, const std::string& cpu);
+                                         double skin_m, long steps, const std::string& cpu,
+                                         const std::string& shear_erate = "");
 
 inline double seconds_since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

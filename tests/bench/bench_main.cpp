@@ -3,12 +3,16 @@
 
 namespace edwards::bench {
 void add_force_benchmark(CLI::App& app);
+void add_shear_benchmark(CLI::App& app);
+void add_sampler_benchmark(CLI::App& app);
 }
 
 int main(int argc, char** argv) {
     CLI::App app{"edwards benchmarks (figures on stdout; ratios against LAMMPS when lmp is installed)"};
     app.require_subcommand(1);
     edwards::bench::add_force_benchmark(app);
+    edwards::bench::add_shear_benchmark(app);
+    edwards::bench::add_sampler_benchmark(app);
     CLI11_PARSE(app, argc, argv);
     return 0;
 }

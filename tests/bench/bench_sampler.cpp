@@ -1,12 +1,12 @@
-// Benchmark: cost of one flat-sampler step (force + H F pass + BAOAB) relative to a plain frictionless Verlet step.
+// Benchmark: cost of one flat-sampler step (force + H F pass + BAOAB) relative to a plain frictionless Verlet
+// step.
+#include <fmt/format.h>
 #include <sched.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-
-#include <CLI/CLI.hpp>
-#include <fmt/format.h>
 
 #include "BenchCommon.hpp"
 #include "edwards/contact/ForceField.hpp"
@@ -108,11 +108,13 @@ void run(const std::vector<long>& sizes, double atom_steps, int cpu) {
     // T_aux of point B of the seed's path in the "seed" energy unit (1 unit = E of the packing / 8.4e-4,
     // about 0.36 G d^3 at 10 MPa, N = 200): 3e-10 unit ~ 1e-10 G d^3.
     const double T_aux = 1e-10;
-    fmt::print("flat sampler step vs plain frictionless Verlet step, N spheres jammed at 10 MPa, skin 0.1 d_L, "
-               "T_aux = {:g} G d^3, one thread{}\n",
-               T_aux, cpu >= 0 ? fmt::format(" on cpu {}", cpu) : "");
-    fmt::print("{:>6} {:>10} {:>11} {:>7} {:>14} {:>13} {:>11} {:>10} {:>10} {:>9} {:>10}\n", "N", "plain us", "sampler us",
-               "ratio", "sampler a-s/s", "compens. us", "force pass", "H F pass", "builds", "dt [t0]", "40e6 steps");
+    fmt::print(
+        "flat sampler step vs plain frictionless Verlet step, N spheres jammed at 10 MPa, skin 0.1 d_L, "
+        "T_aux = {:g} G d^3, one thread{}\n",
+        T_aux, cpu >= 0 ? fmt::format(" on cpu {}", cpu) : "");
+    fmt::print("{:>6} {:>10} {:>11} {:>7} {:>14} {:>13} {:>11} {:>10} {:>10} {:>9} {:>10}\n", "N", "plain us",
+               "sampler us", "ratio", "sampler a-s/s", "compens. us", "force pass", "H F pass", "builds",
+               "dt [t0]", "40e6 steps");
     for (long n : sizes) {
         Particles p;
         PeriodicBox box(1.0);
@@ -120,22 +122,28 @@ void run(const std::vector<long>& sizes, double atom_steps, int cpu) {
         const long steps = std::max(200L, static_cast<long>(atom_steps / n));
         const SamplerTiming t = time_size(p, box, steps, T_aux);
         const double projected_h = 40e6 * t.sampler_us * 1e-6 / 3600.0;
-        fmt::print("{:>6} {:>10.2f} {:>11.2f} {:>6.2f}x {:>14.4g} {:>13.2f} {:>11.2f} {:>10.2f} {:>4}/{:<5} {:>9.4f} {:>9.2f} h\n",
-                   n, t.plain_us, t.sampler_us, t.sampler_us / t.plain_us, double(n) / (t.sampler_us * 1e-6),
-                   t.compensated_us, t.force_pass_us, t.hf_pass_us, t.plain_builds, t.sampler_builds,
-                   t.sampler_dt, projected_h);
+        fmt::print(
+            "{:>6} {:>10.2f} {:>11.2f} {:>6.2f}x {:>14.4g} {:>13.2f} {:>11.2f} {:>10.2f} {:>4}/{:<5} "
+            "{:>9.4f} {:>9.2f} h\n",
+            n, t.plain_us, t.sampler_us, t.sampler_us / t.plain_us, double(n) / (t.sampler_us * 1e-6),
+            t.compensated_us, t.force_pass_us, t.hf_pass_us, t.plain_builds, t.sampler_builds, t.sampler_dt,
+            projected_h);
         std::fflush(stdout);
     }
-    fmt::print("ratio = sampler / plain (goal <= 2x); compens. = sampler with compensated per-particle sums (optional); force pass and "
-               "H F pass timed alone; builds = list rebuilds plain/sampler during the timing; 40e6 steps = projected "
-               "wall time of the seed's equilibration (anneal_seed.toml at steps_scale 1 runs 5 such legs, three of "
-               "them in parallel branches)\n");
+    fmt::print(
+        "ratio = sampler / plain (goal <= 2x); compens. = sampler with compensated per-particle sums "
+        "(optional); force pass and "
+        "H F pass timed alone; builds = list rebuilds plain/sampler during the timing; 40e6 steps = "
+        "projected "
+        "wall time of the seed's equilibration (anneal_seed.toml at steps_scale 1 runs 5 such legs, three of "
+        "them in parallel branches)\n");
 }
 
 }  // namespace
 
 void add_sampler_benchmark(CLI::App& app) {
-    auto* cmd = app.add_subcommand("sampler", "Cost of a flat-sampler step vs a plain frictionless step (issue 4)");
+    auto* cmd =
+        app.add_subcommand("sampler", "Cost of a flat-sampler step vs a plain frictionless step (issue 4)");
     static std::vector<long> sizes{200, 1000};
     static double atom_steps = 4e7;
     static int cpu = 0;

@@ -130,9 +130,13 @@ ForceTotals ForceField<Model, Box>::compute_impl(Particles& p, const Box& box, d
                 const double m_eff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
                 const Vec3 vrel = p.v[i] - p.v[j] + box.streaming_difference(dr);
                 const double vn = vrel.dot(nrm);
+                // sqrt(m* k_n): one square root serves the normal and (k_t / k_n is a material
+                // constant) the tangential damping.
+                [[maybe_unused]] double root_mkn = 0;
                 if constexpr (Model::damped) {
+                    root_mkn = std::sqrt(m_eff * hz.stiffness);
                     // Contacts never pull; written so that a NaN propagates (std::max would hide it).
-                    const double total = fn + m_model.damping.normal(m_eff, hz.stiffness, vn);
+                    const double total = fn - m_model.damping.gamma_n * root_mkn * vn;
                     fn = total < 0.0 ? 0.0 : total;
                 }
                 F = fn * nrm;
@@ -142,12 +146,13 @@ ForceTotals ForceField<Model, Box>::compute_impl(Particles& p, const Box& box, d
                     Vec3& xi = m_xi[q];
                     MindlinTangential::rotate_history(xi, nrm);
                     // The contact frame also turns with the mean spin about the normal (twist).
-                    const double twist = 0.5 * (p.omega[i] + p.omega[j]).dot(nrm) * dt_history;
-                    if (twist != 0.0) xi = Eigen::AngleAxisd(twist, nrm) * xi;
+                    MindlinTangential::twist_history(xi, nrm, 0.5 * (p.omega[i] + p.omega[j]).dot(nrm) * dt_history);
                     xi += vt * dt_history;
-                    const double kt = m_model.tangential.stiffness(delta, R_eff);
+                    const double kt = m_model.tangential.stiffness_ratio(m_model.normal) * hz.stiffness;
                     Vec3 fd = Vec3::Zero();
-                    if constexpr (Model::damped) fd = -m_model.damping.tangential_coefficient(m_eff, kt) * vt;
+                    if constexpr (Model::damped)
+                        fd = -(m_model.damping.gamma_t * root_mkn *
+                               m_model.tangential.root_stiffness_ratio(m_model.normal)) * vt;
                     const Vec3 ft = m_model.tangential.force(xi, kt, fn, fd);
                     e_t += 0.5 * kt * xi.squaredNorm();
                     F += ft;

@@ -29,14 +29,41 @@ struct MindlinTangential {
     double stiffness(double delta, double R_eff) const {
         return 8.0 * G_star * std::sqrt(R_eff * delta);
     }
+    /// k_t / k_n = 8 G* / (2 E*) = 4 G* / E*: the same sqrt(R* delta) in both, so the
+    /// force loop gets k_t from the Hertz stiffness without another square root.
+    template <class Normal>
+    double stiffness_ratio(const Normal& normal) const { return 4.0 * G_star / normal.E_star; }
+    template <class Normal>
+    double root_stiffness_ratio(const Normal& normal) const { return std::sqrt(stiffness_ratio(normal)); }
+
+    /// Rotate xi (in the tangent plane) about n by the small angle theta (the twist of the
+    /// contact); Rodrigues with series for cos and sin below 1e-3 (exact to round-off there).
+    static void twist_history(Vec3& xi, const Vec3& n, double theta) {
+        if (theta == 0.0) return;
+        double c, s;
+        if (std::abs(theta) < 1e-3) {
+            const double t2 = theta * theta;
+            c = 1.0 - 0.5 * t2 * (1.0 - t2 / 12.0);
+            s = theta * (1.0 - t2 / 6.0 * (1.0 - t2 / 20.0));
+        } else {
+            c = std::cos(theta);
+            s = std::sin(theta);
+        }
+        xi = c * xi + s * n.cross(xi) + (1.0 - c) * n.dot(xi) * n;
+    }
 
     /// Rotate xi into the plane normal to n, keeping its length.
     static void rotate_history(Vec3& xi, const Vec3& n) {
         const double len2 = xi.squaredNorm();
         if (len2 == 0.0) return;
-        xi -= xi.dot(n) * n;
-        const double new2 = xi.squaredNorm();
-        if (new2 > 0.0) xi *= std::sqrt(len2 / new2);
+        const double d = xi.dot(n);
+        xi -= d * n;
+        const double new2 = len2 - d * d;
+        // Rescale by sqrt(len2 / new2) = sqrt(1 + d^2 / new2); between steps d^2 / new2 is
+        // tiny, where 1 + x/2 - x^2/8 is exact to round-off and saves a square root.
+        if (new2 <= 0.0) return;
+        const double x = d * d / new2;
+        xi *= x < 1e-5 ? 1.0 + 0.5 * x - 0.125 * x * x : std::sqrt(1.0 + x);
     }
 
     /// Tangential force on i from the spring xi and a damping force fd (on i),

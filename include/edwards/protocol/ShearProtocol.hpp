@@ -1,0 +1,32 @@
+// The shear protocol as a scene: models x shear rates x replicas, T_eff estimators, sweep report.
+#pragma once
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "edwards/protocol/Shear.hpp"
+
+namespace edwards {
+
+class Scene;
+class H5Output;
+
+struct ShearScene {
+    ShearConfig base;                    ///< shear_rate, frictional and seed set per job
+    std::size_t n = 1000;                ///< spheres
+    std::vector<std::string> models;     ///< "frictionless", "frictional"
+    std::vector<double> inertial_numbers;   ///< I = gamma_dot d sqrt(rho / P)
+    double quasi_static_max_I = 1e-2;    ///< warn above this inertial number
+    std::vector<double> tracer_force_over_Pd2;  ///< per tracer set, F / (P d_L^2)
+    int replicas = 1;                    ///< independent packings, pooled tracers
+    int threads = 0;
+    int energy_bins = 50;
+};
+
+ShearScene read_shear_scene(Scene& scene);
+nlohmann::json run_shear_protocol(const ShearScene& cfg, const std::filesystem::path& out_dir, H5Output& h5,
+                                  bool quiet);
+
+}  // namespace edwards

@@ -1,0 +1,338 @@
+// Shear protocol: prepare, shear each (model, rate, replica), estimate D, chi, T_eff; sweep report.
+#include "edwards/protocol/ShearProtocol.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "edwards/analysis/Blocking.hpp"
+#include "edwards/analysis/Response.hpp"
+#include "edwards/core/Progress.hpp"
+#include "edwards/io/H5Output.hpp"
+#include "edwards/io/Scene.hpp"
+#include "edwards/io/Summary.hpp"
+#include "edwards/protocol/Prepare.hpp"
+#include "edwards/protocol/Run.hpp"
+
+namespace edwards {
+
+ShearScene read_shear_scene(Scene& s) {
+    ShearScene c;
+    ShearConfig& b = c.base;
+    b.material = read_material(s);
+    b.seed = static_cast<std::uint64_t>(s.get_int("seed", 1, IntRange::non_negative()));
+    c.n = static_cast<std::size_t>(s.get_int("shear.n", 1000, IntRange::between(8, 10'000'000)));
+    b.pressure_Pa = 1e6 * s.get_double("shear.pressure_MPa", 10.0, Range::left_open(0, 1e4));
+    if (s.get_bool("shear.frictionless", true)) c.models.push_back("frictionless");
+    if (s.get_bool("shear.frictional", false)) c.models.push_back("frictional");
+    if (c.models.empty())
+        throw InputError(fmt::format("scene file '{}': keys 'shear.frictionless' and 'shear.frictional' are both "
+                                     "false; at least one model is needed", s.source()));
+    b.mu = s.get_double("shear.mu", 0.3, Range::non_negative());
+    b.restitution = s.get_double("shear.restitution", 0.5, Range::left_open(0, 1));
+    c.inertial_numbers = s.get_double_list("shear.inertial_numbers", std::vector<double>{1e-3}, Range::left_open(0, 1));
+    c.quasi_static_max_I = s.get_double("shear.quasi_static_max_I", 1e-2, Range::left_open(0, 1));
+    b.dt_fraction = s.get_double("shear.dt_fraction", 0.04, Range::left_open(0, 0.2));
+    b.skin = s.get_double("shear.skin", 0.1, Range::left_open(0, 1));
+    b.preshear_strain = s.get_double("shear.preshear_strain", 0.5, Range::non_negative());
+    b.barostat_time = s.get_double("shear.barostat_contact_times", 200.0, Range::left_open(0, 1e6));
+    b.equilibration_strain = s.get_double("shear.equilibration_strain", 0.5, Range::non_negative());
+    b.measure_strain = s.get_double("shear.measure_strain", 5.0, Range::left_open(0, 1e6));
+    b.samples = static_cast<int>(s.get_int("shear.samples", 2000, IntRange::between(64, 10'000'000)));
+    c.replicas = static_cast<int>(s.get_int("shear.replicas", 1, IntRange::between(1, 1000)));
+    c.threads = static_cast<int>(s.get_int("shear.threads", 0, IntRange::between(0, 1024)));
+    c.energy_bins = static_cast<int>(s.get_int("shear.energy_bins", 50, IntRange::between(2, 100000)));
+    for (const std::string& name : s.table_keys("shear.tracers")) {
+        const std::string k = "shear.tracers." + name;
+        TracerSet t;
+        t.name = name;
+        const std::string sp = s.get_string(k + ".species", "any", {"any", "large", "small"});
+        t.species = sp == "large" ? 0 : (sp == "small" ? 1 : -1);
+        t.fraction = s.get_double(k + ".fraction", 0.5, Range::left_open(0, 1));
+        if (s.has(k + ".ids")) t.ids = s.get_int_list(k + ".ids", std::nullopt, IntRange::non_negative());
+        c.tracer_force_over_Pd2.push_back(s.get_double(k + ".force_over_Pd2", 0.05, Range::any()));
+        b.tracers.push_back(t);
+    }
+    if (b.tracers.empty())
+        throw InputError(fmt::format("scene file '{}': the shear protocol needs at least one tracer set "
+                                     "[shear.tracers.<name>] (species, fraction, force_over_Pd2)", s.source()));
+    return c;
+}
+
+namespace {
+
+struct Job {
+    std::string model;
+    double I = 0;
+    int replica = 0;
+    ShearRecord rec;
+};
+
+ResponseUnits reduced_units() {
+    ResponseUnits u;
+    u.length = "d_L";
+    u.time = "t0";
+    u.force = "G d_L^2";
+    u.diffusion = "d_L^2/t0";
+    u.velocity = "d_L/t0";
+    u.mobility = "t0/(rho d_L^3)";
+    u.energy = "G d_L^3";
+    return u;
+}
+
+/// Pool the z trajectories of the selected particles over the replicas of one (model, rate).
+/// The tracers of one box are not independent of each other, so the bootstrap unit is the
+/// replica (ts.unit), cut into `time_blocks` stretches of time (response_options()).
+TrajectorySet pool(const std::vector<const Job*>& jobs, const std::function<bool(const ShearRecord&, std::size_t)>& pick) {
+    TrajectorySet ts;
+    ts.dt = jobs.front()->rec.dt_sample;
+    std::size_t unit = 0;
+    for (const Job* j : jobs) {
+        bool any = false;
+        for (std::size_t id = 0; id < j->rec.z.size(); ++id)
+            if (pick(j->rec, id)) {
+                ts.z.push_back(j->rec.z[id]);
+                ts.unit.push_back(unit);
+                any = true;
+            }
+        unit += any;
+    }
+    return ts;
+}
+
+/// Bootstrap units: each replica's run cut into 10 stretches of time.
+ResponseOptions response_options() {
+    ResponseOptions o;
+    o.time_blocks = 10;
+    return o;
+}
+
+nlohmann::json flat_estimate(const ResponseEstimate& r) {
+    return {{"D", r.D.value}, {"D_err", r.D.error}, {"chi", r.chi.value}, {"chi_err", r.chi.error},
+            {"T_eff", r.T_eff.value}, {"T_eff_err", r.T_eff.error}, {"T_eff_parametric", r.T_eff_parametric.value},
+            {"T_eff_parametric_err", r.T_eff_parametric.error}, {"n_tracers", r.n_tracers}};
+}
+
+}  // namespace
+
+nlohmann::json run_shear_protocol(const ShearScene& cfg, const std::filesystem::path& out_dir, H5Output& h5,
+                                  bool quiet) {
+    (void)out_dir;
+    const Units u(cfg.base.material);
+    const double P = cfg.base.pressure_Pa / u.stress;
+    std::vector<Job> jobs;
+    for (const auto& m : cfg.models)
+        for (double I : cfg.inertial_numbers)
+            for (int r = 0; r < cfg.replicas; ++r) jobs.push_back({m, I, r, {}});
+    for (double I : cfg.inertial_numbers)
+        if (I > cfg.quasi_static_max_I)
+            std::fprintf(stderr, "edwards run: warning: inertial number %g is above the quasi-static range the "
+                         "scene declares (shear.quasi_static_max_I = %g)\n", I, cfg.quasi_static_max_I);
+
+    // Packings: one per (model, replica), shared by the rates (prepared once, on the worker threads).
+    std::map<std::pair<std::string, int>, PreparedPacking> packings;
+    std::mutex pk_mutex;
+    auto packing = [&](const std::string& model, int replica) {
+        {
+            std::lock_guard<std::mutex> lk(pk_mutex);
+            auto it = packings.find({model, replica});
+            if (it != packings.end()) return it->second;
+        }
+        PrepareConfig pc;
+        pc.material = cfg.base.material;
+        pc.n = cfg.n;
+        pc.pressures_Pa = {cfg.base.pressure_Pa};
+        pc.frictional = model == "frictional";
+        pc.mu = cfg.base.mu;
+        pc.restitution = cfg.base.restitution;
+        pc.skin = cfg.base.skin;
+        pc.seed = cfg.base.seed + static_cast<std::uint64_t>(replica);
+        PreparedPacking pk = run_prepare(pc)[0];
+        std::lock_guard<std::mutex> lk(pk_mutex);
+        return packings.emplace(std::make_pair(model, replica), pk).first->second;
+    };
+
+    const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+    const unsigned nthreads = std::min<unsigned>(cfg.threads > 0 ? cfg.threads : hw, jobs.size());
+    std::atomic<std::size_t> next{0}, done{0};
+    std::vector<std::exception_ptr> errors(jobs.size());
+    Progress progress("shear", static_cast<long>(jobs.size()), !quiet);
+    auto worker = [&] {
+        for (std::size_t k; (k = next++) < jobs.size();) {
+            try {
+                Job& j = jobs[k];
+                const PreparedPacking pk = packing(j.model, j.replica);
+                ShearConfig sc = cfg.base;
+                sc.frictional = j.model == "frictional";
+                sc.shear_rate = j.I * std::sqrt(P);  // I = gamma_dot d sqrt(rho/P), d = rho = 1
+                sc.seed = cfg.base.seed + static_cast<std::uint64_t>(j.replica);
+                for (std::size_t t = 0; t < sc.tracers.size(); ++t)
+                    sc.tracers[t].force = cfg.tracer_force_over_Pd2[t] * P;
+                j.rec = run_shear(sc, pk.particles, pk.box);
+            } catch (...) {
+                errors[k] = std::current_exception();
+            }
+            ++done;
+        }
+    };
+    std::vector<std::thread> pool_threads;
+    for (unsigned t = 0; t < nthreads; ++t) pool_threads.emplace_back(worker);
+    while (done < jobs.size() && progress.enabled()) {
+        progress.update(static_cast<long>(done.load()), "shear runs");
+        std::this_thread::sleep_for(std::chrono::milliseconds(250));
+    }
+    for (auto& t : pool_threads) t.join();
+    progress.finish();
+    for (auto& e : errors)
+        if (e) std::rethrow_exception(e);
+
+    const ResponseUnits ru = reduced_units();
+    nlohmann::json runs = nlohmann::json::array();
+    std::string table = fmt::format("{:<13} {:>9} {:>11} {:>22} {:>22} {:>22} {:>11} {:>11} {:>8}\n", "model", "I",
+                                    "rate [1/t0]", "T_eff [G d^3]", "T_eff param. [G d^3]", "<E> [G d^3]", "T_k large",
+                                    "P [MPa]", "phi");
+    for (const auto& model : cfg.models)
+        for (double I : cfg.inertial_numbers) {
+            std::vector<const Job*> js;
+            for (const Job& j : jobs)
+                if (j.model == model && j.I == I) js.push_back(&j);
+            const ShearRecord& r0 = js.front()->rec;
+            // Overall estimate: tracers of every set sharing the first set's force.
+            const double F0 = cfg.tracer_force_over_Pd2.front() * P;
+            auto forced_like_first = [&](const ShearRecord& r, std::size_t id) {
+                return r.tracer_set[id] >= 0 && cfg.tracer_force_over_Pd2[r.tracer_set[id]] * P == F0;
+            };
+            const ResponseEstimate all = estimate_response(pool(js, forced_like_first), F0, response_options());
+            nlohmann::json sets = nlohmann::json::object();
+            std::vector<ResponseEstimate> by_set;
+            for (std::size_t t = 0; t < cfg.base.tracers.size(); ++t) {
+                const double F = cfg.tracer_force_over_Pd2[t] * P;
+                by_set.push_back(estimate_response(
+                    pool(js, [&](const ShearRecord& r, std::size_t id) { return r.tracer_set[id] == int(t); }), F,
+                    response_options()));
+                sets[cfg.base.tracers[t].name] = to_json(by_set.back(), ru);
+            }
+            nlohmann::json species = nlohmann::json::object();
+            const char* names[] = {"large", "small"};
+            for (int sp = 0; sp < 2; ++sp) {
+                auto pick = [&](const ShearRecord& r, std::size_t id) {
+                    return forced_like_first(r, id) && r.species[id] == sp;
+                };
+                std::size_t count = 0;
+                for (const Job* j : js)
+                    for (std::size_t id = 0; id < j->rec.z.size(); ++id) count += pick(j->rec, id);
+                nlohmann::json e = nlohmann::json::object();
+                if (count >= 2) e = flat_estimate(estimate_response(pool(js, pick), F0, response_options()));
+                std::vector<double> tk;
+                for (const Job* j : js)
+                    if (sp < static_cast<int>(j->rec.T_k.size())) tk.insert(tk.end(), j->rec.T_k[sp].begin(), j->rec.T_k[sp].end());
+                if (!tk.empty()) {
+                    const BlockingResult b = blocking_analysis(tk);
+                    e["T_k"] = b.mean;
+                    e["T_k_err"] = b.standard_error;
+                }
+                species[names[sp]] = e;
+            }
+            // Energy, pressure, stress: blocking over time within each replica, pooled.
+            std::vector<double> E, Pt, tau, Z, strain_total;
+            for (const Job* j : js) {
+                E.insert(E.end(), j->rec.energy.begin(), j->rec.energy.end());
+                Pt.insert(Pt.end(), j->rec.pressure.begin(), j->rec.pressure.end());
+                tau.insert(tau.end(), j->rec.shear_stress.begin(), j->rec.shear_stress.end());
+                Z.insert(Z.end(), j->rec.Z.begin(), j->rec.Z.end());
+            }
+            const BlockingResult bE = blocking_analysis(E), bP = blocking_analysis(Pt), bt = blocking_analysis(tau),
+                                 bZ = blocking_analysis(Z);
+            double Estd = std::sqrt(bE.variance);
+            const auto [Emin, Emax] = std::minmax_element(E.begin(), E.end());
+            std::vector<double> hist(cfg.energy_bins, 0.0), edges(cfg.energy_bins + 1);
+            const double w = (*Emax - *Emin) / cfg.energy_bins;
+            for (int b = 0; b <= cfg.energy_bins; ++b) edges[b] = *Emin + b * w;
+            for (double e : E) hist[std::min(cfg.energy_bins - 1, static_cast<int>((e - *Emin) / std::max(w, 1e-300)))] += 1.0;
+            for (double& h : hist) h /= (E.size() * std::max(w, 1e-300));  // probability density
+            const std::string g = fmt::format("shear/{}_I{:g}", model, I);
+            h5.write_series(g, "energy_histogram_density", hist, "1/(G d_L^3)");
+            h5.write_series(g, "energy_histogram_edges", edges, "G d_L^3");
+            h5.write_series(g, "time", r0.t, "t0");
+            h5.write_series(g, "energy", r0.energy, "G d_L^3");
+            h5.write_series(g, "pressure", r0.pressure, "G");
+            h5.write_series(g, "shear_stress", r0.shear_stress, "G");
+            h5.write_series(g, "Z", r0.Z, "1");
+            h5.write_series(g, "lag_time", all.curves.t, "t0");
+            h5.write_series(g, "mean_dz", all.curves.mean, "d_L");
+            h5.write_series(g, "mean_dz_err", all.curves.mean_err, "d_L");
+            nlohmann::json run = flat_estimate(all);
+            run["model"] = model;
+            run["inertial_number"] = I;
+            run["shear_rate"] = value_with_unit(I * std::sqrt(P), "1/t0");
+            run["shear_rate_SI"] = value_with_unit(I * std::sqrt(P) / u.time(), "1/s");
+            run["T_k"] = species["large"].value("T_k", NAN);
+            run["T_k_err"] = species["large"].value("T_k_err", NAN);
+            run["E_mean"] = bE.mean;
+            run["E_mean_err"] = bE.standard_error;
+            run["E_std"] = Estd;
+            run["pressure"] = bP.mean * u.stress;
+            run["pressure_err"] = bP.standard_error * u.stress;
+            run["shear_stress"] = bt.mean * u.stress;
+            run["shear_stress_err"] = bt.standard_error * u.stress;
+            run["Z"] = bZ.mean;
+            run["Z_err"] = bZ.standard_error;
+            run["phi"] = r0.phi;
+            run["phi_before_preshear"] = r0.preshear_phi_start;
+            run["strain"] = r0.strain.empty() ? 0.0 : r0.strain.back();
+            run["replicas"] = js.size();
+            run["species"] = species;
+            run["tracer_sets"] = sets;
+            run["estimate"] = to_json(all, ru);
+            run["units"] = {{"T_eff", "G d_L^3"}, {"D", "d_L^2/t0"}, {"chi", "t0/(rho d_L^3)"}, {"T_k", "G d_L^3"},
+                            {"E_mean", "G d_L^3"}, {"E_std", "G d_L^3"}, {"pressure", "Pa"}, {"shear_stress", "Pa"},
+                            {"strain", "1"}};
+            run["SI"] = {{"T_eff", value_with_error(all.T_eff.value * u.energy(), all.T_eff.error * u.energy(), "J")},
+                         {"D", value_with_error(all.D.value * u.length * u.length / u.time(),
+                                                all.D.error * u.length * u.length / u.time(), "m^2/s")},
+                         {"chi", value_with_error(all.chi.value * u.time() / u.mass(), all.chi.error * u.time() / u.mass(),
+                                                  "s/kg")},
+                         {"E_mean", value_with_error(bE.mean * u.energy(), bE.standard_error * u.energy(), "J")}};
+            double wall = 0;
+            for (const Job* j : js) wall += j->rec.wall_seconds;
+            run["wall_seconds_cpu"] = wall;
+            runs.push_back(run);
+            table += fmt::format("{:<13} {:>9.3g} {:>11.4g} {:>10.4g} +- {:<9.2g} {:>10.4g} +- {:<9.2g} {:>10.4g} +- {:<9.2g} "
+                                 "{:>11.4g} {:>11.4g} {:>8.4f}\n",
+                                 model, I, I * std::sqrt(P), all.T_eff.value, all.T_eff.error, all.T_eff_parametric.value,
+                                 all.T_eff_parametric.error, bE.mean, bE.standard_error, run["T_k"].get<double>(),
+                                 bP.mean * u.stress / 1e6, r0.phi);
+        }
+    // Rate independence of T_eff per model (chi-square consistency over the rates).
+    nlohmann::json sweep = nlohmann::json::object();
+    for (const auto& model : cfg.models) {
+        std::vector<double> v, e;
+        for (const auto& r : runs)
+            if (r["model"] == model && r["T_eff"].is_number() && r["T_eff_err"].is_number()) {
+                v.push_back(r["T_eff"]);
+                e.push_back(r["T_eff_err"]);
+            }
+        if (v.size() >= 2) {
+            const Consistency c = consistency(v, e);
+            sweep[model] = {{"T_eff_weighted_mean", c.mean}, {"T_eff_weighted_mean_err", c.error}, {"chi2", c.chi2},
+                            {"dof", c.dof}, {"p_value", c.p_value},
+                            {"rate_independent", c.p_value > 0.05},
+                            {"verdict", c.p_value > 0.05 ? "T_eff is rate-independent within errors over the rates run"
+                                                         : "T_eff depends on the shear rate beyond its errors"}};
+        }
+    }
+    std::fputs(table.c_str(), stdout);
+    nlohmann::json results = runs.front();  // the first run's keys at the top level
+    results["runs"] = runs;
+    results["rate_sweep"] = sweep;
+    results["table"] = table;
+    return results;
+}
+
+}  // namespace edwards

@@ -1,0 +1,107 @@
+// Short frictionless shear: steady state, finite T_eff with an error bar, and linear response in F.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "edwards/analysis/Response.hpp"
+#include "edwards/protocol/Prepare.hpp"
+#include "edwards/protocol/Shear.hpp"
+
+using namespace edwards;
+
+namespace {
+PreparedPacking packing(std::size_t n, std::uint64_t seed) {
+    PrepareConfig c;
+    c.n = n;
+    c.pressures_Pa = {10e6};
+    c.seed = seed;
+    return run_prepare(c)[0];
+}
+TrajectorySet tracers(const ShearRecord& r, int set) {
+    TrajectorySet ts;
+    ts.dt = r.dt_sample;
+    for (std::size_t id = 0; id < r.z.size(); ++id)
+        if (r.tracer_set[id] == set) {
+            ts.z.push_back(r.z[id]);
+            ts.unit.push_back(0);  // one box: its tracers are resampled together
+        }
+    return ts;
+}
+// Bootstrap units: the box's run cut into 10 stretches of time (its tracers are not independent).
+ResponseOptions blocks() {
+    ResponseOptions o;
+    o.time_blocks = 10;
+    return o;
+}
+}  // namespace
+
+TEST_CASE("A short frictionless shear reaches a steady state and gives a finite T_eff with an error") {
+    const PreparedPacking pk = packing(64, 3);
+    ShearConfig c;
+    const double P = 10e6 / c.material.shear_modulus;
+    c.shear_rate = 1e-2 * std::sqrt(P);  // I = 1e-2
+    c.preshear_strain = 0.2;
+    c.equilibration_strain = 0.3;
+    c.measure_strain = 4.0;
+    c.samples = 1000;
+    TracerSet t;
+    t.name = "half";
+    t.fraction = 0.5;
+    t.force = 0.05 * P;
+    c.tracers = {t};
+    const ShearRecord r = run_shear(c, pk.particles, pk.box);
+    // Steady state: the mean pressure of the two halves of the measurement agree within 15%
+    // (fluctuations of a 64-grain system are large; a drifting, unjamming state would fail).
+    const std::size_t K = r.pressure.size();
+    double p1 = 0, p2 = 0;
+    for (std::size_t k = 0; k < K / 2; ++k) p1 += r.pressure[k];
+    for (std::size_t k = K / 2; k < K; ++k) p2 += r.pressure[k];
+    p1 /= K / 2;
+    p2 /= K - K / 2;
+    CHECK(std::abs(p1 / p2 - 1) < 0.15);
+    CHECK(p2 > 0.3 * P);  // still jammed
+    // Total external force is zero: the centre of mass does not drift along z (round-off).
+    double com0 = 0, com1 = 0, M = 0;
+    for (std::size_t id = 0; id < r.z.size(); ++id) {
+        com0 += r.mass[id] * r.z[id].front();
+        com1 += r.mass[id] * r.z[id].back();
+        M += r.mass[id];
+    }
+    CHECK(std::abs(com1 - com0) / M < 1e-10);
+    const ResponseEstimate e = estimate_response(tracers(r, 0), t.force, blocks());
+    INFO("T_eff = " << e.T_eff.value << " +- " << e.T_eff.error);
+    CHECK(std::isfinite(e.T_eff.value));
+    CHECK(e.T_eff.value > 0);
+    CHECK(std::isfinite(e.T_eff.error));
+    CHECK(e.T_eff.error > 0);
+    CHECK(e.T_eff.error < e.T_eff.value);
+}
+
+TEST_CASE("Linear response: chi is independent of F for two small forces") {
+    const PreparedPacking pk = packing(64, 5);
+    ShearConfig c;
+    const double P = 10e6 / c.material.shear_modulus;
+    c.shear_rate = 1e-2 * std::sqrt(P);
+    c.preshear_strain = 0.2;
+    c.equilibration_strain = 0.3;
+    c.measure_strain = 4.0;
+    c.samples = 1000;
+    // Two disjoint tracer sets in the same run, forces differing by a factor 2.
+    TracerSet a, b;
+    a.name = "weak";
+    a.fraction = 0.5;
+    a.force = 0.04 * P;
+    b.name = "strong";
+    b.fraction = 0.6;  // of the remaining half; the rest compensates the force
+    b.force = 0.08 * P;
+    c.tracers = {a, b};
+    const ShearRecord r = run_shear(c, pk.particles, pk.box);
+    const ResponseEstimate ea = estimate_response(tracers(r, 0), a.force, blocks());
+    const ResponseEstimate eb = estimate_response(tracers(r, 1), b.force, blocks());
+    const double diff = ea.chi.value - eb.chi.value;
+    const double err = std::hypot(ea.chi.error, eb.chi.error);
+    INFO("chi weak " << ea.chi.value << " +- " << ea.chi.error << ", strong " << eb.chi.value << " +- " << eb.chi.error);
+    // Consistent within 3 sigma (a 0.3% false-alarm rate for Gaussian errors).
+    CHECK(std::abs(diff) < 3 * err);
+    CHECK(ea.chi.value > 0);
+}
