@@ -1,5 +1,8 @@
-// The anneal protocol: preparation, unit mapping, trunk and branches on threads, descent and Hessian of the end states.
+// The anneal protocol: preparation, unit mapping, trunk and branches on threads, descent and Hessian of the
+// end states.
 #include "edwards/protocol/Anneal.hpp"
+
+#include <fmt/format.h>
 
 #include <atomic>
 #include <chrono>
@@ -8,8 +11,6 @@
 #include <optional>
 #include <thread>
 
-#include <fmt/format.h>
-
 #include "edwards/core/Error.hpp"
 #include "edwards/integrate/TimeStep.hpp"
 
@@ -17,18 +18,24 @@ namespace edwards {
 
 std::string to_string(EnergyUnit unit) {
     switch (unit) {
-        case EnergyUnit::seed: return "seed";
-        case EnergyUnit::G_d3: return "G_d3";
-        case EnergyUnit::J: return "J";
+        case EnergyUnit::seed:
+            return "seed";
+        case EnergyUnit::G_d3:
+            return "G_d3";
+        case EnergyUnit::J:
+            return "J";
     }
     return "?";
 }
 
 double energy_unit_in_reduced(EnergyUnit unit, double seed_mean_energy, double E_prepared, const Units& u) {
     switch (unit) {
-        case EnergyUnit::seed: return E_prepared / seed_mean_energy;
-        case EnergyUnit::G_d3: return 1.0;
-        case EnergyUnit::J: return 1.0 / u.energy();
+        case EnergyUnit::seed:
+            return E_prepared / seed_mean_energy;
+        case EnergyUnit::G_d3:
+            return 1.0;
+        case EnergyUnit::J:
+            return 1.0 / u.energy();
     }
     return NAN;
 }
@@ -37,7 +44,8 @@ namespace {
 
 /// Independent noise streams per (replica, branch): splitmix64 of the combined key.
 std::uint64_t stream_seed(std::uint64_t seed, int replica, int branch) {
-    std::uint64_t z = seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(replica) * 0xD1B54A32D192ED03ull +
+    std::uint64_t z = seed * 0x9E3779B97F4A7C15ull +
+                      static_cast<std::uint64_t>(replica) * 0xD1B54A32D192ED03ull +
                       static_cast<std::uint64_t>(branch + 1) * 0x8CB92BA72F3D8DD7ull;
     z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
     z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
@@ -101,7 +109,8 @@ AnnealResult run_anneal(const AnnealConfig& cfg, const std::function<void(long, 
     if (cfg.prepare.pressures_Pa.size() != 1)
         throw InputError(fmt::format("run_anneal: exactly one preparation pressure is needed, got {}",
                                      cfg.prepare.pressures_Pa.size()));
-    if (cfg.replicas < 1) throw InputError(fmt::format("run_anneal: replicas must be >= 1, got {}", cfg.replicas));
+    if (cfg.replicas < 1)
+        throw InputError(fmt::format("run_anneal: replicas must be >= 1, got {}", cfg.replicas));
 
     AnnealResult res;
     auto prepared = run_prepare(cfg.prepare);
@@ -119,9 +128,11 @@ AnnealResult run_anneal(const AnnealConfig& cfg, const std::function<void(long, 
     res.friction = cfg.friction_per_contact_time / res.contact_time;
 
     const double unit = res.energy_unit;
-    const Schedule trunk({cfg.trunk_start.T_star * unit, cfg.trunk_start.T_aux * unit}, scaled(cfg.trunk, unit));
+    const Schedule trunk({cfg.trunk_start.T_star * unit, cfg.trunk_start.T_aux * unit},
+                         scaled(cfg.trunk, unit));
     std::vector<ScheduleBranch> branches;
-    for (const auto& b : cfg.branches) branches.push_back({b.name, Schedule(trunk.end(), scaled(b.segments, unit)), b.descent});
+    for (const auto& b : cfg.branches)
+        branches.push_back({b.name, Schedule(trunk.end(), scaled(b.segments, unit)), b.descent});
     res.schedule = ScheduleTree(trunk, branches);
 
     SamplerParams sp = cfg.sampler;
@@ -160,7 +171,8 @@ AnnealResult run_anneal(const AnnealConfig& cfg, const std::function<void(long, 
             long last = 0;
             s.run(trunk, rr.trunk, counter(last));
             rr.trunk_positions = wrapped_positions(s.particles(), s.box());
-            rr.trunk_wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            rr.trunk_wall_seconds =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             at_trunk_end[r].emplace(std::move(s));
         },
         poll);
@@ -180,8 +192,10 @@ AnnealResult run_anneal(const AnnealConfig& cfg, const std::function<void(long, 
             s.run(branches[b].path, br.series, counter(last));
             br.E_annealed = s.totals().energy;
             std::vector<double> tail;
-            const std::size_t first = br.series.size() - std::min(br.series.size(), static_cast<std::size_t>(std::ceil(
-                                                              cfg.tail_fraction * double(br.series.size()))));
+            const std::size_t first =
+                br.series.size() -
+                std::min(br.series.size(),
+                         static_cast<std::size_t>(std::ceil(cfg.tail_fraction * double(br.series.size()))));
             for (std::size_t q = first; q < br.series.size(); ++q) tail.push_back(br.series[q].E);
             br.E_tail = blocked_error(tail, 8);
             if (branches[b].descent) {

@@ -1,11 +1,12 @@
-// Anneal protocol: scene keys (schedule in a stated energy unit), run, run.h5 series and end states, results json.
+// Anneal protocol: scene keys (schedule in a stated energy unit), run, run.h5 series and end states, results
+// json.
 #include "edwards/protocol/AnnealProtocol.hpp"
+
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-
-#include <fmt/format.h>
 
 #include "edwards/core/Progress.hpp"
 #include "edwards/io/H5Output.hpp"
@@ -26,22 +27,25 @@ TemperaturePoint read_point(Scene& s, const std::string& table, const Temperatur
     TemperaturePoint p = prev;
     const bool abs_s = s.has(table + ".T_star"), rel_s = s.has(table + ".T_star_over_T_eff");
     if (abs_s && rel_s)
-        throw InputError(fmt::format("scene file '{}': table '{}' gives both T_star and T_star_over_T_eff; give one",
-                                     s.source(), table));
+        throw InputError(
+            fmt::format("scene file '{}': table '{}' gives both T_star and T_star_over_T_eff; give one",
+                        s.source(), table));
     if (abs_s) p.T_star = s.get_double(table + ".T_star", std::nullopt, Range::positive());
     if (rel_s) p.T_star = T_eff * s.get_double(table + ".T_star_over_T_eff", std::nullopt, Range::positive());
     const bool abs_a = s.has(table + ".T_aux"), rel_a = s.has(table + ".T_aux_over_T_star");
     if (abs_a && rel_a)
-        throw InputError(fmt::format("scene file '{}': table '{}' gives both T_aux and T_aux_over_T_star; give one",
-                                     s.source(), table));
+        throw InputError(
+            fmt::format("scene file '{}': table '{}' gives both T_aux and T_aux_over_T_star; give one",
+                        s.source(), table));
     if (abs_a) p.T_aux = s.get_double(table + ".T_aux", std::nullopt, Range::non_negative());
-    if (rel_a) p.T_aux = p.T_star * s.get_double(table + ".T_aux_over_T_star", std::nullopt, Range::non_negative());
+    if (rel_a)
+        p.T_aux = p.T_star * s.get_double(table + ".T_aux_over_T_star", std::nullopt, Range::non_negative());
     return p;
 }
 
 /// The segments of `table` (its sub-tables, in file order), starting from `start`.
-std::vector<ScheduleSegment> read_segments(Scene& s, const std::string& table, TemperaturePoint start, double T_eff,
-                                           double steps_scale) {
+std::vector<ScheduleSegment> read_segments(Scene& s, const std::string& table, TemperaturePoint start,
+                                           double T_eff, double steps_scale) {
     std::vector<ScheduleSegment> segs;
     for (const auto& name : s.table_keys(table)) {
         const std::string t = table + "." + name;
@@ -60,7 +64,8 @@ std::vector<ScheduleSegment> read_segments(Scene& s, const std::string& table, T
 }
 
 DescentMethod read_descent_method(Scene& s) {
-    const std::string m = s.get_string("anneal.descent.method", "automatic", {"automatic", "jammed", "energy"});
+    const std::string m =
+        s.get_string("anneal.descent.method", "automatic", {"automatic", "jammed", "energy"});
     if (m == "jammed") return DescentMethod::jammed;
     if (m == "energy") return DescentMethod::energy;
     return DescentMethod::automatic;
@@ -112,18 +117,22 @@ AnnealScene read_anneal_scene(Scene& s) {
     a.skin = s.get_double("anneal.skin", 0.1, Range::left_open(0, 1));
     a.hessian_zero_tol = s.get_double("anneal.hessian_zero_tol", 1e-9, Range::open(0, 1e-3));
     a.descent.method = read_descent_method(s);
-    a.descent.fire_max_iterations = s.get_int("anneal.descent.fire_iterations", 2000, IntRange::non_negative());
+    a.descent.fire_max_iterations =
+        s.get_int("anneal.descent.fire_iterations", 2000, IntRange::non_negative());
     a.descent.newton = s.get_bool("anneal.descent.newton", true);
     a.descent.floor_factor = s.get_double("anneal.descent.floor_factor", 100, Range::at_least(1));
-    a.descent.quench_force_tol = s.get_double("anneal.descent.quench_force_tol", 1e-10, Range::left_open(0, 1e-3));
+    a.descent.quench_force_tol =
+        s.get_double("anneal.descent.quench_force_tol", 1e-10, Range::left_open(0, 1e-3));
 
     // The schedule, in the scene's energy unit.
     if (!s.has("anneal.trunk"))
-        throw InputError(fmt::format("scene file '{}': table [anneal.trunk] (start point and segments) is missing",
-                                     s.source()));
+        throw InputError(fmt::format(
+            "scene file '{}': table [anneal.trunk] (start point and segments) is missing", s.source()));
     if (!s.has("anneal.trunk.T_star") && !s.has("anneal.trunk.T_star_over_T_eff"))
-        throw InputError(fmt::format("scene file '{}': [anneal.trunk] needs the start point: T_star (or "
-                                     "T_star_over_T_eff) and T_aux (or T_aux_over_T_star)", s.source()));
+        throw InputError(
+            fmt::format("scene file '{}': [anneal.trunk] needs the start point: T_star (or "
+                        "T_star_over_T_eff) and T_aux (or T_aux_over_T_star)",
+                        s.source()));
     a.trunk_start = read_point(s, "anneal.trunk", TemperaturePoint{1.0, 0.0}, c.T_eff);
     a.trunk = read_segments(s, "anneal.trunk", a.trunk_start, c.T_eff, c.steps_scale);
     const Schedule trunk(a.trunk_start, a.trunk);
@@ -138,15 +147,18 @@ AnnealScene read_anneal_scene(Scene& s) {
         a.branches.push_back(std::move(b));
     }
     if (a.branches.empty())
-        throw InputError(fmt::format("scene file '{}': [anneal.branches] has no branch (e.g. [anneal.branches.path1] "
-                                     "with a segment [anneal.branches.path1.cool])", s.source()));
+        throw InputError(
+            fmt::format("scene file '{}': [anneal.branches] has no branch (e.g. [anneal.branches.path1] "
+                        "with a segment [anneal.branches.path1.cool])",
+                        s.source()));
     const ScheduleTree tree(trunk, branches);  // validates every path
     long longest = 0;
     for (const auto& g : a.trunk) longest = std::max(longest, g.steps);
     for (const auto& b : a.branches)
         for (const auto& g : b.segments) longest = std::max(longest, g.steps);
-    a.sampler.sample_interval =
-        sample_interval > 0 ? sample_interval : std::max<long>(1, longest / static_cast<long>(samples_per_leg));
+    a.sampler.sample_interval = sample_interval > 0
+                                    ? sample_interval
+                                    : std::max<long>(1, longest / static_cast<long>(samples_per_leg));
     return c;
 }
 
@@ -156,13 +168,12 @@ nlohmann::json run_anneal_protocol(const AnnealScene& cfg, const std::filesystem
     const AnnealConfig& a = cfg.config;
     const Units u(a.prepare.material);
     Progress progress("anneal", 0, !quiet);
-    const AnnealResult res = run_anneal(a, [&](long done, long total) {
-        progress.update(done, fmt::format("of {} MD steps", total));
-    });
+    const AnnealResult res = run_anneal(
+        a, [&](long done, long total) { progress.update(done, fmt::format("of {} MD steps", total)); });
     progress.finish();
 
-    const double unit_G = res.energy_unit;          // one scene unit in G d^3
-    const double unit_J = unit_G * u.energy();      // ... in J
+    const double unit_G = res.energy_unit;      // one scene unit in G d^3
+    const double unit_J = unit_G * u.energy();  // ... in J
     const std::string uname = to_string(a.energy_unit);
     auto in_unit = [&](double reduced) { return reduced / unit_G; };
     const std::size_t n = res.packing.particles.size();
@@ -188,9 +199,10 @@ nlohmann::json run_anneal_protocol(const AnnealScene& cfg, const std::filesystem
     }
     h5.write_attribute("observables/anneal", "energy_unit", uname);
     h5.write_attribute("observables/anneal", "energy_unit_in_J", unit_J);
-    h5.write_attribute("observables/anneal", "note",
-                       "energies and temperatures in J (k_B = 1, T as an energy); divide by energy_unit_in_J for "
-                       "the scene's unit; time and dt in s; particle order = the prepared packing's");
+    h5.write_attribute(
+        "observables/anneal", "note",
+        "energies and temperatures in J (k_B = 1, T as an energy); divide by energy_unit_in_J for "
+        "the scene's unit; time and dt in s; particle order = the prepared packing's");
     auto write_series = [&](const std::string& group, const std::vector<SamplerSample>& ss) {
         std::vector<double> step, time, Ts, Ta, E, Ej, U, Tk, Tc, mv, Z, res_, dt;
         for (const auto& o : ss) {
@@ -241,10 +253,10 @@ nlohmann::json run_anneal_protocol(const AnnealScene& cfg, const std::filesystem
     // Results.
     const double E_prep = res.E_prepared;
     nlohmann::json paths = nlohmann::json::array();
-    std::string table = fmt::format("{:<10} {:>12} {:>9} {:>24} {:>10} {:>24} {:>14} {:>10} {:>9}\n", "path",
-                                    fmt::format("T* [{}]", uname), "T*/T_eff", fmt::format("final E [{}]", uname),
-                                    "E/E_prep", fmt::format("annealed E [{}]", uname), "negative eig.", "quenched",
-                                    "vs shear");
+    std::string table =
+        fmt::format("{:<10} {:>12} {:>9} {:>24} {:>10} {:>24} {:>14} {:>10} {:>9}\n", "path",
+                    fmt::format("T* [{}]", uname), "T*/T_eff", fmt::format("final E [{}]", uname), "E/E_prep",
+                    fmt::format("annealed E [{}]", uname), "negative eig.", "quenched", "vs shear");
     for (std::size_t b = 0; b < a.branches.size(); ++b) {
         std::vector<double> Ef, Ea, Etail;
         nlohmann::json reps = nlohmann::json::array();
@@ -268,30 +280,32 @@ nlohmann::json run_anneal_protocol(const AnnealScene& cfg, const std::filesystem
                      {"at_round_off_floor", br.descent.at_floor},
                      {"residual_end", br.descent.residual},
                      {"quenched", br.descent.quenched},
-                     {"E_jammed_before_quench", value_with_unit(br.descent.E_jammed_before_quench * u.energy(), "J")},
+                     {"E_jammed_before_quench",
+                      value_with_unit(br.descent.E_jammed_before_quench * u.energy(), "J")},
                      {"residual_before_quench", br.descent.residual_before_quench},
                      {"lm_iterations", br.descent.newton_iterations},
                      {"fire_iterations", br.descent.fire_iterations},
                      {"quench_iterations", br.descent.quench_iterations}};
-            reps.push_back({{"replica", rr.replica},
-                            {"noise_seed", rr.noise_seed},
-                            {"E_final", value_with_unit(in_unit(E_end), uname)},
-                            {"E_final_J", value_with_unit(E_end * u.energy(), "J")},
-                            {"E_annealed", value_with_unit(in_unit(br.E_annealed), uname)},
-                            {"E_tail", value_with_error(in_unit(br.E_tail.mean), in_unit(br.E_tail.error), uname)},
-                            {"descent", d},
-                            {"hessian",
-                             {{"negative_eigenvalues", br.hessian.negative},
-                              {"zero_modes", br.hessian.zero},
-                              {"zero_modes_expected", 3},
-                              {"zero_tolerance_relative", br.hessian.zero_tol},
-                              {"rattlers", br.hessian.rattlers},
-                              {"dof", br.hessian.dof},
-                              {"lambda_max", value_with_unit(br.hessian.lambda_max * u.stress * u.length, "N/m")},
-                              {"lowest_eigenvalues", {{"value", br.hessian.lowest}, {"unit", "G d_L"}}},
-                              {"Z_without_rattlers", br.hessian.Z_without_rattlers}}},
-                            {"residual_end", br.series.empty() ? NAN : br.series.back().residual},
-                            {"wall_seconds", br.wall_seconds}});
+            reps.push_back(
+                {{"replica", rr.replica},
+                 {"noise_seed", rr.noise_seed},
+                 {"E_final", value_with_unit(in_unit(E_end), uname)},
+                 {"E_final_J", value_with_unit(E_end * u.energy(), "J")},
+                 {"E_annealed", value_with_unit(in_unit(br.E_annealed), uname)},
+                 {"E_tail", value_with_error(in_unit(br.E_tail.mean), in_unit(br.E_tail.error), uname)},
+                 {"descent", d},
+                 {"hessian",
+                  {{"negative_eigenvalues", br.hessian.negative},
+                   {"zero_modes", br.hessian.zero},
+                   {"zero_modes_expected", 3},
+                   {"zero_tolerance_relative", br.hessian.zero_tol},
+                   {"rattlers", br.hessian.rattlers},
+                   {"dof", br.hessian.dof},
+                   {"lambda_max", value_with_unit(br.hessian.lambda_max * u.stress * u.length, "N/m")},
+                   {"lowest_eigenvalues", {{"value", br.hessian.lowest}, {"unit", "G d_L"}}},
+                   {"Z_without_rattlers", br.hessian.Z_without_rattlers}}},
+                 {"residual_end", br.series.empty() ? NAN : br.series.back().residual},
+                 {"wall_seconds", br.wall_seconds}});
         }
         const auto [ef, efe] = mean_and_error(Ef);
         const auto [ea, eae] = mean_and_error(Ea);
@@ -309,8 +323,9 @@ nlohmann::json run_anneal_protocol(const AnnealScene& cfg, const std::filesystem
                 verdict = std::abs(z) <= 2.0 ? "inside" : "outside";
             } else {
                 vs["inside_sheared_distribution"] = nullptr;
-                vs["note"] = "the width of the sheared E distribution is not given (anneal.sheared_energy_std, "
-                             "from the shear module); only the relative difference is reported";
+                vs["note"] =
+                    "the width of the sheared E distribution is not given (anneal.sheared_energy_std, "
+                    "from the shear module); only the relative difference is reported";
                 verdict = fmt::format("{:+.1f}%", 100 * (ef - m) / m);
             }
         }
@@ -324,9 +339,10 @@ nlohmann::json run_anneal_protocol(const AnnealScene& cfg, const std::filesystem
                          {"E_final_over_E_prepared", ef * unit_G / E_prep},
                          {"E_annealed", value_with_error(ea, eae, uname)},
                          {"E_tail", value_with_error(et, ete, uname)},
-                         {"error_note", "errors: standard error over replicas (independent noise streams from the "
-                                        "same packing; null for one replica); E_tail: mean over the last tail_fraction "
-                                        "of the path, before the descent"},
+                         {"error_note",
+                          "errors: standard error over replicas (independent noise streams from the "
+                          "same packing; null for one replica); E_tail: mean over the last tail_fraction "
+                          "of the path, before the descent"},
                          {"negative_eigenvalues", negatives},
                          {"quenched_replicas", quenched},
                          {"vs_shear", vs},
@@ -336,11 +352,12 @@ nlohmann::json run_anneal_protocol(const AnnealScene& cfg, const std::filesystem
             if (!neg.empty()) neg += ',';
             neg += std::to_string(x);
         }
-        table += fmt::format("{:<10} {:>12.4g} {:>9.3g} {:>13.5g} +- {:<8.2g} {:>10.5f} {:>13.5g} +- {:<8.2g} {:>14} "
-                             "{:>6}/{:<3} {:>9}\n",
-                             a.branches[b].name, in_unit(end.T_star), in_unit(end.T_star) / cfg.T_eff, ef,
-                             std::isnan(efe) ? 0.0 : efe, ef * unit_G / E_prep, ea, std::isnan(eae) ? 0.0 : eae, neg,
-                             quenched, res.replicas.size(), verdict);
+        table += fmt::format(
+            "{:<10} {:>12.4g} {:>9.3g} {:>13.5g} +- {:<8.2g} {:>10.5f} {:>13.5g} +- {:<8.2g} {:>14} "
+            "{:>6}/{:<3} {:>9}\n",
+            a.branches[b].name, in_unit(end.T_star), in_unit(end.T_star) / cfg.T_eff, ef,
+            std::isnan(efe) ? 0.0 : efe, ef * unit_G / E_prep, ea, std::isnan(eae) ? 0.0 : eae, neg, quenched,
+            res.replicas.size(), verdict);
     }
 
     double dt_min = INFINITY, dt_max = 0;
@@ -353,17 +370,21 @@ nlohmann::json run_anneal_protocol(const AnnealScene& cfg, const std::filesystem
     std::string definition;
     switch (a.energy_unit) {
         case EnergyUnit::seed:
-            definition = fmt::format("the seed's unitless numbers: 1 unit = E_prepared / seed_mean_energy = {:.6g} G d^3 / "
-                                     "{:g}; i.e. the prepared packing's Hertz energy is the seed's sheared <E>",
-                                     E_prep, a.seed_mean_energy);
+            definition = fmt::format(
+                "the seed's unitless numbers: 1 unit = E_prepared / seed_mean_energy = {:.6g} G d^3 / "
+                "{:g}; i.e. the prepared packing's Hertz energy is the seed's sheared <E>",
+                E_prep, a.seed_mean_energy);
             break;
-        case EnergyUnit::G_d3: definition = "the engine's reduced energy G d_L^3"; break;
-        case EnergyUnit::J: definition = "joule"; break;
+        case EnergyUnit::G_d3:
+            definition = "the engine's reduced energy G d_L^3";
+            break;
+        case EnergyUnit::J:
+            definition = "joule";
+            break;
     }
     const double k_ref = a.c_factor / res.c;
     nlohmann::json out = {
-        {"energy_unit",
-         {{"name", uname}, {"in_J", unit_J}, {"in_G_d3", unit_G}, {"definition", definition}}},
+        {"energy_unit", {{"name", uname}, {"in_J", unit_J}, {"in_G_d3", unit_G}, {"definition", definition}}},
         {"T_eff", value_with_unit(cfg.T_eff, uname)},
         {"steps_scale", cfg.steps_scale},
         {"prepared",
@@ -377,26 +398,31 @@ nlohmann::json run_anneal_protocol(const AnnealScene& cfg, const std::filesystem
         {"jammed_energy_constant",
          {{"c", value_with_unit(res.c / (U0.stress * U0.length), "m/N")},
           {"k_ref", value_with_unit(k_ref * U0.stress * U0.length, "N/m")},
-          {"definition", "E_jammed = c sum_a |F_a|^2, c = c_factor / k_ref, k_ref the Hertz stiffness of a large-large "
-                         "contact carrying P d_L^2"}}},
+          {"definition",
+           "E_jammed = c sum_a |F_a|^2, c = c_factor / k_ref, k_ref the Hertz stiffness of a large-large "
+           "contact carrying P d_L^2"}}},
         {"contact_time", value_with_unit(res.contact_time * U0.time(), "s")},
         {"friction", value_with_unit(res.friction / U0.time(), "1/s")},
         {"time_step", {{"min", dt_min * U0.time()}, {"max", dt_max * U0.time()}, {"unit", "s"}}},
         {"moving_fraction_definition",
-         fmt::format("fraction of particles displaced by more than {} d_L between consecutive samples (every {} "
-                     "steps)", a.sampler.moving_threshold, a.sampler.sample_interval)},
+         fmt::format(
+             "fraction of particles displaced by more than {} d_L between consecutive samples (every {} "
+             "steps)",
+             a.sampler.moving_threshold, a.sampler.sample_interval)},
         {"paths", paths},
         {"md_steps", res.total_steps},
         {"atom_steps_per_second", double(res.total_steps) * double(n) / res.wall_seconds},
         {"wall_seconds", res.wall_seconds},
         {"table", table}};
     std::fputs(table.c_str(), stdout);
-    std::fputs(fmt::format("final E after T_aux -> 0 (descent); +- standard error over {} replicas; E_prep = prepared "
-                           "packing = {:.6g} {}; negative eig. = negative eigenvalues of the Hessian per replica "
-                           "(rattlers and translations discounted)\n",
-                           res.replicas.size(), in_unit(E_prep), uname)
-                   .c_str(),
-               stdout);
+    std::fputs(
+        fmt::format(
+            "final E after T_aux -> 0 (descent); +- standard error over {} replicas; E_prep = prepared "
+            "packing = {:.6g} {}; negative eig. = negative eigenvalues of the Hessian per replica "
+            "(rattlers and translations discounted)\n",
+            res.replicas.size(), in_unit(E_prep), uname)
+            .c_str(),
+        stdout);
     return out;
 }
 

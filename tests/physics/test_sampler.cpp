@@ -1,7 +1,6 @@
 // The flat sampler: exact canonical sampling of exp(-E/T* - E_jammed/T_aux) against quadrature, BAOAB
 // configurational and kinetic temperatures, and the T_aux -> 0 limit (force-balanced end states).
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -92,9 +91,10 @@ TEST_CASE("EdwardsSampler: two spheres sample exp(-E/T* - E_jammed/T_aux) exactl
         in_contact.push_back(o.Z > 0 ? 1.0 : 0.0);
     }
     const SeriesError e = blocked_error(E), j = blocked_error(Ej), f = blocked_error(in_contact);
-    INFO("<E> = " << e.mean << " +- " << e.error << " (exact " << ex.E << "), <E_jammed> = " << j.mean << " +- "
-                  << j.error << " (exact " << ex.E_jammed << "), contact fraction " << f.mean << " +- " << f.error
-                  << " (exact " << ex.contact_fraction << "), effective samples " << e.n_effective);
+    INFO("<E> = " << e.mean << " +- " << e.error << " (exact " << ex.E << "), <E_jammed> = " << j.mean
+                  << " +- " << j.error << " (exact " << ex.E_jammed << "), contact fraction " << f.mean
+                  << " +- " << f.error << " (exact " << ex.contact_fraction << "), effective samples "
+                  << e.n_effective);
     // The tolerance is 4 standard errors, i.e. it scales as 1 / sqrt(effective samples).
     CHECK(std::abs(e.mean - ex.E) < 4 * e.error);
     CHECK(std::abs(j.mean - ex.E_jammed) < 4 * j.error);
@@ -123,13 +123,14 @@ TEST_CASE("EdwardsSampler: configurational and kinetic temperatures equal T_aux 
         tk.push_back(obs[k].T_kin);
         ej.push_back(obs[k].E_jammed);
     }
-    const SeriesError G = blocked_error(g2), Lp = blocked_error(lap), K = blocked_error(tk), J = blocked_error(ej);
+    const SeriesError G = blocked_error(g2), Lp = blocked_error(lap), K = blocked_error(tk),
+                      J = blocked_error(ej);
     const double T_conf = G.mean / Lp.mean;
     const double T_conf_err = T_conf * std::hypot(G.error / G.mean, Lp.error / Lp.mean);
-    INFO("T_conf / T_aux = " << T_conf / T_aux << " +- " << T_conf_err / T_aux << ", T_kin / T_aux = "
-                             << K.mean / T_aux << " +- " << K.error / T_aux << ", E_jammed / (3N/2 T_aux) = "
-                             << J.mean / (48 * T_aux) << ", dt = " << s.time_step() << ", residual "
-                             << obs.back().residual);
+    INFO("T_conf / T_aux = " << T_conf / T_aux << " +- " << T_conf_err / T_aux
+                             << ", T_kin / T_aux = " << K.mean / T_aux << " +- " << K.error / T_aux
+                             << ", E_jammed / (3N/2 T_aux) = " << J.mean / (48 * T_aux)
+                             << ", dt = " << s.time_step() << ", residual " << obs.back().residual);
     CHECK(std::abs(T_conf / T_aux - 1) < 4 * T_conf_err / T_aux + 0.01);
     // Full-step BAOAB velocities read T (1 - (omega dt)^2 / 4) per mode; omega_max dt = 0.4: < 4% low.
     CHECK(std::abs(K.mean / T_aux - 1) < 4 * K.error / T_aux + 0.02);
@@ -144,8 +145,9 @@ TEST_CASE("EdwardsSampler: T_aux -> 0 ends force balanced with E_jammed at its r
     EdwardsSampler<PeriodicBox> s(jammed32().particles, jammed32().box, hertz, c, 0.1, prm, 5);
     const double T_star = 1e-6;
     s.thermalize(1e-11);
-    const Schedule ramp({T_star, 1e-11}, {{"equilibrate", 5000, {T_star, 1e-11}},
-                                          {"cool", 20000, {T_star, 1e-15}, Interpolation::log, Interpolation::log}});
+    const Schedule ramp({T_star, 1e-11},
+                        {{"equilibrate", 5000, {T_star, 1e-11}},
+                         {"cool", 20000, {T_star, 1e-15}, Interpolation::log, Interpolation::log}});
     std::vector<SamplerSample> obs;
     s.run(ramp, obs);
     REQUIRE(obs.front().residual > 1e-3);  // it did leave the balanced state
@@ -153,7 +155,8 @@ TEST_CASE("EdwardsSampler: T_aux -> 0 ends force balanced with E_jammed at its r
     dp.method = DescentMethod::jammed;  // the pure E_jammed descent must get there by itself
     const DescentResult d = s.descend(dp);
     INFO("E_jammed " << d.E_jammed_start << " -> " << d.E_jammed << " (floor " << d.floor << "), residual "
-                     << d.residual_start << " -> " << d.residual << ", LM iterations " << d.newton_iterations);
+                     << d.residual_start << " -> " << d.residual << ", LM iterations "
+                     << d.newton_iterations);
     CHECK(d.at_floor);
     CHECK_FALSE(d.quenched);
     CHECK(d.E_jammed < 100 * d.floor);
@@ -189,9 +192,11 @@ TEST_CASE("EdwardsSampler: power iteration finds the stiffest mode of w H + 2c H
     const std::size_t n = s.particles().size();
     const Eigen::MatrixXd H = s.energy().dense_hessian(n);
     Eigen::VectorXd minv(3 * n);
-    for (std::size_t a = 0; a < n; ++a) minv.segment<3>(3 * a).setConstant(1 / std::sqrt(s.particles().mass[a]));
+    for (std::size_t a = 0; a < n; ++a)
+        minv.segment<3>(3 * a).setConstant(1 / std::sqrt(s.particles().mass[a]));
     const Eigen::MatrixXd B = minv.asDiagonal() * (w * H + 2 * c * H * H) * minv.asDiagonal();
-    const double exact = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(B, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
+    const double exact =
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(B, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
     CHECK(est == Approx(exact).epsilon(1e-3));
     CHECK(est <= exact * (1 + 1e-12));
 }

@@ -1,10 +1,11 @@
-// BAOAB Langevin integrator (Leimkuhler-Matthews) at temperature T with friction gamma, for any force callback.
+// BAOAB Langevin integrator (Leimkuhler-Matthews) at temperature T with friction gamma, for any force
+// callback.
 #pragma once
+#include <fmt/format.h>
+
 #include <cmath>
 #include <cstdint>
 #include <utility>
-
-#include <fmt/format.h>
 
 #include "edwards/core/Error.hpp"
 #include "edwards/core/Particles.hpp"

@@ -68,8 +68,8 @@ public:
 
 private:
     static constexpr int layers = 128;
-    static constexpr double R = 3.442619855899;          // start of the tail
-    static constexpr double V = 9.91256303526217e-3;     // area of each layer
+    static constexpr double R = 3.442619855899;       // start of the tail
+    static constexpr double V = 9.91256303526217e-3;  // area of each layer
 
     static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
     static std::uint64_t splitmix64(std::uint64_t& z) {

@@ -1,10 +1,11 @@
-// An annealing path in the (T*, T_aux) plane: waypoints with durations, linear or logarithmic in each coordinate.
+// An annealing path in the (T*, T_aux) plane: waypoints with durations, linear or logarithmic in each
+// coordinate.
 #pragma once
+#include <fmt/format.h>
+
 #include <cmath>
 #include <string>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "edwards/core/Error.hpp"
 
@@ -47,15 +48,21 @@ public:
         TemperaturePoint a = m_start;
         for (const auto& g : m_segments) {
             if (g.steps < 0)
-                throw InputError(fmt::format("Schedule: segment '{}' has steps = {}, must be >= 0", g.name, g.steps));
+                throw InputError(
+                    fmt::format("Schedule: segment '{}' has steps = {}, must be >= 0", g.name, g.steps));
             check_point(g.to, "segment '" + g.name + "'");
-            if (g.T_star_interpolation == Interpolation::log && g.steps > 0 && !(a.T_star > 0 && g.to.T_star > 0))
-                throw InputError(fmt::format("Schedule: segment '{}' interpolates T* logarithmically between {} and {}; "
-                                             "both must be > 0", g.name, a.T_star, g.to.T_star));
-            if (g.T_aux_interpolation == Interpolation::log && g.steps > 0 && !(a.T_aux > 0 && g.to.T_aux > 0))
-                throw InputError(fmt::format("Schedule: segment '{}' interpolates T_aux logarithmically between {} and "
-                                             "{}; both must be > 0 (reach T_aux = 0 with 'linear')",
-                                             g.name, a.T_aux, g.to.T_aux));
+            if (g.T_star_interpolation == Interpolation::log && g.steps > 0 &&
+                !(a.T_star > 0 && g.to.T_star > 0))
+                throw InputError(
+                    fmt::format("Schedule: segment '{}' interpolates T* logarithmically between {} and {}; "
+                                "both must be > 0",
+                                g.name, a.T_star, g.to.T_star));
+            if (g.T_aux_interpolation == Interpolation::log && g.steps > 0 &&
+                !(a.T_aux > 0 && g.to.T_aux > 0))
+                throw InputError(
+                    fmt::format("Schedule: segment '{}' interpolates T_aux logarithmically between {} and "
+                                "{}; both must be > 0 (reach T_aux = 0 with 'linear')",
+                                g.name, a.T_aux, g.to.T_aux));
             m_begin.push_back(s);
             s += g.steps;
             a = g.to;
@@ -100,7 +107,8 @@ private:
         if (!(p.T_star > 0) || !std::isfinite(p.T_star))
             throw InputError(fmt::format("Schedule: T* of {} must be in (0, inf), got {}", where, p.T_star));
         if (!(p.T_aux >= 0) || !std::isfinite(p.T_aux))
-            throw InputError(fmt::format("Schedule: T_aux of {} must be in [0, inf), got {}", where, p.T_aux));
+            throw InputError(
+                fmt::format("Schedule: T_aux of {} must be in [0, inf), got {}", where, p.T_aux));
     }
 
     TemperaturePoint m_start;

@@ -1,9 +1,9 @@
 // A branched annealing schedule: a trunk, then several branches that start from the trunk's end state.
 #pragma once
+#include <fmt/format.h>
+
 #include <string>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "edwards/integrate/Schedule.hpp"
 
@@ -29,9 +29,10 @@ struct ScheduleTree {
         for (const auto& br : branches) {
             const TemperaturePoint a = trunk.end(), s = br.path.start();
             if (a.T_star != s.T_star || a.T_aux != s.T_aux)
-                throw InputError(fmt::format("ScheduleTree: branch '{}' starts at (T* = {}, T_aux = {}), not at the "
-                                             "trunk's end (T* = {}, T_aux = {})",
-                                             br.name, s.T_star, s.T_aux, a.T_star, a.T_aux));
+                throw InputError(
+                    fmt::format("ScheduleTree: branch '{}' starts at (T* = {}, T_aux = {}), not at the "
+                                "trunk's end (T* = {}, T_aux = {})",
+                                br.name, s.T_star, s.T_aux, a.T_star, a.T_aux));
         }
     }
     /// A branch path from the trunk's end through `segments`.

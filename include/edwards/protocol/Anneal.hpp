@@ -1,4 +1,5 @@
-// The anneal protocol (library part): a prepared frictionless packing annealed along a branched (T*, T_aux) schedule.
+// The anneal protocol (library part): a prepared frictionless packing annealed along a branched (T*, T_aux)
+// schedule.
 #pragma once
 #include <cstdint>
 #include <functional>
@@ -34,21 +35,21 @@ struct AnnealBranchSpec {
 
 /// Typed configuration (reduced units unless marked).
 struct AnnealConfig {
-    PrepareConfig prepare;                 ///< one frictionless pressure (prepare.pressures_Pa[0])
+    PrepareConfig prepare;  ///< one frictionless pressure (prepare.pressures_Pa[0])
     EnergyUnit energy_unit = EnergyUnit::seed;
-    double seed_mean_energy = 8.4e-4;      ///< [seed unit] anchor of EnergyUnit::seed
-    TemperaturePoint trunk_start;          ///< [energy_unit]
-    std::vector<ScheduleSegment> trunk;    ///< [energy_unit]
+    double seed_mean_energy = 8.4e-4;    ///< [seed unit] anchor of EnergyUnit::seed
+    TemperaturePoint trunk_start;        ///< [energy_unit]
+    std::vector<ScheduleSegment> trunk;  ///< [energy_unit]
     std::vector<AnnealBranchSpec> branches;
-    double c_factor = 1.0;                 ///< c = c_factor / k_ref (jammed_energy_constant)
+    double c_factor = 1.0;                   ///< c = c_factor / k_ref (jammed_energy_constant)
     double friction_per_contact_time = 0.5;  ///< Langevin gamma t_c (t_c: Hertz contact time at the pressure)
-    SamplerParams sampler;                 ///< friction is set from friction_per_contact_time
+    SamplerParams sampler;                   ///< friction is set from friction_per_contact_time
     DescentParams descent;
     double hessian_zero_tol = 1e-9;
-    double skin = 0.1;                     ///< [d_L]
-    int replicas = 2;                      ///< independent noise streams from the same packing
-    int threads = 0;                       ///< 0: all cores
-    double tail_fraction = 0.1;            ///< last part of a branch path averaged for <E> (blocking)
+    double skin = 0.1;           ///< [d_L]
+    int replicas = 2;            ///< independent noise streams from the same packing
+    int threads = 0;             ///< 0: all cores
+    double tail_fraction = 0.1;  ///< last part of a branch path averaged for <E> (blocking)
 };
 
 /// One branch of one replica.
@@ -58,9 +59,9 @@ struct AnnealBranchResult {
     DescentResult descent;
     HessianReport hessian;
     bool descended = false;
-    double E_annealed = 0;                 ///< E before the descent [G d^3]
-    SeriesError E_tail;                    ///< <E> over the last tail_fraction of the path [G d^3]
-    std::vector<Vec3> positions;           ///< end state (wrapped) [d_L]
+    double E_annealed = 0;        ///< E before the descent [G d^3]
+    SeriesError E_tail;           ///< <E> over the last tail_fraction of the path [G d^3]
+    std::vector<Vec3> positions;  ///< end state (wrapped) [d_L]
     double wall_seconds = 0;
 };
 
@@ -68,21 +69,21 @@ struct AnnealReplicaResult {
     int replica = 0;
     std::uint64_t noise_seed = 0;
     std::vector<SamplerSample> trunk;
-    std::vector<Vec3> trunk_positions;     ///< state at the end of the trunk [d_L]
+    std::vector<Vec3> trunk_positions;  ///< state at the end of the trunk [d_L]
     std::vector<AnnealBranchResult> branches;
     double trunk_wall_seconds = 0;
 };
 
 struct AnnealResult {
     PreparedPacking packing;
-    double E_prepared = 0;                 ///< [G d^3]
-    double energy_unit = 1;                ///< one scene energy unit in G d^3
-    double c = 0;                          ///< [1/(G d)]
-    double contact_time = 0;               ///< t_c [t0]
-    double friction = 0;                   ///< gamma [1/t0]
-    ScheduleTree schedule;                 ///< in G d^3
+    double E_prepared = 0;    ///< [G d^3]
+    double energy_unit = 1;   ///< one scene energy unit in G d^3
+    double c = 0;             ///< [1/(G d)]
+    double contact_time = 0;  ///< t_c [t0]
+    double friction = 0;      ///< gamma [1/t0]
+    ScheduleTree schedule;    ///< in G d^3
     std::vector<AnnealReplicaResult> replicas;
-    long total_steps = 0;                  ///< MD steps over all replicas and branches
+    long total_steps = 0;  ///< MD steps over all replicas and branches
     double wall_seconds = 0;
 };
 

@@ -1,9 +1,8 @@
 // The anneal protocol as a scene: schedule keys in a stated energy unit, outputs, the comparison with shear.
 #pragma once
 #include <filesystem>
-#include <optional>
-
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "edwards/protocol/Anneal.hpp"
 
@@ -13,9 +12,9 @@ class Scene;
 class H5Output;
 
 struct AnnealScene {
-    AnnealConfig config;                  ///< steps already multiplied by steps_scale; T in energy_unit
-    double steps_scale = 1;               ///< 1: the seed's 40e6 iterations per leg
-    double T_eff = 2.8e-5;                ///< [energy_unit]
+    AnnealConfig config;                        ///< steps already multiplied by steps_scale; T in energy_unit
+    double steps_scale = 1;                     ///< 1: the seed's 40e6 iterations per leg
+    double T_eff = 2.8e-5;                      ///< [energy_unit]
     std::optional<double> sheared_mean_energy;  ///< <E> of a shear run at the same phi and N [energy_unit]
     std::optional<double> sheared_energy_std;   ///< its standard deviation (the distribution's width)
 };

@@ -1,14 +1,14 @@
 // The flat sampler of jammed states: Langevin MD on U = (T_aux/T*) E + E_jammed along an annealing path.
 #pragma once
+#include <fmt/format.h>
+
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <functional>
 #include <limits>
 #include <vector>
-
-#include <Eigen/Eigenvalues>
-#include <fmt/format.h>
 
 #include "edwards/analysis/ContactNetwork.hpp"
 #include "edwards/core/Error.hpp"
@@ -22,7 +22,7 @@ namespace edwards {
 
 /// Parameters of the sampler dynamics (reduced units).
 struct SamplerParams {
-    double friction = 0.1;          ///< Langevin gamma [1/t0]
+    double friction = 0.1;  ///< Langevin gamma [1/t0]
     /// dt = dt_safety * 2 / omega_max, omega_max^2 the largest eigenvalue of
     /// M^{-1/2} [w H + 2c H^2] M^{-1/2} (the Hessian of U without its F . grad grad F
     /// term, which vanishes at balance): BAOAB is stable for omega dt < 2, and
@@ -36,29 +36,30 @@ struct SamplerParams {
     /// each re-estimate; at N >~ 30 omega_max is a bulk property that hardly fluctuates, so the
     /// bias is negligible, but an exactness test on a two-body system wants a fixed step.)
     double dt_fixed = 0;
-    long dt_interval = 1000;        ///< steps between re-estimates of omega_max (and whenever w grew by 10%)
-    int power_iterations = 30;      ///< for the first estimate; later ones warm start with a third as many
-    long sample_interval = 1000;    ///< steps between samples
-    double moving_threshold = 1e-3; ///< displacement between samples that makes a particle "moving" [d_L]
+    long dt_interval = 1000;         ///< steps between re-estimates of omega_max (and whenever w grew by 10%)
+    int power_iterations = 30;       ///< for the first estimate; later ones warm start with a third as many
+    long sample_interval = 1000;     ///< steps between samples
+    double moving_threshold = 1e-3;  ///< displacement between samples that makes a particle "moving" [d_L]
     bool configurational_temperature = true;  ///< compute lap U at samples (one more contact pass)
 };
 
 /// One sample of the observables (reduced units; energies and temperatures [G d^3]).
 struct SamplerSample {
-    long step = 0;               ///< steps since the start of the path
-    double time = 0;             ///< [t0] since the start of the path
-    double T_star = 0, T_aux = 0;  ///< set-point of the last step
-    double E = 0;                ///< Hertz elastic energy
-    double E_jammed = 0;         ///< c sum |F_a|^2
-    double U = 0;                ///< (T_aux/T*) E + E_jammed
-    double T_kin = 0;            ///< sum m v^2 / 3N
-    double T_conf = 0;           ///< |grad U|^2 / lap U of this configuration (average numerator and
-                                 ///< denominator separately for the estimator)
+    long step = 0;                    ///< steps since the start of the path
+    double time = 0;                  ///< [t0] since the start of the path
+    double T_star = 0, T_aux = 0;     ///< set-point of the last step
+    double E = 0;                     ///< Hertz elastic energy
+    double E_jammed = 0;              ///< c sum |F_a|^2
+    double U = 0;                     ///< (T_aux/T*) E + E_jammed
+    double T_kin = 0;                 ///< sum m v^2 / 3N
+    double T_conf = 0;                ///< |grad U|^2 / lap U of this configuration (average numerator and
+                                      ///< denominator separately for the estimator)
     double grad2 = 0, laplacian = 0;  ///< |grad U|^2 [G^2 d^4], lap U [G d]
-    double moving_fraction = 0;  ///< fraction of particles displaced by more than moving_threshold since the previous sample
-    double Z = 0;                ///< 2 contacts / N
-    double residual = 0;         ///< max_a |F_a| / mean contact force
-    double dt = 0;               ///< time step in use [t0]
+    double moving_fraction =
+        0;  ///< fraction of particles displaced by more than moving_threshold since the previous sample
+    double Z = 0;         ///< 2 contacts / N
+    double residual = 0;  ///< max_a |F_a| / mean contact force
+    double dt = 0;        ///< time step in use [t0]
 };
 
 /// How the T_aux = 0 descent ends in a force-balanced state.
@@ -93,23 +94,23 @@ struct DescentParams {
 
 struct DescentResult {
     double E_start = 0, E_jammed_start = 0, residual_start = 0;  ///< before [G d^3, G d^3, -]
-    long fire_iterations = 0;       ///< FIRE on E_jammed
-    int newton_iterations = 0;      ///< Levenberg-Marquardt iterations (all stages)
-    bool quenched = false;          ///< the energy quench ran
+    long fire_iterations = 0;                                    ///< FIRE on E_jammed
+    int newton_iterations = 0;  ///< Levenberg-Marquardt iterations (all stages)
+    bool quenched = false;      ///< the energy quench ran
     long quench_iterations = 0;
     double E_jammed_before_quench = 0, residual_before_quench = 0;
-    double E = 0, E_jammed = 0;     ///< at the end [G d^3]
-    double residual = 0;            ///< max |F_a| / mean contact force at the end
-    double floor = 0;               ///< round-off floor of E_jammed at the end [G d^3]
-    bool at_floor = false;          ///< E_jammed <= floor_factor * floor
+    double E = 0, E_jammed = 0;  ///< at the end [G d^3]
+    double residual = 0;         ///< max |F_a| / mean contact force at the end
+    double floor = 0;            ///< round-off floor of E_jammed at the end [G d^3]
+    bool at_floor = false;       ///< E_jammed <= floor_factor * floor
 };
 
 /// Eigenvalues of the dense Hessian H of E at a state, rattlers removed.
 struct HessianReport {
-    std::size_t dof = 0;         ///< 3 (N - rattlers)
-    std::size_t rattlers = 0;    ///< fewer than 4 backbone contacts, removed iteratively
-    int negative = 0;            ///< eigenvalues < -zero_tol * lambda_max
-    int zero = 0;                ///< |lambda| <= zero_tol * lambda_max (3 expected: the translations)
+    std::size_t dof = 0;       ///< 3 (N - rattlers)
+    std::size_t rattlers = 0;  ///< fewer than 4 backbone contacts, removed iteratively
+    int negative = 0;          ///< eigenvalues < -zero_tol * lambda_max
+    int zero = 0;              ///< |lambda| <= zero_tol * lambda_max (3 expected: the translations)
     double zero_tol = 0;
     double lambda_max = 0;       ///< [G d]
     std::vector<double> lowest;  ///< up to 10 lowest eigenvalues [G d]
@@ -133,7 +134,8 @@ public:
                    std::uint64_t seed)
         : m_p(std::move(p)), m_box(box), m_energy(law, c, skin), m_prm(prm), m_thermo(prm.friction, seed) {
         if (!(prm.dt_safety > 0 && prm.dt_safety < 1))
-            throw InputError(fmt::format("EdwardsSampler: dt_safety must be in (0, 1), got {}", prm.dt_safety));
+            throw InputError(
+                fmt::format("EdwardsSampler: dt_safety must be in (0, 1), got {}", prm.dt_safety));
         if (prm.sample_interval < 1 || prm.dt_interval < 1)
             throw InputError("EdwardsSampler: sample_interval and dt_interval must be >= 1");
         if (m_p.size() < 2) throw InputError("EdwardsSampler: needs at least 2 particles");
@@ -257,7 +259,8 @@ public:
             if (b != 0) m_energy.hessian_product(hz, hhz);
             double ray = 0;
             for (std::size_t k = 0; k < n; ++k) {
-                const Vec3 y = (b != 0 ? Vec3(a * hz[k] + b * hhz[k]) : Vec3(a * hz[k])) / std::sqrt(m_p.mass[k]);
+                const Vec3 y =
+                    (b != 0 ? Vec3(a * hz[k] + b * hhz[k]) : Vec3(a * hz[k])) / std::sqrt(m_p.mass[k]);
                 ray += y.dot(m_mode[k]) * inv;
                 m_mode[k] = y;
             }
@@ -312,8 +315,10 @@ public:
         r.lambda_max = ev.cwiseAbs().maxCoeff();
         const double tol = zero_tol * r.lambda_max;
         for (Eigen::Index k = 0; k < ev.size(); ++k) {
-            if (ev[k] < -tol) ++r.negative;
-            else if (ev[k] <= tol) ++r.zero;
+            if (ev[k] < -tol)
+                ++r.negative;
+            else if (ev[k] <= tol)
+                ++r.zero;
             if (k < 10) r.lowest.push_back(ev[k]);
         }
         return r;
@@ -435,7 +440,8 @@ void EdwardsSampler<Box>::minimise_jammed(const DescentParams& prm, DescentResul
                     y[k] = std::abs(ev[k]) > tol ? ev[k] * proj[k] / (ev[k] * ev[k] + mu) : 0.0;
                 Eigen::VectorXd dx = es.eigenvectors() * y;
                 double dmax = 0;
-                for (std::size_t a = 0; a < m_p.size(); ++a) dmax = std::max(dmax, dx.segment<3>(3 * a).norm());
+                for (std::size_t a = 0; a < m_p.size(); ++a)
+                    dmax = std::max(dmax, dx.segment<3>(3 * a).norm());
                 if (dmax > prm.newton_max_step) dx *= prm.newton_max_step / dmax;
                 for (std::size_t a = 0; a < m_p.size(); ++a) m_p.x[a] = x0[a] + dx.segment<3>(3 * a);
                 try {
@@ -444,8 +450,10 @@ void EdwardsSampler<Box>::minimise_jammed(const DescentParams& prm, DescentResul
                 } catch (const PhysicsError&) {
                     improved = false;
                 }
-                if (improved) mu_rel = std::max(mu_rel * 0.1, 1e-30);
-                else mu_rel *= 10;
+                if (improved)
+                    mu_rel = std::max(mu_rel * 0.1, 1e-30);
+                else
+                    mu_rel *= 10;
             }
             ++res.newton_iterations;
             if (!improved) {

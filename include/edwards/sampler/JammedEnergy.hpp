@@ -1,13 +1,13 @@
 // E_jammed = c sum_a |F_a|^2 over the frictionless Hertz forces, its exact gradient -2c H F, and H products.
 #pragma once
+#include <fmt/format.h>
+
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <vector>
-
-#include <Eigen/Core>
-#include <fmt/format.h>
 
 #include "edwards/contact/HertzNormal.hpp"
 #include "edwards/core/Error.hpp"
@@ -42,13 +42,13 @@ inline double jammed_energy_constant(double pressure, double E_star) {
 
 /// Totals of one E_jammed evaluation (reduced units).
 struct JammedTotals {
-    double energy = 0;            ///< Hertz elastic energy E [G d^3]
-    double jammed_energy = 0;     ///< E_jammed = c sum_a |F_a|^2 [G d^3]
-    double potential = 0;         ///< U = w E + E_jammed, w the weight of compute() [G d^3]
-    std::size_t contacts = 0;     ///< pairs with delta > 0
-    double normal_force_sum = 0;  ///< sum over contacts of F_n [G d^2]
-    double max_force = 0;         ///< max_a |F_a| [G d^2]
-    double max_overlap_ratio = 0; ///< max delta / min(R_i, R_j)
+    double energy = 0;             ///< Hertz elastic energy E [G d^3]
+    double jammed_energy = 0;      ///< E_jammed = c sum_a |F_a|^2 [G d^3]
+    double potential = 0;          ///< U = w E + E_jammed, w the weight of compute() [G d^3]
+    std::size_t contacts = 0;      ///< pairs with delta > 0
+    double normal_force_sum = 0;   ///< sum over contacts of F_n [G d^2]
+    double max_force = 0;          ///< max_a |F_a| [G d^2]
+    double max_overlap_ratio = 0;  ///< max delta / min(R_i, R_j)
 
     /// Mean contact force [G d^2] (0 without contacts).
     double mean_contact_force() const { return contacts ? normal_force_sum / double(contacts) : 0.0; }
@@ -65,9 +65,9 @@ struct JammedLaplacian {
 /// k_ij = k_n n n^T - (F_n / r) (I - n n^T) (HertzNormal::stiffness_block).
 struct JammedContact {
     std::uint32_t i, j;
-    Vec3 n;          ///< (x_i - x_j - shift) / r
-    double kn;       ///< k_n = dF_n/d delta [G d]
-    double f_over_r; ///< F_n / r [G d]
+    Vec3 n;           ///< (x_i - x_j - shift) / r
+    double kn;        ///< k_n = dF_n/d delta [G d]
+    double f_over_r;  ///< F_n / r [G d]
 };
 
 /// E_jammed and its gradient for frictionless Hertz spheres in a box (PeriodicBox
@@ -297,7 +297,7 @@ JammedLaplacian JammedEnergy<Box>::laplacian(const Particles& p) const {
     const auto& img = m_list.image_index();
     const ImageTable& images = m_list.images();
     std::vector<Mat3> diag(n, Mat3::Zero());
-    std::vector<Mat3> off;             // off-diagonal blocks of the partners of i, grouped by j
+    std::vector<Mat3> off;  // off-diagonal blocks of the partners of i, grouped by j
     std::vector<std::int64_t> slot(n, -1);
     std::vector<std::uint32_t> touched;
     double trH = 0, off2 = 0, third = 0;
@@ -351,7 +351,7 @@ double JammedEnergy<Box>::round_off_floor(const Particles& p, Random& rng, int s
             for (int d = 0; d < 3; ++d) {
                 const double x = p.x[a][d];
                 const double to = (rng.bits() & 1u) ? std::numeric_limits<double>::infinity()
-                                                     : -std::numeric_limits<double>::infinity();
+                                                    : -std::numeric_limits<double>::infinity();
                 q.x[a][d] = std::nextafter(x, to);
             }
         forces(q);

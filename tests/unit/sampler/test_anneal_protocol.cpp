@@ -1,6 +1,5 @@
 // The anneal protocol: scene keys and their validation, a small run end to end (series, end states, results).
 #include <catch2/catch.hpp>
-
 #include <filesystem>
 
 #include "edwards/io/H5Output.hpp"
@@ -63,8 +62,8 @@ TEST_CASE("AnnealProtocol: scene keys map to a schedule in the stated unit, step
     CHECK(c.branches[0].name == "path1");
     CHECK(c.branches[0].descent);
     CHECK(c.branches[0].segments[0].to.T_star == Approx(2.8e-5));  // T_star_over_T_eff = 1
-    CHECK(c.branches[1].segments[0].to.T_star == 3.4e-4);           // T* kept
-    CHECK(c.branches[1].segments[0].to.T_aux == Approx(3.4e-13));   // relative to T*
+    CHECK(c.branches[1].segments[0].to.T_star == 3.4e-4);          // T* kept
+    CHECK(c.branches[1].segments[0].to.T_aux == Approx(3.4e-13));  // relative to T*
     CHECK(c.branches[1].segments[0].T_aux_interpolation == Interpolation::linear);
     CHECK_FALSE(c.branches[1].descent);
     REQUIRE(a.sheared_mean_energy);
@@ -77,7 +76,8 @@ TEST_CASE("AnnealProtocol: bad schedules are refused before anything runs") {
         s.get_string("protocol", std::nullopt);
         CHECK_THROWS_WITH(read_anneal_scene(s), Contains(what));
     };
-    refuse("[anneal.branches.path4.cool]\nsteps = 10\nT_star = 1e-3\nT_star_over_T_eff = 2.0\n", "both T_star");
+    refuse("[anneal.branches.path4.cool]\nsteps = 10\nT_star = 1e-3\nT_star_over_T_eff = 2.0\n",
+           "both T_star");
     refuse("[anneal.branches.path4.cool]\nsteps = 10\nT_aux = 0.0\n", "linear");
     Scene s = Scene::from_string("protocol = \"anneal\"\n[anneal]\nsteps_scale = 1.0\n", "empty");
     CHECK_THROWS_WITH(read_anneal_scene(s), Contains("anneal.trunk"));

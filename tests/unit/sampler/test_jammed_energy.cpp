@@ -1,8 +1,7 @@
-// E_jammed: forces as the force loop, exact gradient -2c H F against central differences, H products, Laplacians,
-// the round-off floor at a FIRE-balanced state.
-#include <catch2/catch.hpp>
-
+// E_jammed: forces as the force loop, exact gradient -2c H F against central differences, H products,
+// Laplacians, the round-off floor at a FIRE-balanced state.
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <vector>
 
@@ -100,7 +99,8 @@ int contacts_across_y(Particles& p, const Box& box) {
         for (auto q = list.start()[i]; q < list.start()[i + 1]; ++q) {
             const auto j = list.partner()[q];
             const Vec3 dr = p.x[i] - p.x[j] - list.images().shift(list.image_index()[q]);
-            if (dr.norm() < p.radius[i] + p.radius[j] && ImageTable::image(list.image_index()[q]).y() != 0) ++n;
+            if (dr.norm() < p.radius[i] + p.radius[j] && ImageTable::image(list.image_index()[q]).y() != 0)
+                ++n;
         }
     return n;
 }
@@ -257,7 +257,8 @@ TEST_CASE("JammedEnergy: reaches its round-off floor at a FIRE-balanced state") 
     je.set_compensated(true);
     const JammedTotals tc = je.forces(p);
     CHECK(std::abs(tc.jammed_energy - t.jammed_energy) < floor);
-    // The rounding of plain sums (the force loop's p.f from FIRE) against compensated ones: far below the floor.
+    // The rounding of plain sums (the force loop's p.f from FIRE) against compensated ones: far below the
+    // floor.
     double sum_err2 = 0;
     for (std::size_t a = 0; a < p.size(); ++a) sum_err2 += (je.hertz_forces()[a] - p.f[a]).squaredNorm();
     INFO("c sum |F_plain - F_compensated|^2 = " << c * sum_err2);

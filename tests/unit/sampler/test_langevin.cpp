@@ -1,7 +1,6 @@
 // BAOAB Langevin: exact configurational sampling of a harmonic oscillator at any stable step, the known
 // kinetic bias, Verlet limit, reproducibility; the ziggurat normal generator.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <vector>
 
@@ -83,8 +82,8 @@ TEST_CASE("BAOAB: configurational variance of a harmonic oscillator is exact at 
     const double k = 3.0, m = 2.0, T = 0.7, omega = std::sqrt(k / m);
     const double dt = 1.0 / omega;
     const Moments mo = harmonic(k, m, T, omega, dt, 200000, 1);
-    INFO("<x^2> k / T = " << mo.x2.mean * k / T << " +- " << mo.x2.error * k / T << ", <v^2> m / T = "
-                          << mo.v2.mean * m / T << " +- " << mo.v2.error * m / T);
+    INFO("<x^2> k / T = " << mo.x2.mean * k / T << " +- " << mo.x2.error * k / T
+                          << ", <v^2> m / T = " << mo.v2.mean * m / T << " +- " << mo.v2.error * m / T);
     CHECK(std::abs(mo.x2.mean - T / k) < 4 * mo.x2.error);
     CHECK(mo.x2.error < 0.01 * T / k);
     const double v2_expected = T / m * (1 - 0.25 * omega * dt * omega * dt);
@@ -112,7 +111,8 @@ TEST_CASE("BAOAB: gamma = 0 is velocity Verlet (energy conserved to O(dt^2)); T 
     double worst = 0;
     for (int s = 0; s < 10000; ++s) {
         verlet.step(p, 0.01, 5.0, force);  // the temperature is irrelevant without friction
-        worst = std::max(worst, std::abs(0.5 * m * p.v[0].squaredNorm() + 0.5 * k * p.x[0].squaredNorm() - 0.5));
+        worst =
+            std::max(worst, std::abs(0.5 * m * p.v[0].squaredNorm() + 0.5 * k * p.x[0].squaredNorm() - 0.5));
     }
     CHECK(worst < 1e-4);
     LangevinBAOAB damped(1.0, 3);

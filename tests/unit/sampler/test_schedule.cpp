@@ -1,6 +1,5 @@
 // Annealing schedules: interpolation in each coordinate, exact waypoints, jumps, validation, branching.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 
 #include "edwards/integrate/Schedule.hpp"
@@ -9,8 +8,9 @@
 using namespace edwards;
 
 TEST_CASE("Schedule: linear and logarithmic interpolation, waypoints exact") {
-    const Schedule s({3.4e-2, 3e-8}, {{"equilibrate", 100, {3.4e-2, 3e-8}, Interpolation::log, Interpolation::log},
-                                      {"anneal", 100, {3.4e-4, 3e-10}, Interpolation::log, Interpolation::linear}});
+    const Schedule s({3.4e-2, 3e-8},
+                     {{"equilibrate", 100, {3.4e-2, 3e-8}, Interpolation::log, Interpolation::log},
+                      {"anneal", 100, {3.4e-4, 3e-10}, Interpolation::log, Interpolation::linear}});
     CHECK(s.total_steps() == 200);
     CHECK(s.value(0).T_star == 3.4e-2);
     CHECK(s.value(50).T_aux == 3e-8);
