@@ -58,6 +58,10 @@ InverseSearchResult inverse_search(const ReplicaObjective& objective, const Inve
     const double margin = o.E_target_err;
     if (o.E_target + margin < r.E_min || o.E_target - margin > r.E_max)
         return finish(fmt::format("target outside reachable range [{:.6g}, {:.6g}]", r.E_min, r.E_max));
+    // A search needs E to change over the bounds by more than the replicas' noise.
+    if (std::abs(hi.mean - lo.mean) <= 2.0 * std::hypot(lo.error, hi.error))
+        return finish(fmt::format("failed: flat objective, E(T*) does not change over the bounds beyond the "
+                                  "replica noise ({:.6g} at both ends)", 0.5 * (lo.mean + hi.mean)));
 
     // Statistical scale of the objective and the resolvable width in ln T*.
     double slope_x = (hi.mean - lo.mean) / (xhi - xlo);  // dE / d ln T*
@@ -141,6 +145,8 @@ InverseSearchResult inverse_search(const ReplicaObjective& objective, const Inve
         return finish(std::string("failed: ") + e.what());
     }
     slope_x = (ep.mean - em.mean) / (2 * h);
+    if (!(std::abs(ep.mean - em.mean) > 2.0 * std::hypot(ep.error, em.error)))
+        return finish("failed: dE/dT* is not resolved at the root (the objective is flat there)");
     r.slope = slope_x / r.T_star;  // dE/dT*
     const std::size_t n = best->replicas.size();
     Random rng(o.seed);

@@ -15,6 +15,7 @@
 #include "edwards/protocol/PrepareProtocol.hpp"
 #include "edwards/protocol/AnnealProtocol.hpp"
 #include "edwards/protocol/ShearProtocol.hpp"
+#include "edwards/protocol/VerifyProtocol.hpp"
 
 namespace edwards {
 
@@ -58,16 +59,18 @@ nlohmann::json run_scene(const std::filesystem::path& scene_file, const RunOptio
     Scene scene = Scene::from_file(scene_file);
     for (const auto& o : opt.overrides) scene.set_override(o);
     if (opt.seed) scene.set_override(fmt::format("seed={}", *opt.seed));
-    const std::string protocol = scene.get_string("protocol", std::nullopt, {"prepare", "shear", "anneal"});
+    const std::string protocol = scene.get_string("protocol", std::nullopt, {"prepare", "shear", "anneal", "verify"});
     scene.get_string("description", "");
 
     // Every key is read and checked before anything is computed or written.
     PrepareScene prepare;
     ShearScene shear;
     AnnealScene anneal;
+    VerifyScene verify;
     if (protocol == "prepare") prepare = read_prepare_scene(scene);
     if (protocol == "shear") shear = read_shear_scene(scene);
     if (protocol == "anneal") anneal = read_anneal_scene(scene);
+    if (protocol == "verify") verify = read_verify_scene(scene);
     scene.finish();
 
     if (opt.out_dir.empty()) throw InputError("--out DIR is required");
@@ -85,6 +88,7 @@ nlohmann::json run_scene(const std::filesystem::path& scene_file, const RunOptio
     if (protocol == "prepare") results = run_prepare_protocol(prepare, opt.out_dir, h5, opt.quiet);
     if (protocol == "shear") results = run_shear_protocol(shear, opt.out_dir, h5, opt.quiet);
     if (protocol == "anneal") results = run_anneal_protocol(anneal, opt.out_dir, h5, opt.quiet);
+    if (protocol == "verify") results = run_verify_protocol(verify, opt.out_dir, h5, opt.quiet);
 
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     h5.write_attribute("/", "protocol", protocol);

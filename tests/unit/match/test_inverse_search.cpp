@@ -68,3 +68,14 @@ TEST_CASE("Budget exhaustion is reported as an outcome, not thrown") {
     CHECK(r.outcome == "budget exhausted");
     CHECK(r.evaluations == 4);
 }
+
+TEST_CASE("A flat objective (annealing that never leaves one basin) is reported, not converged") {
+    InverseSearchOptions o;
+    o.E_target = 3.0e-4;
+    o.E_target_err = 4e-5;  // the target's error covers the flat value
+    const auto flat = [](double) { return std::vector<double>{3.05e-4, 3.05e-4, 3.05e-4}; };
+    const auto r = inverse_search(flat, o);
+    CHECK_FALSE(r.converged);
+    CHECK(r.outcome.rfind("failed: flat objective", 0) == 0);
+    CHECK(r.evaluations == 2);
+}

@@ -1,0 +1,34 @@
+// The verification protocol: shear (T_eff, <E>), inverse search (X_E), the seed's path test, verdict.
+#pragma once
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "edwards/match/InverseSearch.hpp"
+#include "edwards/protocol/Anneal.hpp"
+#include "edwards/protocol/ShearProtocol.hpp"
+
+namespace edwards {
+
+class Scene;
+class H5Output;
+
+/// The annealing path of the verification, stated relative to the measured T_eff (PHYSICS.md
+/// section 4: the seed's path is T*/T_eff = 1214 at A, 12.1 at B, T_aux/T* = 8.8e-7 at both).
+struct VerifyScene {
+    ShearScene shear;               ///< one model (frictionless), one rate
+    AnnealConfig anneal;            ///< prepare, sampler, descent; schedule built per evaluation
+    double A_over_T_eff = 1214, B_over_T_eff = 12.1, T_aux_over_T_star = 8.8e-7;
+    double final_T_aux_factor = 1e-4;  ///< T_aux at the end of the cooling leg / T_aux at B (then T_aux = 0)
+    long equilibrate_steps = 0, anneal_steps = 0, cool_steps = 0;  ///< already scaled by steps_scale
+    double steps_scale = 1;
+    double search_min_over_T_eff = 0.01, search_max_over_T_eff = 100;
+    int max_evaluations = 12;
+    double resolution = 0.25;
+};
+
+VerifyScene read_verify_scene(Scene& scene);
+nlohmann::json run_verify_protocol(const VerifyScene& cfg, const std::filesystem::path& out_dir, H5Output& h5,
+                                   bool quiet);
+
+}  // namespace edwards

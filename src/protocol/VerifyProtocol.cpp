@@ -1,0 +1,190 @@
+// Verification: the sheared <E> and T_eff, the T* whose annealed end energy matches <E>, and the path test.
+#include "edwards/protocol/VerifyProtocol.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include <fmt/format.h>
+#include <gsl/gsl_cdf.h>
+
+#include "edwards/io/H5Output.hpp"
+#include "edwards/io/Scene.hpp"
+#include "edwards/io/Summary.hpp"
+#include "edwards/protocol/Run.hpp"
+
+namespace edwards {
+
+VerifyScene read_verify_scene(Scene& s) {
+    VerifyScene c;
+    ShearScene& sh = c.shear;
+    ShearConfig& b = sh.base;
+    b.material = read_material(s);
+    b.seed = static_cast<std::uint64_t>(s.get_int("seed", 1, IntRange::non_negative()));
+    sh.n = static_cast<std::size_t>(s.get_int("verify.n", 200, IntRange::between(8, 100000)));
+    b.pressure_Pa = 1e6 * s.get_double("verify.pressure_MPa", 10.0, Range::left_open(0, 1e4));
+    sh.models = {"frictionless"};  // only the frictionless system is conservative, so only it can be annealed
+    b.restitution = s.get_double("verify.shear.restitution", 0.5, Range::left_open(0, 1));
+    sh.inertial_numbers = {s.get_double("verify.shear.inertial_number", 1e-2, Range::left_open(0, 1))};
+    sh.quasi_static_max_I = s.get_double("verify.shear.quasi_static_max_I", 1e-2, Range::left_open(0, 1));
+    b.preshear_strain = s.get_double("verify.shear.preshear_strain", 0.5, Range::non_negative());
+    b.equilibration_strain = s.get_double("verify.shear.equilibration_strain", 0.5, Range::non_negative());
+    b.measure_strain = s.get_double("verify.shear.measure_strain", 20.0, Range::left_open(0, 1e6));
+    b.samples = static_cast<int>(s.get_int("verify.shear.samples", 4000, IntRange::between(64, 10'000'000)));
+    sh.replicas = static_cast<int>(s.get_int("verify.shear.replicas", 2, IntRange::between(1, 1000)));
+    const double F = s.get_double("verify.shear.force_over_Pd2", 0.05, Range::positive());
+    for (const char* sp : {"large", "small"}) {
+        TracerSet t;
+        t.name = sp;
+        t.species = std::string(sp) == "large" ? 0 : 1;
+        t.fraction = 0.5;
+        b.tracers.push_back(t);
+        sh.tracer_force_over_Pd2.push_back(F);
+    }
+
+    AnnealConfig& a = c.anneal;
+    a.prepare.material = b.material;
+    a.prepare.n = sh.n;
+    a.prepare.pressures_Pa = {b.pressure_Pa};
+    a.prepare.seed = b.seed;  // the packing of the first shear replica: one system
+    a.energy_unit = EnergyUnit::G_d3;
+    a.replicas = static_cast<int>(s.get_int("verify.anneal.replicas", 4, IntRange::between(2, 1000)));
+    a.friction_per_contact_time = s.get_double("verify.anneal.friction", 0.5, Range::positive());
+    c.steps_scale = s.get_double("verify.anneal.steps_scale", 1.0, Range::left_open(0, 100));
+    auto steps = [&](const std::string& key) {
+        const auto n = s.get_int(key, 40'000'000, IntRange::positive());
+        return std::max<long>(1, std::lround(double(n) * c.steps_scale));
+    };
+    c.equilibrate_steps = steps("verify.anneal.equilibrate_steps");
+    c.anneal_steps = steps("verify.anneal.anneal_steps");
+    c.cool_steps = steps("verify.anneal.cool_steps");
+    c.A_over_T_eff = s.get_double("verify.anneal.A_over_T_eff", 1214.0, Range::positive());
+    c.B_over_T_eff = s.get_double("verify.anneal.B_over_T_eff", 12.1, Range::positive());
+    c.T_aux_over_T_star = s.get_double("verify.anneal.T_aux_over_T_star", 8.8e-7, Range::positive());
+    c.final_T_aux_factor = s.get_double("verify.anneal.final_T_aux_factor", 1e-4, Range::left_open(0, 1));
+    const long samples = s.get_int("verify.anneal.samples_per_leg", 100, IntRange::positive());
+    a.sampler.sample_interval = std::max<long>(1, std::min({c.equilibrate_steps, c.anneal_steps, c.cool_steps}) / samples);
+    c.search_min_over_T_eff = s.get_double("verify.search.min_over_T_eff", 0.01, Range::positive());
+    c.search_max_over_T_eff = s.get_double("verify.search.max_over_T_eff", 100.0, Range::positive());
+    if (!(c.search_max_over_T_eff > c.search_min_over_T_eff))
+        throw InputError(fmt::format("scene file '{}': key 'verify.search.max_over_T_eff' must exceed "
+                                     "'verify.search.min_over_T_eff'", s.source()));
+    c.max_evaluations = static_cast<int>(s.get_int("verify.search.max_evaluations", 12, IntRange::between(3, 1000)));
+    c.resolution = s.get_double("verify.search.resolution", 0.25, Range::positive());
+    return c;
+}
+
+namespace {
+
+/// The annealing run for one final T* [G d^3]: A -> B trunk, then T* -> T_final with T_aux
+/// falling by final_T_aux_factor, then T_aux = 0 exactly (descent). Replica k has the same
+/// noise stream at every T_final (common random numbers).
+AnnealConfig config_for(const VerifyScene& c, double T_eff, double T_final) {
+    AnnealConfig a = c.anneal;
+    const double TA = c.A_over_T_eff * T_eff, TB = c.B_over_T_eff * T_eff;
+    a.trunk_start = {TA, c.T_aux_over_T_star * TA};
+    ScheduleSegment eq{"equilibrate", c.equilibrate_steps, {TA, c.T_aux_over_T_star * TA}};
+    ScheduleSegment an{"anneal", c.anneal_steps, {TB, c.T_aux_over_T_star * TB}};
+    a.trunk = {eq, an};
+    ScheduleSegment cool{"cool", c.cool_steps, {T_final, c.T_aux_over_T_star * TB * c.final_T_aux_factor}};
+    a.branches = {AnnealBranchSpec{"path", {cool}, true}};
+    return a;
+}
+
+std::vector<double> end_energies(const AnnealResult& r) {
+    std::vector<double> e;
+    for (const auto& rep : r.replicas) {
+        const auto& br = rep.branches.front();
+        e.push_back(br.descended ? br.descent.E : br.E_annealed);
+    }
+    return e;
+}
+
+}  // namespace
+
+nlohmann::json run_verify_protocol(const VerifyScene& cfg, const std::filesystem::path& out_dir, H5Output& h5,
+                                   bool quiet) {
+    const auto t0 = std::chrono::steady_clock::now();
+    // 1. Shear: T_eff and the distribution of E on the system.
+    const nlohmann::json shear = run_shear_protocol(cfg.shear, out_dir, h5, quiet);
+    const double T_eff = shear["T_eff"], T_eff_err = shear["T_eff_err"];
+    const double T_par = shear["T_eff_parametric"], T_par_err = shear["T_eff_parametric_err"];
+    const double E_t = shear["E_mean"], E_t_err = shear["E_mean_err"], E_std = shear["E_std"];
+
+    // 2. Inverse search for X_E.
+    std::vector<nlohmann::json> evals;
+    long steps_total = 0;
+    const ReplicaObjective objective = [&](double T) {
+        const AnnealResult r = run_anneal(config_for(cfg, T_eff, T));
+        steps_total += r.total_steps;
+        const auto e = end_energies(r);
+        evals.push_back({{"T_star", T}, {"E_end", e}});
+        if (!quiet) std::fprintf(stderr, "verify: T* = %.4g G d^3 -> <E> = %.5g G d^3\n", T, [&] {
+            double m = 0;
+            for (double x : e) m += x;
+            return m / e.size();
+        }());
+        return e;
+    };
+    InverseSearchOptions o;
+    o.T_min = cfg.search_min_over_T_eff * T_eff;
+    o.T_max = cfg.search_max_over_T_eff * T_eff;
+    o.E_target = E_t;
+    o.E_target_err = E_t_err;
+    o.max_evaluations = cfg.max_evaluations;
+    o.resolution = cfg.resolution;
+    o.seed = cfg.shear.base.seed;
+    const InverseSearchResult s = inverse_search(objective, o);
+
+    // 3. The seed's path test: anneal with T* = T_eff; where does the end energy fall?
+    const std::vector<double> p1 = objective(T_eff);
+    const auto [p1_mean, p1_err] = mean_and_error(p1);
+    const double z = E_std > 0 ? (p1_mean - E_t) / E_std : NAN;
+    const double percentile = 100.0 * gsl_cdf_ugaussian_P(z);
+
+    const double ratio = s.converged ? s.T_star / T_eff : NAN;
+    const double ratio_err = s.converged ? ratio * std::hypot(s.T_star_err / s.T_star, T_eff_err / T_eff) : NAN;
+    const double nsig = s.converged ? std::abs(s.T_star - T_eff) / std::hypot(s.T_star_err, T_eff_err) : NAN;
+    std::string verdict;
+    if (!s.converged) verdict = "no X_E: the inverse search ended with '" + s.outcome + "'";
+    else if (nsig <= 2) verdict = fmt::format("X_E and T_eff agree within 2 sigma ({:.2f} sigma)", nsig);
+    else verdict = fmt::format("X_E and T_eff differ by {:.1f} sigma", nsig);
+
+    std::vector<double> hT, hE, hEe;
+    for (const auto& h : s.history) {
+        hT.push_back(h.T_star);
+        hE.push_back(h.mean);
+        hEe.push_back(h.error);
+    }
+    h5.write_series("verify/search", "T_star", hT, "G d_L^3");
+    h5.write_series("verify/search", "E_mean", hE, "G d_L^3");
+    h5.write_series("verify/search", "E_err", hEe, "G d_L^3");
+
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::string table;
+    table += fmt::format("{:<34} {:>12} {:>12}  {}\n", "quantity", "value", "error", "unit / meaning");
+    table += fmt::format("{:<34} {:>12.4g} {:>12.2g}  G d^3 (D/chi, sheared, vorticity direction)\n", "T_eff", T_eff, T_eff_err);
+    table += fmt::format("{:<34} {:>12.4g} {:>12.2g}  G d^3 (slope of <dz^2> vs <dz>/F over 2)\n", "T_eff parametric", T_par, T_par_err);
+    table += fmt::format("{:<34} {:>12.4g} {:>12.2g}  G d^3 (sheared mean elastic energy; std {:.3g})\n", "<E> sheared (E_target)", E_t, E_t_err, E_std);
+    table += fmt::format("{:<34} {:>12.4g} {:>12.2g}  G d^3 (T* whose annealed end energy is <E>; {})\n", "X_E", s.converged ? s.T_star : NAN, s.converged ? s.T_star_err : NAN, s.outcome);
+    table += fmt::format("{:<34} {:>12.4g} {:>12.2g}  -\n", "X_E / T_eff", ratio, ratio_err);
+    table += fmt::format("{:<34} {:>12.4g} {:>12.2g}  G d^3 (end energy annealing to T* = T_eff)\n", "path 1 end energy", p1_mean, p1_err);
+    table += fmt::format("{:<34} {:>12.1f} {:>12}  % of the sheared distribution below it (z = {:.2f}, normal approx.)\n", "path 1 percentile", percentile, "", z);
+    table += fmt::format("verdict: {}\n", verdict);
+    table += fmt::format("{} search evaluations, {} annealing steps, {:.0f} s\n", s.evaluations, steps_total, wall);
+    std::fputs(table.c_str(), stdout);
+
+    return {{"T_eff", T_eff}, {"T_eff_err", T_eff_err}, {"T_eff_parametric", T_par}, {"T_eff_parametric_err", T_par_err},
+            {"X_E", s.converged ? s.T_star : NAN}, {"X_E_err", s.converged ? s.T_star_err : NAN},
+            {"ratio", ratio}, {"ratio_err", ratio_err}, {"sigma_difference", nsig},
+            {"E_target", E_t}, {"E_target_err", E_t_err}, {"E_sheared_std", E_std},
+            {"path1_E", p1_mean}, {"path1_E_err", p1_err}, {"path1_z", z}, {"path1_percentile", percentile},
+            {"search_outcome", s.outcome}, {"dE_dTstar", s.slope}, {"evaluations", s.evaluations},
+            {"annealing_steps", steps_total}, {"wall_seconds", wall}, {"verdict", verdict},
+            {"units", {{"T_eff", "G d_L^3"}, {"X_E", "G d_L^3"}, {"E_target", "G d_L^3"}, {"path1_E", "G d_L^3"},
+                       {"path1_percentile", "%"}, {"ratio", "1"}}},
+            {"search_history", evals},
+            {"stages", {{"shear", shear}}},
+            {"table", table}};
+}
+
+}  // namespace edwards

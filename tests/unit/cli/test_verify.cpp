@@ -1,0 +1,37 @@
+// The verification pipeline end to end (a shrunk verify_quick.toml) writes every key of its summary.
+#include <catch2/catch.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace fs = std::filesystem;
+
+TEST_CASE("verify_quick.toml, shrunk, runs end to end and writes all summary keys") {
+    const fs::path out = fs::temp_directory_path() / "edwards_test_verify";
+    fs::remove_all(out);
+    const std::string cmd = std::string(EDWARDS_CLI) + " run " + EDWARDS_SOURCE_DIR +
+                            "/protocols/verify_quick.toml --out " + out.string() +
+                            " --quiet --set verify.n=32 --set verify.shear.measure_strain=2 --set verify.shear.samples=500"
+                            " --set verify.shear.replicas=1 --set verify.anneal.steps_scale=2e-5"
+                            " --set verify.anneal.replicas=2 --set verify.search.max_evaluations=4 > " +
+                            (out.string() + ".log") + " 2>&1";
+    REQUIRE(std::system(cmd.c_str()) == 0);
+    std::ifstream in(out / "summary.json");
+    REQUIRE(in.good());
+    const nlohmann::json s = nlohmann::json::parse(in);
+    const nlohmann::json& r = s.at("results");
+    for (const char* key : {"T_eff", "T_eff_err", "X_E", "X_E_err", "ratio", "ratio_err", "E_target", "E_target_err",
+                            "path1_E", "path1_percentile", "evaluations", "wall_seconds", "stages", "verdict"})
+        CHECK(r.contains(key));
+    CHECK(r.at("T_eff").is_number());
+    CHECK(r.at("E_target").get<double>() > 0);
+    CHECK(r.at("evaluations").get<int>() >= 2);
+    // X_E is a number exactly when the search converged; otherwise null with the outcome stated.
+    CHECK(r.at("X_E").is_number() == (r.at("search_outcome") == "converged"));
+    CHECK(fs::exists(out / "run.h5"));
+    fs::remove_all(out);
+}
