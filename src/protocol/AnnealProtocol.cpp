@@ -304,7 +304,7 @@ nlohmann::json run_anneal_protocol(const AnnealScene& cfg, const std::filesystem
                    {"lambda_max", value_with_unit(br.hessian.lambda_max * u.stress * u.length, "N/m")},
                    {"lowest_eigenvalues", {{"value", br.hessian.lowest}, {"unit", "G d_L"}}},
                    {"Z_without_rattlers", br.hessian.Z_without_rattlers}}},
-                 {"residual_end", br.series.empty() ? NAN : br.series.back().residual},
+                 {"residual_annealed", br.series.empty() ? NAN : br.series.back().residual},
                  {"wall_seconds", br.wall_seconds}});
         }
         const auto [ef, efe] = mean_and_error(Ef);
