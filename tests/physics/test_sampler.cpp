@@ -179,6 +179,7 @@ TEST_CASE("EdwardsSampler: the energy quench rescues a state stuck above the flo
     s.run(Schedule({1e-2, 1e-8}, {{"hot", 3000, {1e-2, 1e-8}}}), obs);
     const DescentResult d = s.descend(DescentParams{});
     INFO("residual " << d.residual_start << " -> " << d.residual << ", quenched " << d.quenched);
+    CHECK(d.quenched);  // (deterministic: fixed seeds)
     CHECK(d.at_floor);
     CHECK(d.residual < 1e-9);
     CHECK(s.hessian().negative == 0);
