@@ -171,6 +171,20 @@ ShearRecord shear(const ShearConfig& cfg, Particles& p, const PeriodicBox& box0,
             ++cnt[p.species[i]];
         }
         for (int s = 0; s < n_species; ++s) rec.T_k[s].push_back(cnt[s] ? ek[s] / cnt[s] : 0.0);
+        if (cfg.trajectory_every > 0 && (rec.t.size() - 1) % cfg.trajectory_every == 0) {
+            std::vector<Vec3> xs(p.size()), vs(p.size());
+            for (std::size_t i = 0; i < p.size(); ++i) {
+                Vec3 x = p.x[i];
+                Eigen::Vector3i img = Eigen::Vector3i::Zero();
+                box.wrap(x, img);
+                xs[p.id[i]] = x;
+                vs[p.id[i]] = p.v[i] + Vec3(box.shear_rate() * x.y(), 0, 0);
+            }
+            rec.frame_x.push_back(std::move(xs));
+            rec.frame_v.push_back(std::move(vs));
+            rec.frame_box.push_back(box.matrix().transpose());
+            rec.frame_step.push_back(k);
+        }
     }
     rec.steps = n_pre + n_eq + every * cfg.samples;
     rec.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

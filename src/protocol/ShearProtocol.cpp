@@ -48,6 +48,7 @@ ShearScene read_shear_scene(Scene& s) {
     c.replicas = static_cast<int>(s.get_int("shear.replicas", 1, IntRange::between(1, 1000)));
     c.threads = static_cast<int>(s.get_int("shear.threads", 0, IntRange::between(0, 1024)));
     c.energy_bins = static_cast<int>(s.get_int("shear.energy_bins", 50, IntRange::between(2, 100000)));
+    b.trajectory_every = static_cast<int>(s.get_int("output.trajectory_every", 0, IntRange::non_negative()));
     for (const std::string& name : s.table_keys("shear.tracers")) {
         const std::string k = "shear.tracers." + name;
         TracerSet t;
@@ -257,6 +258,12 @@ nlohmann::json run_shear_protocol(const ShearScene& cfg, const std::filesystem::
             for (double e : E) hist[std::min(cfg.energy_bins - 1, static_cast<int>((e - *Emin) / std::max(w, 1e-300)))] += 1.0;
             for (double& h : hist) h /= (E.size() * std::max(w, 1e-300));  // probability density
             const std::string g = fmt::format("shear/{}_I{:g}", model, I);
+            // H5MD trajectory of the first replica, only when the scene asks (output.trajectory_every).
+            if (!r0.frame_x.empty()) {
+                H5mdTrajectory& tr = h5.trajectory(fmt::format("{}_I{:g}", model, I));
+                for (std::size_t f = 0; f < r0.frame_x.size(); ++f)
+                    tr.append(r0.frame_step[f], r0.frame_step[f] * r0.dt, r0.frame_x[f], &r0.frame_v[f], r0.frame_box[f]);
+            }
             h5.write_series(g, "energy_histogram_density", hist, "1/(G d_L^3)");
             h5.write_series(g, "energy_histogram_edges", edges, "G d_L^3");
             h5.write_series(g, "time", r0.t, "t0");

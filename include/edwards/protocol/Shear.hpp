@@ -35,6 +35,7 @@ struct ShearConfig {
     double measure_strain = 5.0;     ///< constant-volume measurement
     int samples = 2000;              ///< samples over the measurement
     std::vector<TracerSet> tracers;
+    int trajectory_every = 0;        ///< keep positions/velocities every this many samples (0: none)
     std::uint64_t seed = 1;
 };
 
@@ -52,6 +53,10 @@ struct ShearRecord {
     std::vector<int> species;                        ///< by id
     std::vector<double> mass;                        ///< by id
     std::vector<int> tracer_set;                     ///< by id: index into cfg.tracers, -1 if none
+    /// Trajectory frames (only when cfg.trajectory_every > 0), particles in id order, wrapped.
+    std::vector<std::vector<Vec3>> frame_x, frame_v;  ///< [d_L], lab velocities [d_L/t0]
+    std::vector<Mat3> frame_box;                      ///< box vectors as rows [d_L]
+    std::vector<long> frame_step;
     double wall_seconds = 0;
 };
 
