@@ -1,6 +1,8 @@
 // Shared helpers of the benchmarks.
 #include "BenchCommon.hpp"
 
+#include <sched.h>
+
 #include <array>
 #include <cstdlib>
 #include <memory>
@@ -36,6 +38,14 @@ void jammed_packing(std::size_t n0, int tiles, double P_Pa, std::uint64_t seed, 
                     p.add(x + L * Vec3(a, b, d), q.radius[i], q.mass[i], q.species[i]);
                 }
     box = PeriodicBox(L * tiles);
+}
+
+void pin_to_cpu(int cpu) {
+    if (cpu < 0) return;
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(cpu, &set);
+    sched_setaffinity(0, sizeof set, &set);
 }
 
 Configuration to_si(const Particles& p, const PeriodicBox& box, const Units& u) {

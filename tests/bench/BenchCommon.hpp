@@ -19,6 +19,9 @@ namespace edwards::bench {
 /// (a periodic tiling of a jammed packing is itself jammed): N = n0 tiles^3.
 void jammed_packing(std::size_t n0, int tiles, double P_Pa, std::uint64_t seed, Particles& p, PeriodicBox& box);
 
+/// Periodic tiling of a packing, `tiles`^3 copies (wrapped positions).
+void tile_packing(const Particles& q, const PeriodicBox& box_q, int tiles, Particles& p, PeriodicBox& box);
+
 /// SI configuration of a packing (velocities included) for LAMMPS.
 Configuration to_si(const Particles& p, const PeriodicBox& box, const Units& u);
 
@@ -26,6 +29,10 @@ Configuration to_si(const Particles& p, const PeriodicBox& box, const Units& u);
 std::optional<nlohmann::json> run_lammps(const std::filesystem::path& data, const std::string& model, double dt_s,
                                          double skin_m, long steps, const std::string& cpu,
                                          const std::string& shear_erate = "");
+
+/// Pin the calling thread to one cpu (cpu < 0: leave it free), so that edwards and LAMMPS are
+/// timed on the same core.
+void pin_to_cpu(int cpu);
 
 inline double seconds_since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -1,6 +1,4 @@
 // Benchmark: atom-steps per second of the force + integration step, frictionless and frictional, vs LAMMPS.
-#include <sched.h>
-
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -40,12 +38,7 @@ Timing time_model(Particles p, const PeriodicBox& box0, const Model& model, doub
 }
 
 void run(const std::vector<long>& sizes, double atom_steps, bool lammps, int cpu) {
-    if (cpu >= 0) {
-        cpu_set_t set;
-        CPU_ZERO(&set);
-        CPU_SET(cpu, &set);
-        sched_setaffinity(0, sizeof set, &set);
-    }
+    pin_to_cpu(cpu);
     const Material mat;
     const Units u(mat);
     const ReducedElastic el(mat.poisson_ratio);
@@ -69,20 +62,7 @@ void run(const std::vector<long>& sizes, double atom_steps, bool lammps, int cpu
         const int tiles = std::max(1, static_cast<int>(std::lround(std::cbrt(n / 1000.0))));
         Particles p;
         PeriodicBox box(1.0);
-        {
-            p = Particles{};
-            const double L = box0.lengths().x();
-            for (int a = 0; a < tiles; ++a)
-                for (int b = 0; b < tiles; ++b)
-                    for (int c = 0; c < tiles; ++c)
-                        for (std::size_t i = 0; i < base.size(); ++i) {
-                            Vec3 x = base.x[i];
-                            Eigen::Vector3i img = Eigen::Vector3i::Zero();
-                            box0.wrap(x, img);
-                            p.add(x + L * Vec3(a, b, c), base.radius[i], base.mass[i], base.species[i]);
-                        }
-            box = PeriodicBox(L * tiles);
-        }
+        tile_packing(base, box0, tiles, p, box);
         // Small random velocities (1% of sqrt(P/rho)) so that contacts change and the list is rebuilt.
         Random rng(11);
         const double vs = 0.01 * std::sqrt(P);

@@ -1,6 +1,4 @@
 // Benchmark: atom-steps/s under Lees-Edwards shear vs LAMMPS, and the wall time to a 10% T_eff.
-#include <sched.h>
-
 #include <cmath>
 #include <filesystem>
 
@@ -33,12 +31,7 @@ double time_shear(Particles p, const PeriodicBox& box0, const Model& model, doub
 }
 
 void run(double I, long steps, bool lammps, int cpu, double teff_strain) {
-    if (cpu >= 0) {
-        cpu_set_t set;
-        CPU_ZERO(&set);
-        CPU_SET(cpu, &set);
-        sched_setaffinity(0, sizeof set, &set);
-    }
+    pin_to_cpu(cpu);
     const Material mat;
     const Units u(mat);
     const ReducedElastic el(mat.poisson_ratio);
