@@ -25,8 +25,11 @@ void jammed_packing(std::size_t n0, int tiles, double P_Pa, std::uint64_t seed, 
     c.pressures_Pa = {P_Pa};
     c.seed = seed;
     auto res = run_prepare(c);
-    const Particles& q = res[0].particles;
-    const double L = res[0].box.lengths().x();
+    tile_packing(res[0].particles, res[0].box, tiles, p, box);
+}
+
+void tile_packing(const Particles& q, const PeriodicBox& box_q, int tiles, Particles& p, PeriodicBox& box) {
+    const double L = box_q.lengths().x();
     p = Particles{};
     for (int a = 0; a < tiles; ++a)
         for (int b = 0; b < tiles; ++b)
@@ -34,7 +37,7 @@ void jammed_packing(std::size_t n0, int tiles, double P_Pa, std::uint64_t seed, 
                 for (std::size_t i = 0; i < q.size(); ++i) {
                     Vec3 x = q.x[i];
                     Eigen::Vector3i img = Eigen::Vector3i::Zero();
-                    res[0].box.wrap(x, img);
+                    box_q.wrap(x, img);
                     p.add(x + L * Vec3(a, b, d), q.radius[i], q.mass[i], q.species[i]);
                 }
     box = PeriodicBox(L * tiles);
