@@ -17,6 +17,11 @@ struct CompressionParams {
     double max_log_step = 0.01;    ///< largest |d ln L| per cycle
     double relax_tol = 1e-6;       ///< FIRE force tolerance of the intermediate relaxations
     int max_cycles = 5000;
+    /// Intermediate relaxations need not reach the final tolerance: each gets at most this many
+    /// FIRE iterations (a creeping frictional contact could otherwise hold one for its whole budget).
+    long relax_max_iterations = 50000;
+    /// Total FIRE iterations before the compression gives up (reported as not converged).
+    long max_fire_iterations = 5000000;
     FireParams fire;               ///< force_tol here is the final tolerance
 };
 
@@ -52,6 +57,7 @@ CompressionResult compress_to_pressure(Particles& p, PeriodicBox& box, FF& ff,
     for (double r : p.radius) solid += sphere_volume(r);
     FireParams loose = prm.fire;
     loose.force_tol = prm.relax_tol;
+    loose.max_iterations = std::min(prm.fire.max_iterations, prm.relax_max_iterations);
 
     // An unjammed state is recognised without waiting for the last overlap to vanish.
     const double floor = 1e-7 * prm.pressure * 3.0 * box.volume();
@@ -75,7 +81,8 @@ CompressionResult compress_to_pressure(Particles& p, PeriodicBox& box, FF& ff,
     double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
     double lnL_prev = 0, lnP_prev = 0;
     bool have_prev = false;
-    for (res.cycles = 0; res.cycles < prm.max_cycles; ++res.cycles) {
+    for (res.cycles = 0; res.cycles < prm.max_cycles && res.fire_iterations < prm.max_fire_iterations;
+         ++res.cycles) {
         const double P = static_pressure(res.totals, box.volume());
         res.pressure = P;
         res.phi_history.push_back(solid / box.volume());
