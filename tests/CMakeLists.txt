@@ -10,6 +10,7 @@ function(edwards_test_folder name dir)
   if(sources)
     add_executable(test_${name} ${sources})
     target_link_libraries(test_${name} PRIVATE edwards::edwards edwards_catch_main)
+    target_include_directories(test_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # support/
     target_compile_definitions(test_${name} PRIVATE
       EDWARDS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" EDWARDS_CLI="$<TARGET_FILE:edwards_cli>")
     add_dependencies(test_${name} edwards_cli)

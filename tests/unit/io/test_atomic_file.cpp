@@ -12,34 +12,17 @@
 
 #include <fmt/format.h>
 
+#include "support/ScratchDir.hpp"
 #include "edwards/io/AtomicFile.hpp"
 
 namespace fs = std::filesystem;
 using edwards::TempPath;
 using edwards::write_file_atomic;
 
+using edwards::test::ScratchDir;
+using edwards::test::entries;
+
 namespace {
-
-/// A fresh empty directory under the system temp dir, removed afterwards.
-struct ScratchDir {
-    fs::path path;
-    explicit ScratchDir(const std::string& tag)
-        : path(fs::temp_directory_path() / fmt::format("edwards_test_{}_{}", tag, ::getpid())) {
-        fs::remove_all(path);
-        fs::create_directories(path);
-    }
-    ~ScratchDir() {
-        std::error_code ignored;
-        fs::remove_all(path, ignored);
-    }
-};
-
-std::set<std::string> entries(const fs::path& dir) {
-    std::set<std::string> names;
-    for (const auto& entry : fs::directory_iterator(dir))
-        names.insert(entry.path().filename().string());
-    return names;
-}
 
 std::string slurp(const fs::path& path) {
     std::ifstream in(path, std::ios::binary);

@@ -13,6 +13,7 @@
 
 #include <fmt/format.h>
 
+#include "support/ScratchDir.hpp"
 #include "edwards/io/H5Output.hpp"
 
 namespace fs = std::filesystem;
@@ -20,27 +21,10 @@ using edwards::H5Output;
 using edwards::Mat3;
 using edwards::Vec3;
 
+using edwards::test::ScratchDir;
+using edwards::test::entries;
+
 namespace {
-
-struct ScratchDir {
-    fs::path path;
-    explicit ScratchDir(const std::string& tag)
-        : path(fs::temp_directory_path() / fmt::format("edwards_test_{}_{}", tag, ::getpid())) {
-        fs::remove_all(path);
-        fs::create_directories(path);
-    }
-    ~ScratchDir() {
-        std::error_code ignored;
-        fs::remove_all(path, ignored);
-    }
-};
-
-std::set<std::string> entries(const fs::path& dir) {
-    std::set<std::string> names;
-    for (const auto& entry : fs::directory_iterator(dir))
-        names.insert(entry.path().filename().string());
-    return names;
-}
 
 /// A read-only HDF5 file and small typed readers; every id is closed.
 class Reader {

@@ -13,25 +13,16 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "support/ScratchDir.hpp"
 #include "edwards/io/Summary.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-namespace {
+using edwards::test::ScratchDir;
+using edwards::test::entries;
 
-struct ScratchDir {
-    fs::path path;
-    explicit ScratchDir(const std::string& tag)
-        : path(fs::temp_directory_path() / fmt::format("edwards_test_{}_{}", tag, ::getpid())) {
-        fs::remove_all(path);
-        fs::create_directories(path);
-    }
-    ~ScratchDir() {
-        std::error_code ignored;
-        fs::remove_all(path, ignored);
-    }
-};
+namespace {
 
 std::string slurp(const fs::path& path) {
     std::ifstream in(path, std::ios::binary);
