@@ -8,6 +8,7 @@
 #include "AnalyzeCommand.hpp"
 #include "EvalCommand.hpp"
 #include "edwards/core/Error.hpp"
+#include "edwards/core/Stop.hpp"
 #include "edwards/core/Version.hpp"
 #include "edwards/protocol/Run.hpp"
 
@@ -16,15 +17,34 @@ namespace {
 void add_run_command(CLI::App& app, edwards::RunOptions& opt, std::string& scene) {
     CLI::App* run = app.add_subcommand("run", "Run a protocol scene file (TOML)");
     run->add_option("scene", scene, "Scene file, e.g. protocols/prepare.toml")->required();
-    run->add_option("--out,-o", opt.out_dir, "Output directory (summary.json, run.h5)")->required();
+    auto* out = run->add_option("--out,-o", opt.out_dir, "Output directory (summary.json, run.h5)");
+    static std::string resume_dir;
+    auto* resume = run->add_option("--resume", resume_dir,
+                                   "Continue the interrupted run in this directory (same scene and options)");
+    out->excludes(resume);
+    resume->excludes(out);
+    run->add_flag("--overwrite", opt.overwrite, "Replace an existing summary.json (or checkpoint) in --out");
     run->add_option("--set", opt.overrides, "Override a scene key: --set prepare.n=200 (repeatable)");
     run->add_option("--seed", opt.seed, "Random seed (overrides the scene's `seed`)")
         ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{INT64_MAX}));
     run->add_flag("--quiet,-q", opt.quiet, "No progress line on stderr");
-    run->add_flag("--overwrite", opt.overwrite, "Replace an existing summary.json in --out");
-    run->callback([&] {
+    run->callback([&opt, &scene, out, resume] {
+        if (!*out && !*resume) {
+            std::fprintf(stderr, "edwards run: --out DIR (or --resume DIR) is required\n");
+            throw CLI::RuntimeError(2);
+        }
+        if (*resume) {
+            opt.out_dir = resume_dir;
+            opt.resume = true;
+        }
+        edwards::install_stop_handlers();
         try {
             edwards::run_scene(scene, opt);
+        } catch (const edwards::Interrupted& e) {
+            std::fprintf(stderr, "\nedwards run: %s\ncontinue with: edwards run %s --resume %s (and the same --set/--seed)\n", e.what(),
+                         scene.c_str(), opt.out_dir.string().c_str());
+            const int sig = edwards::stop_signal();
+            throw CLI::RuntimeError(sig > 0 ? 128 + sig : 130);
         } catch (const edwards::InputError& e) {
             std::fprintf(stderr, "edwards run: %s\n", e.what());
             throw CLI::RuntimeError(2);

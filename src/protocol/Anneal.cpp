@@ -13,6 +13,7 @@
 
 #include "edwards/core/Error.hpp"
 #include "edwards/integrate/TimeStep.hpp"
+#include "edwards/io/Archive.hpp"
 
 namespace edwards {
 
@@ -72,6 +73,81 @@ std::vector<Vec3> wrapped_positions(const Particles& p, const PeriodicBox& box) 
     return xs;
 }
 
+void save_series(ArchiveWriter& a, const std::vector<SamplerSample>& v) {
+    a.put(static_cast<std::int64_t>(v.size()));
+    for (const SamplerSample& o : v) {
+        a.put(static_cast<std::int64_t>(o.step));
+        for (double x : {o.time, o.T_star, o.T_aux, o.E, o.E_jammed, o.U, o.T_kin, o.T_conf, o.grad2,
+                         o.laplacian, o.moving_fraction, o.Z, o.residual, o.dt})
+            a.put(x);
+    }
+}
+
+std::vector<SamplerSample> load_series(ArchiveReader& a) {
+    std::vector<SamplerSample> v(static_cast<std::size_t>(a.get_int()));
+    for (SamplerSample& o : v) {
+        o.step = a.get_int();
+        for (double* x : {&o.time, &o.T_star, &o.T_aux, &o.E, &o.E_jammed, &o.U, &o.T_kin, &o.T_conf,
+                          &o.grad2, &o.laplacian, &o.moving_fraction, &o.Z, &o.residual, &o.dt})
+            *x = a.get_double();
+    }
+    return v;
+}
+
+/// One job's checkpoint: the scene fingerprint, the sampler (with its cursor) and the series so far.
+class JobCheckpoint {
+public:
+    JobCheckpoint(const CheckpointOptions* opt, std::string name) : m_opt(opt) {
+        if (enabled()) m_path = opt->dir / (name + ".ckpt");
+    }
+    bool enabled() const { return m_opt && m_opt->enabled(); }
+    /// Resume from the archive if the run resumes and the job has one.
+    template <class Sampler>
+    bool load(Sampler& s, std::vector<SamplerSample>& series) const {
+        if (!enabled() || !m_opt->resume || !std::filesystem::exists(m_path)) return false;
+        ArchiveReader a(m_path, "anneal-job");
+        if (a.get_string() != m_opt->fingerprint)
+            throw InputError(fmt::format(
+                "checkpoint '{}' was written by another scene (or other --set/--seed options); resume "
+                "with the scene and options that started the run",
+                m_path.string()));
+        s.load(a);
+        series = load_series(a);
+        return true;
+    }
+    template <class Sampler>
+    void save(const Sampler& s, const std::vector<SamplerSample>& series) const {
+        if (!enabled()) return;
+        ArchiveWriter a("anneal-job");
+        a.put(m_opt->fingerprint);
+        s.save(a);
+        save_series(a, series);
+        a.save(m_path);
+    }
+    RunControl control(const std::function<void()>& save_now) const {
+        RunControl c;
+        if (!m_opt) return c;
+        c.stop = m_opt->stop;
+        if (enabled()) {
+            c.checkpoint = save_now;
+            c.checkpoint_seconds = m_opt->interval_seconds;
+        }
+        return c;
+    }
+    /// The stop request is set: checkpoint and throw Interrupted.
+    template <class Sampler>
+    [[noreturn]] void interrupt(const Sampler& s, const std::vector<SamplerSample>& series) const {
+        save(s, series);
+        throw Interrupted(enabled() ? fmt::format("stopped; checkpoint in '{}'", m_opt->dir.string())
+                                    : std::string("stopped (no checkpoint directory)"));
+    }
+    bool stop_requested() const { return m_opt && m_opt->stop && m_opt->stop->load(); }
+
+private:
+    const CheckpointOptions* m_opt;
+    std::filesystem::path m_path;
+};
+
 /// Run jobs 0..n-1 on `threads` threads; rethrow the first failure.
 template <class Job>
 void parallel_for(std::size_t n, int threads, const Job& job, const std::function<void()>& poll) {
@@ -96,13 +172,25 @@ void parallel_for(std::size_t n, int threads, const Job& job, const std::functio
         std::this_thread::sleep_for(std::chrono::milliseconds(200));
     }
     for (auto& t : pool) t.join();
-    for (auto& e : errors)
-        if (e) std::rethrow_exception(e);
+    // An Interrupted job is reported only if nothing failed for another reason.
+    std::exception_ptr interrupted;
+    for (auto& e : errors) {
+        if (!e) continue;
+        try {
+            std::rethrow_exception(e);
+        } catch (const Interrupted&) {
+            if (!interrupted) interrupted = e;
+        } catch (...) {
+            throw;
+        }
+    }
+    if (interrupted) std::rethrow_exception(interrupted);
 }
 
 }  // namespace
 
-AnnealResult run_anneal(const AnnealConfig& cfg, const std::function<void(long, long)>& progress) {
+AnnealResult run_anneal(const AnnealConfig& cfg, const std::function<void(long, long)>& progress,
+                        const CheckpointOptions* checkpoint) {
     const auto t_start = std::chrono::steady_clock::now();
     if (cfg.prepare.frictional)
         throw InputError("run_anneal: the flat sampler needs a conservative (frictionless) packing");
@@ -167,9 +255,18 @@ AnnealResult run_anneal(const AnnealConfig& cfg, const std::function<void(long, 
             rr.noise_seed = stream_seed(cfg.prepare.seed, static_cast<int>(r), -1);
             EdwardsSampler<PeriodicBox> s(res.packing.particles, res.packing.box, law, res.c, cfg.skin, sp,
                                           rr.noise_seed);
-            s.thermalize(trunk.start().T_aux);
+            const JobCheckpoint ck(checkpoint, fmt::format("trunk_r{}", r));
+            if (!ck.load(s, rr.trunk)) {
+                if (ck.stop_requested()) throw Interrupted("stopped before the trunk started");
+                s.thermalize(trunk.start().T_aux);
+                s.start_path();
+            }
             long last = 0;
-            s.run(trunk, rr.trunk, counter(last));
+            auto count = counter(last);
+            count(s.cursor().step);
+            if (!s.advance(trunk, rr.trunk, count, ck.control([&] { ck.save(s, rr.trunk); })))
+                ck.interrupt(s, rr.trunk);
+            ck.save(s, rr.trunk);  // the trunk's end state: where every branch of the replica starts
             rr.trunk_positions = wrapped_positions(s.particles(), s.box());
             rr.trunk_wall_seconds =
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -185,11 +282,20 @@ AnnealResult run_anneal(const AnnealConfig& cfg, const std::function<void(long, 
             const std::size_t r = k / B, b = k % B;
             const auto t0 = std::chrono::steady_clock::now();
             EdwardsSampler<PeriodicBox> s = *at_trunk_end[r];
-            s.reseed(stream_seed(cfg.prepare.seed, static_cast<int>(r), static_cast<int>(b)));
             AnnealBranchResult& br = res.replicas[r].branches[b];
             br.name = branches[b].name;
+            const JobCheckpoint ck(checkpoint, fmt::format("r{}_{}", r, br.name));
+            if (!ck.load(s, br.series)) {
+                if (ck.stop_requested()) throw Interrupted("stopped before a branch started");
+                s.reseed(stream_seed(cfg.prepare.seed, static_cast<int>(r), static_cast<int>(b)));
+                s.start_path();
+            }
             long last = 0;
-            s.run(branches[b].path, br.series, counter(last));
+            auto count = counter(last);
+            count(s.cursor().step);
+            if (!s.advance(branches[b].path, br.series, count, ck.control([&] { ck.save(s, br.series); })))
+                ck.interrupt(s, br.series);
+            ck.save(s, br.series);  // before the descent (deterministic: redone on a resume)
             br.E_annealed = s.totals().energy;
             std::vector<double> tail;
             const std::size_t first =

@@ -115,6 +115,7 @@ AnnealScene read_anneal_scene(Scene& s) {
     const std::int64_t samples_per_leg = s.get_int("anneal.samples_per_leg", 200, IntRange::positive());
     a.tail_fraction = s.get_double("anneal.tail_fraction", 0.1, Range::left_open(0, 1));
     a.skin = s.get_double("anneal.skin", 0.1, Range::left_open(0, 1));
+    c.checkpoint_seconds = s.get_double("anneal.checkpoint_seconds", 300, Range::positive());
     a.hessian_zero_tol = s.get_double("anneal.hessian_zero_tol", 1e-9, Range::open(0, 1e-3));
     a.descent.method = read_descent_method(s);
     a.descent.fire_max_iterations =
@@ -163,13 +164,19 @@ AnnealScene read_anneal_scene(Scene& s) {
 }
 
 nlohmann::json run_anneal_protocol(const AnnealScene& cfg, const std::filesystem::path& out_dir, H5Output& h5,
-                                   bool quiet) {
+                                   bool quiet, const CheckpointOptions* checkpoint) {
     (void)out_dir;  // everything goes to run.h5 and summary.json
     const AnnealConfig& a = cfg.config;
     const Units u(a.prepare.material);
     Progress progress("anneal", 0, !quiet);
+    std::optional<CheckpointOptions> ck;
+    if (checkpoint) {
+        ck = *checkpoint;
+        ck->interval_seconds = cfg.checkpoint_seconds;
+    }
     const AnnealResult res = run_anneal(
-        a, [&](long done, long total) { progress.update(done, fmt::format("of {} MD steps", total)); });
+        a, [&](long done, long total) { progress.update(done, fmt::format("of {} MD steps", total)); },
+        ck ? &*ck : nullptr);
     progress.finish();
 
     const double unit_G = res.energy_unit;      // one scene unit in G d^3

@@ -1,14 +1,19 @@
 // Scene dispatch: validate everything, then run the protocol and write the run directory.
 #include "edwards/protocol/Run.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <fstream>
+#include <optional>
 
 #include <fmt/format.h>
 
 #include "edwards/core/Error.hpp"
+#include "edwards/core/Stop.hpp"
 #include "edwards/core/Version.hpp"
+#include "edwards/io/AtomicFile.hpp"
 #include "edwards/io/H5Output.hpp"
 #include "edwards/io/Scene.hpp"
 #include "edwards/io/Summary.hpp"
@@ -54,6 +59,39 @@ nlohmann::json units_info(const Material& m) {
 }
 }  // namespace
 
+namespace {
+/// A resume must use the resolved scene that started the run (DIR/checkpoint/scene.json).
+void check_same_scene(const std::filesystem::path& started, const nlohmann::json& now) {
+    std::ifstream in(started);
+    if (!in)
+        throw InputError(fmt::format("--resume: '{}' is missing: the checkpoint cannot be matched to a scene",
+                                     started.string()));
+    nlohmann::json then;
+    try {
+        then = nlohmann::json::parse(in);
+    } catch (const nlohmann::json::exception& e) {
+        throw InputError(fmt::format("--resume: '{}' is not valid JSON: {}", started.string(), e.what()));
+    }
+    if (then == now) return;
+    const nlohmann::json a = then.flatten(), b = now.flatten();
+    std::string keys;
+    int shown = 0;
+    auto add = [&](const std::string& k) {
+        std::string key = k.substr(1);
+        std::replace(key.begin(), key.end(), '/', '.');
+        if (shown++ < 5) keys += (keys.empty() ? "" : ", ") + key;
+    };
+    for (auto it = a.begin(); it != a.end(); ++it)
+        if (!b.contains(it.key()) || b.at(it.key()) != it.value()) add(it.key());
+    for (auto it = b.begin(); it != b.end(); ++it)
+        if (!a.contains(it.key())) add(it.key());
+    throw InputError(fmt::format("--resume: the scene differs from the one that started the run (keys: {}); "
+                                 "resume with the same scene file and --set/--seed options (nothing was "
+                                 "written)",
+                                 keys));
+}
+}  // namespace
+
 nlohmann::json run_scene(const std::filesystem::path& scene_file, const RunOptions& opt) {
     const auto t0 = std::chrono::steady_clock::now();
     Scene scene = Scene::from_file(scene_file);
@@ -74,20 +112,54 @@ nlohmann::json run_scene(const std::filesystem::path& scene_file, const RunOptio
     scene.finish();
 
     if (opt.out_dir.empty()) throw InputError("--out DIR is required");
-    if (std::filesystem::exists(opt.out_dir / "summary.json") && !opt.overwrite)
-        throw InputError(fmt::format("'{}' already holds a summary.json; choose another --out "
-                                     "or pass --overwrite (nothing was written)", opt.out_dir.string()));
+    const std::filesystem::path ck_dir = opt.out_dir / "checkpoint";
+    const bool checkpointed = protocol == "anneal";
+    if (opt.resume) {
+        if (!checkpointed)
+            throw InputError(fmt::format("--resume: protocol '{}' has no checkpoints (only 'anneal' has)",
+                                         protocol));
+        if (std::filesystem::exists(opt.out_dir / "summary.json"))
+            throw InputError(fmt::format("--resume: '{}' holds a summary.json: that run finished",
+                                         opt.out_dir.string()));
+        if (!std::filesystem::is_directory(ck_dir))
+            throw InputError(fmt::format("--resume: '{}' has no checkpoint directory (nothing to resume)",
+                                         opt.out_dir.string()));
+    } else {
+        if (std::filesystem::exists(opt.out_dir / "summary.json") && !opt.overwrite)
+            throw InputError(fmt::format("'{}' already holds a summary.json; choose another --out "
+                                         "or pass --overwrite (nothing was written)", opt.out_dir.string()));
+        if (std::filesystem::exists(ck_dir) && !opt.overwrite)
+            throw InputError(fmt::format("'{}' holds the checkpoint of an interrupted run; continue it with "
+                                         "--resume {}, or pass --overwrite to start afresh (nothing was written)",
+                                         opt.out_dir.string(), opt.out_dir.string()));
+    }
     std::error_code ec;
     std::filesystem::create_directories(opt.out_dir, ec);
     if (ec || !std::filesystem::is_directory(opt.out_dir))
         throw InputError(fmt::format("cannot create the output directory '{}': {}",
                                      opt.out_dir.string(), ec ? ec.message() : "a file of that name exists"));
+    CheckpointOptions ck;
+    if (checkpointed) {
+        if (!opt.resume) std::filesystem::remove_all(ck_dir);  // --overwrite: a stale checkpoint goes
+        std::filesystem::create_directories(ck_dir);
+        ck.dir = ck_dir;
+        ck.resume = opt.resume;
+        ck.fingerprint = scene.resolved().dump();
+        const std::filesystem::path started = ck_dir / "scene.json";
+        if (opt.resume)
+            check_same_scene(started, scene.resolved());  // before any job could write a checkpoint
+        else
+            write_file_atomic(started, scene.resolved().dump(2) + "\n");
+    }
+    ck.stop = &stop_flag();
+    std::optional<StopListener> listening;  // SIGINT/SIGTERM: checkpoint and stop (else: default action)
+    if (checkpointed) listening.emplace();
 
     H5Output h5(opt.out_dir / "run.h5");
     nlohmann::json results;
     if (protocol == "prepare") results = run_prepare_protocol(prepare, opt.out_dir, h5, opt.quiet);
     if (protocol == "shear") results = run_shear_protocol(shear, opt.out_dir, h5, opt.quiet);
-    if (protocol == "anneal") results = run_anneal_protocol(anneal, opt.out_dir, h5, opt.quiet);
+    if (protocol == "anneal") results = run_anneal_protocol(anneal, opt.out_dir, h5, opt.quiet, &ck);
     if (protocol == "verify") results = run_verify_protocol(verify, opt.out_dir, h5, opt.quiet);
 
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -101,6 +173,7 @@ nlohmann::json run_scene(const std::filesystem::path& scene_file, const RunOptio
                               {"results", results},
                               {"wall_seconds", wall}};
     write_summary(opt.out_dir, summary);
+    if (checkpointed) std::filesystem::remove_all(ck_dir);  // the run is complete
     return summary;
 }
 

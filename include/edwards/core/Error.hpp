@@ -20,4 +20,11 @@ public:
     using std::runtime_error::runtime_error;
 };
 
+/// A stop request (SIGINT, SIGTERM) ended the run after its state was checkpointed; the
+/// message says where the checkpoint is.
+class Interrupted : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
 }  // namespace edwards

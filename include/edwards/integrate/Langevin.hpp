@@ -3,6 +3,7 @@
 #pragma once
 #include <fmt/format.h>
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <utility>
@@ -47,6 +48,9 @@ public:
         m_gamma = gamma;
     }
     NormalGenerator& noise() { return m_noise; }
+    /// The noise stream's state (checkpoints): the stream continues bitwise from it.
+    const std::array<std::uint64_t, 4>& noise_state() const { return m_noise.state(); }
+    void set_noise_state(const std::array<std::uint64_t, 4>& s) { m_noise.set_state(s); }
 
     /// One BAOAB step of length dt [t0] at temperature T [G d^3]. On entry p.f must
     /// hold the forces of the current positions; `force(p)` computes p.f for p.x (it

@@ -89,6 +89,39 @@ public:
     template <class Box>
     void build(Particles& p, const Box& box);
 
+    /// Checkpoint: the pairs exactly as built (their order fixes the order of the force sums, so a
+    /// resumed run is bitwise identical only with the very same list) and the build reference.
+    /// `Archive`: ArchiveWriter / ArchiveReader (io/Archive.hpp).
+    template <class Archive>
+    void save(Archive& a) const {
+        a.put(m_valid);
+        a.put(static_cast<std::int64_t>(m_builds));
+        a.put(m_rmax);
+        a.put(m_start);
+        a.put(m_j);
+        a.put(m_img);
+        a.put(m_x_build);
+        a.put(m_L_build);
+        a.put(m_strain_build);
+        a.put(m_offset_build);
+    }
+    /// Restore what save() wrote; the image shifts are recomputed at the next update()/refresh().
+    template <class Archive>
+    void load(Archive& a) {
+        a.get(m_valid);
+        m_builds = static_cast<std::size_t>(a.get_int());
+        a.get(m_rmax);
+        a.get(m_start);
+        a.get(m_j);
+        a.get(m_img);
+        a.get(m_x_build);
+        m_L_build = a.get_vec3();
+        a.get(m_strain_build);
+        a.get(m_offset_build);
+        m_L_shifts = Vec3::Zero();  // forces refresh_shifts to recompute the table
+        m_reordered = false;
+    }
+
 private:
     template <class Box>
     static double strain_of(const Box& box) {

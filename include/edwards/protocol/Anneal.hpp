@@ -9,6 +9,7 @@
 #include "edwards/box/PeriodicBox.hpp"
 #include "edwards/core/Particles.hpp"
 #include "edwards/integrate/ScheduleTree.hpp"
+#include "edwards/protocol/Checkpoint.hpp"
 #include "edwards/protocol/Prepare.hpp"
 #include "edwards/sampler/EdwardsSampler.hpp"
 #include "edwards/sampler/SeriesError.hpp"
@@ -90,8 +91,12 @@ struct AnnealResult {
 /// Prepare the packing, map the schedule to G d^3, run every replica's trunk and then every
 /// (replica, branch) on threads (results do not depend on the thread count), descend and
 /// analyse the end states. `progress(steps_done, steps_total)` is called from the calling
-/// thread about twice a second.
-AnnealResult run_anneal(const AnnealConfig& cfg, const std::function<void(long, long)>& progress = nullptr);
+/// thread about twice a second. With `checkpoint` (CheckpointOptions), every job (a replica's
+/// trunk, a (replica, branch)) checkpoints into checkpoint->dir, a stop request checkpoints and
+/// throws Interrupted, and a resumed run ends bitwise as an uninterrupted one (the preparation,
+/// deterministic, is recomputed; so are the descents and Hessians of finished branches).
+AnnealResult run_anneal(const AnnealConfig& cfg, const std::function<void(long, long)>& progress = nullptr,
+                        const CheckpointOptions* checkpoint = nullptr);
 
 /// One scene energy unit in G d^3 (for EnergyUnit::seed, E_prepared / seed_mean_energy).
 double energy_unit_in_reduced(EnergyUnit unit, double seed_mean_energy, double E_prepared, const Units& u);

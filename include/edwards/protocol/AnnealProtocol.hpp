@@ -17,6 +17,7 @@ struct AnnealScene {
     double T_eff = 2.8e-5;                      ///< [energy_unit]
     std::optional<double> sheared_mean_energy;  ///< <E> of a shear run at the same phi and N [energy_unit]
     std::optional<double> sheared_energy_std;   ///< its standard deviation (the distribution's width)
+    double checkpoint_seconds = 300;            ///< wall time between checkpoints of a running job
 };
 
 /// Declare and read every key of [prepare] and [anneal] (and [material]); the schedule is
@@ -25,7 +26,9 @@ AnnealScene read_anneal_scene(Scene& scene);
 
 /// Run it, write the series and end states into `h5`, return the "results" part of
 /// summary.json and print the table of the paths' final energies on stdout.
+/// With `checkpoint`, the jobs checkpoint and resume (run_anneal); its interval_seconds is
+/// taken from the scene.
 nlohmann::json run_anneal_protocol(const AnnealScene& cfg, const std::filesystem::path& out_dir, H5Output& h5,
-                                   bool quiet);
+                                   bool quiet, const CheckpointOptions* checkpoint = nullptr);
 
 }  // namespace edwards

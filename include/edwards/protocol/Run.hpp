@@ -20,11 +20,16 @@ struct RunOptions {
     std::optional<std::uint64_t> seed;      ///< --seed N
     bool quiet = false;
     bool overwrite = false;                 ///< replace an existing DIR/summary.json
+    bool resume = false;                    ///< continue the interrupted run in out_dir (DIR/checkpoint)
 };
 
 /// Read and validate the scene (every key, before any computation), run its
 /// protocol, write DIR/summary.json and DIR/run.h5. Returns the summary.
 /// Throws InputError for bad input (the output directory is then not touched).
+/// Protocols with checkpoints (anneal) keep them in DIR/checkpoint while they run; a stop
+/// request (stop_flag(), set by SIGINT/SIGTERM) checkpoints and throws Interrupted; with
+/// options.resume the run continues from DIR/checkpoint, bitwise as if uninterrupted.
+/// DIR/checkpoint is removed once summary.json is written.
 nlohmann::json run_scene(const std::filesystem::path& scene_file, const RunOptions& options);
 
 /// The [material] block of a scene (SI), defaults as in Material.

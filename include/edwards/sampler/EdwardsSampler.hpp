@@ -4,6 +4,8 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -16,6 +18,7 @@
 #include "edwards/integrate/Fire.hpp"
 #include "edwards/integrate/Langevin.hpp"
 #include "edwards/integrate/Schedule.hpp"
+#include "edwards/io/Archive.hpp"
 #include "edwards/sampler/JammedEnergy.hpp"
 
 namespace edwards {
@@ -60,6 +63,25 @@ struct SamplerSample {
     double Z = 0;         ///< 2 contacts / N
     double residual = 0;  ///< max_a |F_a| / mean contact force
     double dt = 0;        ///< time step in use [t0]
+};
+
+/// Where a run along a path stands; a checkpoint stores it with the state.
+struct SamplerCursor {
+    long step = 0;      ///< steps done on the current path
+    double t_path = 0;  ///< time since the start of the path [t0]
+    long since_dt = 0;  ///< steps since the last estimate of dt
+    double w_dt = -1;   ///< weight w at the last estimate of dt
+};
+
+/// Optional control of a run: a stop request and periodic checkpoints (neither changes the
+/// trajectory: a run stopped, saved, loaded and continued is bitwise the uninterrupted one).
+struct RunControl {
+    /// Checked after every step: when true, advance() returns false after the step in progress.
+    const std::atomic<bool>* stop = nullptr;
+    /// Called after a step once `checkpoint_seconds` of wall time passed since the last call
+    /// (or the start); the sampler is then between steps and save() captures it exactly.
+    std::function<void()> checkpoint;
+    double checkpoint_seconds = 0;  ///< 0: never
 };
 
 /// How the T_aux = 0 descent ends in a force-balanced state.
@@ -163,32 +185,108 @@ public:
     /// `progress(step)` (if set) is called at every sample.
     void run(const Schedule& path, std::vector<SamplerSample>& out,
              const std::function<void(long)>& progress = nullptr) {
-        const long total = path.total_steps();
+        start_path();
+        advance(path, out, progress);
+    }
+
+    /// Put the cursor at the start of a path (step 0, dt re-estimated at the first step).
+    void start_path() {
+        m_cursor = SamplerCursor{};
+        m_cursor.since_dt = m_prm.dt_interval;  // estimate at the first step
         m_prev_x = m_p.x;
-        double t_path = 0;
-        long since_dt = m_prm.dt_interval;  // estimate at the first step
-        double w_dt = -1;
-        for (long s = 0; s < total; ++s) {
+    }
+    const SamplerCursor& cursor() const { return m_cursor; }
+
+    /// Continue `path` from the cursor to its end (samples appended to `out`, as run()). Returns
+    /// true at the end of the path, false if `ctl.stop` ended it early (the cursor then tells where).
+    bool advance(const Schedule& path, std::vector<SamplerSample>& out,
+                 const std::function<void(long)>& progress = nullptr, const RunControl& ctl = {}) {
+        using clock = std::chrono::steady_clock;
+        const long total = path.total_steps();
+        auto last_checkpoint = clock::now();
+        SamplerCursor& c = m_cursor;
+        while (c.step < total) {
+            const long s = c.step;
             const TemperaturePoint pt = path.value(s);
             set_weight(pt.T_aux / pt.T_star);
-            if (since_dt >= m_prm.dt_interval || m_w > 1.1 * w_dt) {
+            if (c.since_dt >= m_prm.dt_interval || m_w > 1.1 * c.w_dt) {
                 choose_time_step();
-                w_dt = m_w;
-                since_dt = 0;
+                c.w_dt = m_w;
+                c.since_dt = 0;
             }
-            ++since_dt;
+            ++c.since_dt;
             const double w = m_w;
             m_totals = m_thermo.step(m_p, m_dt, pt.T_aux, [&](Particles& q) {
                 m_energy.update(q, m_box);
                 return m_energy.compute(q, w);
             });
-            t_path += m_dt;
+            c.t_path += m_dt;
             m_time += m_dt;
-            if ((s + 1) % m_prm.sample_interval == 0 || s + 1 == total) {
-                out.push_back(sample(s + 1, t_path, pt));
-                if (progress) progress(s + 1);
+            c.step = s + 1;
+            if (c.step % m_prm.sample_interval == 0 || c.step == total) {
+                out.push_back(sample(c.step, c.t_path, pt));
+                if (progress) progress(c.step);
+            }
+            if (ctl.stop && ctl.stop->load(std::memory_order_relaxed)) return c.step == total;
+            if (ctl.checkpoint && ctl.checkpoint_seconds > 0 && (c.step & 63) == 0 &&
+                std::chrono::duration<double>(clock::now() - last_checkpoint).count() >=
+                    ctl.checkpoint_seconds) {
+                ctl.checkpoint();
+                last_checkpoint = clock::now();
             }
         }
+        return true;
+    }
+
+    /// Write the whole dynamical state (particles, neighbour list, noise stream, weight, dt, clock,
+    /// cursor, previous-sample positions, power-iteration vector) for load().
+    void save(ArchiveWriter& a) const {
+        static_assert(!Box::sheared, "EdwardsSampler::save: sheared boxes are not checkpointed");
+        a.put(std::string("EdwardsSampler"));
+        save_particles(a, m_p);
+        a.put(m_box.lengths());
+        m_energy.list().save(a);
+        a.put(m_thermo.friction());
+        a.put(m_thermo.noise_state());
+        a.put(m_w);
+        a.put(m_dt);
+        a.put(m_time);
+        a.put(static_cast<std::int64_t>(m_cursor.step));
+        a.put(m_cursor.t_path);
+        a.put(static_cast<std::int64_t>(m_cursor.since_dt));
+        a.put(m_cursor.w_dt);
+        a.put(m_prev_x);
+        a.put(m_mode);
+    }
+
+    /// Restore a state written by save() into a sampler built with the same law, c, skin and
+    /// parameters; the forces are recomputed from the restored list (bitwise those of the run).
+    void load(ArchiveReader& a) {
+        if (a.get_string() != "EdwardsSampler")
+            throw InputError(fmt::format("checkpoint '{}': no sampler state where one was expected",
+                                         a.path().string()));
+        load_particles(a, m_p);
+        m_box.set_lengths(a.get_vec3());
+        m_energy.list().load(a);
+        const double gamma = a.get_double();
+        std::array<std::uint64_t, 4> st{};
+        a.get(st);
+        m_thermo = LangevinBAOAB(gamma, 0);
+        m_thermo.set_noise_state(st);
+        m_w = a.get_double();
+        m_dt = a.get_double();
+        m_time = a.get_double();
+        m_cursor.step = a.get_int();
+        m_cursor.t_path = a.get_double();
+        m_cursor.since_dt = a.get_int();
+        m_cursor.w_dt = a.get_double();
+        a.get(m_prev_x);
+        a.get(m_mode);
+        if (m_prev_x.size() != m_p.size() || m_mode.size() != m_p.size())
+            throw InputError(fmt::format("checkpoint '{}': sampler arrays do not match N = {}",
+                                         a.path().string(), m_p.size()));
+        m_energy.update(m_p, m_box);
+        m_totals = m_energy.compute(m_p, m_w);
     }
 
     /// The observables now, at set-point pt (displacements since the previous sample).
@@ -343,6 +441,7 @@ private:
     double m_time = 0;
     std::vector<Vec3> m_prev_x;
     std::vector<Vec3> m_mode;  ///< power-iteration vector (mass weighted)
+    SamplerCursor m_cursor;
 };
 
 namespace sampler_detail {

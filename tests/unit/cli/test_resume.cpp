@@ -1,0 +1,129 @@
+// Checkpoint and resume through the CLI: a run killed with SIGKILL (or stopped by SIGTERM) and resumed
+// ends with exactly the results of an uninterrupted run.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "support/Process.hpp"
+#include "support/ScratchDir.hpp"
+
+namespace fs = std::filesystem;
+using edwards::test::Child;
+
+namespace {
+
+// ~1.6e6 sampler steps at N = 32 on one thread (a few seconds); checkpoints every 0.1 s.
+const char* scene_text = R"(
+protocol = "anneal"
+seed = 8
+[prepare]
+n = 32
+pressure_MPa = 10
+[anneal]
+energy_unit = "seed"
+steps_scale = 0.005
+replicas = 2
+threads = 1
+c_factor = 0.01
+checkpoint_seconds = 0.1
+[anneal.trunk]
+T_star = 3.4e-2
+T_aux = 3e-8
+[anneal.trunk.equilibrate]
+steps = 40_000_000
+[anneal.trunk.anneal]
+steps = 40_000_000
+T_star = 3.4e-4
+T_aux = 3e-10
+[anneal.branches.path1.cool]
+steps = 40_000_000
+T_star_over_T_eff = 1.0
+T_aux = 3e-14
+[anneal.branches.path3.cool]
+steps = 40_000_000
+T_aux = 3e-14
+)";
+
+/// The results with every wall-clock entry (times, rates) removed (the only part allowed to differ).
+nlohmann::json results_without_clocks(const fs::path& dir) {
+    std::ifstream in(dir / "summary.json");
+    REQUIRE(in.good());
+    nlohmann::json r = nlohmann::json::parse(in).at("results");
+    nlohmann::json flat = r.flatten();
+    for (auto it = flat.begin(); it != flat.end();)
+        it = it.key().find("wall") != std::string::npos || it.key().find("per_second") != std::string::npos
+                 ? flat.erase(it)
+                 : std::next(it);
+    return flat.unflatten();
+}
+
+bool has_checkpoint(const fs::path& dir) {
+    if (!fs::is_directory(dir / "checkpoint")) return false;
+    for (const auto& e : fs::directory_iterator(dir / "checkpoint"))
+        if (e.path().extension() == ".ckpt") return true;
+    return false;
+}
+
+int run_cli(const std::vector<std::string>& args, const fs::path& log) {
+    std::vector<std::string> argv{EDWARDS_CLI};
+    argv.insert(argv.end(), args.begin(), args.end());
+    Child c(argv, log.string());
+    REQUIRE(c.started());
+    const int code = c.wait();
+    std::ifstream in(log);
+    UNSCOPED_INFO("exit " << code << ", output:\n" << std::string((std::istreambuf_iterator<char>(in)), {}));
+    return code;
+}
+
+}  // namespace
+
+TEST_CASE("edwards run: SIGKILL then --resume, and SIGTERM then --resume, end bitwise as an uninterrupted run") {
+    edwards::test::ScratchDir tmp("resume");
+    const fs::path scene = tmp.path / "anneal.toml";
+    std::ofstream(scene) << scene_text;
+    const std::string sc = scene.string();
+
+    const fs::path ref = tmp.path / "ref";
+    REQUIRE(run_cli({"run", sc, "--out", ref.string(), "--quiet"}, tmp.path / "ref.log") == 0);
+    CHECK_FALSE(fs::exists(ref / "checkpoint"));  // removed once the summary is written
+    const nlohmann::json expected = results_without_clocks(ref);
+
+    SECTION("SIGKILL: no clean-up at all; the last atomic checkpoint is the state") {
+        const fs::path out = tmp.path / "killed";
+        {
+            Child c({EDWARDS_CLI, "run", sc, "--out", out.string(), "--quiet"}, (tmp.path / "k.log").string());
+            REQUIRE(c.wait_until([&] { return has_checkpoint(out); }, 60));
+            c.signal(SIGKILL);
+            CHECK(c.wait() == 128 + SIGKILL);
+        }
+        REQUIRE_FALSE(fs::exists(out / "summary.json"));
+        // Without --resume the interrupted run is protected.
+        CHECK(run_cli({"run", sc, "--out", out.string(), "--quiet"}, tmp.path / "k2.log") == 2);
+        REQUIRE(run_cli({"run", sc, "--resume", out.string(), "--quiet"}, tmp.path / "k3.log") == 0);
+        CHECK(results_without_clocks(out) == expected);
+        CHECK_FALSE(fs::exists(out / "checkpoint"));
+    }
+    SECTION("SIGTERM: a checkpoint is written, the exit is clean (128 + 15), nothing else is left") {
+        const fs::path out = tmp.path / "termed";
+        {
+            Child c({EDWARDS_CLI, "run", sc, "--out", out.string(), "--quiet"}, (tmp.path / "t.log").string());
+            REQUIRE(c.wait_until([&] { return has_checkpoint(out); }, 60));
+            c.signal(SIGTERM);
+            CHECK(c.wait() == 128 + SIGTERM);
+        }
+        CHECK_FALSE(fs::exists(out / "summary.json"));
+        CHECK_FALSE(fs::exists(out / "run.h5"));
+        std::ifstream log(tmp.path / "t.log");
+        const std::string text((std::istreambuf_iterator<char>(log)), {});
+        CHECK_THAT(text, Catch::Contains("--resume"));
+        // A different scene cannot resume it.
+        CHECK(run_cli({"run", sc, "--resume", out.string(), "--quiet", "--set", "anneal.friction=0.6"},
+                      tmp.path / "t2.log") == 2);
+        REQUIRE(run_cli({"run", sc, "--resume", out.string(), "--quiet"}, tmp.path / "t3.log") == 0);
+        CHECK(results_without_clocks(out) == expected);
+    }
+}

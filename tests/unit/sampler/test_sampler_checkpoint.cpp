@@ -1,0 +1,125 @@
+// Sampler checkpoints: save mid-path, load into a fresh sampler, continue: bitwise the uninterrupted run.
+#include <catch2/catch.hpp>
+#include <cstring>
+#include <fstream>
+#include <vector>
+
+#include "edwards/box/PeriodicBox.hpp"
+#include "edwards/io/Archive.hpp"
+#include "edwards/protocol/Prepare.hpp"
+#include "edwards/sampler/EdwardsSampler.hpp"
+#include "support/ScratchDir.hpp"
+
+using namespace edwards;
+
+namespace {
+
+const ReducedElastic elastic(0.2);
+const HertzNormal hertz{elastic.E_star};
+
+const PreparedPacking& packing24() {
+    static const PreparedPacking pk = [] {
+        PrepareConfig cfg;
+        cfg.n = 24;
+        cfg.pressures_Pa = {10e6};
+        cfg.seed = 11;
+        auto out = run_prepare(cfg);
+        REQUIRE(out[0].report.converged);
+        return out[0];
+    }();
+    return pk;
+}
+
+bool same_bits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
+}
+
+EdwardsSampler<PeriodicBox> make_sampler(std::uint64_t seed) {
+    const double c = 0.01 * jammed_energy_constant(10e6 / Material{}.shear_modulus, elastic.E_star);
+    SamplerParams prm;
+    prm.friction = 0.05;
+    prm.sample_interval = 37;
+    prm.dt_interval = 50;  // several dt re-estimates (warm-started power iteration) on either side of the cut
+    return EdwardsSampler<PeriodicBox>(packing24().particles, packing24().box, hertz, c, 0.2, prm, seed);
+}
+
+}  // namespace
+
+TEST_CASE("EdwardsSampler: a run saved at a stop and resumed is bitwise the uninterrupted run") {
+    // A hot start (the particles rearrange, so the neighbour list is rebuilt) cooled logarithmically.
+    const Schedule path({1e-3, 1e-6}, {{"cool", 3000, {1e-5, 1e-9}}});
+    test::ScratchDir dir("sampler_ckpt");
+
+    auto reference = make_sampler(42);
+    reference.thermalize(1e-6);
+    std::vector<SamplerSample> ref_series;
+    reference.run(path, ref_series);
+
+    auto first = make_sampler(42);
+    first.thermalize(1e-6);
+    first.start_path();
+    std::vector<SamplerSample> series;
+    std::atomic<bool> stop{false};
+    RunControl ctl;
+    ctl.stop = &stop;
+    long stopped_at = 0;
+    auto progress = [&](long step) {
+        if (step >= 1200) stop = true;  // the run returns after this step
+        stopped_at = step;
+    };
+    REQUIRE_FALSE(first.advance(path, series, progress, ctl));
+    REQUIRE(first.cursor().step == stopped_at);
+    REQUIRE(first.energy().list().builds() > 1);
+    ArchiveWriter w("test");
+    first.save(w);
+    w.save(dir.path / "s.ckpt");
+
+    auto second = make_sampler(999);  // another seed: the archive must restore the noise stream
+    ArchiveReader r(dir.path / "s.ckpt", "test");
+    second.load(r);
+    CHECK(r.at_end());
+    CHECK(second.cursor().step == stopped_at);
+    REQUIRE(second.advance(path, series));
+
+    CHECK(same_bits(second.particles().x, reference.particles().x));
+    CHECK(same_bits(second.particles().v, reference.particles().v));
+    CHECK(second.time() == reference.time());
+    CHECK(second.time_step() == reference.time_step());
+    REQUIRE(series.size() == ref_series.size());
+    for (std::size_t k = 0; k < series.size(); ++k) {
+        INFO("sample " << k);
+        CHECK(series[k].step == ref_series[k].step);
+        CHECK(series[k].E == ref_series[k].E);
+        CHECK(series[k].E_jammed == ref_series[k].E_jammed);
+        CHECK(series[k].moving_fraction == ref_series[k].moving_fraction);
+        CHECK(series[k].dt == ref_series[k].dt);
+    }
+}
+
+TEST_CASE("Archive: truncated, foreign or mismatched checkpoints are refused with the file named") {
+    test::ScratchDir dir("archive");
+    ArchiveWriter w("kind-a");
+    w.put(1.5);
+    w.put(std::vector<Vec3>{Vec3(1, 2, 3)});
+    w.save(dir.path / "a.ckpt");
+    {
+        ArchiveReader r(dir.path / "a.ckpt", "kind-a");
+        CHECK(r.get_double() == 1.5);
+        CHECK(r.get_vector<Vec3>().at(0) == Vec3(1, 2, 3));
+        CHECK(r.at_end());
+    }
+    CHECK_THROWS_WITH(ArchiveReader(dir.path / "a.ckpt", "kind-b"), Catch::Contains("expected 'kind-b'"));
+    {
+        ArchiveReader r(dir.path / "a.ckpt", "kind-a");
+        CHECK_THROWS_WITH(r.get_int(), Catch::Contains("a.ckpt") && Catch::Contains("expected 'i'"));
+    }
+    const std::string bytes = w.bytes();
+    {
+        std::ofstream(dir.path / "t.ckpt", std::ios::binary).write(bytes.data(), long(bytes.size()) - 5);
+        ArchiveReader r(dir.path / "t.ckpt", "kind-a");
+        r.get_double();
+        CHECK_THROWS_WITH(r.get_vector<Vec3>(), Catch::Contains("truncated"));
+    }
+    std::ofstream(dir.path / "junk.ckpt") << "hello";
+    CHECK_THROWS_WITH(ArchiveReader(dir.path / "junk.ckpt", "kind-a"), Catch::Contains("bad magic"));
+}
