@@ -7,11 +7,10 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <exception>
 #include <optional>
-#include <thread>
 
 #include "edwards/core/Error.hpp"
+#include "edwards/core/Parallel.hpp"
 #include "edwards/integrate/TimeStep.hpp"
 #include "edwards/io/Archive.hpp"
 
@@ -148,45 +147,6 @@ private:
     std::filesystem::path m_path;
 };
 
-/// Run jobs 0..n-1 on `threads` threads; rethrow the first failure.
-template <class Job>
-void parallel_for(std::size_t n, int threads, const Job& job, const std::function<void()>& poll) {
-    const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-    const unsigned nt = std::max(1u, std::min<unsigned>(threads > 0 ? unsigned(threads) : hw, unsigned(n)));
-    std::atomic<std::size_t> next{0}, done{0};
-    std::vector<std::exception_ptr> errors(n);
-    auto worker = [&] {
-        for (std::size_t k; (k = next++) < n;) {
-            try {
-                job(k);
-            } catch (...) {
-                errors[k] = std::current_exception();
-            }
-            ++done;
-        }
-    };
-    std::vector<std::thread> pool;
-    for (unsigned t = 0; t < nt; ++t) pool.emplace_back(worker);
-    while (done < n) {
-        if (poll) poll();
-        std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    }
-    for (auto& t : pool) t.join();
-    // An Interrupted job is reported only if nothing failed for another reason.
-    std::exception_ptr interrupted;
-    for (auto& e : errors) {
-        if (!e) continue;
-        try {
-            std::rethrow_exception(e);
-        } catch (const Interrupted&) {
-            if (!interrupted) interrupted = e;
-        } catch (...) {
-            throw;
-        }
-    }
-    if (interrupted) std::rethrow_exception(interrupted);
-}
-
 }  // namespace
 
 AnnealResult run_anneal(const AnnealConfig& cfg, const std::function<void(long, long)>& progress,
@@ -246,7 +206,7 @@ AnnealResult run_anneal(const AnnealConfig& cfg, const std::function<void(long, 
     // Phase 1: the trunk of every replica.
     res.replicas.resize(static_cast<std::size_t>(R));
     std::vector<std::optional<EdwardsSampler<PeriodicBox>>> at_trunk_end(static_cast<std::size_t>(R));
-    parallel_for(
+    run_parallel(
         static_cast<std::size_t>(R), cfg.threads,
         [&](std::size_t r) {
             const auto t0 = std::chrono::steady_clock::now();
@@ -276,7 +236,7 @@ AnnealResult run_anneal(const AnnealConfig& cfg, const std::function<void(long, 
 
     // Phase 2: every (replica, branch) from its replica's trunk end state, with its own noise stream.
     for (auto& rr : res.replicas) rr.branches.resize(B);
-    parallel_for(
+    run_parallel(
         static_cast<std::size_t>(R) * B, cfg.threads,
         [&](std::size_t k) {
             const std::size_t r = k / B, b = k % B;

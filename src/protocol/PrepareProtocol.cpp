@@ -4,10 +4,11 @@
 #include <algorithm>
 #include <cmath>
 #include <atomic>
-#include <thread>
+#include <functional>
 
 #include <fmt/format.h>
 
+#include "edwards/core/Parallel.hpp"
 #include "edwards/core/Progress.hpp"
 #include "edwards/io/AtomicFile.hpp"
 #include "edwards/io/Configuration.hpp"
@@ -96,34 +97,20 @@ nlohmann::json run_prepare_protocol(const PrepareScene& cfg, const std::filesyst
         for (int r = 0; r < cfg.replicas; ++r) jobs.push_back({m, r, {}});
 
     // Replicas are independent (seed + replica), so the results do not depend on the thread count.
-    const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-    const unsigned nthreads = std::min<unsigned>(cfg.threads > 0 ? cfg.threads : hw, jobs.size());
-    std::atomic<std::size_t> next{0}, done{0};
-    std::vector<std::exception_ptr> errors(jobs.size());
+    std::atomic<long> done{0};
     Progress progress("prepare", static_cast<long>(jobs.size()), !quiet);
-    auto worker = [&] {
-        for (std::size_t k; (k = next++) < jobs.size();) {
-            try {
-                PrepareConfig c = cfg.base;
-                c.frictional = jobs[k].model == "frictional";
-                c.seed = cfg.base.seed + static_cast<std::uint64_t>(jobs[k].replica);
-                jobs[k].result = run_prepare(c);
-            } catch (...) {
-                errors[k] = std::current_exception();
-            }
+    run_parallel(
+        jobs.size(), cfg.threads,
+        [&](std::size_t k) {
+            PrepareConfig c = cfg.base;
+            c.frictional = jobs[k].model == "frictional";
+            c.seed = cfg.base.seed + static_cast<std::uint64_t>(jobs[k].replica);
+            jobs[k].result = run_prepare(c);
             ++done;
-        }
-    };
-    std::vector<std::thread> pool;
-    for (unsigned t = 0; t < nthreads; ++t) pool.emplace_back(worker);
-    while (done < jobs.size() && progress.enabled()) {
-        progress.update(static_cast<long>(done.load()), "packings");
-        std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    }
-    for (auto& t : pool) t.join();
+        },
+        progress.enabled() ? std::function<void()>([&] { progress.update(done.load(), "packings"); })
+                           : nullptr);
     progress.finish();
-    for (auto& e : errors)
-        if (e) std::rethrow_exception(e);
 
     nlohmann::json packings = nlohmann::json::array();
     nlohmann::json table = nlohmann::json::array();

@@ -7,12 +7,12 @@
 #include <functional>
 #include <map>
 #include <mutex>
-#include <thread>
 
 #include <fmt/format.h>
 
 #include "edwards/analysis/Blocking.hpp"
 #include "edwards/analysis/Response.hpp"
+#include "edwards/core/Parallel.hpp"
 #include "edwards/core/Progress.hpp"
 #include "edwards/io/H5Output.hpp"
 #include "edwards/io/Scene.hpp"
@@ -159,39 +159,25 @@ nlohmann::json run_shear_protocol(const ShearScene& cfg, const std::filesystem::
         return packings.emplace(std::make_pair(model, replica), pk).first->second;
     };
 
-    const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-    const unsigned nthreads = std::min<unsigned>(cfg.threads > 0 ? cfg.threads : hw, jobs.size());
-    std::atomic<std::size_t> next{0}, done{0};
-    std::vector<std::exception_ptr> errors(jobs.size());
+    std::atomic<long> done{0};
     Progress progress("shear", static_cast<long>(jobs.size()), !quiet);
-    auto worker = [&] {
-        for (std::size_t k; (k = next++) < jobs.size();) {
-            try {
-                Job& j = jobs[k];
-                const PreparedPacking pk = packing(j.model, j.replica);
-                ShearConfig sc = cfg.base;
-                sc.frictional = j.model == "frictional";
-                sc.shear_rate = j.I * std::sqrt(P);  // I = gamma_dot d sqrt(rho/P), d = rho = 1
-                sc.seed = cfg.base.seed + static_cast<std::uint64_t>(j.replica);
-                for (std::size_t t = 0; t < sc.tracers.size(); ++t)
-                    sc.tracers[t].force = cfg.tracer_force_over_Pd2[t] * P;
-                j.rec = run_shear(sc, pk.particles, pk.box);
-            } catch (...) {
-                errors[k] = std::current_exception();
-            }
+    run_parallel(
+        jobs.size(), cfg.threads,
+        [&](std::size_t k) {
+            Job& j = jobs[k];
+            const PreparedPacking pk = packing(j.model, j.replica);
+            ShearConfig sc = cfg.base;
+            sc.frictional = j.model == "frictional";
+            sc.shear_rate = j.I * std::sqrt(P);  // I = gamma_dot d sqrt(rho/P), d = rho = 1
+            sc.seed = cfg.base.seed + static_cast<std::uint64_t>(j.replica);
+            for (std::size_t t = 0; t < sc.tracers.size(); ++t)
+                sc.tracers[t].force = cfg.tracer_force_over_Pd2[t] * P;
+            j.rec = run_shear(sc, pk.particles, pk.box);
             ++done;
-        }
-    };
-    std::vector<std::thread> pool_threads;
-    for (unsigned t = 0; t < nthreads; ++t) pool_threads.emplace_back(worker);
-    while (done < jobs.size() && progress.enabled()) {
-        progress.update(static_cast<long>(done.load()), "shear runs");
-        std::this_thread::sleep_for(std::chrono::milliseconds(250));
-    }
-    for (auto& t : pool_threads) t.join();
+        },
+        progress.enabled() ? std::function<void()>([&] { progress.update(done.load(), "shear runs"); })
+                           : nullptr);
     progress.finish();
-    for (auto& e : errors)
-        if (e) std::rethrow_exception(e);
 
     const ResponseUnits ru = reduced_units();
     nlohmann::json runs = nlohmann::json::array();
