@@ -186,6 +186,10 @@ AnnealResult run_anneal(const AnnealConfig& cfg, const std::function<void(long, 
     SamplerParams sp = cfg.sampler;
     sp.friction = res.friction;
     const HertzNormal law{el.E_star};
+    {
+        EdwardsSampler<PeriodicBox> probe(res.packing.particles, res.packing.box, law, res.c, cfg.skin, sp, 0);
+        res.prepared_hessian = probe.hessian(cfg.hessian_zero_tol);
+    }
     const int R = cfg.replicas;
     const std::size_t B = branches.size();
     long per_replica = trunk.total_steps();

@@ -310,7 +310,11 @@ nlohmann::json run_anneal_protocol(const AnnealScene& cfg, const std::filesystem
                    {"dof", br.hessian.dof},
                    {"lambda_max", value_with_unit(br.hessian.lambda_max * u.stress * u.length, "N/m")},
                    {"lowest_eigenvalues", {{"value", br.hessian.lowest}, {"unit", "G d_L"}}},
-                   {"Z_without_rattlers", br.hessian.Z_without_rattlers}}},
+                   {"Z_without_rattlers", br.hessian.Z_without_rattlers},
+                   {"mean_log_lambda", br.hessian.mean_log_lambda},
+                   {"mean_log_lambda_minus_prepared",
+                    br.hessian.mean_log_lambda - res.prepared_hessian.mean_log_lambda},
+                   {"nonzero_modes", br.hessian.nonzero}}},
                  {"residual_annealed", br.series.empty() ? NAN : br.series.back().residual},
                  {"wall_seconds", br.wall_seconds}});
         }
@@ -401,7 +405,16 @@ nlohmann::json run_anneal_protocol(const AnnealScene& cfg, const std::filesystem
           {"E", value_with_unit(in_unit(E_prep), uname)},
           {"E_J", value_with_unit(E_prep * U0.energy(), "J")},
           {"Z", res.packing.report.Z},
-          {"residual_force", res.packing.report.residual}}},
+          {"residual_force", res.packing.report.residual},
+          {"hessian",
+           {{"negative_eigenvalues", res.prepared_hessian.negative},
+            {"rattlers", res.prepared_hessian.rattlers},
+            {"mean_log_lambda", res.prepared_hessian.mean_log_lambda},
+            {"nonzero_modes", res.prepared_hessian.nonzero},
+            {"note",
+             "mean_log_lambda: mean ln|lambda| (lambda in G d_L) over the non-zero modes of H; the "
+             "T_aux -> 0 limit of exp(-E_jammed/T_aux) weighs a balanced state by 1/|det' H|, so an end "
+             "state with mean_log_lambda lower by d over n modes is favoured by exp(n d)"}}}}},
         {"jammed_energy_constant",
          {{"c", value_with_unit(res.c / (U0.stress * U0.length), "m/N")},
           {"k_ref", value_with_unit(k_ref * U0.stress * U0.length, "N/m")},

@@ -49,6 +49,7 @@ VerifyScene read_verify_scene(Scene& s) {
     a.energy_unit = EnergyUnit::G_d3;
     a.replicas = static_cast<int>(s.get_int("verify.anneal.replicas", 4, IntRange::between(2, 1000)));
     a.friction_per_contact_time = s.get_double("verify.anneal.friction", 0.5, Range::positive());
+    a.c_factor = s.get_double("verify.anneal.c_factor", 1.0, Range::positive());
     c.steps_scale = s.get_double("verify.anneal.steps_scale", 1.0, Range::left_open(0, 100));
     auto steps = [&](const std::string& key) {
         const auto n = s.get_int(key, 40'000'000, IntRange::positive());

@@ -78,6 +78,7 @@ struct AnnealReplicaResult {
 struct AnnealResult {
     PreparedPacking packing;
     double E_prepared = 0;    ///< [G d^3]
+    HessianReport prepared_hessian;  ///< of the prepared packing (mean_log_lambda: compare end states)
     double energy_unit = 1;   ///< one scene energy unit in G d^3
     double c = 0;             ///< [1/(G d)]
     double contact_time = 0;  ///< t_c [t0]

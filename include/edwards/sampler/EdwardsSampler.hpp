@@ -137,6 +137,12 @@ struct HessianReport {
     double lambda_max = 0;       ///< [G d]
     std::vector<double> lowest;  ///< up to 10 lowest eigenvalues [G d]
     double Z_without_rattlers = 0;
+    /// Mean of ln |lambda| over the non-zero modes [ln(G d)]: (1/n) ln |det' H|. The T_aux -> 0
+    /// limit of exp(-E_jammed/T_aux) weighs a balanced state by 1/|det' dF/dx| = 1/|det' H| (the
+    /// delta function of F), so states with softer spectra weigh more: between two states the
+    /// factor is exp(-n (mean_log_lambda_1 - mean_log_lambda_2)).
+    double mean_log_lambda = 0;
+    int nonzero = 0;  ///< modes in mean_log_lambda
 };
 
 /// Langevin (BAOAB) MD at temperature T_aux on U = w E + E_jammed, w = T_aux / T*,
@@ -417,8 +423,13 @@ public:
                 ++r.negative;
             else if (ev[k] <= tol)
                 ++r.zero;
+            if (std::abs(ev[k]) > tol) {
+                r.mean_log_lambda += std::log(std::abs(ev[k]));
+                ++r.nonzero;
+            }
             if (k < 10) r.lowest.push_back(ev[k]);
         }
+        if (r.nonzero > 0) r.mean_log_lambda /= r.nonzero;
         return r;
     }
 
