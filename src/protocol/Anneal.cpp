@@ -83,7 +83,10 @@ void save_series(ArchiveWriter& a, const std::vector<SamplerSample>& v) {
 }
 
 std::vector<SamplerSample> load_series(ArchiveReader& a) {
-    std::vector<SamplerSample> v(static_cast<std::size_t>(a.get_int()));
+    const std::int64_t n = a.get_int();
+    if (n < 0 || n > (std::int64_t{1} << 40))
+        throw InputError(fmt::format("checkpoint '{}': bad series length {}", a.path().string(), n));
+    std::vector<SamplerSample> v(static_cast<std::size_t>(n));
     for (SamplerSample& o : v) {
         o.step = a.get_int();
         for (double* x : {&o.time, &o.T_star, &o.T_aux, &o.E, &o.E_jammed, &o.U, &o.T_kin, &o.T_conf,
@@ -104,7 +107,7 @@ public:
     template <class Sampler>
     bool load(Sampler& s, std::vector<SamplerSample>& series) const {
         if (!enabled() || !m_opt->resume || !std::filesystem::exists(m_path)) return false;
-        ArchiveReader a(m_path, "anneal-job");
+        ArchiveReader a(m_path, job_checkpoint_kind);
         if (a.get_string() != m_opt->fingerprint)
             throw InputError(fmt::format(
                 "checkpoint '{}' was written by another scene (or other --set/--seed options); resume "
@@ -112,12 +115,14 @@ public:
                 m_path.string()));
         s.load(a);
         series = load_series(a);
+        if (!a.at_end())
+            throw InputError(fmt::format("checkpoint '{}': unexpected data after the series", m_path.string()));
         return true;
     }
     template <class Sampler>
     void save(const Sampler& s, const std::vector<SamplerSample>& series) const {
         if (!enabled()) return;
-        ArchiveWriter a("anneal-job");
+        ArchiveWriter a(job_checkpoint_kind);
         a.put(m_opt->fingerprint);
         s.save(a);
         save_series(a, series);

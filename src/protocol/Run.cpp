@@ -19,6 +19,7 @@
 #include "edwards/io/Summary.hpp"
 #include "edwards/protocol/PrepareProtocol.hpp"
 #include "edwards/protocol/AnnealProtocol.hpp"
+#include "edwards/protocol/Checkpoint.hpp"
 #include "edwards/protocol/ShearProtocol.hpp"
 #include "edwards/protocol/VerifyProtocol.hpp"
 
@@ -59,38 +60,6 @@ nlohmann::json units_info(const Material& m) {
 }
 }  // namespace
 
-namespace {
-/// A resume must use the resolved scene that started the run (DIR/checkpoint/scene.json).
-void check_same_scene(const std::filesystem::path& started, const nlohmann::json& now) {
-    std::ifstream in(started);
-    if (!in)
-        throw InputError(fmt::format("--resume: '{}' is missing: the checkpoint cannot be matched to a scene",
-                                     started.string()));
-    nlohmann::json then;
-    try {
-        then = nlohmann::json::parse(in);
-    } catch (const nlohmann::json::exception& e) {
-        throw InputError(fmt::format("--resume: '{}' is not valid JSON: {}", started.string(), e.what()));
-    }
-    if (then == now) return;
-    const nlohmann::json a = then.flatten(), b = now.flatten();
-    std::string keys;
-    int shown = 0;
-    auto add = [&](const std::string& k) {
-        std::string key = k.substr(1);
-        std::replace(key.begin(), key.end(), '/', '.');
-        if (shown++ < 5) keys += (keys.empty() ? "" : ", ") + key;
-    };
-    for (auto it = a.begin(); it != a.end(); ++it)
-        if (!b.contains(it.key()) || b.at(it.key()) != it.value()) add(it.key());
-    for (auto it = b.begin(); it != b.end(); ++it)
-        if (!a.contains(it.key())) add(it.key());
-    throw InputError(fmt::format("--resume: the scene differs from the one that started the run (keys: {}); "
-                                 "resume with the same scene file and --set/--seed options (nothing was "
-                                 "written)",
-                                 keys));
-}
-}  // namespace
 
 nlohmann::json run_scene(const std::filesystem::path& scene_file, const RunOptions& opt) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -121,14 +90,14 @@ nlohmann::json run_scene(const std::filesystem::path& scene_file, const RunOptio
         if (std::filesystem::exists(opt.out_dir / "summary.json"))
             throw InputError(fmt::format("--resume: '{}' holds a summary.json: that run finished",
                                          opt.out_dir.string()));
-        if (!std::filesystem::is_directory(ck_dir))
-            throw InputError(fmt::format("--resume: '{}' has no checkpoint directory (nothing to resume)",
+        if (!has_job_checkpoints(ck_dir))
+            throw InputError(fmt::format("--resume: '{}' has no checkpoint (nothing to resume)",
                                          opt.out_dir.string()));
     } else {
         if (std::filesystem::exists(opt.out_dir / "summary.json") && !opt.overwrite)
             throw InputError(fmt::format("'{}' already holds a summary.json; choose another --out "
                                          "or pass --overwrite (nothing was written)", opt.out_dir.string()));
-        if (std::filesystem::exists(ck_dir) && !opt.overwrite)
+        if (has_job_checkpoints(ck_dir) && !opt.overwrite)
             throw InputError(fmt::format("'{}' holds the checkpoint of an interrupted run; continue it with "
                                          "--resume {}, or pass --overwrite to start afresh (nothing was written)",
                                          opt.out_dir.string(), opt.out_dir.string()));
@@ -139,17 +108,21 @@ nlohmann::json run_scene(const std::filesystem::path& scene_file, const RunOptio
         throw InputError(fmt::format("cannot create the output directory '{}': {}",
                                      opt.out_dir.string(), ec ? ec.message() : "a file of that name exists"));
     CheckpointOptions ck;
+    std::optional<CheckpointLock> lock;
     if (checkpointed) {
-        if (!opt.resume) std::filesystem::remove_all(ck_dir);  // --overwrite: a stale checkpoint goes
+        const nlohmann::json fingerprint = checkpoint_fingerprint(scene.resolved());
         std::filesystem::create_directories(ck_dir);
+        lock.emplace(ck_dir);
+        if (opt.resume) {
+            check_checkpoint_dir(ck_dir, fingerprint);  // before any job could write a checkpoint
+        } else {
+            for (const auto& e : std::filesystem::directory_iterator(ck_dir))  // --overwrite: stale ones go
+                if (e.path().filename() != "lock") std::filesystem::remove_all(e.path());
+            write_file_atomic(ck_dir / "scene.json", fingerprint.dump(2) + "\n");
+        }
         ck.dir = ck_dir;
         ck.resume = opt.resume;
-        ck.fingerprint = scene.resolved().dump();
-        const std::filesystem::path started = ck_dir / "scene.json";
-        if (opt.resume)
-            check_same_scene(started, scene.resolved());  // before any job could write a checkpoint
-        else
-            write_file_atomic(started, scene.resolved().dump(2) + "\n");
+        ck.fingerprint = fingerprint.dump();
     }
     ck.stop = &stop_flag();
     std::optional<StopListener> listening;  // SIGINT/SIGTERM: checkpoint and stop (else: default action)
@@ -173,7 +146,7 @@ nlohmann::json run_scene(const std::filesystem::path& scene_file, const RunOptio
                               {"results", results},
                               {"wall_seconds", wall}};
     write_summary(opt.out_dir, summary);
-    if (checkpointed) std::filesystem::remove_all(ck_dir);  // the run is complete
+    if (checkpointed) std::filesystem::remove_all(ck_dir);  // the run is complete (the lock goes with it)
     return summary;
 }
 

@@ -40,12 +40,15 @@ public:
     Child& operator=(const Child&) = delete;
 
     bool started() const { return m_pid > 0; }
+    /// After wait(): true if the child called exit (false if a signal ended it).
+    bool exited() const { return m_exited; }
     void signal(int sig) const { ::kill(m_pid, sig); }
     /// Wait for the end; the exit code, or 128 + the signal that ended it.
     int wait() {
         int status = 0;
         ::waitpid(m_pid, &status, 0);
         m_reaped = true;
+        m_exited = WIFEXITED(status);
         if (WIFEXITED(status)) return WEXITSTATUS(status);
         if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
         return -1;
@@ -70,6 +73,7 @@ public:
 private:
     pid_t m_pid = -1;
     bool m_reaped = false;
+    bool m_exited = false;
 };
 
 }  // namespace edwards::test

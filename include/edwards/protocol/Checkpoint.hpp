@@ -1,15 +1,17 @@
-// Checkpoint settings of a protocol run: where, how often, resume or not, and the stop request.
+// Checkpoints of a protocol run: settings, the run's fingerprint, the checkpoint directory's checks and lock.
 #pragma once
 #include <atomic>
 #include <filesystem>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 namespace edwards {
 
 /// A protocol stage checkpoints its jobs (one archive per job, written atomically) into `dir`.
 /// A run with `resume` continues every job from its archive (a job without one starts afresh);
-/// the result is bitwise that of an uninterrupted run. `fingerprint` (the resolved scene) is
-/// stored in every archive and must match on resume.
+/// the result is bitwise that of an uninterrupted run. `fingerprint` (checkpoint_fingerprint)
+/// is stored in every archive and must match on resume.
 struct CheckpointOptions {
     std::filesystem::path dir;       ///< empty: no checkpoints
     double interval_seconds = 300;   ///< wall time between checkpoints of a running job
@@ -17,6 +19,35 @@ struct CheckpointOptions {
     const std::atomic<bool>* stop = nullptr;  ///< when set: checkpoint every job and throw Interrupted
     std::string fingerprint;
     bool enabled() const { return !dir.empty(); }
+};
+
+/// The archive kind of a protocol job checkpoint (its first record after the kind is the fingerprint).
+inline constexpr const char* job_checkpoint_kind = "anneal-job";
+
+/// What a resume must match: the resolved scene without the keys that cannot change results
+/// (thread counts, the checkpoint interval), plus the engine version and git hash (bitwise
+/// continuation needs the same arithmetic, so the same build).
+nlohmann::json checkpoint_fingerprint(const nlohmann::json& resolved_scene);
+
+/// Before anything runs: DIR/checkpoint/scene.json (written when the run started) must equal
+/// `fingerprint`, and every DIR/checkpoint/*.ckpt must be a readable job checkpoint of it.
+/// InputError names the file and the differing keys.
+void check_checkpoint_dir(const std::filesystem::path& ck_dir, const nlohmann::json& fingerprint);
+
+/// True if `ck_dir` holds at least one job checkpoint (*.ckpt).
+bool has_job_checkpoints(const std::filesystem::path& ck_dir);
+
+/// An exclusive lock on DIR/checkpoint/lock for the life of the object: a second run on the same
+/// directory is refused (InputError) instead of both writing it.
+class CheckpointLock {
+public:
+    explicit CheckpointLock(const std::filesystem::path& ck_dir);
+    ~CheckpointLock();
+    CheckpointLock(const CheckpointLock&) = delete;
+    CheckpointLock& operator=(const CheckpointLock&) = delete;
+
+private:
+    int m_fd = -1;
 };
 
 }  // namespace edwards

@@ -16,7 +16,7 @@ using edwards::test::Child;
 
 namespace {
 
-// ~1.6e6 sampler steps at N = 32 on one thread (a few seconds); checkpoints every 0.1 s.
+// ~1.6e6 sampler steps at N = 32 on two threads (a few seconds); checkpoints every 0.1 s.
 const char* scene_text = R"(
 protocol = "anneal"
 seed = 8
@@ -27,7 +27,7 @@ pressure_MPa = 10
 energy_unit = "seed"
 steps_scale = 0.005
 replicas = 2
-threads = 1
+threads = 2
 c_factor = 0.01
 checkpoint_seconds = 0.1
 [anneal.trunk]
@@ -61,10 +61,11 @@ nlohmann::json results_without_clocks(const fs::path& dir) {
     return flat.unflatten();
 }
 
-bool has_checkpoint(const fs::path& dir) {
-    if (!fs::is_directory(dir / "checkpoint")) return false;
-    for (const auto& e : fs::directory_iterator(dir / "checkpoint"))
-        if (e.path().extension() == ".ckpt") return true;
+/// A job checkpoint whose name starts with `prefix` ("trunk_": the first phase, "r": a branch) exists.
+bool has_checkpoint(const fs::path& dir, const std::string& prefix) {
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(dir / "checkpoint", ec))
+        if (e.path().extension() == ".ckpt" && e.path().filename().string().rfind(prefix, 0) == 0) return true;
     return false;
 }
 
@@ -92,11 +93,11 @@ TEST_CASE("edwards run: SIGKILL then --resume, and SIGTERM then --resume, end bi
     CHECK_FALSE(fs::exists(ref / "checkpoint"));  // removed once the summary is written
     const nlohmann::json expected = results_without_clocks(ref);
 
-    SECTION("SIGKILL: no clean-up at all; the last atomic checkpoint is the state") {
+    SECTION("SIGKILL in the branch phase: no clean-up at all; the last atomic checkpoints are the state") {
         const fs::path out = tmp.path / "killed";
         {
             Child c({EDWARDS_CLI, "run", sc, "--out", out.string(), "--quiet"}, (tmp.path / "k.log").string());
-            REQUIRE(c.wait_until([&] { return has_checkpoint(out); }, 60));
+            REQUIRE(c.wait_until([&] { return has_checkpoint(out, "r"); }, 60));
             c.signal(SIGKILL);
             CHECK(c.wait() == 128 + SIGKILL);
         }
@@ -107,23 +108,28 @@ TEST_CASE("edwards run: SIGKILL then --resume, and SIGTERM then --resume, end bi
         CHECK(results_without_clocks(out) == expected);
         CHECK_FALSE(fs::exists(out / "checkpoint"));
     }
-    SECTION("SIGTERM: a checkpoint is written, the exit is clean (128 + 15), nothing else is left") {
+    SECTION("SIGTERM in the trunk phase: checkpoints are written, the exit is clean (128 + 15)") {
         const fs::path out = tmp.path / "termed";
         {
             Child c({EDWARDS_CLI, "run", sc, "--out", out.string(), "--quiet"}, (tmp.path / "t.log").string());
-            REQUIRE(c.wait_until([&] { return has_checkpoint(out); }, 60));
+            REQUIRE(c.wait_until([&] { return has_checkpoint(out, "trunk_"); }, 60));
             c.signal(SIGTERM);
             CHECK(c.wait() == 128 + SIGTERM);
+            CHECK(c.exited());  // the process exited by itself, it was not ended by the signal
         }
         CHECK_FALSE(fs::exists(out / "summary.json"));
         CHECK_FALSE(fs::exists(out / "run.h5"));
         std::ifstream log(tmp.path / "t.log");
         const std::string text((std::istreambuf_iterator<char>(log)), {});
         CHECK_THAT(text, Catch::Contains("--resume"));
-        // A different scene cannot resume it.
+        // A different scene cannot resume it (and nothing is written: the resume below still matches).
         CHECK(run_cli({"run", sc, "--resume", out.string(), "--quiet", "--set", "anneal.friction=0.6"},
                       tmp.path / "t2.log") == 2);
-        REQUIRE(run_cli({"run", sc, "--resume", out.string(), "--quiet"}, tmp.path / "t3.log") == 0);
+        std::ifstream log2(tmp.path / "t2.log");
+        CHECK_THAT(std::string((std::istreambuf_iterator<char>(log2)), {}), Catch::Contains("anneal.friction"));
+        // The thread count does not change results, so it may differ on resume.
+        REQUIRE(run_cli({"run", sc, "--resume", out.string(), "--quiet", "--set", "anneal.threads=1"},
+                        tmp.path / "t3.log") == 0);
         CHECK(results_without_clocks(out) == expected);
     }
 }

@@ -62,13 +62,17 @@ TEST_CASE("EdwardsSampler: a run saved at a stop and resumed is bitwise the unin
     std::atomic<bool> stop{false};
     RunControl ctl;
     ctl.stop = &stop;
-    long stopped_at = 0;
-    auto progress = [&](long step) {
-        if (step >= 1200) stop = true;  // the run returns after this step
-        stopped_at = step;
+    // The checkpoint hook fires at steps that are multiples of 64; the cut then falls between samples
+    // (every 37 steps), where the previous-sample positions differ from the current ones.
+    ctl.checkpoint_seconds = 1e-9;
+    ctl.checkpoint = [&] {
+        if (first.cursor().step >= 1200) stop = true;  // the run returns after this step
     };
+    auto progress = [](long) {};
     REQUIRE_FALSE(first.advance(path, series, progress, ctl));
-    REQUIRE(first.cursor().step == stopped_at);
+    const long stopped_at = first.cursor().step;
+    REQUIRE(stopped_at % 64 == 1);  // one step after the hook's step (the stop is checked before the hook)
+    REQUIRE(stopped_at % 37 != 0);  // not a sample step
     REQUIRE(first.energy().list().builds() > 1);
     ArchiveWriter w("test");
     first.save(w);

@@ -1,0 +1,102 @@
+// The checkpoint directory of a run: fingerprint, checks before a resume, lock (see Checkpoint.hpp).
+#include "edwards/protocol/Checkpoint.hpp"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <fstream>
+
+#include <fmt/format.h>
+
+#include "edwards/core/Error.hpp"
+#include "edwards/core/Version.hpp"
+#include "edwards/io/Archive.hpp"
+
+namespace edwards {
+
+nlohmann::json checkpoint_fingerprint(const nlohmann::json& resolved_scene) {
+    nlohmann::json f = resolved_scene;
+    for (const char* table : {"anneal", "verify"}) {
+        if (!f.contains(table) || !f[table].is_object()) continue;
+        f[table].erase("threads");
+        f[table].erase("checkpoint_seconds");
+    }
+    return {{"scene", f}, {"engine", {{"version", version}, {"git_hash", git_hash}}}};
+}
+
+namespace {
+
+std::string differing_keys(const nlohmann::json& then, const nlohmann::json& now) {
+    const nlohmann::json a = then.flatten(), b = now.flatten();
+    std::string keys;
+    int shown = 0;
+    auto add = [&](const std::string& k) {
+        std::string key = k.substr(1);
+        std::replace(key.begin(), key.end(), '/', '.');
+        if (a.contains(k) && b.contains(k))
+            key += fmt::format(" ({} then, {} now)", a.at(k).dump(), b.at(k).dump());
+        if (shown++ < 5) keys += (keys.empty() ? "" : ", ") + key;
+    };
+    for (auto it = a.begin(); it != a.end(); ++it)
+        if (!b.contains(it.key()) || b.at(it.key()) != it.value()) add(it.key());
+    for (auto it = b.begin(); it != b.end(); ++it)
+        if (!a.contains(it.key())) add(it.key());
+    return keys;
+}
+
+}  // namespace
+
+bool has_job_checkpoints(const std::filesystem::path& ck_dir) {
+    if (!std::filesystem::is_directory(ck_dir)) return false;
+    for (const auto& e : std::filesystem::directory_iterator(ck_dir))
+        if (e.path().extension() == ".ckpt") return true;
+    return false;
+}
+
+void check_checkpoint_dir(const std::filesystem::path& ck_dir, const nlohmann::json& fingerprint) {
+    const std::filesystem::path started = ck_dir / "scene.json";
+    std::ifstream in(started);
+    if (!in)
+        throw InputError(fmt::format("--resume: '{}' is missing: the checkpoint cannot be matched to a scene",
+                                     started.string()));
+    nlohmann::json then;
+    try {
+        then = nlohmann::json::parse(in);
+    } catch (const nlohmann::json::exception& e) {
+        throw InputError(fmt::format("--resume: '{}' is not valid JSON: {}", started.string(), e.what()));
+    }
+    if (then != fingerprint)
+        throw InputError(fmt::format(
+            "--resume: the scene or engine differs from the one that started the run ('{}'; keys: {}); "
+            "resume with the same scene file, --set/--seed options and build (nothing was written)",
+            started.string(), differing_keys(then, fingerprint)));
+    const std::string expected = fingerprint.dump();
+    for (const auto& e : std::filesystem::directory_iterator(ck_dir)) {
+        if (e.path().extension() != ".ckpt") continue;
+        ArchiveReader a(e.path(), job_checkpoint_kind);
+        if (a.get_string() != expected)
+            throw InputError(fmt::format("--resume: checkpoint '{}' belongs to another scene or build than "
+                                         "'{}' (nothing was written)",
+                                         e.path().string(), started.string()));
+    }
+}
+
+CheckpointLock::CheckpointLock(const std::filesystem::path& ck_dir) {
+    const std::filesystem::path p = ck_dir / "lock";
+    m_fd = ::open(p.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (m_fd < 0) throw InputError(fmt::format("cannot create the lock file '{}'", p.string()));
+    if (::flock(m_fd, LOCK_EX | LOCK_NB) != 0) {
+        ::close(m_fd);
+        m_fd = -1;
+        throw InputError(fmt::format("'{}' is locked: another edwards run is using '{}' (nothing was written)",
+                                     p.string(), ck_dir.parent_path().string()));
+    }
+}
+
+CheckpointLock::~CheckpointLock() {
+    if (m_fd >= 0) ::close(m_fd);
+}
+
+}  // namespace edwards
