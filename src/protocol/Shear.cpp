@@ -10,8 +10,10 @@
 #include "edwards/contact/ForceField.hpp"
 #include "edwards/core/Error.hpp"
 #include "edwards/core/Random.hpp"
+#include "edwards/integrate/Fire.hpp"
 #include "edwards/integrate/Sllod.hpp"
 #include "edwards/integrate/TimeStep.hpp"
+#include "edwards/protocol/Prepare.hpp"
 
 namespace edwards {
 
@@ -52,6 +54,28 @@ std::vector<std::vector<std::int64_t>> assign_tracers(const ShearConfig& cfg, co
 }
 
 namespace {
+
+/// The inherent structure of the current sheared state: FIRE on the frictionless Hertz energy of a
+/// copy at the same box and strain, no tracer forces, no spins (ShearConfig::quench_every).
+void quench_copy(const ShearConfig& cfg, const Particles& p, const LeesEdwardsBox& box, ShearRecord& rec) {
+    Particles q;
+    for (std::size_t i = 0; i < p.size(); ++i) q.add(p.x[i], p.radius[i], p.mass[i], p.species[i]);
+    q.id = p.id;
+    q.image = p.image;
+    LeesEdwardsBox b = box;
+    b.set_shear_rate(0.0);
+    const ReducedElastic el(cfg.material.poisson_ratio);
+    ForceField<FrictionlessContact, LeesEdwardsBox> ff(FrictionlessContact{HertzNormal{el.E_star}}, cfg.skin);
+    const double P = cfg.pressure_Pa / cfg.material.shear_modulus;
+    FireParams fp = fire_params_for_pressure(P, el.E_star, cfg.quench_force_tol);
+    const FireResult fr = fire_minimize(q, b, ff, fp);
+    const Mat3 sigma = fr.totals.virial / b.volume();
+    rec.quenched_energy.push_back(fr.totals.energy);
+    rec.quenched_pressure.push_back(sigma.trace() / 3.0);
+    rec.quenched_shear_stress.push_back(-sigma(0, 1));
+    rec.quenched_sample.push_back(static_cast<long>(rec.t.size()) - 1);
+    rec.quenched_converged.push_back(fr.converged ? 1 : 0);
+}
 
 double solid_volume(const Particles& p) {
     double s = 0;
@@ -171,6 +195,8 @@ ShearRecord shear(const ShearConfig& cfg, Particles& p, const PeriodicBox& box0,
             ++cnt[p.species[i]];
         }
         for (int s = 0; s < n_species; ++s) rec.T_k[s].push_back(cnt[s] ? ek[s] / cnt[s] : 0.0);
+        if (cfg.quench_every > 0 && (rec.t.size() - 1) % cfg.quench_every == 0)
+            quench_copy(cfg, p, box, rec);
         if (cfg.trajectory_every > 0 && (rec.t.size() - 1) % cfg.trajectory_every == 0) {
             std::vector<Vec3> xs(p.size()), vs(p.size());
             for (std::size_t i = 0; i < p.size(); ++i) {

@@ -49,6 +49,8 @@ ShearScene read_shear_scene(Scene& s) {
     c.threads = static_cast<int>(s.get_int("shear.threads", 0, IntRange::between(0, 1024)));
     c.energy_bins = static_cast<int>(s.get_int("shear.energy_bins", 50, IntRange::between(2, 100000)));
     b.trajectory_every = static_cast<int>(s.get_int("output.trajectory_every", 0, IntRange::non_negative()));
+    b.quench_every = static_cast<int>(s.get_int("shear.quench_every", 0, IntRange::non_negative()));
+    b.quench_force_tol = s.get_double("shear.quench_force_tol", 1e-8, Range::left_open(0, 1e-2));
     for (const std::string& name : s.table_keys("shear.tracers")) {
         const std::string k = "shear.tracers." + name;
         TracerSet t;
@@ -67,6 +69,35 @@ ShearScene read_shear_scene(Scene& s) {
 }
 
 namespace {
+
+/// Statistics of the quenched copies of the sheared states (ShearConfig::quench_every), pooled over
+/// replicas; blocking errors (consecutive quenches of one replica may be correlated). null if none.
+template <class Jobs>
+nlohmann::json inherent_structures_json(const Jobs& js, const Units& u) {
+    std::vector<double> E, P, tau;
+    int converged = 0;
+    for (const auto* j : js) {
+        E.insert(E.end(), j->rec.quenched_energy.begin(), j->rec.quenched_energy.end());
+        P.insert(P.end(), j->rec.quenched_pressure.begin(), j->rec.quenched_pressure.end());
+        tau.insert(tau.end(), j->rec.quenched_shear_stress.begin(), j->rec.quenched_shear_stress.end());
+        for (int c : j->rec.quenched_converged) converged += c;
+    }
+    if (E.size() < 2) return nullptr;
+    const BlockingResult bE = blocking_analysis(E), bP = blocking_analysis(P), bt = blocking_analysis(tau);
+    return {{"count", E.size()},
+            {"converged", converged},
+            {"E_mean", bE.mean},
+            {"E_mean_err", bE.standard_error},
+            {"E_std", std::sqrt(bE.variance)},
+            {"pressure", bP.mean * u.stress},
+            {"pressure_err", bP.standard_error * u.stress},
+            {"shear_stress", bt.mean * u.stress},
+            {"shear_stress_err", bt.standard_error * u.stress},
+            {"units", {{"E_mean", "G d_L^3"}, {"E_std", "G d_L^3"}, {"pressure", "Pa"}, {"shear_stress", "Pa"}}},
+            {"definition",
+             "copies of sheared states quenched by FIRE on the frictionless Hertz energy at their box and "
+             "strain, without tracer forces: the force-balanced states next to the sheared ones"}};
+}
 
 struct Job {
     std::string model;
@@ -276,6 +307,7 @@ nlohmann::json run_shear_protocol(const ShearScene& cfg, const std::filesystem::
             run["shear_stress_err"] = bt.standard_error * u.stress;
             run["Z"] = bZ.mean;
             run["Z_err"] = bZ.standard_error;
+            run["inherent_structures"] = inherent_structures_json(js, u);
             run["phi"] = r0.phi;
             run["phi_before_preshear"] = r0.preshear_phi_start;
             run["strain"] = r0.strain.empty() ? 0.0 : r0.strain.back();

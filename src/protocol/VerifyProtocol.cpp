@@ -32,6 +32,12 @@ VerifyScene read_verify_scene(Scene& s) {
     b.samples = static_cast<int>(s.get_int("verify.shear.samples", 4000, IntRange::between(64, 10'000'000)));
     sh.replicas = static_cast<int>(s.get_int("verify.shear.replicas", 2, IntRange::between(1, 1000)));
     const double F = s.get_double("verify.shear.force_over_Pd2", 0.05, Range::positive());
+    b.quench_every = static_cast<int>(s.get_int("verify.shear.quench_every", 0, IntRange::non_negative()));
+    c.target = s.get_string("verify.target", "sheared", {"sheared", "quenched"});
+    if (c.target == "quenched" && b.quench_every == 0)
+        throw InputError(fmt::format("scene file '{}': verify.target = \"quenched\" needs verify.shear.quench_every "
+                                     "> 0 (samples between quenches of the sheared state)",
+                                     s.source()));
     for (const char* sp : {"large", "small"}) {
         TracerSet t;
         t.name = sp;
@@ -109,7 +115,11 @@ nlohmann::json run_verify_protocol(const VerifyScene& cfg, const std::filesystem
     const nlohmann::json shear = run_shear_protocol(cfg.shear, out_dir, h5, quiet);
     const double T_eff = shear["T_eff"], T_eff_err = shear["T_eff_err"];
     const double T_par = shear["T_eff_parametric"], T_par_err = shear["T_eff_parametric_err"];
-    const double E_t = shear["E_mean"], E_t_err = shear["E_mean_err"], E_std = shear["E_std"];
+    const nlohmann::json& is = shear["inherent_structures"];
+    const bool quenched = cfg.target == "quenched";
+    const double E_t = quenched ? is["E_mean"].get<double>() : shear["E_mean"].get<double>();
+    const double E_t_err = quenched ? is["E_mean_err"].get<double>() : shear["E_mean_err"].get<double>();
+    const double E_std = quenched ? is["E_std"].get<double>() : shear["E_std"].get<double>();
 
     // 2. Inverse search for X_E.
     std::vector<nlohmann::json> evals;
@@ -165,11 +175,19 @@ nlohmann::json run_verify_protocol(const VerifyScene& cfg, const std::filesystem
     table += fmt::format("{:<34} {:>12} {:>12}  {}\n", "quantity", "value", "error", "unit / meaning");
     table += fmt::format("{:<34} {:>12.4g} {:>12.2g}  G d^3 (D/chi, sheared, vorticity direction)\n", "T_eff", T_eff, T_eff_err);
     table += fmt::format("{:<34} {:>12.4g} {:>12.2g}  G d^3 (slope of <dz^2> vs <dz>/F over 2)\n", "T_eff parametric", T_par, T_par_err);
-    table += fmt::format("{:<34} {:>12.4g} {:>12.2g}  G d^3 (sheared mean elastic energy; std {:.3g})\n", "<E> sheared (E_target)", E_t, E_t_err, E_std);
+    const double Es = shear["E_mean"], Es_err = shear["E_mean_err"], Es_std = shear["E_std"];
+    table += fmt::format("{:<34} {:>12.4g} {:>12.2g}  G d^3 (sheared mean elastic energy; std {:.3g})\n",
+                         quenched ? "<E> sheared" : "<E> sheared (E_target)", Es, Es_err, Es_std);
+    if (!is.is_null())
+        table += fmt::format("{:<34} {:>12.4g} {:>12.2g}  G d^3 (sheared states quenched to force balance; std {:.3g}, "
+                             "{} quenches)\n",
+                             quenched ? "<E> quenched (E_target)" : "<E> quenched", is["E_mean"].get<double>(),
+                             is["E_mean_err"].get<double>(), is["E_std"].get<double>(), is["count"].get<int>());
     table += fmt::format("{:<34} {:>12.4g} {:>12.2g}  G d^3 (T* whose annealed end energy is <E>; {})\n", "X_E", s.converged ? s.T_star : NAN, s.converged ? s.T_star_err : NAN, s.outcome);
     table += fmt::format("{:<34} {:>12.4g} {:>12.2g}  -\n", "X_E / T_eff", ratio, ratio_err);
     table += fmt::format("{:<34} {:>12.4g} {:>12.2g}  G d^3 (end energy annealing to T* = T_eff)\n", "path 1 end energy", p1_mean, p1_err);
-    table += fmt::format("{:<34} {:>12.1f} {:>12}  % of the sheared distribution below it (z = {:.2f}, normal approx.)\n", "path 1 percentile", percentile, "", z);
+    table += fmt::format("{:<34} {:>12.1f} {:>12}  % of the {} distribution below it (z = {:.2f}, normal approx.)\n",
+                         "path 1 percentile", percentile, "", quenched ? "quenched sheared" : "sheared", z);
     table += fmt::format("verdict: {}\n", verdict);
     table += fmt::format("{} search evaluations, {} annealing steps, {:.0f} s\n", s.evaluations, steps_total, wall);
     std::fputs(table.c_str(), stdout);
@@ -177,7 +195,10 @@ nlohmann::json run_verify_protocol(const VerifyScene& cfg, const std::filesystem
     return {{"T_eff", T_eff}, {"T_eff_err", T_eff_err}, {"T_eff_parametric", T_par}, {"T_eff_parametric_err", T_par_err},
             {"X_E", s.converged ? s.T_star : NAN}, {"X_E_err", s.converged ? s.T_star_err : NAN},
             {"ratio", ratio}, {"ratio_err", ratio_err}, {"sigma_difference", nsig},
-            {"E_target", E_t}, {"E_target_err", E_t_err}, {"E_sheared_std", E_std},
+            {"E_target", E_t}, {"E_target_err", E_t_err}, {"E_target_std", E_std}, {"target", cfg.target},
+            {"E_sheared", Es}, {"E_sheared_err", Es_err}, {"E_sheared_std", Es_std},
+            {"E_quenched", is.is_null() ? nlohmann::json(nullptr) : is["E_mean"]},
+            {"E_quenched_err", is.is_null() ? nlohmann::json(nullptr) : is["E_mean_err"]},
             {"path1_E", p1_mean}, {"path1_E_err", p1_err}, {"path1_z", z}, {"path1_percentile", percentile},
             {"search_outcome", s.outcome}, {"dE_dTstar", s.slope}, {"evaluations", s.evaluations},
             {"annealing_steps", steps_total}, {"wall_seconds", wall}, {"verdict", verdict},

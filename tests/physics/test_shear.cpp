@@ -105,3 +105,30 @@ TEST_CASE("Linear response: chi is independent of F for two small forces") {
     CHECK(std::abs(diff) < 3 * err);
     CHECK(ea.chi.value > 0);
 }
+
+TEST_CASE("Inherent structures of sheared states: force balanced, jammed, below the sheared energy") {
+    const PreparedPacking pk = packing(64, 5);
+    ShearConfig c;
+    const double P = 10e6 / c.material.shear_modulus;
+    c.shear_rate = 1e-2 * std::sqrt(P);
+    c.preshear_strain = 0.2;
+    c.equilibration_strain = 0.3;
+    c.measure_strain = 1.0;
+    c.samples = 200;
+    c.quench_every = 40;
+    c.quench_force_tol = 1e-8;
+    const ShearRecord r = run_shear(c, pk.particles, pk.box);
+    REQUIRE(r.quenched_energy.size() == 5);  // samples 0, 40, 80, 120, 160
+    for (std::size_t q = 0; q < r.quenched_energy.size(); ++q) {
+        const long k = r.quenched_sample[q];
+        INFO("quench " << q << " at sample " << k << ": E_IS = " << r.quenched_energy[q]
+                       << ", E = " << r.energy[k]);
+        CHECK(k == 40 * static_cast<long>(q));
+        CHECK(r.quenched_converged[q] == 1);
+        // FIRE only descends the Hertz energy of the sheared state's configuration; the sheared state
+        // carries the extra overlap that the flow (the dissipation) forces on it.
+        CHECK(r.quenched_energy[q] < r.energy[k]);
+        CHECK(r.quenched_energy[q] > 0);  // phi = 0.65 stays jammed
+        CHECK(r.quenched_pressure[q] > 0);
+    }
+}

@@ -36,6 +36,11 @@ struct ShearConfig {
     int samples = 2000;              ///< samples over the measurement
     std::vector<TracerSet> tracers;
     int trajectory_every = 0;        ///< keep positions/velocities every this many samples (0: none)
+    /// Every this many samples (0: never), a copy of the sheared state is quenched by FIRE on the
+    /// frictionless Hertz energy at its box and strain, without tracer forces: its "inherent
+    /// structure", the force-balanced state the flat sampler's T_aux -> 0 descent compares with.
+    int quench_every = 0;
+    double quench_force_tol = 1e-8;  ///< FIRE stops at max |F_i| < this * mean contact force
     std::uint64_t seed = 1;
 };
 
@@ -57,6 +62,11 @@ struct ShearRecord {
     std::vector<std::vector<Vec3>> frame_x, frame_v;  ///< [d_L], lab velocities [d_L/t0]
     std::vector<Mat3> frame_box;                      ///< box vectors as rows [d_L]
     std::vector<long> frame_step;
+    /// Inherent structures (cfg.quench_every): Hertz energy [G d^3], pressure and shear stress
+    /// [G] of the quenched copies, the sample index they were taken at, and whether FIRE converged.
+    std::vector<double> quenched_energy, quenched_pressure, quenched_shear_stress;
+    std::vector<long> quenched_sample;
+    std::vector<int> quenched_converged;
     double wall_seconds = 0;
 };
 

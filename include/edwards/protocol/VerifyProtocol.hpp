@@ -1,6 +1,7 @@
 // The verification protocol: shear (T_eff, <E>), inverse search (X_E), the seed's path test, verdict.
 #pragma once
 #include <filesystem>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -25,6 +26,9 @@ struct VerifyScene {
     double search_min_over_T_eff = 0.01, search_max_over_T_eff = 100;
     int max_evaluations = 12;
     double resolution = 0.25;
+    /// E_target: "sheared" (the sheared states' mean Hertz energy, as the seed) or "quenched" (the
+    /// mean of the sheared states quenched to force balance, verify.shear.quench_every).
+    std::string target = "sheared";
 };
 
 VerifyScene read_verify_scene(Scene& scene);
