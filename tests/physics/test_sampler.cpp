@@ -9,6 +9,7 @@
 #include "edwards/protocol/Prepare.hpp"
 #include "edwards/sampler/EdwardsSampler.hpp"
 #include "edwards/sampler/SeriesError.hpp"
+#include "support/Packings.hpp"
 
 using namespace edwards;
 
@@ -18,18 +19,7 @@ const ReducedElastic elastic(0.2);
 const HertzNormal hertz{elastic.E_star};
 const double pressure = 10e6 / Material{}.shear_modulus;
 
-const PreparedPacking& jammed32() {
-    static const PreparedPacking pk = [] {
-        PrepareConfig cfg;
-        cfg.n = 32;
-        cfg.pressures_Pa = {10e6};
-        cfg.seed = 3;
-        auto out = run_prepare(cfg);
-        REQUIRE(out[0].report.converged);
-        return out[0];
-    }();
-    return pk;
-}
+const PreparedPacking& jammed32() { return test::jammed_packing(32, 3); }
 
 /// Exact <E> and <E_jammed> of two spheres (radius 1/2) in a periodic cube of side L in (2, 3):
 /// only the nearest image of the relative vector r can touch, so the weight of r is

@@ -13,6 +13,7 @@
 #include "edwards/integrate/Fire.hpp"
 #include "edwards/protocol/Prepare.hpp"
 #include "edwards/sampler/JammedEnergy.hpp"
+#include "support/Packings.hpp"
 
 using namespace edwards;
 
@@ -23,18 +24,7 @@ const double pressure = 10e6 / Material{}.shear_modulus;  // 10 MPa [G]
 const HertzNormal hertz{elastic.E_star};
 
 /// A frictionless packing of 32 spheres jammed at 10 MPa (prepared once).
-const PreparedPacking& jammed32() {
-    static const PreparedPacking pk = [] {
-        PrepareConfig cfg;
-        cfg.n = 32;
-        cfg.pressures_Pa = {10e6};
-        cfg.seed = 3;
-        auto out = run_prepare(cfg);
-        REQUIRE(out[0].report.converged);
-        return out[0];
-    }();
-    return pk;
-}
+const PreparedPacking& jammed32() { return test::jammed_packing(32, 3); }
 
 /// The jammed packing with every particle displaced at random by up to `amp` [d_L] per axis.
 Particles perturbed(double amp, std::uint64_t seed) {

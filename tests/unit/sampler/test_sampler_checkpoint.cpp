@@ -8,6 +8,7 @@
 #include "edwards/io/Archive.hpp"
 #include "edwards/protocol/Prepare.hpp"
 #include "edwards/sampler/EdwardsSampler.hpp"
+#include "support/Packings.hpp"
 #include "support/ScratchDir.hpp"
 
 using namespace edwards;
@@ -17,18 +18,7 @@ namespace {
 const ReducedElastic elastic(0.2);
 const HertzNormal hertz{elastic.E_star};
 
-const PreparedPacking& packing24() {
-    static const PreparedPacking pk = [] {
-        PrepareConfig cfg;
-        cfg.n = 24;
-        cfg.pressures_Pa = {10e6};
-        cfg.seed = 11;
-        auto out = run_prepare(cfg);
-        REQUIRE(out[0].report.converged);
-        return out[0];
-    }();
-    return pk;
-}
+const PreparedPacking& packing24() { return test::jammed_packing(24, 11); }
 
 bool same_bits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
     return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
