@@ -39,9 +39,17 @@ InverseSearchResult inverse_search(const ReplicaObjective& objective, const Inve
                                      o.T_min, o.T_max));
     if (o.max_evaluations < 3) throw InputError("inverse_search: max_evaluations must be >= 3");
     InverseSearchResult r;
+    std::exception_ptr interrupted;  // a stop request inside NLopt: carried out of it, then rethrown
+    bool in_optimizer = false;
     auto eval = [&](double T) {
         if (r.evaluations >= o.max_evaluations) throw Budget{};
-        r.history.push_back(evaluate(objective, T));
+        try {
+            r.history.push_back(evaluate(objective, T));
+        } catch (const Interrupted&) {
+            if (!in_optimizer) throw;
+            interrupted = std::current_exception();
+            throw nlopt::forced_stop();
+        }
         ++r.evaluations;
         return r.history.back();
     };
@@ -102,7 +110,9 @@ InverseSearchResult inverse_search(const ReplicaObjective& objective, const Inve
     std::string failure;
     nlopt::result code = nlopt::FAILURE;
     try {
+        in_optimizer = true;
         code = opt.optimize(x, fmin);
+        in_optimizer = false;
     } catch (const Budget&) {
         code = nlopt::MAXEVAL_REACHED;
     } catch (const nlopt::roundoff_limited&) {
@@ -112,6 +122,8 @@ InverseSearchResult inverse_search(const ReplicaObjective& objective, const Inve
     } catch (const std::exception& e) {
         failure = e.what();
     }
+    in_optimizer = false;
+    if (interrupted) std::rethrow_exception(interrupted);
     if (!failure.empty()) return finish("failed: " + failure);
 
     // Best evaluated point (the optimiser's x may not have been evaluated last).
@@ -141,6 +153,8 @@ InverseSearchResult inverse_search(const ReplicaObjective& objective, const Inve
         r.evaluations += 2;
         r.history.push_back(em);
         r.history.push_back(ep);
+    } catch (const Interrupted&) {
+        throw;
     } catch (const std::exception& e) {
         return finish(std::string("failed: ") + e.what());
     }

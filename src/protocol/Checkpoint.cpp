@@ -50,8 +50,8 @@ std::string differing_keys(const nlohmann::json& then, const nlohmann::json& now
 
 bool has_job_checkpoints(const std::filesystem::path& ck_dir) {
     if (!std::filesystem::is_directory(ck_dir)) return false;
-    for (const auto& e : std::filesystem::directory_iterator(ck_dir))
-        if (e.path().extension() == ".ckpt") return true;
+    for (const auto& e : std::filesystem::recursive_directory_iterator(ck_dir))
+        if (e.path().extension() == ".ckpt" || e.path().filename() == "evaluations.json") return true;
     return false;
 }
 
@@ -73,7 +73,7 @@ void check_checkpoint_dir(const std::filesystem::path& ck_dir, const nlohmann::j
             "resume with the same scene file, --set/--seed options and build (nothing was written)",
             started.string(), differing_keys(then, fingerprint)));
     const std::string expected = fingerprint.dump();
-    for (const auto& e : std::filesystem::directory_iterator(ck_dir)) {
+    for (const auto& e : std::filesystem::recursive_directory_iterator(ck_dir)) {
         if (e.path().extension() != ".ckpt") continue;
         ArchiveReader a(e.path(), job_checkpoint_kind);
         if (a.get_string() != expected)

@@ -82,10 +82,10 @@ nlohmann::json run_scene(const std::filesystem::path& scene_file, const RunOptio
 
     if (opt.out_dir.empty()) throw InputError("--out DIR is required");
     const std::filesystem::path ck_dir = opt.out_dir / "checkpoint";
-    const bool checkpointed = protocol == "anneal";
+    const bool checkpointed = protocol == "anneal" || protocol == "verify";
     if (opt.resume) {
         if (!checkpointed)
-            throw InputError(fmt::format("--resume: protocol '{}' has no checkpoints (only 'anneal' has)",
+            throw InputError(fmt::format("--resume: protocol '{}' has no checkpoints (only 'anneal' and 'verify')",
                                          protocol));
         if (std::filesystem::exists(opt.out_dir / "summary.json"))
             throw InputError(fmt::format("--resume: '{}' holds a summary.json: that run finished",
@@ -133,7 +133,7 @@ nlohmann::json run_scene(const std::filesystem::path& scene_file, const RunOptio
     if (protocol == "prepare") results = run_prepare_protocol(prepare, opt.out_dir, h5, opt.quiet);
     if (protocol == "shear") results = run_shear_protocol(shear, opt.out_dir, h5, opt.quiet);
     if (protocol == "anneal") results = run_anneal_protocol(anneal, opt.out_dir, h5, opt.quiet, &ck);
-    if (protocol == "verify") results = run_verify_protocol(verify, opt.out_dir, h5, opt.quiet);
+    if (protocol == "verify") results = run_verify_protocol(verify, opt.out_dir, h5, opt.quiet, &ck);
 
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     h5.write_attribute("/", "protocol", protocol);

@@ -3,10 +3,14 @@
 
 #include <chrono>
 #include <cmath>
+#include <fstream>
+#include <optional>
 
 #include <fmt/format.h>
 #include <gsl/gsl_cdf.h>
 
+#include "edwards/core/Error.hpp"
+#include "edwards/io/AtomicFile.hpp"
 #include "edwards/io/H5Output.hpp"
 #include "edwards/io/Scene.hpp"
 #include "edwards/io/Summary.hpp"
@@ -109,7 +113,7 @@ std::vector<double> end_energies(const AnnealResult& r) {
 }  // namespace
 
 nlohmann::json run_verify_protocol(const VerifyScene& cfg, const std::filesystem::path& out_dir, H5Output& h5,
-                                   bool quiet) {
+                                   bool quiet, const CheckpointOptions* checkpoint) {
     const auto t0 = std::chrono::steady_clock::now();
     // 1. Shear: T_eff and the distribution of E on the system.
     const nlohmann::json shear = run_shear_protocol(cfg.shear, out_dir, h5, quiet);
@@ -121,13 +125,55 @@ nlohmann::json run_verify_protocol(const VerifyScene& cfg, const std::filesystem
     const double E_t_err = quenched ? is["E_mean_err"].get<double>() : shear["E_mean_err"].get<double>();
     const double E_std = quenched ? is["E_std"].get<double>() : shear["E_std"].get<double>();
 
-    // 2. Inverse search for X_E.
+    // 2. Inverse search for X_E. Every evaluation anneals the same trunk (A -> B, common random
+    // numbers): with a checkpoint directory the trunk of each replica is computed once and loaded
+    // by later evaluations (bitwise the same state), and finished evaluations are cached in
+    // evaluations.json, so a resumed run replays them and NLopt retraces the same search.
+    const bool ck = checkpoint && checkpoint->enabled();
+    const std::filesystem::path anneal_dir = ck ? checkpoint->dir / "anneal" : std::filesystem::path();
+    const std::filesystem::path cache_file = ck ? checkpoint->dir / "evaluations.json" : std::filesystem::path();
+    nlohmann::json cache = nlohmann::json::array();
+    if (ck) {
+        std::filesystem::create_directories(anneal_dir);
+        if (checkpoint->resume && std::filesystem::exists(cache_file)) {
+            std::ifstream in(cache_file);
+            cache = nlohmann::json::parse(in, nullptr, false);
+            if (!cache.is_array())
+                throw InputError(fmt::format("checkpoint '{}' is not a JSON array of evaluations", cache_file.string()));
+        }
+    }
     std::vector<nlohmann::json> evals;
     long steps_total = 0;
+    std::size_t index = 0;
     const ReplicaObjective objective = [&](double T) {
-        const AnnealResult r = run_anneal(config_for(cfg, T_eff, T));
-        steps_total += r.total_steps;
-        const auto e = end_energies(r);
+        const std::size_t i = index++;
+        std::vector<double> e;
+        if (i < cache.size()) {  // replay (resume): the search is deterministic, so T* must be the same
+            if (cache[i].at("T_star").get<double>() != T)
+                throw InputError(fmt::format("checkpoint '{}': evaluation {} was at T* = {}, the search now asks {}",
+                                             cache_file.string(), i, cache[i].at("T_star").get<double>(), T));
+            e = cache[i].at("E_end").get<std::vector<double>>();
+            steps_total += cache[i].at("steps").get<long>();
+        } else {
+            AnnealConfig a = config_for(cfg, T_eff, T);
+            a.branches[0].name = fmt::format("eval{}", i);
+            std::optional<CheckpointOptions> o;
+            if (checkpoint) {
+                o = *checkpoint;
+                o->dir = anneal_dir;
+                o->resume = true;  // the shared trunk (and this evaluation's branch, if interrupted)
+            }
+            const AnnealResult r = run_anneal(a, nullptr, o ? &*o : nullptr);
+            steps_total += r.total_steps;
+            e = end_energies(r);
+            if (ck) {
+                cache.push_back({{"T_star", T}, {"E_end", e}, {"steps", r.total_steps}});
+                write_file_atomic(cache_file, cache.dump(1) + "\n");
+                for (const auto& f : std::filesystem::directory_iterator(anneal_dir))  // this branch is done
+                    if (f.path().filename().string().find(fmt::format("_eval{}.ckpt", i)) != std::string::npos)
+                        std::filesystem::remove(f.path());
+            }
+        }
         evals.push_back({{"T_star", T}, {"E_end", e}});
         if (!quiet) std::fprintf(stderr, "verify: T* = %.4g G d^3 -> <E> = %.5g G d^3\n", T, [&] {
             double m = 0;

@@ -30,11 +30,11 @@ inline constexpr const char* job_checkpoint_kind = "anneal-job";
 nlohmann::json checkpoint_fingerprint(const nlohmann::json& resolved_scene);
 
 /// Before anything runs: DIR/checkpoint/scene.json (written when the run started) must equal
-/// `fingerprint`, and every DIR/checkpoint/*.ckpt must be a readable job checkpoint of it.
+/// `fingerprint`, and every *.ckpt below DIR/checkpoint must be a readable job checkpoint of it.
 /// InputError names the file and the differing keys.
 void check_checkpoint_dir(const std::filesystem::path& ck_dir, const nlohmann::json& fingerprint);
 
-/// True if `ck_dir` holds at least one job checkpoint (*.ckpt).
+/// True if `ck_dir` holds at least one job checkpoint (*.ckpt, at any depth) or a verify evaluation cache.
 bool has_job_checkpoints(const std::filesystem::path& ck_dir);
 
 /// An exclusive lock on DIR/checkpoint/lock for the life of the object: a second run on the same

@@ -7,6 +7,7 @@
 
 #include "edwards/match/InverseSearch.hpp"
 #include "edwards/protocol/Anneal.hpp"
+#include "edwards/protocol/Checkpoint.hpp"
 #include "edwards/protocol/ShearProtocol.hpp"
 
 namespace edwards {
@@ -32,7 +33,10 @@ struct VerifyScene {
 };
 
 VerifyScene read_verify_scene(Scene& scene);
+/// With `checkpoint`, the search evaluations share one annealed trunk per replica (computed once,
+/// checkpointed) and are cached, so a stop (Interrupted) can be resumed; results are bitwise those
+/// of an uninterrupted run.
 nlohmann::json run_verify_protocol(const VerifyScene& cfg, const std::filesystem::path& out_dir, H5Output& h5,
-                                   bool quiet);
+                                   bool quiet, const CheckpointOptions* checkpoint = nullptr);
 
 }  // namespace edwards

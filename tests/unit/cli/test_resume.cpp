@@ -55,7 +55,8 @@ nlohmann::json results_without_clocks(const fs::path& dir) {
     nlohmann::json r = nlohmann::json::parse(in).at("results");
     nlohmann::json flat = r.flatten();
     for (auto it = flat.begin(); it != flat.end();)
-        it = it.key().find("wall") != std::string::npos || it.key().find("per_second") != std::string::npos
+        it = it.key().find("wall") != std::string::npos || it.key().find("per_second") != std::string::npos ||
+                     it.key() == "/table"  // the printed table ends with the wall time
                  ? flat.erase(it)
                  : std::next(it);
     return flat.unflatten();
@@ -132,4 +133,44 @@ TEST_CASE("edwards run: SIGKILL then --resume, and SIGTERM then --resume, end bi
                         tmp.path / "t3.log") == 0);
         CHECK(results_without_clocks(out) == expected);
     }
+}
+
+TEST_CASE("edwards run verify: SIGTERM during the search, then --resume, ends as an uninterrupted run") {
+    edwards::test::ScratchDir tmp("resume_verify");
+    const std::string scene = std::string(EDWARDS_SOURCE_DIR) + "/protocols/verify_quick.toml";
+    // A few seconds: shear of 32 grains, then evaluations of about a second each after the shared trunk.
+    const std::vector<std::string> shrink{"--set", "verify.n=32",
+                                          "--set", "verify.shear.measure_strain=2",
+                                          "--set", "verify.shear.samples=500",
+                                          "--set", "verify.shear.replicas=1",
+                                          "--set", "verify.anneal.steps_scale=0.01",
+                                          "--set", "verify.anneal.replicas=2",
+                                          "--set", "verify.search.max_evaluations=4",
+                                          "--quiet"};
+    auto args = [&](const std::string& mode, const fs::path& dir) {
+        std::vector<std::string> a{"run", scene, mode, dir.string()};
+        a.insert(a.end(), shrink.begin(), shrink.end());
+        return a;
+    };
+    const fs::path ref = tmp.path / "ref";
+    REQUIRE(run_cli(args("--out", ref), tmp.path / "ref.log") == 0);
+    const nlohmann::json expected = results_without_clocks(ref);
+
+    const fs::path out = tmp.path / "termed";
+    {
+        std::vector<std::string> argv{EDWARDS_CLI};
+        const auto a = args("--out", out);
+        argv.insert(argv.end(), a.begin(), a.end());
+        Child c(argv, (tmp.path / "t.log").string());
+        // The first evaluation (with the trunk) is cached: stop during the next one.
+        REQUIRE(c.wait_until([&] { return fs::exists(out / "checkpoint" / "evaluations.json"); }, 120));
+        c.signal(SIGTERM);
+        CHECK(c.wait() == 128 + SIGTERM);
+        CHECK(c.exited());
+    }
+    CHECK_FALSE(fs::exists(out / "summary.json"));
+    CHECK(fs::exists(out / "checkpoint" / "anneal" / "trunk_r0.ckpt"));  // the shared trunk is kept
+    REQUIRE(run_cli(args("--resume", out), tmp.path / "t2.log") == 0);
+    CHECK(results_without_clocks(out) == expected);
+    CHECK_FALSE(fs::exists(out / "checkpoint"));
 }

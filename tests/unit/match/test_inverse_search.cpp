@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "edwards/core/Error.hpp"
 #include "edwards/core/Random.hpp"
 #include "edwards/match/InverseSearch.hpp"
 
@@ -78,4 +79,22 @@ TEST_CASE("A flat objective (annealing that never leaves one basin) is reported,
     CHECK_FALSE(r.converged);
     CHECK(r.outcome.rfind("failed: flat objective", 0) == 0);
     CHECK(r.evaluations == 2);
+}
+
+TEST_CASE("A stop request (Interrupted) inside the search leaves it as Interrupted, not as an outcome") {
+    const double a = 2.0, E_t = a * std::pow(3.0e-5, 0.6);
+    InverseSearchOptions o;
+    o.E_target = E_t;
+    o.E_target_err = 0.01 * E_t;
+    // Call 1-2: the bounds (outside NLopt); call 3 and later: inside NLopt's optimiser.
+    for (int stop_at : {1, 3, 5}) {
+        int calls = 0;
+        const ReplicaObjective f = synthetic(a, 0.0, 4);
+        const ReplicaObjective stopping = [&](double T) {
+            if (++calls == stop_at) throw Interrupted("stop requested");
+            return f(T);
+        };
+        INFO("stop at call " << stop_at);
+        CHECK_THROWS_AS(inverse_search(stopping, o), Interrupted);
+    }
 }
