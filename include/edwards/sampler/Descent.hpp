@@ -1,0 +1,193 @@
+// The T_aux = 0 descent of EdwardsSampler (descend, minimise_jammed, quench_energy) and FIRE's views
+// of E_jammed and E; included at the end of EdwardsSampler.hpp.
+#pragma once
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "edwards/core/Error.hpp"
+#include "edwards/core/Particles.hpp"
+#include "edwards/core/Random.hpp"
+#include "edwards/integrate/Fire.hpp"
+#include "edwards/sampler/EdwardsSampler.hpp"
+#include "edwards/sampler/JammedEnergy.hpp"
+#include "edwards/sampler/SamplerTypes.hpp"
+
+namespace edwards {
+
+namespace sampler_detail {
+
+/// fire_minimize's view of E_jammed: p.f = 2c H F = -grad E_jammed (the FIRE residual then reads
+/// |2c H F|; the caller stops on max |F_a| instead).
+template <class Box>
+struct JammedDescentField {
+    JammedEnergy<Box>& energy;
+    JammedTotals last{};
+    bool update(Particles& p, const Box& box) { return energy.update(p, box); }
+    ForceTotals compute(Particles& p, const Box&, double, bool = true) {
+        last = energy.compute(p, 0.0);
+        ForceTotals t;
+        t.energy = last.jammed_energy;
+        t.contacts = last.contacts;
+        t.normal_force_sum = last.normal_force_sum;
+        t.max_overlap_ratio = last.max_overlap_ratio;
+        return t;
+    }
+};
+
+/// fire_minimize's view of E: p.f = F (compensated sums, the same forces as the sampler's).
+template <class Box>
+struct EnergyField {
+    JammedEnergy<Box>& energy;
+    bool update(Particles& p, const Box& box) { return energy.update(p, box); }
+    ForceTotals compute(Particles& p, const Box&, double, bool = true) {
+        const JammedTotals j = energy.forces(p);
+        for (std::size_t a = 0; a < p.size(); ++a) p.f[a] = energy.hertz_forces()[a];
+        ForceTotals t;
+        t.energy = j.energy;
+        t.contacts = j.contacts;
+        t.normal_force_sum = j.normal_force_sum;
+        t.max_overlap_ratio = j.max_overlap_ratio;
+        return t;
+    }
+};
+
+}  // namespace sampler_detail
+
+template <class Box>
+void EdwardsSampler<Box>::minimise_jammed(const DescentParams& prm, DescentResult& res) {
+    m_energy.update(m_p, m_box);
+    m_totals = m_energy.compute(m_p, 0.0);
+    if (prm.fire_max_iterations > 0 && residual_of(m_totals) >= prm.fire_force_tol) {
+        const double w2 = omega_max_squared(0.0, 2.0 * m_energy.c(), m_prm.power_iterations);
+        FireParams fp;
+        fp.dt_max = w2 > 0 ? 1.0 / std::sqrt(w2) : 1.0;  // semi-implicit Euler: stable below 2 / omega
+        fp.dt_start = 0.1 * fp.dt_max;
+        fp.dt_min = 1e-4 * fp.dt_max;
+        fp.max_step = 1e-3;
+        fp.max_iterations = prm.fire_max_iterations;
+        fp.force_tol = 0;  // the stop criterion below decides
+        sampler_detail::JammedDescentField<Box> field{m_energy};
+        const double tol = prm.fire_force_tol;
+        auto stop = [&](const ForceTotals&) { return residual_of(field.last) < tol; };
+        const FireResult fr = fire_minimize(m_p, m_box, field, fp, stop);
+        res.fire_iterations += fr.iterations;
+    }
+
+    const std::size_t dof = 3 * m_p.size();
+    if (prm.newton && dof <= prm.newton_max_dof) {
+        // Levenberg-Marquardt on the residual F (Jacobian -H): (H^2 + mu I) dx = H F, solved in the
+        // eigenbasis of H (one dense decomposition per iteration, any number of mu trials). mu -> 0 is
+        // Gauss-Newton, dx = H^+ F, quadratic near a balanced state; a large mu is a short gradient
+        // step on E_jammed (-grad E_jammed = 2c H F). Zero modes of H (translations, rattlers) get no
+        // step. Steps longer than newton_max_step are scaled down; a trial that overlaps beyond the
+        // limit counts as a failure.
+        double mu_rel = 1e-6;
+        std::vector<double> history;
+        for (int it = 0; it < prm.newton_max_iterations; ++it) {
+            m_energy.update(m_p, m_box);
+            m_totals = m_energy.forces(m_p);
+            const double Ej = m_totals.jammed_energy;
+            if (Ej == 0) break;
+            // Stagnation (a minimum of |F|^2 with F != 0): less than 10% gained over 5 iterations.
+            history.push_back(Ej);
+            if (history.size() > 5 && Ej > 0.9 * history[history.size() - 6]) break;
+            const Eigen::MatrixXd H = m_energy.dense_hessian(m_p.size());
+            Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(H);
+            const Eigen::VectorXd& ev = es.eigenvalues();
+            const double lmax = ev.cwiseAbs().maxCoeff();
+            const double tol = prm.newton_zero_tol * lmax;
+            Eigen::VectorXd F(dof);
+            const auto& Fa = m_energy.hertz_forces();
+            for (std::size_t a = 0; a < m_p.size(); ++a) F.segment<3>(3 * a) = Fa[a];
+            const Eigen::VectorXd proj = es.eigenvectors().transpose() * F;
+            const std::vector<Vec3> x0 = m_p.x;
+            bool improved = false;
+            for (int trial = 0; trial < 40 && !improved; ++trial) {
+                const double mu = mu_rel * lmax * lmax;
+                Eigen::VectorXd y(ev.size());
+                for (Eigen::Index k = 0; k < ev.size(); ++k)
+                    y[k] = std::abs(ev[k]) > tol ? ev[k] * proj[k] / (ev[k] * ev[k] + mu) : 0.0;
+                Eigen::VectorXd dx = es.eigenvectors() * y;
+                double dmax = 0;
+                for (std::size_t a = 0; a < m_p.size(); ++a)
+                    dmax = std::max(dmax, dx.segment<3>(3 * a).norm());
+                if (dmax > prm.newton_max_step) dx *= prm.newton_max_step / dmax;
+                for (std::size_t a = 0; a < m_p.size(); ++a) m_p.x[a] = x0[a] + dx.segment<3>(3 * a);
+                try {
+                    m_energy.update(m_p, m_box);
+                    improved = m_energy.forces(m_p).jammed_energy < Ej;
+                } catch (const PhysicsError&) {
+                    improved = false;
+                }
+                if (improved)
+                    mu_rel = std::max(mu_rel * 0.1, 1e-30);
+                else
+                    mu_rel *= 10;
+            }
+            ++res.newton_iterations;
+            if (!improved) {
+                m_p.x = x0;  // no step lowers E_jammed: at the round-off floor (or stuck)
+                m_energy.list().invalidate();
+                m_energy.update(m_p, m_box);
+                break;
+            }
+        }
+    }
+    m_energy.update(m_p, m_box);
+    m_totals = m_energy.compute(m_p, 0.0);
+}
+
+template <class Box>
+void EdwardsSampler<Box>::quench_energy(const DescentParams& prm, DescentResult& res) {
+    m_energy.update(m_p, m_box);
+    m_energy.forces(m_p);
+    const double w2 = omega_max_squared(1.0, 0.0, m_prm.power_iterations);
+    FireParams fp;
+    fp.dt_max = w2 > 0 ? 1.0 / std::sqrt(w2) : 1.0;
+    fp.dt_start = 0.1 * fp.dt_max;
+    fp.dt_min = 1e-4 * fp.dt_max;
+    fp.max_step = 1e-2;
+    fp.max_iterations = prm.quench_max_iterations;
+    fp.force_tol = prm.quench_force_tol;
+    sampler_detail::EnergyField<Box> field{m_energy};
+    const FireResult fr = fire_minimize(m_p, m_box, field, fp);
+    res.quench_iterations = fr.iterations;
+    res.quenched = true;
+}
+
+template <class Box>
+DescentResult EdwardsSampler<Box>::descend(const DescentParams& prm) {
+    DescentResult res;
+    set_weight(0.0);
+    m_energy.update(m_p, m_box);
+    m_totals = m_energy.compute(m_p, 0.0);
+    res.E_start = m_totals.energy;
+    res.E_jammed_start = m_totals.jammed_energy;
+    res.residual_start = residual_of(m_totals);
+    Random rng(12345);
+    auto at_floor = [&] {
+        res.floor = m_energy.round_off_floor(m_p, rng, 4);
+        return m_totals.jammed_energy <= prm.floor_factor * res.floor;
+    };
+    if (prm.method != DescentMethod::energy) minimise_jammed(prm, res);
+    res.at_floor = at_floor();
+    if (!res.at_floor && prm.method != DescentMethod::jammed) {
+        res.E_jammed_before_quench = m_totals.jammed_energy;
+        res.residual_before_quench = residual_of(m_totals);
+        quench_energy(prm, res);
+        DescentParams polish = prm;
+        polish.fire_max_iterations = 0;
+        minimise_jammed(polish, res);
+        res.at_floor = at_floor();
+    }
+    for (auto& v : m_p.v) v.setZero();
+    res.E = m_totals.energy;
+    res.E_jammed = m_totals.jammed_energy;
+    res.residual = residual_of(m_totals);
+    m_prev_x = m_p.x;
+    return res;
+}
+
+}  // namespace edwards
