@@ -190,6 +190,10 @@ AnnealResult run_anneal(const AnnealConfig& cfg, const std::function<void(long, 
 
     SamplerParams sp = cfg.sampler;
     sp.friction = res.friction;
+    // A cap on dt for states without contacts (U is flat there, omega_max = 0): the Hertz contact
+    // time at the pressure. Jammed states take about 0.2 t_c from omega_max, so the cap binds only
+    // when the packing unjams (found on the full-length seed path: Z -> 0 at phi = 0.6496).
+    if (!std::isfinite(sp.dt_max)) sp.dt_max = res.contact_time;
     const HertzNormal law{el.E_star};
     {
         EdwardsSampler<PeriodicBox> probe(res.packing.particles, res.packing.box, law, res.c, cfg.skin, sp, 0);

@@ -117,3 +117,24 @@ TEST_CASE("Archive: truncated, foreign or mismatched checkpoints are refused wit
     std::ofstream(dir.path / "junk.ckpt") << "hello";
     CHECK_THROWS_WITH(ArchiveReader(dir.path / "junk.ckpt", "kind-a"), Catch::Contains("bad magic"));
 }
+
+TEST_CASE("EdwardsSampler: a state without contacts moves freely with dt = dt_max (and stops without one)") {
+    Particles p;
+    p.add(Vec3(0.5, 0.5, 0.5), 0.5, 1.0, 0);
+    p.add(Vec3(2.5, 2.5, 2.5), 0.5, 1.0, 0);  // far apart in a box of 5: U = 0, omega_max = 0
+    SamplerParams prm;
+    prm.friction = 0.1;
+    prm.sample_interval = 10;
+    prm.dt_max = 0.05;
+    EdwardsSampler<PeriodicBox> s(p, PeriodicBox(5.0), hertz, 1.0, 0.2, prm, 3);
+    s.thermalize(1e-6);
+    const Schedule path({1e-3, 1e-6}, {{"free", 100, {1e-3, 1e-6}}});
+    std::vector<SamplerSample> out;
+    REQUIRE_NOTHROW(s.run(path, out));
+    CHECK(s.time_step() == 0.05);
+    CHECK(out.back().Z == 0);
+    CHECK((s.particles().x[0] - Vec3(0.5, 0.5, 0.5)).norm() > 0);
+    prm.dt_max = std::numeric_limits<double>::infinity();
+    EdwardsSampler<PeriodicBox> t(p, PeriodicBox(5.0), hertz, 1.0, 0.2, prm, 3);
+    CHECK_THROWS_WITH(t.run(path, out), Catch::Contains("no contacts"));
+}
