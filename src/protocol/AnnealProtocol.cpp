@@ -121,14 +121,14 @@ nlohmann::json run_anneal_protocol(const AnnealScene& cfg, const std::filesystem
     const double E_prep = res.E_prepared;
     nlohmann::json paths = nlohmann::json::array();
     std::string table =
-        fmt::format("{:<10} {:>12} {:>9} {:>24} {:>10} {:>24} {:>14} {:>10} {:>9}\n", "path",
+        fmt::format("{:<10} {:>12} {:>9} {:>24} {:>10} {:>24} {:>14} {:>10} {:>10} {:>9}\n", "path",
                     fmt::format("T* [{}]", uname), "T*/T_eff", fmt::format("final E [{}]", uname), "E/E_prep",
-                    fmt::format("annealed E [{}]", uname), "negative eig.", "quenched", "vs shear");
+                    fmt::format("annealed E [{}]", uname), "negative eig.", "quenched", "unjammed", "vs shear");
     for (std::size_t b = 0; b < a.branches.size(); ++b) {
         std::vector<double> Ef, Ea, Etail;
         nlohmann::json reps = nlohmann::json::array();
         std::vector<int> negatives;
-        int quenched = 0;
+        int quenched = 0, unjammed = 0;
         for (const auto& rr : res.replicas) {
             const AnnealBranchResult& br = rr.branches[b];
             const double E_end = br.descended ? br.descent.E : br.E_annealed;
@@ -137,6 +137,8 @@ nlohmann::json run_anneal_protocol(const AnnealScene& cfg, const std::filesystem
             Etail.push_back(in_unit(br.E_tail.mean));
             negatives.push_back(br.hessian.negative);
             quenched += br.descended && br.descent.quenched;
+            // No backbone left: every particle a rattler (Z = 0 at the end: no contact at all, E = 0).
+            unjammed += br.hessian.dof == 0;
             nlohmann::json d = nullptr;
             if (br.descended)
                 d = {{"method", descent_name(br)},
@@ -216,6 +218,10 @@ nlohmann::json run_anneal_protocol(const AnnealScene& cfg, const std::filesystem
                           "of the path, before the descent"},
                          {"negative_eigenvalues", negatives},
                          {"quenched_replicas", quenched},
+                         {"unjammed_replicas", unjammed},
+                         {"unjammed_definition",
+                          "end states without a backbone (every particle a rattler: no force-bearing network); "
+                          "they are force balanced (E_jammed = 0) but not jammed"},
                          {"vs_shear", vs},
                          {"replicas", reps}});
         std::string neg;
@@ -225,10 +231,10 @@ nlohmann::json run_anneal_protocol(const AnnealScene& cfg, const std::filesystem
         }
         table += fmt::format(
             "{:<10} {:>12.4g} {:>9.3g} {:>13.5g} +- {:<8.2g} {:>10.5f} {:>13.5g} +- {:<8.2g} {:>14} "
-            "{:>6}/{:<3} {:>9}\n",
+            "{:>6}/{:<3} {:>6}/{:<3} {:>9}\n",
             a.branches[b].name, in_unit(end.T_star), in_unit(end.T_star) / cfg.T_eff, ef,
             std::isnan(efe) ? 0.0 : efe, ef * unit_G / E_prep, ea, std::isnan(eae) ? 0.0 : eae, neg, quenched,
-            res.replicas.size(), verdict);
+            res.replicas.size(), unjammed, res.replicas.size(), verdict);
     }
 
     double dt_min = INFINITY, dt_max = 0;
@@ -299,7 +305,8 @@ nlohmann::json run_anneal_protocol(const AnnealScene& cfg, const std::filesystem
         fmt::format(
             "final E after T_aux -> 0 (descent); +- standard error over {} replicas; E_prep = prepared "
             "packing = {:.6g} {}; negative eig. = negative eigenvalues of the Hessian per replica "
-            "(rattlers and translations discounted)\n",
+            "(rattlers and translations discounted); unjammed = end states without a force-bearing "
+            "network (every particle a rattler)\n",
             res.replicas.size(), in_unit(E_prep), uname)
             .c_str(),
         stdout);

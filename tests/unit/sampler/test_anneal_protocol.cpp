@@ -108,6 +108,9 @@ TEST_CASE("AnnealProtocol: a small run writes series, end states and per-path re
         CHECK(rep["descent"]["residual_end"].get<double>() < 1e-9);
         CHECK(rep["hessian"]["zero_modes"] == 3);
     }
+    // This short anneal keeps a force-bearing network in every end state (the full-length seed
+    // path unjams the packing: then unjammed_replicas counts the replicas without one).
+    CHECK(p1["unjammed_replicas"] == 0);
     CHECK(r["paths"][1]["replicas"][0]["descent"].is_null());
     // The prepared packing's energy is seed_mean_energy seed units by construction.
     CHECK(r["prepared"]["E"]["value"].get<double>() == Approx(8.4e-4));
