@@ -18,6 +18,16 @@ namespace edwards {
 
 namespace sampler_detail {
 
+/// What fire_minimize reads of a pass: the minimised energy and the contact totals.
+inline ForceTotals fire_totals(const JammedTotals& j, double energy) {
+    ForceTotals t;
+    t.energy = energy;
+    t.contacts = j.contacts;
+    t.normal_force_sum = j.normal_force_sum;
+    t.max_overlap_ratio = j.max_overlap_ratio;
+    return t;
+}
+
 /// fire_minimize's view of E_jammed: p.f = 2c H F = -grad E_jammed (the FIRE residual then reads
 /// |2c H F|; the caller stops on max |F_a| instead).
 template <class Box>
@@ -27,12 +37,7 @@ struct JammedDescentField {
     bool update(Particles& p, const Box& box) { return energy.update(p, box); }
     ForceTotals compute(Particles& p, const Box&, double, bool = true) {
         last = energy.compute(p, 0.0);
-        ForceTotals t;
-        t.energy = last.jammed_energy;
-        t.contacts = last.contacts;
-        t.normal_force_sum = last.normal_force_sum;
-        t.max_overlap_ratio = last.max_overlap_ratio;
-        return t;
+        return fire_totals(last, last.jammed_energy);
     }
 };
 
@@ -44,12 +49,7 @@ struct EnergyField {
     ForceTotals compute(Particles& p, const Box&, double, bool = true) {
         const JammedTotals j = energy.forces(p);
         for (std::size_t a = 0; a < p.size(); ++a) p.f[a] = energy.hertz_forces()[a];
-        ForceTotals t;
-        t.energy = j.energy;
-        t.contacts = j.contacts;
-        t.normal_force_sum = j.normal_force_sum;
-        t.max_overlap_ratio = j.max_overlap_ratio;
-        return t;
+        return fire_totals(j, j.energy);
     }
 };
 
