@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <tuple>
 
 #include "edwards/core/Progress.hpp"
 #include "edwards/io/H5Output.hpp"
@@ -71,35 +72,25 @@ nlohmann::json run_anneal_protocol(const AnnealScene& cfg, const std::filesystem
         "energies and temperatures in J (k_B = 1, T as an energy); divide by energy_unit_in_J for "
         "the scene's unit; time and dt in s; particle order = the prepared packing's");
     auto write_series = [&](const std::string& group, const std::vector<SamplerSample>& ss) {
-        std::vector<double> step, time, Ts, Ta, E, Ej, U, Tk, Tc, mv, Z, res_, dt;
-        for (const auto& o : ss) {
-            step.push_back(double(o.step));
-            time.push_back(o.time * u.time());
-            Ts.push_back(o.T_star * u.energy());
-            Ta.push_back(o.T_aux * u.energy());
-            E.push_back(o.E * u.energy());
-            Ej.push_back(o.E_jammed * u.energy());
-            U.push_back(o.U * u.energy());
-            Tk.push_back(o.T_kin * u.energy());
-            Tc.push_back(o.T_conf * u.energy());
-            mv.push_back(o.moving_fraction);
-            Z.push_back(o.Z);
-            res_.push_back(o.residual);
-            dt.push_back(o.dt * u.time());
-        }
+        // Column, SI unit, its factor from reduced units, and the member.
+        const double J = u.energy(), s = u.time();
+        const std::vector<std::tuple<const char*, const char*, double, double SamplerSample::*>> columns{
+            {"time", "s", s, &SamplerSample::time},          {"T_star", "J", J, &SamplerSample::T_star},
+            {"T_aux", "J", J, &SamplerSample::T_aux},        {"E", "J", J, &SamplerSample::E},
+            {"E_jammed", "J", J, &SamplerSample::E_jammed},  {"U", "J", J, &SamplerSample::U},
+            {"T_kin", "J", J, &SamplerSample::T_kin},        {"T_conf", "J", J, &SamplerSample::T_conf},
+            {"moving_fraction", "1", 1.0, &SamplerSample::moving_fraction},
+            {"Z", "1", 1.0, &SamplerSample::Z},              {"residual_force", "1", 1.0, &SamplerSample::residual},
+            {"dt", "s", s, &SamplerSample::dt}};
+        std::vector<double> step;
+        for (const auto& o : ss) step.push_back(double(o.step));
         h5.write_series(group, "step", step, "1");
-        h5.write_series(group, "time", time, "s");
-        h5.write_series(group, "T_star", Ts, "J");
-        h5.write_series(group, "T_aux", Ta, "J");
-        h5.write_series(group, "E", E, "J");
-        h5.write_series(group, "E_jammed", Ej, "J");
-        h5.write_series(group, "U", U, "J");
-        h5.write_series(group, "T_kin", Tk, "J");
-        h5.write_series(group, "T_conf", Tc, "J");
-        h5.write_series(group, "moving_fraction", mv, "1");
-        h5.write_series(group, "Z", Z, "1");
-        h5.write_series(group, "residual_force", res_, "1");
-        h5.write_series(group, "dt", dt, "s");
+        for (const auto& [name, unit, factor, member] : columns) {
+            std::vector<double> v;
+            v.reserve(ss.size());
+            for (const auto& o : ss) v.push_back(o.*member * factor);
+            h5.write_series(group, name, v, unit);
+        }
     };
     for (const auto& rr : res.replicas) {
         const std::string base = fmt::format("observables/anneal/r{}", rr.replica);
