@@ -33,17 +33,23 @@ ResponseOptions blocks() {
     o.time_blocks = 10;
     return o;
 }
+// Constant-volume shear at I = 1e-2 after short pre-shear and transient stages (the common set-up).
+ShearConfig shear_at_I_1e2(double measure_strain, int samples) {
+    ShearConfig c;
+    const double P = 10e6 / c.material.shear_modulus;
+    c.shear_rate = 1e-2 * std::sqrt(P);
+    c.preshear_strain = 0.2;
+    c.equilibration_strain = 0.3;
+    c.measure_strain = measure_strain;
+    c.samples = samples;
+    return c;
+}
 }  // namespace
 
 TEST_CASE("A short frictionless shear reaches a steady state and gives a finite T_eff with an error") {
     const PreparedPacking pk = packing(64, 3);
-    ShearConfig c;
+    ShearConfig c = shear_at_I_1e2(4.0, 1000);
     const double P = 10e6 / c.material.shear_modulus;
-    c.shear_rate = 1e-2 * std::sqrt(P);  // I = 1e-2
-    c.preshear_strain = 0.2;
-    c.equilibration_strain = 0.3;
-    c.measure_strain = 4.0;
-    c.samples = 1000;
     TracerSet t;
     t.name = "half";
     t.fraction = 0.5;
@@ -79,13 +85,8 @@ TEST_CASE("A short frictionless shear reaches a steady state and gives a finite 
 
 TEST_CASE("Linear response: chi is independent of F for two small forces") {
     const PreparedPacking pk = packing(64, 5);
-    ShearConfig c;
+    ShearConfig c = shear_at_I_1e2(4.0, 1000);
     const double P = 10e6 / c.material.shear_modulus;
-    c.shear_rate = 1e-2 * std::sqrt(P);
-    c.preshear_strain = 0.2;
-    c.equilibration_strain = 0.3;
-    c.measure_strain = 4.0;
-    c.samples = 1000;
     // Two disjoint tracer sets in the same run, forces differing by a factor 2.
     TracerSet a, b;
     a.name = "weak";
@@ -108,13 +109,7 @@ TEST_CASE("Linear response: chi is independent of F for two small forces") {
 
 TEST_CASE("Inherent structures of sheared states: force balanced, jammed, below the sheared energy") {
     const PreparedPacking pk = packing(64, 5);
-    ShearConfig c;
-    const double P = 10e6 / c.material.shear_modulus;
-    c.shear_rate = 1e-2 * std::sqrt(P);
-    c.preshear_strain = 0.2;
-    c.equilibration_strain = 0.3;
-    c.measure_strain = 1.0;
-    c.samples = 200;
+    ShearConfig c = shear_at_I_1e2(1.0, 200);
     c.quench_every = 40;
     c.quench_force_tol = 1e-8;
     const ShearRecord r = run_shear(c, pk.particles, pk.box);
