@@ -12,7 +12,7 @@
 #include "edwards/core/Error.hpp"
 #include "edwards/core/Parallel.hpp"
 #include "edwards/integrate/TimeStep.hpp"
-#include "edwards/io/Archive.hpp"
+#include "JobCheckpoint.hpp"
 
 namespace edwards {
 
@@ -72,85 +72,14 @@ std::vector<Vec3> wrapped_positions(const Particles& p, const PeriodicBox& box) 
     return xs;
 }
 
-void save_series(ArchiveWriter& a, const std::vector<SamplerSample>& v) {
-    a.put(static_cast<std::int64_t>(v.size()));
-    for (const SamplerSample& o : v) {
-        a.put(static_cast<std::int64_t>(o.step));
-        for (double x : {o.time, o.T_star, o.T_aux, o.E, o.E_jammed, o.U, o.T_kin, o.T_conf, o.grad2,
-                         o.laplacian, o.moving_fraction, o.Z, o.residual, o.dt})
-            a.put(x);
-    }
+/// <E> over the last `fraction` of a path's samples, blocked.
+SeriesError tail_energy(const std::vector<SamplerSample>& series, double fraction) {
+    const std::size_t n = series.size();
+    const std::size_t first = n - std::min(n, static_cast<std::size_t>(std::ceil(fraction * double(n))));
+    std::vector<double> tail;
+    for (std::size_t q = first; q < n; ++q) tail.push_back(series[q].E);
+    return blocked_error(tail, 8);
 }
-
-std::vector<SamplerSample> load_series(ArchiveReader& a) {
-    const std::int64_t n = a.get_int();
-    if (n < 0 || n > (std::int64_t{1} << 40))
-        throw InputError(fmt::format("checkpoint '{}': bad series length {}", a.path().string(), n));
-    std::vector<SamplerSample> v(static_cast<std::size_t>(n));
-    for (SamplerSample& o : v) {
-        o.step = a.get_int();
-        for (double* x : {&o.time, &o.T_star, &o.T_aux, &o.E, &o.E_jammed, &o.U, &o.T_kin, &o.T_conf,
-                          &o.grad2, &o.laplacian, &o.moving_fraction, &o.Z, &o.residual, &o.dt})
-            *x = a.get_double();
-    }
-    return v;
-}
-
-/// One job's checkpoint: the scene fingerprint, the sampler (with its cursor) and the series so far.
-class JobCheckpoint {
-public:
-    JobCheckpoint(const CheckpointOptions* opt, std::string name) : m_opt(opt) {
-        if (enabled()) m_path = opt->dir / (name + ".ckpt");
-    }
-    bool enabled() const { return m_opt && m_opt->enabled(); }
-    /// Resume from the archive if the run resumes and the job has one.
-    template <class Sampler>
-    bool load(Sampler& s, std::vector<SamplerSample>& series) const {
-        if (!enabled() || !m_opt->resume || !std::filesystem::exists(m_path)) return false;
-        ArchiveReader a(m_path, job_checkpoint_kind);
-        if (a.get_string() != m_opt->fingerprint)
-            throw InputError(fmt::format(
-                "checkpoint '{}' was written by another scene (or other --set/--seed options); resume "
-                "with the scene and options that started the run",
-                m_path.string()));
-        s.load(a);
-        series = load_series(a);
-        if (!a.at_end())
-            throw InputError(fmt::format("checkpoint '{}': unexpected data after the series", m_path.string()));
-        return true;
-    }
-    template <class Sampler>
-    void save(const Sampler& s, const std::vector<SamplerSample>& series) const {
-        if (!enabled()) return;
-        ArchiveWriter a(job_checkpoint_kind);
-        a.put(m_opt->fingerprint);
-        s.save(a);
-        save_series(a, series);
-        a.save(m_path);
-    }
-    RunControl control(const std::function<void()>& save_now) const {
-        RunControl c;
-        if (!m_opt) return c;
-        c.stop = m_opt->stop;
-        if (enabled()) {
-            c.checkpoint = save_now;
-            c.checkpoint_seconds = m_opt->interval_seconds;
-        }
-        return c;
-    }
-    /// The stop request is set: checkpoint and throw Interrupted.
-    template <class Sampler>
-    [[noreturn]] void interrupt(const Sampler& s, const std::vector<SamplerSample>& series) const {
-        save(s, series);
-        throw Interrupted(enabled() ? fmt::format("stopped; checkpoint in '{}'", m_opt->dir.string())
-                                    : std::string("stopped (no checkpoint directory)"));
-    }
-    bool stop_requested() const { return m_opt && m_opt->stop && m_opt->stop->load(); }
-
-private:
-    const CheckpointOptions* m_opt;
-    std::filesystem::path m_path;
-};
 
 }  // namespace
 
@@ -228,18 +157,10 @@ AnnealResult run_anneal(const AnnealConfig& cfg, const std::function<void(long, 
             rr.noise_seed = stream_seed(cfg.prepare.seed, static_cast<int>(r), -1);
             EdwardsSampler<PeriodicBox> s(res.packing.particles, res.packing.box, law, res.c, cfg.skin, sp,
                                           rr.noise_seed);
-            const JobCheckpoint ck(checkpoint, fmt::format("trunk_r{}", r));
-            if (!ck.load(s, rr.trunk)) {
-                if (ck.stop_requested()) throw Interrupted("stopped before the trunk started");
-                s.thermalize(trunk.start().T_aux);
-                s.start_path();
-            }
             long last = 0;
-            auto count = counter(last);
-            count(s.cursor().step);
-            if (!s.advance(trunk, rr.trunk, count, ck.control([&] { ck.save(s, rr.trunk); })))
-                ck.interrupt(s, rr.trunk);
-            ck.save(s, rr.trunk);  // the trunk's end state: where every branch of the replica starts
+            // The saved end state is where every branch of the replica starts.
+            JobCheckpoint(checkpoint, fmt::format("trunk_r{}", r))
+                .run_path(s, trunk, rr.trunk, counter(last), [&] { s.thermalize(trunk.start().T_aux); });
             rr.trunk_positions = wrapped_positions(s.particles(), s.box());
             rr.trunk_wall_seconds =
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -257,26 +178,14 @@ AnnealResult run_anneal(const AnnealConfig& cfg, const std::function<void(long, 
             EdwardsSampler<PeriodicBox> s = *at_trunk_end[r];
             AnnealBranchResult& br = res.replicas[r].branches[b];
             br.name = branches[b].name;
-            const JobCheckpoint ck(checkpoint, fmt::format("r{}_{}", r, br.name));
-            if (!ck.load(s, br.series)) {
-                if (ck.stop_requested()) throw Interrupted("stopped before a branch started");
-                s.reseed(stream_seed(cfg.prepare.seed, static_cast<int>(r), static_cast<int>(b)));
-                s.start_path();
-            }
             long last = 0;
-            auto count = counter(last);
-            count(s.cursor().step);
-            if (!s.advance(branches[b].path, br.series, count, ck.control([&] { ck.save(s, br.series); })))
-                ck.interrupt(s, br.series);
-            ck.save(s, br.series);  // before the descent (deterministic: redone on a resume)
+            // Saved before the descent, which is deterministic and redone on a resume.
+            JobCheckpoint(checkpoint, fmt::format("r{}_{}", r, br.name))
+                .run_path(s, branches[b].path, br.series, counter(last), [&] {
+                    s.reseed(stream_seed(cfg.prepare.seed, static_cast<int>(r), static_cast<int>(b)));
+                });
             br.E_annealed = s.totals().energy;
-            std::vector<double> tail;
-            const std::size_t first =
-                br.series.size() -
-                std::min(br.series.size(),
-                         static_cast<std::size_t>(std::ceil(cfg.tail_fraction * double(br.series.size()))));
-            for (std::size_t q = first; q < br.series.size(); ++q) tail.push_back(br.series[q].E);
-            br.E_tail = blocked_error(tail, 8);
+            br.E_tail = tail_energy(br.series, cfg.tail_fraction);
             if (branches[b].descent) {
                 br.descent = s.descend(cfg.descent);
                 br.descended = true;

@@ -1,0 +1,96 @@
+// A protocol job's checkpoint (internal to src/protocol): the scene fingerprint, the sampler with its
+// path cursor, and the series so far, in one atomic archive per job.
+#pragma once
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "edwards/core/Error.hpp"
+#include "edwards/integrate/Schedule.hpp"
+#include "edwards/io/Archive.hpp"
+#include "edwards/protocol/Checkpoint.hpp"
+#include "edwards/sampler/SamplerTypes.hpp"
+
+namespace edwards {
+
+/// The sampler's series, bitwise (every field of every sample).
+void save_series(ArchiveWriter& a, const std::vector<SamplerSample>& v);
+std::vector<SamplerSample> load_series(ArchiveReader& a);
+
+/// One job's checkpoint: the scene fingerprint, the sampler (with its cursor) and the series so far.
+class JobCheckpoint {
+public:
+    JobCheckpoint(const CheckpointOptions* opt, std::string name) : m_opt(opt) {
+        if (enabled()) m_path = opt->dir / (name + ".ckpt");
+    }
+    bool enabled() const { return m_opt && m_opt->enabled(); }
+    /// Resume from the archive if the run resumes and the job has one.
+    template <class Sampler>
+    bool load(Sampler& s, std::vector<SamplerSample>& series) const {
+        if (!enabled() || !m_opt->resume || !std::filesystem::exists(m_path)) return false;
+        ArchiveReader a(m_path, job_checkpoint_kind);
+        if (a.get_string() != m_opt->fingerprint)
+            throw InputError(fmt::format(
+                "checkpoint '{}' was written by another scene (or other --set/--seed options); resume "
+                "with the scene and options that started the run",
+                m_path.string()));
+        s.load(a);
+        series = load_series(a);
+        if (!a.at_end())
+            throw InputError(fmt::format("checkpoint '{}': unexpected data after the series", m_path.string()));
+        return true;
+    }
+    template <class Sampler>
+    void save(const Sampler& s, const std::vector<SamplerSample>& series) const {
+        if (!enabled()) return;
+        ArchiveWriter a(job_checkpoint_kind);
+        a.put(m_opt->fingerprint);
+        s.save(a);
+        save_series(a, series);
+        a.save(m_path);
+    }
+    RunControl control(const std::function<void()>& save_now) const {
+        RunControl c;
+        if (!m_opt) return c;
+        c.stop = m_opt->stop;
+        if (enabled()) {
+            c.checkpoint = save_now;
+            c.checkpoint_seconds = m_opt->interval_seconds;
+        }
+        return c;
+    }
+    /// The stop request is set: checkpoint and throw Interrupted.
+    template <class Sampler>
+    [[noreturn]] void interrupt(const Sampler& s, const std::vector<SamplerSample>& series) const {
+        save(s, series);
+        throw Interrupted(enabled() ? fmt::format("stopped; checkpoint in '{}'", m_opt->dir.string())
+                                    : std::string("stopped (no checkpoint directory)"));
+    }
+    bool stop_requested() const { return m_opt && m_opt->stop && m_opt->stop->load(); }
+
+    /// The whole job: resume from the archive, or (no archive) call `fresh()` and start the path;
+    /// run `path` to its end with periodic checkpoints, reporting steps to `progress`; save the end
+    /// state. A stop request checkpoints and throws Interrupted.
+    template <class Sampler, class Fresh>
+    void run_path(Sampler& s, const Schedule& path, std::vector<SamplerSample>& series,
+                  const std::function<void(long)>& progress, Fresh&& fresh) const {
+        if (!load(s, series)) {
+            if (stop_requested()) throw Interrupted("stopped before a job started");
+            fresh();
+            s.start_path();
+        }
+        progress(s.cursor().step);
+        if (!s.advance(path, series, progress, control([&] { save(s, series); }))) interrupt(s, series);
+        save(s, series);
+    }
+
+private:
+    const CheckpointOptions* m_opt;
+    std::filesystem::path m_path;
+};
+
+
+}  // namespace edwards
