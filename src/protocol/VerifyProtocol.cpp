@@ -110,6 +110,77 @@ std::vector<double> end_energies(const AnnealResult& r) {
     return e;
 }
 
+
+/// The search's objective: the end energies of the annealing run to T* (one per replica).
+/// With a checkpoint directory every run shares one trunk per replica (its checkpoint, loaded
+/// bitwise), finished evaluations are kept in evaluations.json, and a resumed run replays them in
+/// order (the search is deterministic, so it asks the same T* again) before annealing anew.
+class CachedEvaluations {
+public:
+    CachedEvaluations(const VerifyScene& cfg, double T_eff, const CheckpointOptions* checkpoint, bool quiet)
+        : m_cfg(cfg), m_T_eff(T_eff), m_checkpoint(checkpoint), m_quiet(quiet) {
+        if (!checkpoint || !checkpoint->enabled()) return;
+        m_anneal_dir = checkpoint->dir / "anneal";
+        m_file = checkpoint->dir / "evaluations.json";
+        std::filesystem::create_directories(m_anneal_dir);
+        if (checkpoint->resume && std::filesystem::exists(m_file)) {
+            std::ifstream in(m_file);
+            m_cache = nlohmann::json::parse(in, nullptr, false);
+            if (!m_cache.is_array())
+                throw InputError(fmt::format("checkpoint '{}' is not a JSON array of evaluations", m_file.string()));
+        }
+    }
+
+    std::vector<double> operator()(double T) {
+        const std::size_t i = m_history.size();
+        std::vector<double> e = i < m_cache.size() ? replay(i, T) : anneal(i, T);
+        m_history.push_back({{"T_star", T}, {"E_end", e}});
+        if (!m_quiet) std::fprintf(stderr, "verify: T* = %.4g G d^3 -> <E> = %.5g G d^3\n", T, mean_and_error(e).first);
+        return e;
+    }
+    long steps() const { return m_steps; }
+    const std::vector<nlohmann::json>& history() const { return m_history; }
+
+private:
+    std::vector<double> replay(std::size_t i, double T) {
+        const nlohmann::json& c = m_cache[i];
+        if (c.at("T_star").get<double>() != T)
+            throw InputError(fmt::format("checkpoint '{}': evaluation {} was at T* = {}, the search now asks {}",
+                                         m_file.string(), i, c.at("T_star").get<double>(), T));
+        m_steps += c.at("steps").get<long>();
+        return c.at("E_end").get<std::vector<double>>();
+    }
+    std::vector<double> anneal(std::size_t i, double T) {
+        AnnealConfig a = config_for(m_cfg, m_T_eff, T);
+        a.branches[0].name = fmt::format("eval{}", i);
+        std::optional<CheckpointOptions> o;
+        if (m_checkpoint) {
+            o = *m_checkpoint;
+            o->dir = m_anneal_dir;
+            o->resume = true;  // the shared trunk (and this evaluation's branch, if interrupted)
+        }
+        const AnnealResult r = run_anneal(a, nullptr, o ? &*o : nullptr);
+        m_steps += r.total_steps;
+        std::vector<double> e = end_energies(r);
+        if (!m_file.empty()) {
+            m_cache.push_back({{"T_star", T}, {"E_end", e}, {"steps", r.total_steps}});
+            write_file_atomic(m_file, m_cache.dump(1) + "\n");
+            const std::string done = fmt::format("_eval{}.ckpt", i);  // this evaluation's branches
+            for (const auto& f : std::filesystem::directory_iterator(m_anneal_dir))
+                if (f.path().filename().string().find(done) != std::string::npos) std::filesystem::remove(f.path());
+        }
+        return e;
+    }
+
+    const VerifyScene& m_cfg;
+    double m_T_eff;
+    const CheckpointOptions* m_checkpoint;
+    bool m_quiet;
+    std::filesystem::path m_anneal_dir, m_file;  ///< empty without a checkpoint directory
+    nlohmann::json m_cache = nlohmann::json::array();
+    std::vector<nlohmann::json> m_history;
+    long m_steps = 0;
+};
 }  // namespace
 
 nlohmann::json run_verify_protocol(const VerifyScene& cfg, const std::filesystem::path& out_dir, H5Output& h5,
@@ -125,63 +196,9 @@ nlohmann::json run_verify_protocol(const VerifyScene& cfg, const std::filesystem
     const double E_t_err = quenched ? is["E_mean_err"].get<double>() : shear["E_mean_err"].get<double>();
     const double E_std = quenched ? is["E_std"].get<double>() : shear["E_std"].get<double>();
 
-    // 2. Inverse search for X_E. Every evaluation anneals the same trunk (A -> B, common random
-    // numbers): with a checkpoint directory the trunk of each replica is computed once and loaded
-    // by later evaluations (bitwise the same state), and finished evaluations are cached in
-    // evaluations.json, so a resumed run replays them and NLopt retraces the same search.
-    const bool ck = checkpoint && checkpoint->enabled();
-    const std::filesystem::path anneal_dir = ck ? checkpoint->dir / "anneal" : std::filesystem::path();
-    const std::filesystem::path cache_file = ck ? checkpoint->dir / "evaluations.json" : std::filesystem::path();
-    nlohmann::json cache = nlohmann::json::array();
-    if (ck) {
-        std::filesystem::create_directories(anneal_dir);
-        if (checkpoint->resume && std::filesystem::exists(cache_file)) {
-            std::ifstream in(cache_file);
-            cache = nlohmann::json::parse(in, nullptr, false);
-            if (!cache.is_array())
-                throw InputError(fmt::format("checkpoint '{}' is not a JSON array of evaluations", cache_file.string()));
-        }
-    }
-    std::vector<nlohmann::json> evals;
-    long steps_total = 0;
-    std::size_t index = 0;
-    const ReplicaObjective objective = [&](double T) {
-        const std::size_t i = index++;
-        std::vector<double> e;
-        if (i < cache.size()) {  // replay (resume): the search is deterministic, so T* must be the same
-            if (cache[i].at("T_star").get<double>() != T)
-                throw InputError(fmt::format("checkpoint '{}': evaluation {} was at T* = {}, the search now asks {}",
-                                             cache_file.string(), i, cache[i].at("T_star").get<double>(), T));
-            e = cache[i].at("E_end").get<std::vector<double>>();
-            steps_total += cache[i].at("steps").get<long>();
-        } else {
-            AnnealConfig a = config_for(cfg, T_eff, T);
-            a.branches[0].name = fmt::format("eval{}", i);
-            std::optional<CheckpointOptions> o;
-            if (checkpoint) {
-                o = *checkpoint;
-                o->dir = anneal_dir;
-                o->resume = true;  // the shared trunk (and this evaluation's branch, if interrupted)
-            }
-            const AnnealResult r = run_anneal(a, nullptr, o ? &*o : nullptr);
-            steps_total += r.total_steps;
-            e = end_energies(r);
-            if (ck) {
-                cache.push_back({{"T_star", T}, {"E_end", e}, {"steps", r.total_steps}});
-                write_file_atomic(cache_file, cache.dump(1) + "\n");
-                for (const auto& f : std::filesystem::directory_iterator(anneal_dir))  // this branch is done
-                    if (f.path().filename().string().find(fmt::format("_eval{}.ckpt", i)) != std::string::npos)
-                        std::filesystem::remove(f.path());
-            }
-        }
-        evals.push_back({{"T_star", T}, {"E_end", e}});
-        if (!quiet) std::fprintf(stderr, "verify: T* = %.4g G d^3 -> <E> = %.5g G d^3\n", T, [&] {
-            double m = 0;
-            for (double x : e) m += x;
-            return m / e.size();
-        }());
-        return e;
-    };
+    // 2. Inverse search for X_E (common random numbers: every evaluation anneals the same trunk).
+    CachedEvaluations anneal_at(cfg, T_eff, checkpoint, quiet);
+    const ReplicaObjective objective = [&](double T) { return anneal_at(T); };
     InverseSearchOptions o;
     o.T_min = cfg.search_min_over_T_eff * T_eff;
     o.T_max = cfg.search_max_over_T_eff * T_eff;
@@ -235,7 +252,8 @@ nlohmann::json run_verify_protocol(const VerifyScene& cfg, const std::filesystem
     table += fmt::format("{:<34} {:>12.1f} {:>12}  % of the {} distribution below it (z = {:.2f}, normal approx.)\n",
                          "path 1 percentile", percentile, "", quenched ? "quenched sheared" : "sheared", z);
     table += fmt::format("verdict: {}\n", verdict);
-    table += fmt::format("{} search evaluations, {} annealing steps, {:.0f} s\n", s.evaluations, steps_total, wall);
+    table += fmt::format("{} search evaluations, {} annealing steps, {:.0f} s\n", s.evaluations, anneal_at.steps(),
+                         wall);
     std::fputs(table.c_str(), stdout);
 
     return {{"T_eff", T_eff}, {"T_eff_err", T_eff_err}, {"T_eff_parametric", T_par}, {"T_eff_parametric_err", T_par_err},
@@ -247,10 +265,10 @@ nlohmann::json run_verify_protocol(const VerifyScene& cfg, const std::filesystem
             {"E_quenched_err", is.is_null() ? nlohmann::json(nullptr) : is["E_mean_err"]},
             {"path1_E", p1_mean}, {"path1_E_err", p1_err}, {"path1_z", z}, {"path1_percentile", percentile},
             {"search_outcome", s.outcome}, {"dE_dTstar", s.slope}, {"evaluations", s.evaluations},
-            {"annealing_steps", steps_total}, {"wall_seconds", wall}, {"verdict", verdict},
+            {"annealing_steps", anneal_at.steps()}, {"wall_seconds", wall}, {"verdict", verdict},
             {"units", {{"T_eff", "G d_L^3"}, {"X_E", "G d_L^3"}, {"E_target", "G d_L^3"}, {"path1_E", "G d_L^3"},
                        {"path1_percentile", "%"}, {"ratio", "1"}}},
-            {"search_history", evals},
+            {"search_history", anneal_at.history()},
             {"stages", {{"shear", shear}}},
             {"table", table}};
 }
