@@ -81,11 +81,14 @@ SeriesError tail_energy(const std::vector<SamplerSample>& series, double fractio
     return blocked_error(tail, 8);
 }
 
-}  // namespace
+/// Everything the jobs share: the packing, units, c, the schedule in G d^3, the sampler's parameters.
+struct AnnealSetup {
+    SamplerParams sampler;
+    HertzNormal law;
+};
 
-AnnealResult run_anneal(const AnnealConfig& cfg, const std::function<void(long, long)>& progress,
-                        const CheckpointOptions* checkpoint) {
-    const auto t_start = std::chrono::steady_clock::now();
+/// Prepare the packing and fill the run's constants in `res`; returns what every job needs.
+AnnealSetup prepare_run(const AnnealConfig& cfg, AnnealResult& res) {
     if (cfg.prepare.frictional)
         throw InputError("run_anneal: the flat sampler needs a conservative (frictionless) packing");
     if (cfg.prepare.pressures_Pa.size() != 1)
@@ -94,9 +97,7 @@ AnnealResult run_anneal(const AnnealConfig& cfg, const std::function<void(long, 
     if (cfg.replicas < 1)
         throw InputError(fmt::format("run_anneal: replicas must be >= 1, got {}", cfg.replicas));
 
-    AnnealResult res;
-    auto prepared = run_prepare(cfg.prepare);
-    res.packing = prepared.at(0);
+    res.packing = run_prepare(cfg.prepare).at(0);
     if (!res.packing.report.converged)
         throw PhysicsError("run_anneal: the preparation did not converge (pressure or force tolerance)");
     const Units u(cfg.prepare.material);
@@ -117,22 +118,35 @@ AnnealResult run_anneal(const AnnealConfig& cfg, const std::function<void(long, 
         branches.push_back({b.name, Schedule(trunk.end(), scaled(b.segments, unit)), b.descent});
     res.schedule = ScheduleTree(trunk, branches);
 
-    SamplerParams sp = cfg.sampler;
-    sp.friction = res.friction;
+    AnnealSetup setup{cfg.sampler, HertzNormal{el.E_star}};
+    setup.sampler.friction = res.friction;
     // A cap on dt for states without contacts (U is flat there, omega_max = 0): the Hertz contact
     // time at the pressure. Jammed states take about 0.2 t_c from omega_max, so the cap binds only
     // when the packing unjams (found on the full-length seed path: Z -> 0 at phi = 0.6496).
-    if (!std::isfinite(sp.dt_max)) sp.dt_max = res.contact_time;
-    const HertzNormal law{el.E_star};
-    {
-        EdwardsSampler<PeriodicBox> probe(res.packing.particles, res.packing.box, law, res.c, cfg.skin, sp, 0);
-        res.prepared_hessian = probe.hessian(cfg.hessian_zero_tol);
-    }
-    const int R = cfg.replicas;
-    const std::size_t B = branches.size();
+    if (!std::isfinite(setup.sampler.dt_max)) setup.sampler.dt_max = res.contact_time;
+    EdwardsSampler<PeriodicBox> probe(res.packing.particles, res.packing.box, setup.law, res.c, cfg.skin,
+                                      setup.sampler, 0);
+    res.prepared_hessian = probe.hessian(cfg.hessian_zero_tol);
     long per_replica = trunk.total_steps();
     for (const auto& b : branches) per_replica += b.path.total_steps();
-    res.total_steps = per_replica * R;
+    res.total_steps = per_replica * cfg.replicas;
+    return setup;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+AnnealResult run_anneal(const AnnealConfig& cfg, const std::function<void(long, long)>& progress,
+                        const CheckpointOptions* checkpoint) {
+    const auto t_start = std::chrono::steady_clock::now();
+    AnnealResult res;
+    const AnnealSetup setup = prepare_run(cfg, res);
+    const Schedule& trunk = res.schedule.trunk;
+    const auto& branches = res.schedule.branches;
+    const std::size_t R = static_cast<std::size_t>(cfg.replicas), B = branches.size();
 
     std::atomic<long> steps_done{0};
     auto poll = [&] {
@@ -146,24 +160,23 @@ AnnealResult run_anneal(const AnnealConfig& cfg, const std::function<void(long, 
     };
 
     // Phase 1: the trunk of every replica.
-    res.replicas.resize(static_cast<std::size_t>(R));
-    std::vector<std::optional<EdwardsSampler<PeriodicBox>>> at_trunk_end(static_cast<std::size_t>(R));
+    res.replicas.resize(R);
+    std::vector<std::optional<EdwardsSampler<PeriodicBox>>> at_trunk_end(R);
     run_parallel(
-        static_cast<std::size_t>(R), cfg.threads,
+        R, cfg.threads,
         [&](std::size_t r) {
             const auto t0 = std::chrono::steady_clock::now();
             AnnealReplicaResult& rr = res.replicas[r];
             rr.replica = static_cast<int>(r);
             rr.noise_seed = stream_seed(cfg.prepare.seed, static_cast<int>(r), -1);
-            EdwardsSampler<PeriodicBox> s(res.packing.particles, res.packing.box, law, res.c, cfg.skin, sp,
-                                          rr.noise_seed);
+            EdwardsSampler<PeriodicBox> s(res.packing.particles, res.packing.box, setup.law, res.c, cfg.skin,
+                                          setup.sampler, rr.noise_seed);
             long last = 0;
             // The saved end state is where every branch of the replica starts.
             JobCheckpoint(checkpoint, fmt::format("trunk_r{}", r))
                 .run_path(s, trunk, rr.trunk, counter(last), [&] { s.thermalize(trunk.start().T_aux); });
             rr.trunk_positions = wrapped_positions(s.particles(), s.box());
-            rr.trunk_wall_seconds =
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            rr.trunk_wall_seconds = seconds_since(t0);
             at_trunk_end[r].emplace(std::move(s));
         },
         poll);
@@ -171,7 +184,7 @@ AnnealResult run_anneal(const AnnealConfig& cfg, const std::function<void(long, 
     // Phase 2: every (replica, branch) from its replica's trunk end state, with its own noise stream.
     for (auto& rr : res.replicas) rr.branches.resize(B);
     run_parallel(
-        static_cast<std::size_t>(R) * B, cfg.threads,
+        R * B, cfg.threads,
         [&](std::size_t k) {
             const std::size_t r = k / B, b = k % B;
             const auto t0 = std::chrono::steady_clock::now();
@@ -192,11 +205,11 @@ AnnealResult run_anneal(const AnnealConfig& cfg, const std::function<void(long, 
             }
             br.hessian = s.hessian(cfg.hessian_zero_tol);
             br.positions = wrapped_positions(s.particles(), s.box());
-            br.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            br.wall_seconds = seconds_since(t0);
         },
         poll);
     poll();
-    res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    res.wall_seconds = seconds_since(t_start);
     return res;
 }
 
