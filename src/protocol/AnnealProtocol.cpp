@@ -128,13 +128,22 @@ nlohmann::json descent_json(const AnnealBranchResult& br, const Units& u) {
             {"quench_iterations", d.quench_iterations}};
 }
 
+/// <E> over the rigid end states only (the flat measure restricted to jammed states); null if none.
+nlohmann::json rigid_energy(const std::vector<double>& E, const std::string& unit) {
+    if (E.empty()) return nullptr;
+    const auto [m, e] = mean_and_error(E);
+    nlohmann::json j = value_with_error(m, e, unit);
+    j["replicas"] = E.size();
+    return j;
+}
+
 double end_energy(const AnnealBranchResult& br) { return br.descended ? br.descent.E : br.E_annealed; }
 
 /// The paths' table: header line, then one row per path (path_row).
 std::string path_table_header(const std::string& uname) {
-    return fmt::format("{:<10} {:>12} {:>9} {:>24} {:>10} {:>24} {:>14} {:>10} {:>10} {:>9}\n", "path",
+    return fmt::format("{:<10} {:>12} {:>9} {:>24} {:>10} {:>24} {:>14} {:>10} {:>10} {:>10} {:>9}\n", "path",
                        fmt::format("T* [{}]", uname), "T*/T_eff", fmt::format("final E [{}]", uname), "E/E_prep",
-                       fmt::format("annealed E [{}]", uname), "negative eig.", "quenched", "unjammed",
+                       fmt::format("annealed E [{}]", uname), "negative eig.", "quenched", "unjammed", "rigid",
                        "vs shear");
 }
 
@@ -142,10 +151,10 @@ std::string path_table_header(const std::string& uname) {
 nlohmann::json path_json(const AnnealScene& cfg, const AnnealResult& res, std::size_t b, const Units& u,
                          const SceneEnergyUnit& unit, std::string& row) {
     const AnnealConfig& a = cfg.config;
-    std::vector<double> Ef, Ea, Etail;
+    std::vector<double> Ef, Ea, Etail, Ef_rigid;
     nlohmann::json reps = nlohmann::json::array();
     std::vector<int> negatives;
-    int quenched = 0, unjammed = 0;
+    int quenched = 0, unjammed = 0, rigid = 0;
     for (const auto& rr : res.replicas) {
         const AnnealBranchResult& br = rr.branches[b];
         const double E_end = end_energy(br);
@@ -156,6 +165,10 @@ nlohmann::json path_json(const AnnealScene& cfg, const AnnealResult& res, std::s
         quenched += br.descended && br.descent.quenched;
         // No backbone left: every particle a rattler (Z = 0 at the end: no contact at all, E = 0).
         unjammed += br.hessian.dof == 0;
+        if (br.hessian.rigid()) {
+            ++rigid;
+            Ef_rigid.push_back(unit(E_end));
+        }
         reps.push_back({{"replica", rr.replica},
                         {"noise_seed", rr.noise_seed},
                         {"E_final", value_with_unit(unit(E_end), unit.name)},
@@ -164,6 +177,7 @@ nlohmann::json path_json(const AnnealScene& cfg, const AnnealResult& res, std::s
                         {"E_tail", value_with_error(unit(br.E_tail.mean), unit(br.E_tail.error), unit.name)},
                         {"descent", descent_json(br, u)},
                         {"hessian", hessian_json(br.hessian, res.prepared_hessian, u)},
+                        {"rigid", br.hessian.rigid()},
                         {"residual_annealed", br.series.empty() ? NAN : br.series.back().residual},
                         {"wall_seconds", br.wall_seconds}});
     }
@@ -194,9 +208,10 @@ nlohmann::json path_json(const AnnealScene& cfg, const AnnealResult& res, std::s
     const std::size_t R = res.replicas.size();
     row = fmt::format(
         "{:<10} {:>12.4g} {:>9.3g} {:>13.5g} +- {:<8.2g} {:>10.5f} {:>13.5g} +- {:<8.2g} {:>14} "
-        "{:>6}/{:<3} {:>6}/{:<3} {:>9}\n",
+        "{:>6}/{:<3} {:>6}/{:<3} {:>6}/{:<3} {:>9}\n",
         a.branches[b].name, unit(end.T_star), unit(end.T_star) / cfg.T_eff, ef, std::isnan(efe) ? 0.0 : efe,
-        ef * unit.in_G / res.E_prepared, ea, std::isnan(eae) ? 0.0 : eae, neg, quenched, R, unjammed, R, verdict);
+        ef * unit.in_G / res.E_prepared, ea, std::isnan(eae) ? 0.0 : eae, neg, quenched, R, unjammed, R, rigid, R,
+        verdict);
     return {{"name", a.branches[b].name},
             {"T_star_final", value_with_unit(unit(end.T_star), unit.name)},
             {"T_star_final_over_T_eff", unit(end.T_star) / cfg.T_eff},
@@ -217,6 +232,11 @@ nlohmann::json path_json(const AnnealScene& cfg, const AnnealResult& res, std::s
             {"unjammed_definition",
              "end states without a backbone (every particle a rattler: no force-bearing network); "
              "they are force balanced (E_jammed = 0) but not jammed"},
+            {"rigid_replicas", rigid},
+            {"rigid_definition",
+             "mechanically stable end states: a backbone exists and its Hessian has no negative mode and no "
+             "zero mode besides the 3 translations"},
+            {"E_final_rigid", rigid_energy(Ef_rigid, unit.name)},
             {"vs_shear", vs},
             {"replicas", reps}};
 }
@@ -335,7 +355,8 @@ nlohmann::json run_anneal_protocol(const AnnealScene& cfg, const std::filesystem
             "final E after T_aux -> 0 (descent); +- standard error over {} replicas; E_prep = prepared "
             "packing = {:.6g} {}; negative eig. = negative eigenvalues of the Hessian per replica "
             "(rattlers and translations discounted); unjammed = end states without a force-bearing "
-            "network (every particle a rattler)\n",
+            "network (every particle a rattler); rigid = mechanically stable end states (no floppy or "
+            "negative mode)\n",
             res.replicas.size(), unit(res.E_prepared), unit.name)
             .c_str(),
         stdout);

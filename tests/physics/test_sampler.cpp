@@ -154,6 +154,7 @@ TEST_CASE("EdwardsSampler: T_aux -> 0 ends force balanced with E_jammed at its r
     const HessianReport h = s.hessian();
     CHECK(h.zero == 3);      // the translations
     CHECK(h.negative == 0);  // a mechanically stable packing, not a saddle
+    CHECK(h.rigid());
     for (const auto& v : s.particles().v) CHECK(v.squaredNorm() == 0.0);
 }
 

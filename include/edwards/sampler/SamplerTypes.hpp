@@ -129,6 +129,12 @@ struct HessianReport {
     /// factor is exp(-n (mean_log_lambda_1 - mean_log_lambda_2)).
     double mean_log_lambda = 0;
     int nonzero = 0;  ///< modes in mean_log_lambda
+
+    /// Mechanically stable (jammed): a force-bearing backbone exists, and its Hessian has no
+    /// negative mode and no zero mode besides the 3 translations (no floppy mode). States with
+    /// F = 0 that fail this (no contact at all, or an underconstrained backbone) are balanced but
+    /// not jammed; the flat T_aux -> 0 measure counts them, the Edwards ensemble should not.
+    bool rigid() const { return dof > 0 && negative == 0 && zero == 3; }
 };
 
 }  // namespace edwards

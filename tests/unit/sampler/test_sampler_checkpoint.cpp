@@ -134,6 +134,10 @@ TEST_CASE("EdwardsSampler: a state without contacts moves freely with dt = dt_ma
     CHECK(s.time_step() == 0.05);
     CHECK(out.back().Z == 0);
     CHECK((s.particles().x[0] - Vec3(0.5, 0.5, 0.5)).norm() > 0);
+    const HessianReport h = s.hessian();  // balanced (F = 0) but not jammed: no backbone at all
+    CHECK(h.dof == 0);
+    CHECK(h.rattlers == 2);
+    CHECK_FALSE(h.rigid());
     prm.dt_max = std::numeric_limits<double>::infinity();
     EdwardsSampler<PeriodicBox> t(p, PeriodicBox(5.0), hertz, 1.0, 0.2, prm, 3);
     CHECK_THROWS_WITH(t.run(path, out), Catch::Contains("no contacts"));
