@@ -1,0 +1,170 @@
+// HDF5 through the C API: checked calls, group paths, attributes, and datasets written whole or by rows.
+#include "H5Objects.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace edwards::h5_io {
+
+namespace {
+
+/// A variable-length UTF-8 string type.
+Handle utf8_string_type() {
+    Handle type = checked(H5Tcopy(H5T_C_S1), H5Tclose, "copying the string type");
+    check(H5Tset_size(type.get(), H5T_VARIABLE), "making a variable-length string type");
+    check(H5Tset_cset(type.get(), H5T_CSET_UTF8), "setting the UTF-8 character set");
+    return type;
+}
+
+}  // namespace
+
+Handle checked(hid_t id, Closer closer, const std::string& what) {
+    if (id < 0) throw std::runtime_error(fmt::format("H5Output: {} failed", what));
+    return Handle(id, closer);
+}
+
+void check(herr_t status, const std::string& what) {
+    if (status < 0) throw std::runtime_error(fmt::format("H5Output: {} failed", what));
+}
+
+std::vector<std::string> split_path(const std::string& path) {
+    std::vector<std::string> parts;
+    std::size_t begin = 0;
+    while (begin <= path.size()) {
+        const std::size_t end = std::min(path.find('/', begin), path.size());
+        if (end > begin) parts.push_back(path.substr(begin, end - begin));
+        begin = end + 1;
+    }
+    return parts;
+}
+
+std::string join_path(const std::vector<std::string>& parts, const std::string& leaf) {
+    std::string out;
+    for (const auto& part : parts) out += "/" + part;
+    if (!leaf.empty()) out += "/" + leaf;
+    return out.empty() ? "/" : out;
+}
+
+void require_name(const std::string& name, const char* who, const char* what) {
+    if (name.empty() || name.find('/') != std::string::npos || name == "." || name == "..")
+        throw std::invalid_argument(
+            fmt::format("{}: {} must be a non-empty name without '/', got '{}'", who, what, name));
+}
+
+Handle open_path(hid_t file, const std::vector<std::string>& parts, bool leaf_may_be_dataset) {
+    Handle current = checked(H5Gopen2(file, "/", H5P_DEFAULT), H5Gclose, "opening the root group");
+    std::vector<std::string> so_far;
+    for (std::size_t i = 0; i < parts.size(); ++i) {
+        const std::string& part = parts[i];
+        so_far.push_back(part);
+        const std::string where = join_path(so_far);
+        const htri_t exists = H5Lexists(current.get(), part.c_str(), H5P_DEFAULT);
+        check(exists, fmt::format("looking up '{}'", where));
+        Handle next;
+        if (exists > 0) {
+            next = checked(H5Oopen(current.get(), part.c_str(), H5P_DEFAULT), H5Oclose,
+                           fmt::format("opening '{}'", where));
+            const bool is_group = H5Iget_type(next.get()) == H5I_GROUP;
+            const bool last = i + 1 == parts.size();
+            if (!is_group && !(last && leaf_may_be_dataset))
+                throw std::invalid_argument(
+                    fmt::format("H5Output: '{}' exists and is not a group", where));
+        } else {
+            next = checked(
+                H5Gcreate2(current.get(), part.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                H5Gclose, fmt::format("creating group '{}'", where));
+        }
+        current = std::move(next);
+    }
+    return current;
+}
+
+Handle open_path(hid_t file, const std::string& path) {
+    return open_path(file, split_path(path), false);
+}
+
+void write_attribute_raw(hid_t object, const std::string& name, hid_t file_type, hid_t mem_type,
+                         const std::vector<hsize_t>& dims, const void* data) {
+    const htri_t exists = H5Aexists(object, name.c_str());
+    check(exists, fmt::format("looking up attribute '{}'", name));
+    if (exists > 0)
+        check(H5Adelete(object, name.c_str()), fmt::format("deleting attribute '{}'", name));
+    Handle space =
+        dims.empty()
+            ? checked(H5Screate(H5S_SCALAR), H5Sclose, "creating a scalar dataspace")
+            : checked(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr),
+                      H5Sclose, "creating a dataspace");
+    Handle attribute =
+        checked(H5Acreate2(object, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+                H5Aclose, fmt::format("creating attribute '{}'", name));
+    check(H5Awrite(attribute.get(), mem_type, data), fmt::format("writing attribute '{}'", name));
+}
+
+void write_string_attribute(hid_t object, const std::string& name, const std::string& value) {
+    const Handle type = utf8_string_type();
+    const char* text = value.c_str();
+    write_attribute_raw(object, name, type.get(), type.get(), {}, &text);
+}
+
+void write_strings_attribute(hid_t object, const std::string& name,
+                             const std::vector<std::string>& values) {
+    const Handle type = utf8_string_type();
+    std::vector<const char*> texts;
+    for (const auto& value : values) texts.push_back(value.c_str());
+    write_attribute_raw(object, name, type.get(), type.get(), {values.size()}, texts.data());
+}
+
+void write_int_attribute(hid_t object, const std::string& name, const std::vector<int>& values,
+                         bool scalar) {
+    const std::vector<hsize_t> dims =
+        scalar ? std::vector<hsize_t>{} : std::vector<hsize_t>{values.size()};
+    write_attribute_raw(object, name, H5T_STD_I32LE, H5T_NATIVE_INT, dims, values.data());
+}
+
+Handle create_dataset(hid_t parent, const std::string& name, const std::string& where,
+                      hid_t file_type, std::vector<hsize_t> dims,
+                      const std::vector<hsize_t>* chunk) {
+    const htri_t exists = H5Lexists(parent, name.c_str(), H5P_DEFAULT);
+    check(exists, fmt::format("looking up '{}'", where));
+    if (exists > 0)
+        throw std::invalid_argument(fmt::format("H5Output: '{}' already exists", where));
+    Handle dcpl = checked(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "creating a property list");
+    std::vector<hsize_t> max_dims = dims;
+    if (chunk != nullptr) {
+        dims[0] = 0;
+        max_dims[0] = H5S_UNLIMITED;
+        check(H5Pset_chunk(dcpl.get(), static_cast<int>(chunk->size()), chunk->data()),
+              fmt::format("setting the chunk shape of '{}'", where));
+    }
+    Handle space =
+        checked(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), max_dims.data()),
+                H5Sclose, fmt::format("creating the dataspace of '{}'", where));
+    return checked(H5Dcreate2(parent, name.c_str(), file_type, space.get(), H5P_DEFAULT, dcpl.get(),
+                              H5P_DEFAULT),
+                   H5Dclose, fmt::format("creating dataset '{}'", where));
+}
+
+void append_row(hid_t dataset, hsize_t row, hid_t mem_type, const std::vector<hsize_t>& inner,
+                const void* data, const char* what) {
+    std::vector<hsize_t> extent{row + 1};
+    extent.insert(extent.end(), inner.begin(), inner.end());
+    check(H5Dset_extent(dataset, extent.data()), fmt::format("extending '{}'", what));
+    Handle file_space =
+        checked(H5Dget_space(dataset), H5Sclose, fmt::format("dataspace of '{}'", what));
+    std::vector<hsize_t> start(extent.size(), 0);
+    start[0] = row;
+    std::vector<hsize_t> count = extent;
+    count[0] = 1;
+    check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(),
+                              nullptr),
+          fmt::format("selecting frame {} of '{}'", row, what));
+    Handle mem_space =
+        checked(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr), H5Sclose,
+                "creating a memory dataspace");
+    check(H5Dwrite(dataset, mem_type, mem_space.get(), file_space.get(), H5P_DEFAULT, data),
+          fmt::format("writing frame {} of '{}'", row, what));
+}
+
+}  // namespace edwards::h5_io
