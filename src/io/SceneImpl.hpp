@@ -70,6 +70,7 @@ struct Scene::Impl {
     std::set<std::string> overridden;                 ///< keys given to set_override
     std::map<std::string, nlohmann::json> declared;   ///< key -> value used
     std::set<std::string> requested;                  ///< keys asked for, even if refused
+    std::set<std::string> execution_only;             ///< declared keys that cannot change results
     mutable std::set<std::string> visited_tables;     ///< tables seen by has()/table_keys()
 
     std::string prefix() const { return fmt::format("scene file '{}': ", source); }

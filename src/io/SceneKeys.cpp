@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -157,6 +158,23 @@ void Scene::finish() const {
     std::vector<std::string> lines;
     for (const auto& p : problems) lines.push_back(std::get<3>(p));
     throw InputError(join(lines, "\n"));
+}
+
+void Scene::mark_execution_only(const std::string& key) {
+    if (!m_impl->declared.count(key))
+        throw std::logic_error("Scene::mark_execution_only: key '" + key + "' was not read by a getter");
+    m_impl->execution_only.insert(key);
+}
+
+nlohmann::json Scene::results_fingerprint() const {
+    nlohmann::json out = resolved();
+    for (const std::string& key : m_impl->execution_only) {
+        const auto path = key_path(key);
+        nlohmann::json* node = &out;
+        for (std::size_t i = 0; i + 1 < path.size(); ++i) node = &(*node)[path[i]];
+        node->erase(path.back());
+    }
+    return out;
 }
 
 nlohmann::json Scene::resolved() const {

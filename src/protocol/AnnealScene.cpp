@@ -100,6 +100,7 @@ AnnealScene read_anneal_scene(Scene& s) {
     c.steps_scale = s.get_double("anneal.steps_scale", 1.0, Range::left_open(0, 100));
     a.replicas = static_cast<int>(s.get_int("anneal.replicas", 2, IntRange::between(1, 1000)));
     a.threads = static_cast<int>(s.get_int("anneal.threads", 0, IntRange::between(0, 1024)));
+    s.mark_execution_only("anneal.threads");  // results do not depend on the thread count
     a.c_factor = s.get_double("anneal.c_factor", 1.0, Range::positive());
     a.friction_per_contact_time = s.get_double("anneal.friction", 0.5, Range::positive());
     a.sampler.dt_safety = s.get_double("anneal.dt_safety", 0.2, Range::open(0, 1));
@@ -110,6 +111,7 @@ AnnealScene read_anneal_scene(Scene& s) {
     a.tail_fraction = s.get_double("anneal.tail_fraction", 0.1, Range::left_open(0, 1));
     a.skin = s.get_double("anneal.skin", 0.1, Range::left_open(0, 1));
     c.checkpoint_seconds = s.get_double("anneal.checkpoint_seconds", 300, Range::positive());
+    s.mark_execution_only("anneal.checkpoint_seconds");
     a.hessian_zero_tol = s.get_double("anneal.hessian_zero_tol", 1e-9, Range::open(0, 1e-3));
     a.descent.method = read_descent_method(s);
     a.descent.fire_max_iterations =

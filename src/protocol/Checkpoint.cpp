@@ -16,14 +16,8 @@
 
 namespace edwards {
 
-nlohmann::json checkpoint_fingerprint(const nlohmann::json& resolved_scene) {
-    nlohmann::json f = resolved_scene;
-    for (const char* table : {"anneal", "verify"}) {
-        if (!f.contains(table) || !f[table].is_object()) continue;
-        f[table].erase("threads");
-        f[table].erase("checkpoint_seconds");
-    }
-    return {{"scene", f}, {"engine", {{"version", version}, {"git_hash", git_hash}}}};
+nlohmann::json checkpoint_fingerprint(const nlohmann::json& results_fingerprint) {
+    return {{"scene", results_fingerprint}, {"engine", {{"version", version}, {"git_hash", git_hash}}}};
 }
 
 namespace {

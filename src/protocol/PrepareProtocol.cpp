@@ -52,6 +52,7 @@ PrepareScene read_prepare_scene(Scene& s) {
     c.base.skin = s.get_double("prepare.skin", 0.1, Range::left_open(0, 1));
     c.replicas = static_cast<int>(s.get_int("prepare.replicas", 3, IntRange::between(1, 1000)));
     c.threads = static_cast<int>(s.get_int("prepare.threads", 0, IntRange::between(0, 1024)));
+    s.mark_execution_only("prepare.threads");
     c.write_packings = s.get_bool("output.packings", true);
     return c;
 }

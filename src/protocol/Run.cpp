@@ -110,7 +110,7 @@ nlohmann::json run_scene(const std::filesystem::path& scene_file, const RunOptio
     CheckpointOptions ck;
     std::optional<CheckpointLock> lock;
     if (checkpointed) {
-        const nlohmann::json fingerprint = checkpoint_fingerprint(scene.resolved());
+        const nlohmann::json fingerprint = checkpoint_fingerprint(scene.results_fingerprint());
         std::filesystem::create_directories(ck_dir);
         lock.emplace(ck_dir);
         if (opt.resume) {

@@ -47,6 +47,7 @@ ShearScene read_shear_scene(Scene& s) {
     b.samples = static_cast<int>(s.get_int("shear.samples", 2000, IntRange::between(64, 10'000'000)));
     c.replicas = static_cast<int>(s.get_int("shear.replicas", 1, IntRange::between(1, 1000)));
     c.threads = static_cast<int>(s.get_int("shear.threads", 0, IntRange::between(0, 1024)));
+    s.mark_execution_only("shear.threads");
     c.energy_bins = static_cast<int>(s.get_int("shear.energy_bins", 50, IntRange::between(2, 100000)));
     b.trajectory_every = static_cast<int>(s.get_int("output.trajectory_every", 0, IntRange::non_negative()));
     b.quench_every = static_cast<int>(s.get_int("shear.quench_every", 0, IntRange::non_negative()));

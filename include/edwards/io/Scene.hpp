@@ -161,6 +161,13 @@ public:
     /// infinite bound) are written as the strings "inf" / "-inf".
     nlohmann::json resolved() const;
 
+    /// Marks a key already read by a getter as one that cannot change any result (a thread
+    /// count, a checkpoint interval): it stays in resolved() but not in results_fingerprint().
+    /// std::logic_error if the key was not declared.
+    void mark_execution_only(const std::string& key);
+    /// resolved() without the execution-only keys: what a resumed run must match.
+    nlohmann::json results_fingerprint() const;
+
     /// The file name (or the source_name given to from_string).
     const std::string& source() const;
 

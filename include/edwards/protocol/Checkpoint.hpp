@@ -25,9 +25,10 @@ struct CheckpointOptions {
 inline constexpr const char* job_checkpoint_kind = "anneal-job";
 
 /// What a resume must match: the resolved scene without the keys that cannot change results
-/// (thread counts, the checkpoint interval), plus the engine version and git hash (bitwise
-/// continuation needs the same arithmetic, so the same build).
-nlohmann::json checkpoint_fingerprint(const nlohmann::json& resolved_scene);
+/// (Scene::results_fingerprint: thread counts, the checkpoint interval, marked where they are
+/// read), plus the engine version and git hash (bitwise continuation needs the same arithmetic,
+/// so the same build).
+nlohmann::json checkpoint_fingerprint(const nlohmann::json& results_fingerprint);
 
 /// Before anything runs: DIR/checkpoint/scene.json (written when the run started) must equal
 /// `fingerprint`, and every *.ckpt below DIR/checkpoint must be a readable job checkpoint of it.

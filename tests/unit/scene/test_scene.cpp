@@ -192,6 +192,18 @@ TEST_CASE("defaults are used and appear in resolved()") {
     CHECK(j["shear"]["rates"][1].get<double>() == Approx(2e-5));
 }
 
+TEST_CASE("execution-only keys stay in resolved() but leave the results fingerprint") {
+    auto s = scene("[anneal]\nthreads = 2\nreplicas = 4\n");
+    CHECK(s.get_int("anneal.threads", 0, IntRange::non_negative()) == 2);
+    CHECK(s.get_int("anneal.replicas", 2, IntRange::positive()) == 4);
+    CHECK_THROWS_AS(s.mark_execution_only("anneal.checkpoint_seconds"), std::logic_error);  // not read
+    s.mark_execution_only("anneal.threads");
+    CHECK(s.resolved()["anneal"]["threads"] == 2);
+    const auto f = s.results_fingerprint();
+    CHECK_FALSE(f["anneal"].contains("threads"));
+    CHECK(f["anneal"]["replicas"] == 4);
+}
+
 TEST_CASE("a default outside its own range is a programming error") {
     auto s = scene("");
     CHECK_THROWS_AS(s.get_double("x", -1.0, Range::positive()), std::logic_error);
