@@ -5,6 +5,9 @@
 #include <cmath>
 #include <fstream>
 #include <optional>
+#include <string>
+#include <tuple>
+#include <vector>
 
 #include <fmt/format.h>
 #include <gsl/gsl_cdf.h>
@@ -181,48 +184,50 @@ private:
     std::vector<nlohmann::json> m_history;
     long m_steps = 0;
 };
-}  // namespace
+/// What the annealed end energies must match: the mean, its error and the distribution's width.
+struct EnergyTarget {
+    double mean = 0, error = 0, std = 0;
+};
 
-nlohmann::json run_verify_protocol(const VerifyScene& cfg, const std::filesystem::path& out_dir, H5Output& h5,
-                                   bool quiet, const CheckpointOptions* checkpoint) {
-    const auto t0 = std::chrono::steady_clock::now();
-    // 1. Shear: T_eff and the distribution of E on the system.
-    const nlohmann::json shear = run_shear_protocol(cfg.shear, out_dir, h5, quiet);
-    const double T_eff = shear["T_eff"], T_eff_err = shear["T_eff_err"];
-    const double T_par = shear["T_eff_parametric"], T_par_err = shear["T_eff_parametric_err"];
-    const nlohmann::json& is = shear["inherent_structures"];
-    const bool quenched = cfg.target == "quenched";
-    const double E_t = quenched ? is["E_mean"].get<double>() : shear["E_mean"].get<double>();
-    const double E_t_err = quenched ? is["E_mean_err"].get<double>() : shear["E_mean_err"].get<double>();
-    const double E_std = quenched ? is["E_std"].get<double>() : shear["E_std"].get<double>();
+EnergyTarget energy_target(const nlohmann::json& shear, bool quenched) {
+    const nlohmann::json& src = quenched ? shear["inherent_structures"] : shear;
+    return {src["E_mean"].get<double>(), src["E_mean_err"].get<double>(), src["E_std"].get<double>()};
+}
 
-    // 2. Inverse search for X_E (common random numbers: every evaluation anneals the same trunk).
-    CachedEvaluations anneal_at(cfg, T_eff, checkpoint, quiet);
-    const ReplicaObjective objective = [&](double T) { return anneal_at(T); };
-    InverseSearchOptions o;
-    o.T_min = cfg.search_min_over_T_eff * T_eff;
-    o.T_max = cfg.search_max_over_T_eff * T_eff;
-    o.E_target = E_t;
-    o.E_target_err = E_t_err;
-    o.max_evaluations = cfg.max_evaluations;
-    o.resolution = cfg.resolution;
-    o.seed = cfg.shear.base.seed;
-    const InverseSearchResult s = inverse_search(objective, o);
+/// The seed's path test: the end energy of the anneal with T* = T_eff, placed in the target distribution.
+struct PathTest {
+    double mean = 0, error = 0, z = NAN, percentile = NAN;
+};
 
-    // 3. The seed's path test: anneal with T* = T_eff; where does the end energy fall?
-    const std::vector<double> p1 = objective(T_eff);
-    const auto [p1_mean, p1_err] = mean_and_error(p1);
-    const double z = E_std > 0 ? (p1_mean - E_t) / E_std : NAN;
-    const double percentile = 100.0 * gsl_cdf_ugaussian_P(z);
+PathTest path_test(const std::vector<double>& end_energies, const EnergyTarget& t) {
+    PathTest p;
+    std::tie(p.mean, p.error) = mean_and_error(end_energies);
+    p.z = t.std > 0 ? (p.mean - t.mean) / t.std : NAN;
+    p.percentile = 100.0 * gsl_cdf_ugaussian_P(p.z);
+    return p;
+}
 
-    const double ratio = s.converged ? s.T_star / T_eff : NAN;
-    const double ratio_err = s.converged ? ratio * std::hypot(s.T_star_err / s.T_star, T_eff_err / T_eff) : NAN;
-    const double nsig = s.converged ? std::abs(s.T_star - T_eff) / std::hypot(s.T_star_err, T_eff_err) : NAN;
+/// X_E / T_eff, its error, and how many sigma X_E and T_eff are apart (NaN without an X_E).
+struct Comparison {
+    double ratio = NAN, ratio_err = NAN, sigma = NAN;
     std::string verdict;
-    if (!s.converged) verdict = "no X_E: the inverse search ended with '" + s.outcome + "'";
-    else if (nsig <= 2) verdict = fmt::format("X_E and T_eff agree within 2 sigma ({:.2f} sigma)", nsig);
-    else verdict = fmt::format("X_E and T_eff differ by {:.1f} sigma", nsig);
+};
 
+Comparison compare(const InverseSearchResult& s, double T_eff, double T_eff_err) {
+    Comparison c;
+    if (!s.converged) {
+        c.verdict = "no X_E: the inverse search ended with '" + s.outcome + "'";
+        return c;
+    }
+    c.ratio = s.T_star / T_eff;
+    c.ratio_err = c.ratio * std::hypot(s.T_star_err / s.T_star, T_eff_err / T_eff);
+    c.sigma = std::abs(s.T_star - T_eff) / std::hypot(s.T_star_err, T_eff_err);
+    c.verdict = c.sigma <= 2 ? fmt::format("X_E and T_eff agree within 2 sigma ({:.2f} sigma)", c.sigma)
+                             : fmt::format("X_E and T_eff differ by {:.1f} sigma", c.sigma);
+    return c;
+}
+
+void write_search_h5(H5Output& h5, const InverseSearchResult& s) {
     std::vector<double> hT, hE, hEe;
     for (const auto& h : s.history) {
         hT.push_back(h.T_star);
@@ -232,40 +237,84 @@ nlohmann::json run_verify_protocol(const VerifyScene& cfg, const std::filesystem
     h5.write_series("verify/search", "T_star", hT, "G d_L^3");
     h5.write_series("verify/search", "E_mean", hE, "G d_L^3");
     h5.write_series("verify/search", "E_err", hEe, "G d_L^3");
+}
 
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+/// The printed table of the verification.
+std::string verify_table(const nlohmann::json& shear, bool quenched, const InverseSearchResult& s,
+                         const Comparison& cmp, const PathTest& p1, long steps, double wall) {
+    const nlohmann::json& is = shear["inherent_structures"];
     std::string table;
     table += fmt::format("{:<34} {:>12} {:>12}  {}\n", "quantity", "value", "error", "unit / meaning");
-    table += fmt::format("{:<34} {:>12.4g} {:>12.2g}  G d^3 (D/chi, sheared, vorticity direction)\n", "T_eff", T_eff, T_eff_err);
-    table += fmt::format("{:<34} {:>12.4g} {:>12.2g}  G d^3 (slope of <dz^2> vs <dz>/F over 2)\n", "T_eff parametric", T_par, T_par_err);
-    const double Es = shear["E_mean"], Es_err = shear["E_mean_err"], Es_std = shear["E_std"];
+    table += fmt::format("{:<34} {:>12.4g} {:>12.2g}  G d^3 (D/chi, sheared, vorticity direction)\n", "T_eff",
+                         shear["T_eff"].get<double>(), shear["T_eff_err"].get<double>());
+    table += fmt::format("{:<34} {:>12.4g} {:>12.2g}  G d^3 (slope of <dz^2> vs <dz>/F over 2)\n", "T_eff parametric",
+                         shear["T_eff_parametric"].get<double>(), shear["T_eff_parametric_err"].get<double>());
     table += fmt::format("{:<34} {:>12.4g} {:>12.2g}  G d^3 (sheared mean elastic energy; std {:.3g})\n",
-                         quenched ? "<E> sheared" : "<E> sheared (E_target)", Es, Es_err, Es_std);
+                         quenched ? "<E> sheared" : "<E> sheared (E_target)", shear["E_mean"].get<double>(),
+                         shear["E_mean_err"].get<double>(), shear["E_std"].get<double>());
     if (!is.is_null())
         table += fmt::format("{:<34} {:>12.4g} {:>12.2g}  G d^3 (sheared states quenched to force balance; std {:.3g}, "
                              "{} quenches)\n",
                              quenched ? "<E> quenched (E_target)" : "<E> quenched", is["E_mean"].get<double>(),
                              is["E_mean_err"].get<double>(), is["E_std"].get<double>(), is["count"].get<int>());
-    table += fmt::format("{:<34} {:>12.4g} {:>12.2g}  G d^3 (T* whose annealed end energy is <E>; {})\n", "X_E", s.converged ? s.T_star : NAN, s.converged ? s.T_star_err : NAN, s.outcome);
-    table += fmt::format("{:<34} {:>12.4g} {:>12.2g}  -\n", "X_E / T_eff", ratio, ratio_err);
-    table += fmt::format("{:<34} {:>12.4g} {:>12.2g}  G d^3 (end energy annealing to T* = T_eff)\n", "path 1 end energy", p1_mean, p1_err);
+    table += fmt::format("{:<34} {:>12.4g} {:>12.2g}  G d^3 (T* whose annealed end energy is <E>; {})\n", "X_E",
+                         s.converged ? s.T_star : NAN, s.converged ? s.T_star_err : NAN, s.outcome);
+    table += fmt::format("{:<34} {:>12.4g} {:>12.2g}  -\n", "X_E / T_eff", cmp.ratio, cmp.ratio_err);
+    table += fmt::format("{:<34} {:>12.4g} {:>12.2g}  G d^3 (end energy annealing to T* = T_eff)\n", "path 1 end energy",
+                         p1.mean, p1.error);
     table += fmt::format("{:<34} {:>12.1f} {:>12}  % of the {} distribution below it (z = {:.2f}, normal approx.)\n",
-                         "path 1 percentile", percentile, "", quenched ? "quenched sheared" : "sheared", z);
-    table += fmt::format("verdict: {}\n", verdict);
-    table += fmt::format("{} search evaluations, {} annealing steps, {:.0f} s\n", s.evaluations, anneal_at.steps(),
-                         wall);
+                         "path 1 percentile", p1.percentile, "", quenched ? "quenched sheared" : "sheared", p1.z);
+    table += fmt::format("verdict: {}\n", cmp.verdict);
+    table += fmt::format("{} search evaluations, {} annealing steps, {:.0f} s\n", s.evaluations, steps, wall);
+    return table;
+}
+
+}  // namespace
+
+nlohmann::json run_verify_protocol(const VerifyScene& cfg, const std::filesystem::path& out_dir, H5Output& h5,
+                                   bool quiet, const CheckpointOptions* checkpoint) {
+    const auto t0 = std::chrono::steady_clock::now();
+    // 1. Shear: T_eff and the distribution of E on the system.
+    const nlohmann::json shear = run_shear_protocol(cfg.shear, out_dir, h5, quiet);
+    const double T_eff = shear["T_eff"], T_eff_err = shear["T_eff_err"];
+    const bool quenched = cfg.target == "quenched";
+    const EnergyTarget target = energy_target(shear, quenched);
+
+    // 2. Inverse search for X_E (common random numbers: every evaluation anneals the same trunk).
+    CachedEvaluations anneal_at(cfg, T_eff, checkpoint, quiet);
+    const ReplicaObjective objective = [&](double T) { return anneal_at(T); };
+    InverseSearchOptions o;
+    o.T_min = cfg.search_min_over_T_eff * T_eff;
+    o.T_max = cfg.search_max_over_T_eff * T_eff;
+    o.E_target = target.mean;
+    o.E_target_err = target.error;
+    o.max_evaluations = cfg.max_evaluations;
+    o.resolution = cfg.resolution;
+    o.seed = cfg.shear.base.seed;
+    const InverseSearchResult s = inverse_search(objective, o);
+
+    // 3. The seed's path test: anneal with T* = T_eff; where does the end energy fall?
+    const PathTest p1 = path_test(objective(T_eff), target);
+    const Comparison cmp = compare(s, T_eff, T_eff_err);
+    write_search_h5(h5, s);
+
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const std::string table = verify_table(shear, quenched, s, cmp, p1, anneal_at.steps(), wall);
     std::fputs(table.c_str(), stdout);
 
-    return {{"T_eff", T_eff}, {"T_eff_err", T_eff_err}, {"T_eff_parametric", T_par}, {"T_eff_parametric_err", T_par_err},
+    const nlohmann::json& is = shear["inherent_structures"];
+    return {{"T_eff", T_eff}, {"T_eff_err", T_eff_err}, {"T_eff_parametric", shear["T_eff_parametric"]},
+            {"T_eff_parametric_err", shear["T_eff_parametric_err"]},
             {"X_E", s.converged ? s.T_star : NAN}, {"X_E_err", s.converged ? s.T_star_err : NAN},
-            {"ratio", ratio}, {"ratio_err", ratio_err}, {"sigma_difference", nsig},
-            {"E_target", E_t}, {"E_target_err", E_t_err}, {"E_target_std", E_std}, {"target", cfg.target},
-            {"E_sheared", Es}, {"E_sheared_err", Es_err}, {"E_sheared_std", Es_std},
+            {"ratio", cmp.ratio}, {"ratio_err", cmp.ratio_err}, {"sigma_difference", cmp.sigma},
+            {"E_target", target.mean}, {"E_target_err", target.error}, {"E_target_std", target.std},
+            {"target", cfg.target},
+            {"E_sheared", shear["E_mean"]}, {"E_sheared_err", shear["E_mean_err"]}, {"E_sheared_std", shear["E_std"]},
             {"E_quenched", is.is_null() ? nlohmann::json(nullptr) : is["E_mean"]},
             {"E_quenched_err", is.is_null() ? nlohmann::json(nullptr) : is["E_mean_err"]},
-            {"path1_E", p1_mean}, {"path1_E_err", p1_err}, {"path1_z", z}, {"path1_percentile", percentile},
+            {"path1_E", p1.mean}, {"path1_E_err", p1.error}, {"path1_z", p1.z}, {"path1_percentile", p1.percentile},
             {"search_outcome", s.outcome}, {"dE_dTstar", s.slope}, {"evaluations", s.evaluations},
-            {"annealing_steps", anneal_at.steps()}, {"wall_seconds", wall}, {"verdict", verdict},
+            {"annealing_steps", anneal_at.steps()}, {"wall_seconds", wall}, {"verdict", cmp.verdict},
             {"units", {{"T_eff", "G d_L^3"}, {"X_E", "G d_L^3"}, {"E_target", "G d_L^3"}, {"path1_E", "G d_L^3"},
                        {"path1_percentile", "%"}, {"ratio", "1"}}},
             {"search_history", anneal_at.history()},
