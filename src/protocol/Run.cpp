@@ -58,31 +58,11 @@ nlohmann::json units_info(const Material& m) {
             {"energy", value_with_unit(u.energy(), "J")}, {"force", value_with_unit(u.force(), "N")},
             {"note", "reduced units: length d_L = 2 R_L, stress G, density rho"}};
 }
-}  // namespace
-
-
-nlohmann::json run_scene(const std::filesystem::path& scene_file, const RunOptions& opt) {
-    const auto t0 = std::chrono::steady_clock::now();
-    Scene scene = Scene::from_file(scene_file);
-    for (const auto& o : opt.overrides) scene.set_override(o);
-    if (opt.seed) scene.set_override(fmt::format("seed={}", *opt.seed));
-    const std::string protocol = scene.get_string("protocol", std::nullopt, {"prepare", "shear", "anneal", "verify"});
-    scene.get_string("description", "");
-
-    // Every key is read and checked before anything is computed or written.
-    PrepareScene prepare;
-    ShearScene shear;
-    AnnealScene anneal;
-    VerifyScene verify;
-    if (protocol == "prepare") prepare = read_prepare_scene(scene);
-    if (protocol == "shear") shear = read_shear_scene(scene);
-    if (protocol == "anneal") anneal = read_anneal_scene(scene);
-    if (protocol == "verify") verify = read_verify_scene(scene);
-    scene.finish();
-
+/// Before anything is written: --out given; a finished run is not overwritten unless asked; an
+/// interrupted one is only continued with --resume (and --resume needs one). Creates the directory.
+void check_output_dir(const RunOptions& opt, const std::string& protocol, bool checkpointed) {
     if (opt.out_dir.empty()) throw InputError("--out DIR is required");
     const std::filesystem::path ck_dir = opt.out_dir / "checkpoint";
-    const bool checkpointed = protocol == "anneal" || protocol == "verify";
     if (opt.resume) {
         if (!checkpointed)
             throw InputError(fmt::format("--resume: protocol '{}' has no checkpoints (only 'anneal' and 'verify')",
@@ -107,23 +87,55 @@ nlohmann::json run_scene(const std::filesystem::path& scene_file, const RunOptio
     if (ec || !std::filesystem::is_directory(opt.out_dir))
         throw InputError(fmt::format("cannot create the output directory '{}': {}",
                                      opt.out_dir.string(), ec ? ec.message() : "a file of that name exists"));
-    CheckpointOptions ck;
-    std::optional<CheckpointLock> lock;
-    if (checkpointed) {
-        const nlohmann::json fingerprint = checkpoint_fingerprint(scene.results_fingerprint());
-        std::filesystem::create_directories(ck_dir);
-        lock.emplace(ck_dir);
-        if (opt.resume) {
-            check_checkpoint_dir(ck_dir, fingerprint);  // before any job could write a checkpoint
-        } else {
-            for (const auto& e : std::filesystem::directory_iterator(ck_dir))  // --overwrite: stale ones go
-                if (e.path().filename() != "lock") std::filesystem::remove_all(e.path());
-            write_file_atomic(ck_dir / "scene.json", fingerprint.dump(2) + "\n");
-        }
-        ck.dir = ck_dir;
-        ck.resume = opt.resume;
-        ck.fingerprint = fingerprint.dump();
+}
+
+/// DIR/checkpoint, locked in `lock`: on a resume its fingerprint is checked before any job could
+/// write a checkpoint; on a fresh start stale checkpoints go and the fingerprint is written.
+CheckpointOptions open_checkpoint_dir(const RunOptions& opt, const nlohmann::json& fingerprint,
+                                      std::optional<CheckpointLock>& lock) {
+    const std::filesystem::path ck_dir = opt.out_dir / "checkpoint";
+    std::filesystem::create_directories(ck_dir);
+    lock.emplace(ck_dir);
+    if (opt.resume) {
+        check_checkpoint_dir(ck_dir, fingerprint);
+    } else {
+        for (const auto& e : std::filesystem::directory_iterator(ck_dir))  // --overwrite: stale ones go
+            if (e.path().filename() != "lock") std::filesystem::remove_all(e.path());
+        write_file_atomic(ck_dir / "scene.json", fingerprint.dump(2) + "\n");
     }
+    CheckpointOptions ck;
+    ck.dir = ck_dir;
+    ck.resume = opt.resume;
+    ck.fingerprint = fingerprint.dump();
+    return ck;
+}
+
+}  // namespace
+
+nlohmann::json run_scene(const std::filesystem::path& scene_file, const RunOptions& opt) {
+    const auto t0 = std::chrono::steady_clock::now();
+    Scene scene = Scene::from_file(scene_file);
+    for (const auto& o : opt.overrides) scene.set_override(o);
+    if (opt.seed) scene.set_override(fmt::format("seed={}", *opt.seed));
+    const std::string protocol = scene.get_string("protocol", std::nullopt, {"prepare", "shear", "anneal", "verify"});
+    scene.get_string("description", "");
+
+    // Every key is read and checked before anything is computed or written.
+    PrepareScene prepare;
+    ShearScene shear;
+    AnnealScene anneal;
+    VerifyScene verify;
+    if (protocol == "prepare") prepare = read_prepare_scene(scene);
+    if (protocol == "shear") shear = read_shear_scene(scene);
+    if (protocol == "anneal") anneal = read_anneal_scene(scene);
+    if (protocol == "verify") verify = read_verify_scene(scene);
+    scene.finish();
+
+    const bool checkpointed = protocol == "anneal" || protocol == "verify";
+    check_output_dir(opt, protocol, checkpointed);
+    std::optional<CheckpointLock> lock;
+    CheckpointOptions ck;
+    if (checkpointed) ck = open_checkpoint_dir(opt, checkpoint_fingerprint(scene.results_fingerprint()), lock);
     ck.stop = &stop_flag();
     std::optional<StopListener> listening;  // SIGINT/SIGTERM: checkpoint and stop (else: default action)
     if (checkpointed) listening.emplace();
@@ -146,7 +158,7 @@ nlohmann::json run_scene(const std::filesystem::path& scene_file, const RunOptio
                               {"results", results},
                               {"wall_seconds", wall}};
     write_summary(opt.out_dir, summary);
-    if (checkpointed) std::filesystem::remove_all(ck_dir);  // the run is complete (the lock goes with it)
+    if (checkpointed) std::filesystem::remove_all(ck.dir);  // the run is complete (the lock goes with it)
     return summary;
 }
 
