@@ -89,6 +89,106 @@ Mat3 kinetic_tensor(const Particles& p) {
     return k;
 }
 
+/// External forces on the tracers along z; the others carry the compensating force (total zero).
+/// Fills rec.tracer_set (by particle id).
+void apply_tracer_forces(const ShearConfig& cfg, Particles& p, ShearRecord& rec) {
+    const auto sets = assign_tracers(cfg, p);
+    rec.tracer_set.assign(p.size(), -1);
+    double total = 0;
+    std::size_t n_tr = 0;
+    for (std::size_t s = 0; s < sets.size(); ++s)
+        for (auto id : sets[s]) {
+            rec.tracer_set[id] = static_cast<int>(s);
+            total += cfg.tracers[s].force;
+            ++n_tr;
+        }
+    if (n_tr == 0 || total == 0.0) return;
+    if (n_tr == p.size()) throw InputError("ShearConfig: every particle is a tracer; nothing can compensate the force");
+    p.f_ext.assign(p.size(), Vec3::Zero());
+    const double comp = -total / static_cast<double>(p.size() - n_tr);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const int s = rec.tracer_set[p.id[i]];
+        p.f_ext[i].z() = s >= 0 ? cfg.tracers[s].force : comp;
+    }
+}
+
+/// Species and masses by particle id; returns the number of species.
+int record_species(const Particles& p, ShearRecord& rec) {
+    rec.species.resize(p.size());
+    rec.mass.resize(p.size());
+    int n_species = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        rec.species[p.id[i]] = p.species[i];
+        rec.mass[p.id[i]] = p.mass[i];
+        n_species = std::max(n_species, p.species[i] + 1);
+    }
+    return n_species;
+}
+
+/// One measurement sample: time, strain, energy, stress, Z, unwrapped z by id, T_k per species.
+void record_sample(const Particles& p, const LeesEdwardsBox& box, const ForceTotals& ft, double t, double strain,
+                   int n_species, ShearRecord& rec) {
+    const Mat3 sigma = (ft.virial + kinetic_tensor(p)) / box.volume();
+    rec.t.push_back(t);
+    rec.strain.push_back(strain);
+    rec.energy.push_back(ft.energy);
+    rec.stress.push_back(sigma);
+    rec.pressure.push_back(sigma.trace() / 3.0);
+    rec.pressure_static.push_back(ft.virial.trace() / (3.0 * box.volume()));
+    // Shear stress: -sigma_xy (the flow pulls the top layer along +x).
+    rec.shear_stress.push_back(-sigma(0, 1));
+    rec.Z.push_back(2.0 * ft.contacts / p.size());
+    const double Lz = box.lengths().z();
+    std::vector<double> ek(n_species, 0.0);
+    std::vector<int> cnt(n_species, 0);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        rec.z[p.id[i]].push_back(p.x[i].z() + p.image[i].z() * Lz);
+        ek[p.species[i]] += p.mass[i] * p.v[i].squaredNorm() / 3.0;
+        ++cnt[p.species[i]];
+    }
+    for (int s = 0; s < n_species; ++s) rec.T_k[s].push_back(cnt[s] ? ek[s] / cnt[s] : 0.0);
+}
+
+/// A trajectory frame: wrapped positions and lab velocities by id, the sheared box edges.
+void record_frame(const Particles& p, const LeesEdwardsBox& box, long step, ShearRecord& rec) {
+    std::vector<Vec3> xs(p.size()), vs(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        Vec3 x = p.x[i];
+        Eigen::Vector3i img = Eigen::Vector3i::Zero();
+        box.wrap(x, img);
+        xs[p.id[i]] = x;
+        vs[p.id[i]] = p.v[i] + Vec3(box.shear_rate() * x.y(), 0, 0);
+    }
+    rec.frame_x.push_back(std::move(xs));
+    rec.frame_v.push_back(std::move(vs));
+    rec.frame_box.push_back(box.matrix().transpose());
+    rec.frame_step.push_back(step);
+}
+
+/// Pressure-controlled pre-shear (Berendsen-type isotropic rescaling of box and positions): brings
+/// the packing to P_t in its sheared steady state before the constant-volume measurement. Returns
+/// the smoothed pressure at the end.
+template <class Model>
+double preshear(const ShearConfig& cfg, Particles& p, LeesEdwardsBox& box, ForceField<Model, LeesEdwardsBox>& ff,
+                ForceTotals& ft, long steps, double dt, double tc, double P_t) {
+    auto pressure_now = [&](const ForceTotals& t) {
+        return (t.virial.trace() + kinetic_tensor(p).trace()) / (3.0 * box.volume());
+    };
+    const double tau = cfg.barostat_time * tc;
+    double P_avg = pressure_now(ft);
+    for (long k = 0; k < steps; ++k) {
+        ft = sllod_step(p, box, ff, dt, true);
+        const double P = pressure_now(ft);
+        P_avg += (P - P_avg) * std::min(1.0, dt / (0.05 * tau));  // smooth the instantaneous pressure
+        double ds = (dt / tau) * (P_avg - P_t) / (3.0 * P_t);
+        ds = std::clamp(ds, -1e-5, 1e-5);
+        const double s = 1.0 + ds;
+        box.scale(s);
+        for (auto& x : p.x) x *= s;
+    }
+    return P_avg;
+}
+
 template <class Model>
 ShearRecord shear(const ShearConfig& cfg, Particles& p, const PeriodicBox& box0, const Model& model) {
     const auto wall0 = std::chrono::steady_clock::now();
@@ -106,61 +206,16 @@ ShearRecord shear(const ShearConfig& cfg, Particles& p, const PeriodicBox& box0,
     rec.dt = dt;
     rec.shear_rate = cfg.shear_rate;
     rec.preshear_phi_start = solid_volume(p) / box.volume();
-
-    // External forces on tracers along z; the others carry the compensating force (total zero).
-    const auto sets = assign_tracers(cfg, p);
-    rec.tracer_set.assign(p.size(), -1);
-    double total = 0;
-    std::size_t n_tr = 0;
-    for (std::size_t s = 0; s < sets.size(); ++s)
-        for (auto id : sets[s]) {
-            rec.tracer_set[id] = static_cast<int>(s);
-            total += cfg.tracers[s].force;
-            ++n_tr;
-        }
-    if (n_tr > 0 && total != 0.0) {
-        if (n_tr == p.size()) throw InputError("ShearConfig: every particle is a tracer; nothing can compensate the force");
-        p.f_ext.assign(p.size(), Vec3::Zero());
-        const double comp = -total / static_cast<double>(p.size() - n_tr);
-        for (std::size_t i = 0; i < p.size(); ++i) {
-            const int s = rec.tracer_set[p.id[i]];
-            p.f_ext[i].z() = s >= 0 ? cfg.tracers[s].force : comp;
-        }
-    }
-    rec.species.resize(p.size());
-    rec.mass.resize(p.size());
-    int n_species = 0;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        rec.species[p.id[i]] = p.species[i];
-        rec.mass[p.id[i]] = p.mass[i];
-        n_species = std::max(n_species, p.species[i] + 1);
-    }
+    apply_tracer_forces(cfg, p, rec);
+    const int n_species = record_species(p, rec);
 
     ff.update(p, box);
     ForceTotals ft = ff.compute(p, box, 0.0);
-    auto pressure_now = [&](const ForceTotals& t) {
-        return (t.virial.trace() + kinetic_tensor(p).trace()) / (3.0 * box.volume());
-    };
     auto steps_for = [&](double strain) { return static_cast<long>(std::ceil(strain / (cfg.shear_rate * dt))); };
 
-    // 1. Pressure-controlled pre-shear (Berendsen-type isotropic rescaling): brings the packing
-    // to the target pressure in its sheared steady state before the constant-volume measurement.
+    // 1. Pre-shear at the target pressure, 2. constant-volume transient, 3. measurement.
     const long n_pre = cfg.preshear_strain > 0 ? steps_for(cfg.preshear_strain) : 0;
-    const double tau = cfg.barostat_time * tc;
-    double P_avg = pressure_now(ft);
-    for (long k = 0; k < n_pre; ++k) {
-        ft = sllod_step(p, box, ff, dt, true);
-        const double P = pressure_now(ft);
-        P_avg += (P - P_avg) * std::min(1.0, dt / (0.05 * tau));  // smooth the instantaneous pressure
-        double ds = (dt / tau) * (P_avg - P_t) / (3.0 * P_t);
-        ds = std::clamp(ds, -1e-5, 1e-5);
-        const double s = 1.0 + ds;
-        box.scale(s);
-        for (auto& x : p.x) x *= s;
-    }
-    rec.preshear_pressure_end = P_avg;
-
-    // 2. Constant-volume transient, 3. measurement.
+    rec.preshear_pressure_end = preshear(cfg, p, box, ff, ft, n_pre, dt, tc, P_t);
     const long n_eq = steps_for(cfg.equilibration_strain);
     for (long k = 0; k < n_eq; ++k) ft = sllod_step(p, box, ff, dt, false);
     const long n_meas = std::max<long>(cfg.samples, steps_for(cfg.measure_strain));
@@ -170,47 +225,15 @@ ShearRecord shear(const ShearConfig& cfg, Particles& p, const PeriodicBox& box0,
     rec.volume = box.volume();
     rec.z.assign(p.size(), {});
     rec.T_k.assign(n_species, {});
-    const double Lz = box.lengths().z();
     const double strain0 = box.strain();
     for (long k = 1; k <= every * cfg.samples; ++k) {
         const bool sample = (k % every) == 0;
         ft = sllod_step(p, box, ff, dt, sample);
         if (!sample) continue;
-        const Mat3 kin = kinetic_tensor(p);
-        const Mat3 sigma = (ft.virial + kin) / box.volume();
-        rec.t.push_back(k * dt);
-        rec.strain.push_back(box.strain() - strain0);
-        rec.energy.push_back(ft.energy);
-        rec.stress.push_back(sigma);
-        rec.pressure.push_back(sigma.trace() / 3.0);
-        rec.pressure_static.push_back(ft.virial.trace() / (3.0 * box.volume()));
-        // Shear stress: -sigma_xy (the flow pulls the top layer along +x).
-        rec.shear_stress.push_back(-sigma(0, 1));
-        rec.Z.push_back(2.0 * ft.contacts / p.size());
-        std::vector<double> ek(n_species, 0.0);
-        std::vector<int> cnt(n_species, 0);
-        for (std::size_t i = 0; i < p.size(); ++i) {
-            rec.z[p.id[i]].push_back(p.x[i].z() + p.image[i].z() * Lz);
-            ek[p.species[i]] += p.mass[i] * p.v[i].squaredNorm() / 3.0;
-            ++cnt[p.species[i]];
-        }
-        for (int s = 0; s < n_species; ++s) rec.T_k[s].push_back(cnt[s] ? ek[s] / cnt[s] : 0.0);
-        if (cfg.quench_every > 0 && (rec.t.size() - 1) % cfg.quench_every == 0)
-            quench_copy(cfg, p, box, rec);
-        if (cfg.trajectory_every > 0 && (rec.t.size() - 1) % cfg.trajectory_every == 0) {
-            std::vector<Vec3> xs(p.size()), vs(p.size());
-            for (std::size_t i = 0; i < p.size(); ++i) {
-                Vec3 x = p.x[i];
-                Eigen::Vector3i img = Eigen::Vector3i::Zero();
-                box.wrap(x, img);
-                xs[p.id[i]] = x;
-                vs[p.id[i]] = p.v[i] + Vec3(box.shear_rate() * x.y(), 0, 0);
-            }
-            rec.frame_x.push_back(std::move(xs));
-            rec.frame_v.push_back(std::move(vs));
-            rec.frame_box.push_back(box.matrix().transpose());
-            rec.frame_step.push_back(k);
-        }
+        record_sample(p, box, ft, k * dt, box.strain() - strain0, n_species, rec);
+        if (cfg.quench_every > 0 && (rec.t.size() - 1) % cfg.quench_every == 0) quench_copy(cfg, p, box, rec);
+        if (cfg.trajectory_every > 0 && (rec.t.size() - 1) % cfg.trajectory_every == 0)
+            record_frame(p, box, k, rec);
     }
     rec.steps = n_pre + n_eq + every * cfg.samples;
     rec.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
