@@ -1,8 +1,10 @@
-// Test support: a fresh scratch directory per test and a listing of its entries.
+// Test support: a fresh scratch directory per test, a listing of its entries, a file read whole.
 #pragma once
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <set>
 #include <string>
 #include <system_error>
@@ -30,6 +32,12 @@ inline std::set<std::string> entries(const std::filesystem::path& dir) {
     std::set<std::string> names;
     for (const auto& entry : std::filesystem::directory_iterator(dir)) names.insert(entry.path().filename().string());
     return names;
+}
+
+/// The whole content of a file (empty if it cannot be read).
+inline std::string slurp(const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 }  // namespace edwards::test

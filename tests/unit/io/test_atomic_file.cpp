@@ -21,15 +21,7 @@ using edwards::write_file_atomic;
 
 using edwards::test::ScratchDir;
 using edwards::test::entries;
-
-namespace {
-
-std::string slurp(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-}  // namespace
+using edwards::test::slurp;
 
 TEST_CASE("write_file_atomic writes the content and leaves no temporary", "[io][atomic]") {
     ScratchDir dir("atomic_write");

@@ -21,15 +21,7 @@ using nlohmann::json;
 
 using edwards::test::ScratchDir;
 using edwards::test::entries;
-
-namespace {
-
-std::string slurp(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-}  // namespace
+using edwards::test::slurp;
 
 TEST_CASE("value_with_error and value_with_unit build the documented objects", "[io][summary]") {
     const json p = edwards::value_with_error(1.5e6, 2.0e4, "Pa");
