@@ -148,12 +148,15 @@ AnnealResult run_anneal(const AnnealConfig& cfg, const std::function<void(long, 
     const auto& branches = res.schedule.branches;
     const std::size_t R = static_cast<std::size_t>(cfg.replicas), B = branches.size();
 
-    std::atomic<long> steps_done{0};
+    std::atomic<long> steps_done{0}, steps_resumed{0};
     auto poll = [&] {
         if (progress) progress(steps_done.load(), res.total_steps);
     };
-    auto counter = [&steps_done](long& last) {
-        return [&steps_done, &last](long step) {
+    // A job's first report is where it starts: its checkpoint's step on a resume, else 0.
+    auto counter = [&steps_done, &steps_resumed](long& last) {
+        return [&steps_done, &steps_resumed, &last, first = true](long step) mutable {
+            if (first) steps_resumed += step;
+            first = false;
             steps_done += step - last;
             last = step;
         };
@@ -209,6 +212,7 @@ AnnealResult run_anneal(const AnnealConfig& cfg, const std::function<void(long, 
         },
         poll);
     poll();
+    res.steps_resumed = steps_resumed.load();
     res.wall_seconds = seconds_since(t_start);
     return res;
 }

@@ -346,7 +346,8 @@ nlohmann::json run_anneal_protocol(const AnnealScene& cfg, const std::filesystem
              a.sampler.moving_threshold, a.sampler.sample_interval)},
         {"paths", paths},
         {"md_steps", res.total_steps},
-        {"atom_steps_per_second", double(res.total_steps) * double(n) / res.wall_seconds},
+        {"md_steps_resumed", res.steps_resumed},
+        {"atom_steps_per_second", double(res.total_steps - res.steps_resumed) * double(n) / res.wall_seconds},
         {"wall_seconds", res.wall_seconds},
         {"table", table}};
     std::fputs(table.c_str(), stdout);

@@ -85,7 +85,8 @@ struct AnnealResult {
     double friction = 0;      ///< gamma [1/t0]
     ScheduleTree schedule;    ///< in G d^3
     std::vector<AnnealReplicaResult> replicas;
-    long total_steps = 0;  ///< MD steps over all replicas and branches
+    long total_steps = 0;    ///< MD steps over all replicas and branches
+    long steps_resumed = 0;  ///< of them, done before a resume (loaded from checkpoints)
     double wall_seconds = 0;
 };
 

@@ -48,7 +48,14 @@ steps = 40_000_000
 T_aux = 3e-14
 )";
 
-/// The results with every wall-clock entry (times, rates) removed (the only part allowed to differ).
+/// Steps loaded from checkpoints by the run that wrote `dir`'s summary (0 for an uninterrupted run).
+long resumed_steps(const fs::path& dir) {
+    std::ifstream in(dir / "summary.json");
+    return nlohmann::json::parse(in).at("results").at("md_steps_resumed").get<long>();
+}
+
+/// The results with every wall-clock entry (times, rates) and the resumed step count removed (the
+/// only parts allowed to differ).
 nlohmann::json results_without_clocks(const fs::path& dir) {
     std::ifstream in(dir / "summary.json");
     REQUIRE(in.good());
@@ -56,7 +63,8 @@ nlohmann::json results_without_clocks(const fs::path& dir) {
     nlohmann::json flat = r.flatten();
     for (auto it = flat.begin(); it != flat.end();)
         it = it.key().find("wall") != std::string::npos || it.key().find("per_second") != std::string::npos ||
-                     it.key() == "/table"  // the printed table ends with the wall time
+                     it.key() == "/table" ||  // the printed table ends with the wall time
+                     it.key() == "/md_steps_resumed"
                  ? flat.erase(it)
                  : std::next(it);
     return flat.unflatten();
@@ -93,6 +101,7 @@ TEST_CASE("edwards run: SIGKILL then --resume, and SIGTERM then --resume, end bi
     REQUIRE(run_cli({"run", sc, "--out", ref.string(), "--quiet"}, tmp.path / "ref.log") == 0);
     CHECK_FALSE(fs::exists(ref / "checkpoint"));  // removed once the summary is written
     const nlohmann::json expected = results_without_clocks(ref);
+    CHECK(resumed_steps(ref) == 0);
 
     SECTION("SIGKILL in the branch phase: no clean-up at all; the last atomic checkpoints are the state") {
         const fs::path out = tmp.path / "killed";
@@ -107,6 +116,9 @@ TEST_CASE("edwards run: SIGKILL then --resume, and SIGTERM then --resume, end bi
         CHECK(run_cli({"run", sc, "--out", out.string(), "--quiet"}, tmp.path / "k2.log") == 2);
         REQUIRE(run_cli({"run", sc, "--resume", out.string(), "--quiet"}, tmp.path / "k3.log") == 0);
         CHECK(results_without_clocks(out) == expected);
+        // The branch phase had begun: at least both trunks (2 x 4e5 steps) came from checkpoints.
+        CHECK(resumed_steps(out) >= 800000);
+        CHECK(resumed_steps(out) < expected.at("md_steps").get<long>());
         CHECK_FALSE(fs::exists(out / "checkpoint"));
     }
     SECTION("SIGTERM in the trunk phase: checkpoints are written, the exit is clean (128 + 15)") {
