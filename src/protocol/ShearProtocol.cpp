@@ -90,11 +90,15 @@ nlohmann::json inherent_structures_json(const Jobs& js, const Units& u) {
             {"E_mean", bE.mean},
             {"E_mean_err", bE.standard_error},
             {"E_std", std::sqrt(bE.variance)},
+            {"E_min", *std::min_element(E.begin(), E.end())},
+            {"E_max", *std::max_element(E.begin(), E.end())},
             {"pressure", bP.mean * u.stress},
             {"pressure_err", bP.standard_error * u.stress},
             {"shear_stress", bt.mean * u.stress},
             {"shear_stress_err", bt.standard_error * u.stress},
-            {"units", {{"E_mean", "G d_L^3"}, {"E_std", "G d_L^3"}, {"pressure", "Pa"}, {"shear_stress", "Pa"}}},
+            {"units",
+             {{"E_mean", "G d_L^3"}, {"E_std", "G d_L^3"}, {"E_min", "G d_L^3"}, {"E_max", "G d_L^3"},
+              {"pressure", "Pa"}, {"shear_stress", "Pa"}}},
             {"definition",
              "copies of sheared states quenched by FIRE on the frictionless Hertz energy at their box and "
              "strain, without tracer forces: the force-balanced states next to the sheared ones"}};
@@ -289,6 +293,12 @@ nlohmann::json run_shear_protocol(const ShearScene& cfg, const std::filesystem::
             h5.write_series(g, "pressure", r0.pressure, "G");
             h5.write_series(g, "shear_stress", r0.shear_stress, "G");
             h5.write_series(g, "Z", r0.Z, "1");
+            if (!r0.quenched_energy.empty()) {  // the inherent structures of the first replica
+                std::vector<double> at(r0.quenched_sample.begin(), r0.quenched_sample.end());
+                h5.write_series(g, "inherent_structure_sample", at, "1");
+                h5.write_series(g, "inherent_structure_energy", r0.quenched_energy, "G d_L^3");
+                h5.write_series(g, "inherent_structure_pressure", r0.quenched_pressure, "G");
+            }
             h5.write_series(g, "lag_time", all.curves.t, "t0");
             h5.write_series(g, "mean_dz", all.curves.mean, "d_L");
             h5.write_series(g, "mean_dz_err", all.curves.mean_err, "d_L");

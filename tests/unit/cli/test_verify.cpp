@@ -32,6 +32,11 @@ TEST_CASE("verify_quick.toml, shrunk, runs end to end and writes all summary key
     CHECK(r.at("evaluations").get<int>() >= 2);
     // X_E is a number exactly when the search converged; otherwise null with the outcome stated.
     CHECK(r.at("X_E").is_number() == (r.at("search_outcome") == "converged"));
+    // The quenched sheared states (the target): their range brackets their mean, and all are jammed.
+    const nlohmann::json& is = r.at("stages").at("shear").at("inherent_structures");
+    CHECK(is.at("E_min").get<double>() > 0);
+    CHECK(is.at("E_min").get<double>() <= is.at("E_mean").get<double>());
+    CHECK(is.at("E_mean").get<double>() <= is.at("E_max").get<double>());
     CHECK(fs::exists(out / "run.h5"));
     fs::remove_all(out);
 }
