@@ -3,6 +3,7 @@
 #pragma once
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -23,8 +24,8 @@ std::vector<SamplerSample> load_series(ArchiveReader& a);
 /// One job's checkpoint: the scene fingerprint, the sampler (with its cursor) and the series so far.
 class JobCheckpoint {
 public:
-    JobCheckpoint(const CheckpointOptions* opt, std::string name) : m_opt(opt) {
-        if (enabled()) m_path = opt->dir / (name + ".ckpt");
+    JobCheckpoint(const CheckpointOptions* opt, std::string name) : m_opt(opt), m_name(std::move(name)) {
+        if (enabled()) m_path = opt->dir / (m_name + ".ckpt");
     }
     bool enabled() const { return m_opt && m_opt->enabled(); }
     /// Resume from the archive if the run resumes and the job has one.
@@ -83,12 +84,24 @@ public:
             s.start_path();
         }
         progress(s.cursor().step);
-        if (!s.advance(path, series, progress, control([&] { save(s, series); }))) interrupt(s, series);
+        bool done = false;
+        try {
+            done = s.advance(path, series, progress, control([&] { save(s, series); }));
+        } catch (const PhysicsError& e) {  // say where on the path (the state is not saved: it is bad)
+            const long k = s.cursor().step;
+            const TemperaturePoint at = path.value(std::min(k, path.total_steps() - 1));
+            throw PhysicsError(fmt::format(
+                "anneal job '{}', in step {} of {} (T* = {:.4g}, T_aux = {:.4g} G d^3){}: {}", m_name, k + 1,
+                path.total_steps(), at.T_star, at.T_aux,
+                enabled() ? "; the job's last good checkpoint, if any, is kept" : "", e.what()));
+        }
+        if (!done) interrupt(s, series);
         save(s, series);
     }
 
 private:
     const CheckpointOptions* m_opt;
+    std::string m_name;
     std::filesystem::path m_path;
 };
 

@@ -1,5 +1,5 @@
 // The hard cases: storage of frictionless models, refused overlaps, 100 MPa NVE stability, long Lees-Edwards
-// strains.
+// strains, a sampler driven past the Hertz overlap limit.
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -18,6 +18,8 @@
 #include "edwards/core/Random.hpp"
 #include "edwards/integrate/TimeStep.hpp"
 #include "edwards/integrate/VelocityVerlet.hpp"
+#include "edwards/io/Scene.hpp"
+#include "edwards/protocol/AnnealProtocol.hpp"
 #include "edwards/protocol/Prepare.hpp"
 
 using namespace edwards;
@@ -440,4 +442,43 @@ TEST_CASE("A non-finite velocity in a contact stops the run") {
     CHECK(throws(frictional_model(), true, false));
     const DampedContact damped{HertzNormal{k_glass.E_star}, ViscousDamping{1.0, 1.0}};
     CHECK(throws(damped, false, true));
+}
+
+TEST_CASE("A sampler driven past the overlap limit stops, naming the job, the step and the temperatures") {
+    // 100 MPa and T_aux = 1e-2 G d^3 (thermal forces far above the contact forces): the first few
+    // steps push a pair past half the smaller radius, where Hertz no longer holds. Found on the seed's
+    // A point at 100 MPa (T* = 40 E_prep): the run must stop there, not go on with a meaningless force.
+    Scene s = Scene::from_string(R"(
+protocol = "anneal"
+seed = 4
+[prepare]
+n = 32
+pressure_MPa = 100
+[anneal]
+energy_unit = "G_d3"
+replicas = 1
+threads = 1
+[anneal.trunk]
+T_star = 1e3
+T_aux = 1e-2
+[anneal.trunk.equilibrate]
+steps = 2000
+[anneal.branches.path1.cool]
+steps = 1000
+T_aux = 1e-12
+)", "hot");
+    s.get_string("protocol", std::nullopt);
+    const AnnealScene a = read_anneal_scene(s);
+    s.finish();
+    try {
+        run_anneal(a.config);
+        FAIL("no PhysicsError");
+    } catch (const PhysicsError& e) {
+        const std::string what = e.what();
+        INFO(what);
+        CHECK_THAT(what, Catch::StartsWith("anneal job 'trunk_r0', in step "));
+        CHECK_THAT(what, Catch::Contains(" of 2000 (T* = "));  // the trunk's length
+        CHECK_THAT(what, Catch::Contains("T* = 1000, T_aux = 0.01 G d^3"));
+        CHECK_THAT(what, Catch::Contains("of the smaller radius (limit 0.5)"));
+    }
 }
