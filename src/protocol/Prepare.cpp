@@ -61,6 +61,39 @@ PackingReport compress(Particles& p, PeriodicBox& box, const Model& model, const
 
 }  // namespace
 
+PreparedPacking rescale_to_phi(const PreparedPacking& packing, double phi, const PrepareConfig& cfg) {
+    if (cfg.frictional) throw InputError("rescale_to_phi: only frictionless packings are rescaled");
+    if (!(phi > 0 && phi < 1)) throw InputError(fmt::format("rescale_to_phi: phi must be in (0, 1), got {}", phi));
+    const auto t0 = std::chrono::steady_clock::now();
+    PreparedPacking out = packing;
+    Particles& p = out.particles;
+    double solid = 0;
+    for (double R : p.radius) solid += sphere_volume(R);
+    const double s = std::cbrt(solid / out.box.volume() / phi);
+    out.box = PeriodicBox(out.box.lengths() * s);
+    for (Vec3& x : p.x) x *= s;
+    const ReducedElastic el(cfg.material.poisson_ratio);
+    ForceField<FrictionlessContact, PeriodicBox> ff(FrictionlessContact{HertzNormal{el.E_star}}, cfg.skin);
+    const double P0 = packing.report.pressure > 0 ? packing.report.pressure : 1e-4;
+    const FireResult fr = fire_minimize(p, out.box, ff, fire_params_for_pressure(P0, el.E_star, cfg.force_tol));
+    PackingReport& r = out.report;
+    r.phi = solid / out.box.volume();
+    r.stress = fr.totals.virial / out.box.volume();
+    r.pressure = r.stress.trace() / 3.0;
+    const ContactStatistics cs = contact_statistics(p, ff.list(), 4);
+    r.Z = cs.Z;
+    r.Z_without_rattlers = cs.Z_without_rattlers;
+    r.rattler_fraction = cs.rattler_fraction;
+    r.energy_per_particle = fr.totals.energy / p.size();
+    r.max_overlap_ratio = fr.totals.max_overlap_ratio;
+    r.residual = fr.residual;
+    r.box_length = out.box.lengths().x();
+    r.converged = fr.converged;
+    r.fire_iterations += fr.iterations;
+    r.wall_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return out;
+}
+
 std::vector<PreparedPacking> run_prepare(const PrepareConfig& cfg) {
     cfg.material.validate();
     const Units units(cfg.material);

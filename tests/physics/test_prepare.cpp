@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "edwards/contact/ForceField.hpp"
+#include "edwards/core/Error.hpp"
 #include "edwards/integrate/Compression.hpp"
 #include "edwards/integrate/Fire.hpp"
 #include "edwards/protocol/Prepare.hpp"
@@ -136,4 +137,28 @@ TEST_CASE("Prepare is bitwise reproducible for a seed and differs between seeds"
     for (std::size_t i = 0; i < pa.size(); ++i) differing += pa.x[i] != pc.x[i];
     CHECK(differing == pa.size());
     CHECK(a[0].box.lengths() != c[0].box.lengths());
+}
+
+TEST_CASE("rescale_to_phi: the packing at another volume fraction, force balanced, its report recomputed") {
+    const PreparedPacking& pk = frictionless_run()[1];  // N = 100 at 10 MPa
+    const PrepareConfig cfg = frictionless_config();
+    for (const double dphi : {+0.01, -0.003}) {
+        const double phi = pk.report.phi + dphi;
+        const PreparedPacking r = rescale_to_phi(pk, phi, cfg);
+        INFO("phi " << pk.report.phi << " -> " << r.report.phi << ", P " << pk.report.pressure << " -> "
+                    << r.report.pressure << ", residual " << r.report.residual);
+        CHECK(r.report.phi == Approx(phi).epsilon(1e-12));
+        REQUIRE(r.report.converged);
+        const auto [P, residual] = recompute_frictionless(r);  // independent of the report
+        CHECK(P == Approx(r.report.pressure).epsilon(1e-9));
+        CHECK(residual <= cfg.force_tol * 1.0001);
+        // Denser is stiffer: P rises with phi (Hertz, above jamming), and falls below it.
+        if (dphi > 0) CHECK(r.report.pressure > 1.5 * pk.report.pressure);
+        if (dphi < 0) CHECK(r.report.pressure < pk.report.pressure);
+        CHECK(r.particles.size() == pk.particles.size());
+    }
+    PrepareConfig fr = cfg;
+    fr.frictional = true;
+    CHECK_THROWS_AS(rescale_to_phi(pk, 0.65, fr), InputError);
+    CHECK_THROWS_AS(rescale_to_phi(pk, 1.2, cfg), InputError);
 }

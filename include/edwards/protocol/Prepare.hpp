@@ -55,6 +55,12 @@ struct PreparedPacking {
 /// Run the protocol: one packing per target pressure.
 std::vector<PreparedPacking> run_prepare(const PrepareConfig& cfg);
 
+/// A frictionless packing brought to volume fraction `phi`: box and positions scaled isotropically,
+/// then relaxed by FIRE to cfg.force_tol. For comparisons at a fixed volume (the anneal at the
+/// sheared system's phi). Its report is recomputed (pressure, Z, energy, residual; no compression
+/// history). InputError for a frictional packing or phi outside (0, 1).
+PreparedPacking rescale_to_phi(const PreparedPacking& packing, double phi, const PrepareConfig& cfg);
+
 /// FIRE settings scaled to the Hertz contact time at the given reduced pressure.
 FireParams fire_params_for_pressure(double pressure, double E_star, double force_tol);
 
