@@ -100,6 +100,13 @@ AnnealSetup prepare_run(const AnnealConfig& cfg, AnnealResult& res) {
     res.packing = run_prepare(cfg.prepare).at(0);
     if (!res.packing.report.converged)
         throw PhysicsError("run_anneal: the preparation did not converge (pressure or force tolerance)");
+    if (cfg.target_phi > 0) {
+        res.packing = rescale_to_phi(res.packing, cfg.target_phi, cfg.prepare);
+        if (!res.packing.report.converged)
+            throw PhysicsError(fmt::format("run_anneal: the packing rescaled to phi = {} did not relax to the "
+                                           "force tolerance (residual {})",
+                                           cfg.target_phi, res.packing.report.residual));
+    }
     const Units u(cfg.prepare.material);
     const ReducedElastic el(cfg.prepare.material.poisson_ratio);
     const double P = cfg.prepare.pressures_Pa[0] / u.stress;

@@ -320,6 +320,9 @@ nlohmann::json run_shear_protocol(const ShearScene& cfg, const std::filesystem::
             run["Z_err"] = bZ.standard_error;
             run["inherent_structures"] = inherent_structures_json(js, u);
             run["phi"] = r0.phi;
+            double phi_sum = 0;
+            for (const auto* j : js) phi_sum += j->rec.phi;
+            run["phi_mean"] = phi_sum / static_cast<double>(js.size());  // over replicas (constant volume each)
             run["phi_before_preshear"] = r0.preshear_phi_start;
             run["strain"] = r0.strain.empty() ? 0.0 : r0.strain.back();
             run["replicas"] = js.size();

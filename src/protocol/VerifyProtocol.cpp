@@ -41,6 +41,7 @@ VerifyScene read_verify_scene(Scene& s) {
     const double F = s.get_double("verify.shear.force_over_Pd2", 0.05, Range::positive());
     b.quench_every = static_cast<int>(s.get_int("verify.shear.quench_every", 0, IntRange::non_negative()));
     c.target = s.get_string("verify.target", "sheared", {"sheared", "quenched"});
+    c.anneal_at_shear_phi = s.get_bool("verify.anneal.at_shear_phi", true);
     if (c.target == "quenched" && b.quench_every == 0)
         throw InputError(fmt::format("scene file '{}': verify.target = \"quenched\" needs verify.shear.quench_every "
                                      "> 0 (samples between quenches of the sheared state)",
@@ -92,8 +93,9 @@ namespace {
 /// The annealing run for one final T* [G d^3]: A -> B trunk, then T* -> T_final with T_aux
 /// falling by final_T_aux_factor, then T_aux = 0 exactly (descent). Replica k has the same
 /// noise stream at every T_final (common random numbers).
-AnnealConfig config_for(const VerifyScene& c, double T_eff, double T_final) {
+AnnealConfig config_for(const VerifyScene& c, double T_eff, double phi, double T_final) {
     AnnealConfig a = c.anneal;
+    a.target_phi = phi;
     const double TA = c.A_over_T_eff * T_eff, TB = c.B_over_T_eff * T_eff;
     a.trunk_start = {TA, c.T_aux_over_T_star * TA};
     ScheduleSegment eq{"equilibrate", c.equilibrate_steps, {TA, c.T_aux_over_T_star * TA}};
@@ -120,8 +122,10 @@ std::vector<double> end_energies(const AnnealResult& r) {
 /// order (the search is deterministic, so it asks the same T* again) before annealing anew.
 class CachedEvaluations {
 public:
-    CachedEvaluations(const VerifyScene& cfg, double T_eff, const CheckpointOptions* checkpoint, bool quiet)
-        : m_cfg(cfg), m_T_eff(T_eff), m_checkpoint(checkpoint), m_quiet(quiet) {
+    /// phi: the volume fraction to anneal at (0: the packing prepared at the pressure).
+    CachedEvaluations(const VerifyScene& cfg, double T_eff, double phi, const CheckpointOptions* checkpoint,
+                      bool quiet)
+        : m_cfg(cfg), m_T_eff(T_eff), m_phi(phi), m_checkpoint(checkpoint), m_quiet(quiet) {
         if (!checkpoint || !checkpoint->enabled()) return;
         m_anneal_dir = checkpoint->dir / "anneal";
         m_file = checkpoint->dir / "evaluations.json";
@@ -154,7 +158,7 @@ private:
         return c.at("E_end").get<std::vector<double>>();
     }
     std::vector<double> anneal(std::size_t i, double T) {
-        AnnealConfig a = config_for(m_cfg, m_T_eff, T);
+        AnnealConfig a = config_for(m_cfg, m_T_eff, m_phi, T);
         a.branches[0].name = fmt::format("eval{}", i);
         std::optional<CheckpointOptions> o;
         if (m_checkpoint) {
@@ -177,6 +181,7 @@ private:
 
     const VerifyScene& m_cfg;
     double m_T_eff;
+    double m_phi;
     const CheckpointOptions* m_checkpoint;
     bool m_quiet;
     std::filesystem::path m_anneal_dir, m_file;  ///< empty without a checkpoint directory
@@ -281,7 +286,8 @@ nlohmann::json run_verify_protocol(const VerifyScene& cfg, const std::filesystem
     const EnergyTarget target = energy_target(shear, quenched);
 
     // 2. Inverse search for X_E (common random numbers: every evaluation anneals the same trunk).
-    CachedEvaluations anneal_at(cfg, T_eff, checkpoint, quiet);
+    const double phi = cfg.anneal_at_shear_phi ? shear["phi_mean"].get<double>() : 0.0;
+    CachedEvaluations anneal_at(cfg, T_eff, phi, checkpoint, quiet);
     const ReplicaObjective objective = [&](double T) { return anneal_at(T); };
     InverseSearchOptions o;
     o.T_min = cfg.search_min_over_T_eff * T_eff;
@@ -309,6 +315,7 @@ nlohmann::json run_verify_protocol(const VerifyScene& cfg, const std::filesystem
             {"ratio", cmp.ratio}, {"ratio_err", cmp.ratio_err}, {"sigma_difference", cmp.sigma},
             {"E_target", target.mean}, {"E_target_err", target.error}, {"E_target_std", target.std},
             {"target", cfg.target},
+            {"anneal_phi", phi > 0 ? nlohmann::json(phi) : nlohmann::json(nullptr)},
             {"E_sheared", shear["E_mean"]}, {"E_sheared_err", shear["E_mean_err"]}, {"E_sheared_std", shear["E_std"]},
             {"E_quenched", is.is_null() ? nlohmann::json(nullptr) : is["E_mean"]},
             {"E_quenched_err", is.is_null() ? nlohmann::json(nullptr) : is["E_mean_err"]},

@@ -51,6 +51,9 @@ struct AnnealConfig {
     int replicas = 2;            ///< independent noise streams from the same packing
     int threads = 0;             ///< 0: all cores
     double tail_fraction = 0.1;  ///< last part of a branch path averaged for <E> (blocking)
+    /// > 0: the prepared packing is brought to this volume fraction (rescale_to_phi) before
+    /// sampling, e.g. the sheared system's, so that both are compared at the same volume.
+    double target_phi = 0;
 };
 
 /// One branch of one replica.

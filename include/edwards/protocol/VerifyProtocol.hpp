@@ -30,6 +30,10 @@ struct VerifyScene {
     /// E_target: "sheared" (the sheared states' mean Hertz energy, as the seed) or "quenched" (the
     /// mean of the sheared states quenched to force balance, verify.shear.quench_every).
     std::string target = "sheared";
+    /// Anneal at the sheared system's volume fraction (its mean over shear replicas; the shear runs
+    /// at constant volume after a pressure-controlled pre-shear) instead of the packing prepared at
+    /// the pressure: Edwards' ensemble is at fixed volume.
+    bool anneal_at_shear_phi = true;
 };
 
 VerifyScene read_verify_scene(Scene& scene);

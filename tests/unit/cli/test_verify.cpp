@@ -37,6 +37,8 @@ TEST_CASE("verify_quick.toml, shrunk, runs end to end and writes all summary key
     CHECK(is.at("E_min").get<double>() > 0);
     CHECK(is.at("E_min").get<double>() <= is.at("E_mean").get<double>());
     CHECK(is.at("E_mean").get<double>() <= is.at("E_max").get<double>());
+    // The anneal runs at the sheared system's volume fraction (verify.anneal.at_shear_phi).
+    CHECK(r.at("anneal_phi").get<double>() == r.at("stages").at("shear").at("phi_mean").get<double>());
     CHECK(fs::exists(out / "run.h5"));
     fs::remove_all(out);
 }
