@@ -262,6 +262,7 @@ nlohmann::json prepared_json(const AnnealResult& res, const Units& u, const Scen
     const HessianReport& h = res.prepared_hessian;
     return {{"N", res.packing.particles.size()},
             {"phi", rep.phi},
+            {"rescaled_to_phi", res.rescaled_to_phi},  // prepare.phi: compressed to the pressure, then rescaled
             {"pressure", value_with_unit(rep.pressure * u.stress, "Pa")},
             {"E", value_with_unit(unit(res.E_prepared), unit.name)},
             {"E_J", value_with_unit(res.E_prepared * u.energy(), "J")},

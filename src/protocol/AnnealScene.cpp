@@ -86,6 +86,9 @@ AnnealScene read_anneal_scene(Scene& s) {
     p.pressure_tol = s.get_double("prepare.pressure_tol", 1e-4, Range::left_open(0, 1e-3));
     p.force_tol = s.get_double("prepare.force_tol", 1e-9, Range::left_open(0, 1e-2));
     p.skin = s.get_double("prepare.skin", 0.1, Range::left_open(0, 1));
+    // Optional: after the compression to the pressure, bring the packing to this volume fraction (e.g. the
+    // sheared system's, which runs at constant volume), relaxed by FIRE (rescale_to_phi).
+    if (s.has("prepare.phi")) a.target_phi = s.get_double("prepare.phi", std::nullopt, Range::open(0, 1));
 
     const std::string unit = s.get_string("anneal.energy_unit", "seed", {"seed", "G_d3", "J"});
     a.energy_unit = unit == "seed" ? EnergyUnit::seed : unit == "G_d3" ? EnergyUnit::G_d3 : EnergyUnit::J;

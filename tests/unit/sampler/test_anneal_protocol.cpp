@@ -117,3 +117,35 @@ TEST_CASE("AnnealProtocol: a small run writes series, end states and per-path re
     CHECK(r["md_steps"].get<long>() == 2 * (4000 + 4000 + 4000 + 2000));
     std::filesystem::remove_all(dir);
 }
+
+TEST_CASE("AnnealProtocol: prepare.phi brings the packing to that volume fraction before sampling") {
+    std::string text = small_scene;
+    const std::string at = "pressure_MPa = 10\n";
+    text.insert(text.find(at) + at.size(), "phi = 0.665\n");
+    Scene s = Scene::from_string(text, "at_phi");
+    s.get_string("protocol", std::nullopt);
+    AnnealScene a = read_anneal_scene(s);
+    s.finish();
+    CHECK(a.config.target_phi == 0.665);
+    a.config.trunk[0].steps = a.config.trunk[1].steps = 200;  // only the packing is under test here
+    for (auto& b : a.config.branches) b.segments[0].steps = 200;
+    const auto dir = std::filesystem::temp_directory_path() / "edwards_test_anneal_phi";
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    nlohmann::json r;
+    {
+        H5Output h5(dir / "run.h5");
+        r = run_anneal_protocol(a, dir, h5, true);
+        h5.close();
+    }
+    CHECK(r["prepared"]["rescaled_to_phi"] == true);
+    CHECK(r["prepared"]["phi"].get<double>() == Approx(0.665).epsilon(1e-12));
+    // Denser than the packing at 10 MPa (phi about 0.65 at N = 32): the pressure rises.
+    CHECK(r["prepared"]["pressure"]["value"].get<double>() > 12e6);
+    CHECK(r["prepared"]["residual_force"].get<double>() <= 1e-9 * 1.0001);
+    std::filesystem::remove_all(dir);
+
+    Scene bad = Scene::from_string(text.replace(text.find("phi = 0.665"), 11, "phi = 1.200"), "bad_phi");
+    bad.get_string("protocol", std::nullopt);
+    CHECK_THROWS_WITH(read_anneal_scene(bad), Contains("prepare.phi") && Contains("(0, 1)") && Contains("1.2"));
+}
