@@ -23,6 +23,26 @@ FireParams fire_params_for_pressure(double pressure, double E_star, double force
 
 namespace {
 
+/// The packing's state at its box: phi, stress and pressure, contact statistics (rattlers: fewer
+/// than min_contacts), energy, overlap and the force residual; the compression history is left alone.
+void measure_state(PackingReport& r, const Particles& p, const PeriodicBox& box, const ForceTotals& totals,
+                   const NeighborList& list, int min_contacts, double residual, bool converged) {
+    double solid = 0;
+    for (double R : p.radius) solid += sphere_volume(R);
+    r.phi = solid / box.volume();
+    r.stress = totals.virial / box.volume();
+    r.pressure = static_pressure(totals, box.volume());
+    const ContactStatistics cs = contact_statistics(p, list, min_contacts);
+    r.Z = cs.Z;
+    r.Z_without_rattlers = cs.Z_without_rattlers;
+    r.rattler_fraction = cs.rattler_fraction;
+    r.energy_per_particle = totals.energy / p.size();
+    r.max_overlap_ratio = totals.max_overlap_ratio;
+    r.residual = residual;
+    r.box_length = box.lengths().x();
+    r.converged = converged;
+}
+
 template <class Model>
 PackingReport compress(Particles& p, PeriodicBox& box, const Model& model, const PrepareConfig& cfg,
                        double P_target, int min_contacts) {
@@ -37,20 +57,8 @@ PackingReport compress(Particles& p, PeriodicBox& box, const Model& model, const
     const CompressionResult cr = compress_to_pressure(p, box, ff, cp);
 
     PackingReport r;
-    double solid = 0;
-    for (double R : p.radius) solid += sphere_volume(R);
-    r.phi = solid / box.volume();
+    measure_state(r, p, box, cr.totals, ff.list(), min_contacts, cr.residual, cr.converged);
     r.pressure = cr.pressure;
-    r.stress = cr.totals.virial / box.volume();
-    const ContactStatistics cs = contact_statistics(p, ff.list(), min_contacts);
-    r.Z = cs.Z;
-    r.Z_without_rattlers = cs.Z_without_rattlers;
-    r.rattler_fraction = cs.rattler_fraction;
-    r.energy_per_particle = cr.totals.energy / p.size();
-    r.max_overlap_ratio = cr.totals.max_overlap_ratio;
-    r.residual = cr.residual;
-    r.box_length = box.lengths().x();
-    r.converged = cr.converged;
     r.cycles = cr.cycles;
     r.fire_iterations = cr.fire_iterations;
     r.phi_history = cr.phi_history;
@@ -76,21 +84,9 @@ PreparedPacking rescale_to_phi(const PreparedPacking& packing, double phi, const
     ForceField<FrictionlessContact, PeriodicBox> ff(FrictionlessContact{HertzNormal{el.E_star}}, cfg.skin);
     const double P0 = packing.report.pressure > 0 ? packing.report.pressure : 1e-4;
     const FireResult fr = fire_minimize(p, out.box, ff, fire_params_for_pressure(P0, el.E_star, cfg.force_tol));
-    PackingReport& r = out.report;
-    r.phi = solid / out.box.volume();
-    r.stress = fr.totals.virial / out.box.volume();
-    r.pressure = r.stress.trace() / 3.0;
-    const ContactStatistics cs = contact_statistics(p, ff.list(), 4);
-    r.Z = cs.Z;
-    r.Z_without_rattlers = cs.Z_without_rattlers;
-    r.rattler_fraction = cs.rattler_fraction;
-    r.energy_per_particle = fr.totals.energy / p.size();
-    r.max_overlap_ratio = fr.totals.max_overlap_ratio;
-    r.residual = fr.residual;
-    r.box_length = out.box.lengths().x();
-    r.converged = fr.converged;
-    r.fire_iterations += fr.iterations;
-    r.wall_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    measure_state(out.report, p, out.box, fr.totals, ff.list(), 4, fr.residual, fr.converged);
+    out.report.fire_iterations += fr.iterations;
+    out.report.wall_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return out;
 }
 

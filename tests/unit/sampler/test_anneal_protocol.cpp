@@ -5,6 +5,7 @@
 #include "edwards/io/H5Output.hpp"
 #include "edwards/io/Scene.hpp"
 #include "edwards/protocol/AnnealProtocol.hpp"
+#include "support/ScratchDir.hpp"
 
 using namespace edwards;
 using Catch::Matchers::Contains;
@@ -43,6 +44,19 @@ steps = 20_000_000
 T_aux_over_T_star = 1e-9
 interpolation = "linear"
 )";
+
+/// Run the protocol in a scratch directory (removed afterwards); the results, with run.h5 checked written.
+nlohmann::json run_in_scratch(const AnnealScene& a, const std::string& tag) {
+    const test::ScratchDir dir(tag);
+    nlohmann::json r;
+    {
+        H5Output h5(dir.path / "run.h5");
+        r = run_anneal_protocol(a, dir.path, h5, true);
+        h5.close();
+    }
+    CHECK(std::filesystem::exists(dir.path / "run.h5"));
+    return r;
+}
 
 }  // namespace
 
@@ -88,16 +102,7 @@ TEST_CASE("AnnealProtocol: a small run writes series, end states and per-path re
     s.get_string("protocol", std::nullopt);
     const AnnealScene a = read_anneal_scene(s);
     s.finish();
-    const auto dir = std::filesystem::temp_directory_path() / "edwards_test_anneal";
-    std::filesystem::remove_all(dir);
-    std::filesystem::create_directories(dir);
-    nlohmann::json r;
-    {
-        H5Output h5(dir / "run.h5");
-        r = run_anneal_protocol(a, dir, h5, true);
-        h5.close();
-    }
-    CHECK(std::filesystem::exists(dir / "run.h5"));
+    const nlohmann::json r = run_in_scratch(a, "anneal");
     REQUIRE(r["paths"].size() == 2);
     const auto& p1 = r["paths"][0];
     CHECK(p1["name"] == "path1");
@@ -115,7 +120,6 @@ TEST_CASE("AnnealProtocol: a small run writes series, end states and per-path re
     // The prepared packing's energy is seed_mean_energy seed units by construction.
     CHECK(r["prepared"]["E"]["value"].get<double>() == Approx(8.4e-4));
     CHECK(r["md_steps"].get<long>() == 2 * (4000 + 4000 + 4000 + 2000));
-    std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("AnnealProtocol: prepare.phi brings the packing to that volume fraction before sampling") {
@@ -129,21 +133,12 @@ TEST_CASE("AnnealProtocol: prepare.phi brings the packing to that volume fractio
     CHECK(a.config.target_phi == 0.665);
     a.config.trunk[0].steps = a.config.trunk[1].steps = 200;  // only the packing is under test here
     for (auto& b : a.config.branches) b.segments[0].steps = 200;
-    const auto dir = std::filesystem::temp_directory_path() / "edwards_test_anneal_phi";
-    std::filesystem::remove_all(dir);
-    std::filesystem::create_directories(dir);
-    nlohmann::json r;
-    {
-        H5Output h5(dir / "run.h5");
-        r = run_anneal_protocol(a, dir, h5, true);
-        h5.close();
-    }
+    const nlohmann::json r = run_in_scratch(a, "anneal_phi");
     CHECK(r["prepared"]["rescaled_to_phi"] == true);
     CHECK(r["prepared"]["phi"].get<double>() == Approx(0.665).epsilon(1e-12));
     // Denser than the packing at 10 MPa (phi about 0.65 at N = 32): the pressure rises.
     CHECK(r["prepared"]["pressure"]["value"].get<double>() > 12e6);
     CHECK(r["prepared"]["residual_force"].get<double>() <= 1e-9 * 1.0001);
-    std::filesystem::remove_all(dir);
 
     Scene bad = Scene::from_string(text.replace(text.find("phi = 0.665"), 11, "phi = 1.200"), "bad_phi");
     bad.get_string("protocol", std::nullopt);
