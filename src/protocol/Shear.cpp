@@ -189,8 +189,20 @@ double preshear(const ShearConfig& cfg, Particles& p, LeesEdwardsBox& box, Force
     return P_avg;
 }
 
+/// The stages a call runs: all of them, or only the pressure-controlled pre-shear.
+enum class Stages { all, preshear_only };
+
+/// One step of the ramp of the box to `V_target` over the `remaining` steps left of it (the last
+/// step lands on it): box and positions scaled affinely, as by the barostat.
+void ramp_volume(Particles& p, LeesEdwardsBox& box, double V_target, long remaining) {
+    const double s = std::pow(V_target / box.volume(), 1.0 / (3.0 * static_cast<double>(remaining)));
+    box.scale(s);
+    for (auto& x : p.x) x *= s;
+}
+
 template <class Model>
-ShearRecord shear(const ShearConfig& cfg, Particles& p, const PeriodicBox& box0, const Model& model) {
+ShearRecord shear(const ShearConfig& cfg, Particles& p, const PeriodicBox& box0, const Model& model,
+                  Stages stages) {
     const auto wall0 = std::chrono::steady_clock::now();
     const Units u(cfg.material);
     const ReducedElastic el(cfg.material.poisson_ratio);
@@ -216,8 +228,20 @@ ShearRecord shear(const ShearConfig& cfg, Particles& p, const PeriodicBox& box0,
     // 1. Pre-shear at the target pressure, 2. constant-volume transient, 3. measurement.
     const long n_pre = cfg.preshear_strain > 0 ? steps_for(cfg.preshear_strain) : 0;
     rec.preshear_pressure_end = preshear(cfg, p, box, ff, ft, n_pre, dt, tc, P_t);
+    if (stages == Stages::preshear_only) {
+        rec.phi = solid_volume(p) / box.volume();
+        rec.volume = box.volume();
+        rec.steps = n_pre;
+        rec.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+        return rec;
+    }
     const long n_eq = steps_for(cfg.equilibration_strain);
-    for (long k = 0; k < n_eq; ++k) ft = sllod_step(p, box, ff, dt, false);
+    const long n_ramp = cfg.phi > 0 ? std::max<long>(1, n_eq / 2) : 0;  // to cfg.phi, then constant volume
+    const double V_target = cfg.phi > 0 ? solid_volume(p) / cfg.phi : 0.0;
+    for (long k = 0; k < std::max(n_eq, n_ramp); ++k) {
+        if (k < n_ramp) ramp_volume(p, box, V_target, n_ramp - k);
+        ft = sllod_step(p, box, ff, dt, false);
+    }
     const long n_meas = std::max<long>(cfg.samples, steps_for(cfg.measure_strain));
     const long every = std::max<long>(1, n_meas / cfg.samples);
     rec.dt_sample = every * dt;
@@ -235,24 +259,35 @@ ShearRecord shear(const ShearConfig& cfg, Particles& p, const PeriodicBox& box0,
         if (cfg.trajectory_every > 0 && (rec.t.size() - 1) % cfg.trajectory_every == 0)
             record_frame(p, box, k, rec);
     }
-    rec.steps = n_pre + n_eq + every * cfg.samples;
+    rec.steps = n_pre + std::max(n_eq, n_ramp) + every * cfg.samples;
     rec.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     return rec;
 }
 
-}  // namespace
-
-ShearRecord run_shear(const ShearConfig& cfg, Particles p, const PeriodicBox& box) {
+ShearRecord run_stages(const ShearConfig& cfg, Particles& p, const PeriodicBox& box, Stages stages) {
     cfg.material.validate();
+    if (!(cfg.phi >= 0 && cfg.phi < 1))
+        throw InputError(fmt::format("run_shear: phi must be 0 (none) or in (0, 1), got {}", cfg.phi));
     const ReducedElastic el(cfg.material.poisson_ratio);
     const double gamma = damping_from_restitution(cfg.restitution);
     if (cfg.frictional) {
         if (!p.rotational()) p.enable_rotation();
         return shear(cfg, p, box,
                      FrictionalContact{HertzNormal{el.E_star}, ViscousDamping{gamma, gamma},
-                                       MindlinTangential{el.G_star, cfg.mu}});
+                                       MindlinTangential{el.G_star, cfg.mu}},
+                     stages);
     }
-    return shear(cfg, p, box, DampedContact{HertzNormal{el.E_star}, ViscousDamping{gamma, 0.0}});
+    return shear(cfg, p, box, DampedContact{HertzNormal{el.E_star}, ViscousDamping{gamma, 0.0}}, stages);
+}
+
+}  // namespace
+
+ShearRecord run_shear(const ShearConfig& cfg, Particles p, const PeriodicBox& box) {
+    return run_stages(cfg, p, box, Stages::all);
+}
+
+ShearRecord run_preshear(const ShearConfig& cfg, Particles p, const PeriodicBox& box) {
+    return run_stages(cfg, p, box, Stages::preshear_only);
 }
 
 }  // namespace edwards

@@ -46,6 +46,7 @@ ShearScene read_shear_scene(Scene& s) {
     b.measure_strain = s.get_double("shear.measure_strain", 5.0, Range::left_open(0, 1e6));
     b.samples = static_cast<int>(s.get_int("shear.samples", 2000, IntRange::between(64, 10'000'000)));
     c.replicas = static_cast<int>(s.get_int("shear.replicas", 1, IntRange::between(1, 1000)));
+    c.common_phi = s.get_bool("shear.common_phi", false);
     c.threads = static_cast<int>(s.get_int("shear.threads", 0, IntRange::between(0, 1024)));
     s.mark_execution_only("shear.threads");
     c.energy_bins = static_cast<int>(s.get_int("shear.energy_bins", 50, IntRange::between(2, 100000)));
@@ -109,6 +110,7 @@ struct Job {
     double I = 0;
     int replica = 0;
     ShearRecord rec;
+    double preshear_phi = 0;  ///< the volume fraction its pre-shear reached (common_phi)
 };
 
 ResponseUnits reduced_units() {
@@ -195,6 +197,26 @@ nlohmann::json run_shear_protocol(const ShearScene& cfg, const std::filesystem::
         return packings.emplace(std::make_pair(model, replica), pk).first->second;
     };
 
+    auto job_config = [&](const Job& j) {
+        ShearConfig sc = cfg.base;
+        sc.frictional = j.model == "frictional";
+        sc.shear_rate = j.I * std::sqrt(P);  // I = gamma_dot d sqrt(rho/P), d = rho = 1
+        sc.seed = cfg.base.seed + static_cast<std::uint64_t>(j.replica);
+        for (std::size_t t = 0; t < sc.tracers.size(); ++t) sc.tracers[t].force = cfg.tracer_force_over_Pd2[t] * P;
+        return sc;
+    };
+    // common_phi: every job's pre-shear alone (the same stage its full run repeats bitwise), then the
+    // mean volume fraction of its (model, rate) group.
+    std::map<std::pair<std::string, double>, double> group_phi;
+    if (cfg.common_phi) {
+        run_parallel(jobs.size(), cfg.threads, [&](std::size_t k) {
+            Job& j = jobs[k];
+            const PreparedPacking pk = packing(j.model, j.replica);
+            j.preshear_phi = run_preshear(job_config(j), pk.particles, pk.box).phi;
+        });
+        for (const Job& j : jobs) group_phi[{j.model, j.I}] += j.preshear_phi / cfg.replicas;
+    }
+
     std::atomic<long> done{0};
     Progress progress("shear", static_cast<long>(jobs.size()), !quiet);
     run_parallel(
@@ -202,12 +224,8 @@ nlohmann::json run_shear_protocol(const ShearScene& cfg, const std::filesystem::
         [&](std::size_t k) {
             Job& j = jobs[k];
             const PreparedPacking pk = packing(j.model, j.replica);
-            ShearConfig sc = cfg.base;
-            sc.frictional = j.model == "frictional";
-            sc.shear_rate = j.I * std::sqrt(P);  // I = gamma_dot d sqrt(rho/P), d = rho = 1
-            sc.seed = cfg.base.seed + static_cast<std::uint64_t>(j.replica);
-            for (std::size_t t = 0; t < sc.tracers.size(); ++t)
-                sc.tracers[t].force = cfg.tracer_force_over_Pd2[t] * P;
+            ShearConfig sc = job_config(j);
+            if (cfg.common_phi) sc.phi = group_phi.at({j.model, j.I});
             j.rec = run_shear(sc, pk.particles, pk.box);
             ++done;
         },
@@ -321,8 +339,16 @@ nlohmann::json run_shear_protocol(const ShearScene& cfg, const std::filesystem::
             run["inherent_structures"] = inherent_structures_json(js, u);
             run["phi"] = r0.phi;
             double phi_sum = 0;
-            for (const auto* j : js) phi_sum += j->rec.phi;
+            std::vector<double> phi_each;
+            for (const auto* j : js) phi_sum += j->rec.phi, phi_each.push_back(j->rec.phi);
             run["phi_mean"] = phi_sum / static_cast<double>(js.size());  // over replicas (constant volume each)
+            run["phi_replicas"] = phi_each;
+            run["common_phi"] = cfg.common_phi;
+            if (cfg.common_phi) {
+                std::vector<double> pre;
+                for (const auto* j : js) pre.push_back(j->preshear_phi);
+                run["phi_after_preshear"] = pre;  // per replica, before the ramp to the common phi
+            }
             run["phi_before_preshear"] = r0.preshear_phi_start;
             run["strain"] = r0.strain.empty() ? 0.0 : r0.strain.back();
             run["replicas"] = js.size();

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "edwards/analysis/Response.hpp"
+#include "edwards/core/Error.hpp"
 #include "edwards/protocol/Prepare.hpp"
 #include "edwards/protocol/Shear.hpp"
 
@@ -126,4 +127,32 @@ TEST_CASE("Inherent structures of sheared states: force balanced, jammed, below 
         CHECK(r.quenched_energy[q] > 0);  // phi = 0.65 stays jammed
         CHECK(r.quenched_pressure[q] > 0);
     }
+}
+
+TEST_CASE("Shear at a given phi: the pre-shear alone is the full run's, and the constant-volume stages run at phi") {
+    const PreparedPacking pk = packing(64, 5);
+    ShearConfig c = shear_at_I_1e2(0.5, 200);
+    TracerSet t;
+    t.name = "half";
+    t.fraction = 0.5;
+    t.force = 0.05 * 10e6 / c.material.shear_modulus;
+    c.tracers = {t};
+    const ShearRecord pre = run_preshear(c, pk.particles, pk.box);
+    const ShearRecord own = run_shear(c, pk.particles, pk.box);  // stays at the pre-sheared volume
+    CHECK(pre.phi == own.phi);                                     // bitwise: the same stage
+    CHECK(pre.preshear_pressure_end == own.preshear_pressure_end);
+    CHECK(pre.t.empty());  // no measurement
+    c.phi = pre.phi + 0.004;
+    const ShearRecord denser = run_shear(c, pk.particles, pk.box);
+    CHECK(denser.phi == Approx(c.phi).epsilon(1e-12));
+    CHECK(denser.preshear_pressure_end == own.preshear_pressure_end);
+    CHECK(denser.volume == Approx(own.volume * pre.phi / c.phi).epsilon(1e-12));
+    // Denser is stiffer: the mean sheared pressure rises (Hertz: by far more than the fluctuations).
+    double P_own = 0, P_denser = 0;
+    for (double x : own.pressure) P_own += x / own.pressure.size();
+    for (double x : denser.pressure) P_denser += x / denser.pressure.size();
+    INFO("P " << P_own << " -> " << P_denser << " at phi " << own.phi << " -> " << denser.phi);
+    CHECK(P_denser > 1.3 * P_own);
+    c.phi = 1.5;
+    CHECK_THROWS_AS(run_shear(c, pk.particles, pk.box), InputError);
 }

@@ -32,6 +32,10 @@ struct ShearConfig {
     double preshear_strain = 1.0;    ///< pressure-controlled stage (0: none)
     double barostat_time = 200.0;    ///< Berendsen time of the pre-shear stage, in contact times
     double equilibration_strain = 0.5;  ///< constant-volume transient discarded
+    /// > 0: the volume fraction of the constant-volume stages. The state left by the pre-shear is
+    /// brought to it affinely (box and positions, like the barostat) over the first half of the
+    /// transient (at once if there is none), e.g. a common phi for every replica (run_preshear).
+    double phi = 0;
     double measure_strain = 5.0;     ///< constant-volume measurement
     int samples = 2000;              ///< samples over the measurement
     std::vector<TracerSet> tracers;
@@ -72,6 +76,10 @@ struct ShearRecord {
 
 /// Shear a prepared packing (positions, radii, masses; spins allocated if frictional).
 ShearRecord run_shear(const ShearConfig& cfg, Particles p, const PeriodicBox& box);
+
+/// Only the pressure-controlled pre-shear of run_shear (bitwise the same stage): a record with phi
+/// (the volume fraction it reached), volume, preshear_phi_start, preshear_pressure_end, steps.
+ShearRecord run_preshear(const ShearConfig& cfg, Particles p, const PeriodicBox& box);
 
 /// Members of each tracer set (ids), drawn reproducibly from cfg.seed; sets are disjoint.
 std::vector<std::vector<std::int64_t>> assign_tracers(const ShearConfig& cfg, const Particles& p);

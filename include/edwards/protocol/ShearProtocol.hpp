@@ -21,6 +21,10 @@ struct ShearScene {
     double quasi_static_max_I = 1e-2;    ///< warn above this inertial number
     std::vector<double> tracer_force_over_Pd2;  ///< per tracer set, F / (P d_L^2)
     int replicas = 1;                    ///< independent packings, pooled tracers
+    /// Shear every replica of a (model, rate) at one volume fraction: the mean of the volumes their
+    /// pressure-controlled pre-shears reach (run_preshear first, then each run at ShearConfig::phi).
+    /// Without it each replica keeps its own volume, and the pooled distributions mix volumes.
+    bool common_phi = false;
     int threads = 0;
     int energy_bins = 50;
 };

@@ -16,7 +16,7 @@ TEST_CASE("verify_quick.toml, shrunk, runs end to end and writes all summary key
     const std::string cmd = std::string(EDWARDS_CLI) + " run " + EDWARDS_SOURCE_DIR +
                             "/protocols/verify_quick.toml --out " + out.string() +
                             " --quiet --set verify.n=32 --set verify.shear.measure_strain=2 --set verify.shear.samples=500"
-                            " --set verify.shear.replicas=1 --set verify.anneal.steps_scale=2e-5"
+                            " --set verify.shear.replicas=2 --set verify.anneal.steps_scale=2e-5"
                             " --set verify.anneal.replicas=2 --set verify.search.max_evaluations=4 > " +
                             (out.string() + ".log") + " 2>&1";
     REQUIRE(std::system(cmd.c_str()) == 0);
@@ -39,6 +39,14 @@ TEST_CASE("verify_quick.toml, shrunk, runs end to end and writes all summary key
     CHECK(is.at("E_mean").get<double>() <= is.at("E_max").get<double>());
     // The anneal runs at the sheared system's volume fraction (verify.anneal.at_shear_phi).
     CHECK(r.at("anneal_phi").get<double>() == r.at("stages").at("shear").at("phi_mean").get<double>());
+    // Both shear replicas run at one volume fraction: the mean of the volumes their pre-shears reached.
+    const auto& sh = r.at("stages").at("shear");
+    CHECK(sh.at("common_phi") == true);
+    const auto pre = sh.at("phi_after_preshear").get<std::vector<double>>();
+    REQUIRE(pre.size() == 2);
+    CHECK(pre[0] != pre[1]);  // different packings reach different volumes
+    for (double phi : sh.at("phi_replicas").get<std::vector<double>>())
+        CHECK(phi == Approx((pre[0] + pre[1]) / 2).epsilon(1e-12));
     CHECK(fs::exists(out / "run.h5"));
     fs::remove_all(out);
 }
