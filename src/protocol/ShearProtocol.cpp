@@ -47,6 +47,13 @@ ShearScene read_shear_scene(Scene& s) {
     b.samples = static_cast<int>(s.get_int("shear.samples", 2000, IntRange::between(64, 10'000'000)));
     c.replicas = static_cast<int>(s.get_int("shear.replicas", 1, IntRange::between(1, 1000)));
     c.common_phi = s.get_bool("shear.common_phi", false);
+    if (s.has("shear.phi")) {  // the constant-volume stages at this volume fraction, for every replica
+        if (c.common_phi)
+            throw InputError(fmt::format("scene file '{}': keys 'shear.phi' and 'shear.common_phi = true' both set "
+                                         "the volume of the constant-volume stages; give one",
+                                         s.source()));
+        b.phi = s.get_double("shear.phi", std::nullopt, Range::open(0, 1));
+    }
     c.threads = static_cast<int>(s.get_int("shear.threads", 0, IntRange::between(0, 1024)));
     s.mark_execution_only("shear.threads");
     c.energy_bins = static_cast<int>(s.get_int("shear.energy_bins", 50, IntRange::between(2, 100000)));
