@@ -27,9 +27,7 @@ namespace {
 /// than min_contacts), energy, overlap and the force residual; the compression history is left alone.
 void measure_state(PackingReport& r, const Particles& p, const PeriodicBox& box, const ForceTotals& totals,
                    const NeighborList& list, int min_contacts, double residual, bool converged) {
-    double solid = 0;
-    for (double R : p.radius) solid += sphere_volume(R);
-    r.phi = solid / box.volume();
+    r.phi = solid_volume(p) / box.volume();
     r.stress = totals.virial / box.volume();
     r.pressure = static_pressure(totals, box.volume());
     const ContactStatistics cs = contact_statistics(p, list, min_contacts);
@@ -75,9 +73,7 @@ PreparedPacking rescale_to_phi(const PreparedPacking& packing, double phi, const
     const auto t0 = std::chrono::steady_clock::now();
     PreparedPacking out = packing;
     Particles& p = out.particles;
-    double solid = 0;
-    for (double R : p.radius) solid += sphere_volume(R);
-    const double s = std::cbrt(solid / out.box.volume() / phi);
+    const double s = std::cbrt(solid_volume(p) / out.box.volume() / phi);
     out.box = PeriodicBox(out.box.lengths() * s);
     for (Vec3& x : p.x) x *= s;
     const ReducedElastic el(cfg.material.poisson_ratio);

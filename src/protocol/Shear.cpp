@@ -9,6 +9,7 @@
 
 #include "edwards/contact/ForceField.hpp"
 #include "edwards/core/Error.hpp"
+#include "edwards/core/Packing.hpp"
 #include "edwards/core/Random.hpp"
 #include "edwards/integrate/Fire.hpp"
 #include "edwards/integrate/Sllod.hpp"
@@ -75,12 +76,6 @@ void quench_copy(const ShearConfig& cfg, const Particles& p, const LeesEdwardsBo
     rec.quenched_shear_stress.push_back(-sigma(0, 1));
     rec.quenched_sample.push_back(static_cast<long>(rec.t.size()) - 1);
     rec.quenched_converged.push_back(fr.converged ? 1 : 0);
-}
-
-double solid_volume(const Particles& p) {
-    double s = 0;
-    for (double r : p.radius) s += sphere_volume(r);
-    return s;
 }
 
 Mat3 kinetic_tensor(const Particles& p) {
@@ -165,6 +160,12 @@ void record_frame(const Particles& p, const LeesEdwardsBox& box, long step, Shea
     rec.frame_step.push_back(step);
 }
 
+/// Box and positions scaled by s about the origin (the sheared frame's offset scales with the box).
+void scale_affinely(Particles& p, LeesEdwardsBox& box, double s) {
+    box.scale(s);
+    for (auto& x : p.x) x *= s;
+}
+
 /// Pressure-controlled pre-shear (Berendsen-type isotropic rescaling of box and positions): brings
 /// the packing to P_t in its sheared steady state before the constant-volume measurement. Returns
 /// the smoothed pressure at the end.
@@ -182,9 +183,7 @@ double preshear(const ShearConfig& cfg, Particles& p, LeesEdwardsBox& box, Force
         P_avg += (P - P_avg) * std::min(1.0, dt / (0.05 * tau));  // smooth the instantaneous pressure
         double ds = (dt / tau) * (P_avg - P_t) / (3.0 * P_t);
         ds = std::clamp(ds, -1e-5, 1e-5);
-        const double s = 1.0 + ds;
-        box.scale(s);
-        for (auto& x : p.x) x *= s;
+        scale_affinely(p, box, 1.0 + ds);
     }
     return P_avg;
 }
@@ -195,9 +194,7 @@ enum class Stages { all, preshear_only };
 /// One step of the ramp of the box to `V_target` over the `remaining` steps left of it (the last
 /// step lands on it): box and positions scaled affinely, as by the barostat.
 void ramp_volume(Particles& p, LeesEdwardsBox& box, double V_target, long remaining) {
-    const double s = std::pow(V_target / box.volume(), 1.0 / (3.0 * static_cast<double>(remaining)));
-    box.scale(s);
-    for (auto& x : p.x) x *= s;
+    scale_affinely(p, box, std::pow(V_target / box.volume(), 1.0 / (3.0 * static_cast<double>(remaining))));
 }
 
 template <class Model>
@@ -268,6 +265,9 @@ ShearRecord run_stages(const ShearConfig& cfg, Particles& p, const PeriodicBox& 
     cfg.material.validate();
     if (!(cfg.phi >= 0 && cfg.phi < 1))
         throw InputError(fmt::format("run_shear: phi must be 0 (none) or in (0, 1), got {}", cfg.phi));
+    if (cfg.phi > 0 && !(cfg.equilibration_strain > 0))
+        throw InputError("run_shear: a given phi needs a constant-volume transient (equilibration_strain > 0) "
+                         "to ramp the volume in and relax before the measurement");
     const ReducedElastic el(cfg.material.poisson_ratio);
     const double gamma = damping_from_restitution(cfg.restitution);
     if (cfg.frictional) {

@@ -54,6 +54,10 @@ ShearScene read_shear_scene(Scene& s) {
                                          s.source()));
         b.phi = s.get_double("shear.phi", std::nullopt, Range::open(0, 1));
     }
+    if ((b.phi > 0 || c.common_phi) && !(b.equilibration_strain > 0))
+        throw InputError(fmt::format("scene file '{}': 'shear.phi' or 'shear.common_phi' needs "
+                                     "'shear.equilibration_strain' > 0 (the volume is ramped in during it)",
+                                     s.source()));
     c.threads = static_cast<int>(s.get_int("shear.threads", 0, IntRange::between(0, 1024)));
     s.mark_execution_only("shear.threads");
     c.energy_bins = static_cast<int>(s.get_int("shear.energy_bins", 50, IntRange::between(2, 100000)));
@@ -215,13 +219,16 @@ nlohmann::json run_shear_protocol(const ShearScene& cfg, const std::filesystem::
     // common_phi: every job's pre-shear alone (the same stage its full run repeats bitwise), then the
     // mean volume fraction of its (model, rate) group.
     std::map<std::pair<std::string, double>, double> group_phi;
-    if (cfg.common_phi) {
+    const bool common_phi = cfg.common_phi && cfg.replicas > 1;  // one replica keeps its own volume
+    if (common_phi) {
         run_parallel(jobs.size(), cfg.threads, [&](std::size_t k) {
             Job& j = jobs[k];
             const PreparedPacking pk = packing(j.model, j.replica);
             j.preshear_phi = run_preshear(job_config(j), pk.particles, pk.box).phi;
         });
-        for (const Job& j : jobs) group_phi[{j.model, j.I}] += j.preshear_phi / cfg.replicas;
+        std::map<std::pair<std::string, double>, int> group_size;
+        for (const Job& j : jobs) group_phi[{j.model, j.I}] += j.preshear_phi, ++group_size[{j.model, j.I}];
+        for (auto& [key, phi] : group_phi) phi /= group_size.at(key);
     }
 
     std::atomic<long> done{0};
@@ -232,7 +239,7 @@ nlohmann::json run_shear_protocol(const ShearScene& cfg, const std::filesystem::
             Job& j = jobs[k];
             const PreparedPacking pk = packing(j.model, j.replica);
             ShearConfig sc = job_config(j);
-            if (cfg.common_phi) sc.phi = group_phi.at({j.model, j.I});
+            if (common_phi) sc.phi = group_phi.at({j.model, j.I});
             j.rec = run_shear(sc, pk.particles, pk.box);
             ++done;
         },
@@ -350,8 +357,8 @@ nlohmann::json run_shear_protocol(const ShearScene& cfg, const std::filesystem::
             for (const auto* j : js) phi_sum += j->rec.phi, phi_each.push_back(j->rec.phi);
             run["phi_mean"] = phi_sum / static_cast<double>(js.size());  // over replicas (constant volume each)
             run["phi_replicas"] = phi_each;
-            run["common_phi"] = cfg.common_phi;
-            if (cfg.common_phi) {
+            run["common_phi"] = common_phi;
+            if (common_phi) {
                 std::vector<double> pre;
                 for (const auto* j : js) pre.push_back(j->preshear_phi);
                 run["phi_after_preshear"] = pre;  // per replica, before the ramp to the common phi

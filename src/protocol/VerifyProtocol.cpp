@@ -39,6 +39,10 @@ VerifyScene read_verify_scene(Scene& s) {
     b.samples = static_cast<int>(s.get_int("verify.shear.samples", 4000, IntRange::between(64, 10'000'000)));
     sh.replicas = static_cast<int>(s.get_int("verify.shear.replicas", 2, IntRange::between(1, 1000)));
     sh.common_phi = s.get_bool("verify.shear.common_phi", true);  // one volume for the shear and the anneal
+    if (sh.common_phi && !(b.equilibration_strain > 0))
+        throw InputError(fmt::format("scene file '{}': 'verify.shear.common_phi = true' needs "
+                                     "'verify.shear.equilibration_strain' > 0 (the volume is ramped in during it)",
+                                     s.source()));
     const double F = s.get_double("verify.shear.force_over_Pd2", 0.05, Range::positive());
     b.quench_every = static_cast<int>(s.get_int("verify.shear.quench_every", 0, IntRange::non_negative()));
     c.target = s.get_string("verify.target", "sheared", {"sheared", "quenched"});
@@ -148,6 +152,9 @@ public:
     }
     long steps() const { return m_steps; }
     const std::vector<nlohmann::json>& history() const { return m_history; }
+    /// The packing the anneals start from, as measured (phi, pressure [Pa], residual); the same for
+    /// every evaluation.
+    const nlohmann::json& packing() const { return m_packing; }
 
 private:
     std::vector<double> replay(std::size_t i, double T) {
@@ -156,6 +163,7 @@ private:
             throw InputError(fmt::format("checkpoint '{}': evaluation {} was at T* = {}, the search now asks {}",
                                          m_file.string(), i, c.at("T_star").get<double>(), T));
         m_steps += c.at("steps").get<long>();
+        m_packing = c.value("packing", nlohmann::json(nullptr));
         return c.at("E_end").get<std::vector<double>>();
     }
     std::vector<double> anneal(std::size_t i, double T) {
@@ -170,8 +178,13 @@ private:
         const AnnealResult r = run_anneal(a, nullptr, o ? &*o : nullptr);
         m_steps += r.total_steps;
         std::vector<double> e = end_energies(r);
+        const PackingReport& pr = r.packing.report;
+        m_packing = {{"phi", pr.phi},
+                     {"pressure_Pa", pr.pressure * Units(m_cfg.shear.base.material).stress},
+                     {"residual_force", pr.residual},
+                     {"rescaled_to_phi", r.rescaled_to_phi}};
         if (!m_file.empty()) {
-            m_cache.push_back({{"T_star", T}, {"E_end", e}, {"steps", r.total_steps}});
+            m_cache.push_back({{"T_star", T}, {"E_end", e}, {"steps", r.total_steps}, {"packing", m_packing}});
             write_file_atomic(m_file, m_cache.dump(1) + "\n");
             const std::string done = fmt::format("_eval{}.ckpt", i);  // this evaluation's branches
             for (const auto& f : std::filesystem::directory_iterator(m_anneal_dir))
@@ -188,6 +201,7 @@ private:
     std::filesystem::path m_anneal_dir, m_file;  ///< empty without a checkpoint directory
     nlohmann::json m_cache = nlohmann::json::array();
     std::vector<nlohmann::json> m_history;
+    nlohmann::json m_packing;
     long m_steps = 0;
 };
 /// What the annealed end energies must match: the mean, its error and the distribution's width.
@@ -317,6 +331,7 @@ nlohmann::json run_verify_protocol(const VerifyScene& cfg, const std::filesystem
             {"E_target", target.mean}, {"E_target_err", target.error}, {"E_target_std", target.std},
             {"target", cfg.target},
             {"anneal_phi", phi > 0 ? nlohmann::json(phi) : nlohmann::json(nullptr)},
+            {"anneal_packing", anneal_at.packing()},
             {"E_sheared", shear["E_mean"]}, {"E_sheared_err", shear["E_mean_err"]}, {"E_sheared_std", shear["E_std"]},
             {"E_quenched", is.is_null() ? nlohmann::json(nullptr) : is["E_mean"]},
             {"E_quenched_err", is.is_null() ? nlohmann::json(nullptr) : is["E_mean_err"]},

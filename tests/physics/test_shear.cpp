@@ -147,12 +147,18 @@ TEST_CASE("Shear at a given phi: the pre-shear alone is the full run's, and the 
     CHECK(denser.phi == Approx(c.phi).epsilon(1e-12));
     CHECK(denser.preshear_pressure_end == own.preshear_pressure_end);
     CHECK(denser.volume == Approx(own.volume * pre.phi / c.phi).epsilon(1e-12));
-    // Denser is stiffer: the mean sheared pressure rises (Hertz: by far more than the fluctuations).
+    CHECK(denser.steps == own.steps);  // the ramp runs inside the transient
+    // Denser is stiffer: Hertz gives P ~ (phi - phi_J)^(3/2), and at 10 MPa phi - phi_J is about 0.01
+    // (the prepare table: 0.6408 at 1 MPa, 0.6496 at 10), so +0.004 predicts about 1.6x; 1.3 leaves
+    // room for the fluctuations of 64 grains.
     double P_own = 0, P_denser = 0;
     for (double x : own.pressure) P_own += x / own.pressure.size();
     for (double x : denser.pressure) P_denser += x / denser.pressure.size();
     INFO("P " << P_own << " -> " << P_denser << " at phi " << own.phi << " -> " << denser.phi);
     CHECK(P_denser > 1.3 * P_own);
     c.phi = 1.5;
+    CHECK_THROWS_AS(run_shear(c, pk.particles, pk.box), InputError);
+    c.phi = pre.phi;
+    c.equilibration_strain = 0;  // no transient to ramp the volume in
     CHECK_THROWS_AS(run_shear(c, pk.particles, pk.box), InputError);
 }

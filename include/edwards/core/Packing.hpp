@@ -23,4 +23,11 @@ struct RandomPackingSpec {
 /// small spheres first in index order after the large ones. Returns the box.
 PeriodicBox make_random_packing(const RandomPackingSpec& spec, Particles& p);
 
+/// The spheres' total volume [d_L^3] (summed in index order), phi = solid_volume / box volume.
+inline double solid_volume(const Particles& p) {
+    double s = 0;
+    for (double r : p.radius) s += sphere_volume(r);
+    return s;
+}
+
 }  // namespace edwards

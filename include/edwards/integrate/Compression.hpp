@@ -7,6 +7,7 @@
 
 #include "edwards/box/PeriodicBox.hpp"
 #include "edwards/core/Material.hpp"
+#include "edwards/core/Packing.hpp"
 #include "edwards/integrate/Fire.hpp"
 
 namespace edwards {
@@ -53,8 +54,7 @@ template <class FF>
 CompressionResult compress_to_pressure(Particles& p, PeriodicBox& box, FF& ff,
                                        const CompressionParams& prm) {
     CompressionResult res;
-    double solid = 0;
-    for (double r : p.radius) solid += sphere_volume(r);
+    const double solid = solid_volume(p);
     FireParams loose = prm.fire;
     loose.force_tol = prm.relax_tol;
     loose.max_iterations = std::min(prm.fire.max_iterations, prm.relax_max_iterations);

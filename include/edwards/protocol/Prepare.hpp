@@ -57,8 +57,10 @@ std::vector<PreparedPacking> run_prepare(const PrepareConfig& cfg);
 
 /// A frictionless packing brought to volume fraction `phi`: box and positions scaled isotropically,
 /// then relaxed by FIRE to cfg.force_tol. For comparisons at a fixed volume (the anneal at the
-/// sheared system's phi). Its report is recomputed (pressure, Z, energy, residual; no compression
-/// history). InputError for a frictional packing or phi outside (0, 1).
+/// sheared system's phi). Its report's state is recomputed (phi, pressure, stress, Z, energy, residual,
+/// converged); the compression history (phi_history, cycles) stays the original compression's, and
+/// fire_iterations and wall_seconds add the relaxation. InputError for a frictional packing or phi
+/// outside (0, 1).
 PreparedPacking rescale_to_phi(const PreparedPacking& packing, double phi, const PrepareConfig& cfg);
 
 /// FIRE settings scaled to the Hertz contact time at the given reduced pressure.

@@ -34,7 +34,7 @@ struct ShearConfig {
     double equilibration_strain = 0.5;  ///< constant-volume transient discarded
     /// > 0: the volume fraction of the constant-volume stages. The state left by the pre-shear is
     /// brought to it affinely (box and positions, like the barostat) over the first half of the
-    /// transient (at once if there is none), e.g. a common phi for every replica (run_preshear).
+    /// transient (equilibration_strain > 0 required), e.g. a common phi for every replica (run_preshear).
     double phi = 0;
     double measure_strain = 5.0;     ///< constant-volume measurement
     int samples = 2000;              ///< samples over the measurement

@@ -47,6 +47,13 @@ TEST_CASE("verify_quick.toml, shrunk, runs end to end and writes all summary key
     CHECK(pre[0] != pre[1]);  // different packings reach different volumes
     for (double phi : sh.at("phi_replicas").get<std::vector<double>>())
         CHECK(phi == Approx((pre[0] + pre[1]) / 2).epsilon(1e-12));
+    // The anneals start from the prepared packing rescaled to that volume and force balanced (its
+    // measured phi, from its box, not the requested one).
+    const auto& pk = r.at("anneal_packing");
+    CHECK(pk.at("rescaled_to_phi") == true);
+    CHECK(pk.at("phi").get<double>() == Approx((pre[0] + pre[1]) / 2).epsilon(1e-12));
+    CHECK(pk.at("pressure_Pa").get<double>() > 0);
+    CHECK(pk.at("residual_force").get<double>() <= 1e-9 * 1.0001);  // prepare's force_tol
     CHECK(fs::exists(out / "run.h5"));
     fs::remove_all(out);
 }

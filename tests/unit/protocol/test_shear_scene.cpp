@@ -29,4 +29,6 @@ TEST_CASE("Shear scene: shear.phi sets the constant-volume phi, common_phi the r
     CHECK(read("common_phi = true\n").common_phi);
     CHECK_THROWS_WITH(read("phi = 0.66\ncommon_phi = true\n"), Contains("shear.phi") && Contains("shear.common_phi"));
     CHECK_THROWS_WITH(read("phi = 1.2\n"), Contains("shear.phi") && Contains("(0, 1)") && Contains("1.2"));
+    CHECK_THROWS_WITH(read("common_phi = true\nequilibration_strain = 0.0\n"),
+                      Contains("shear.common_phi") && Contains("shear.equilibration_strain"));
 }

@@ -130,14 +130,20 @@ TEST_CASE("AnnealProtocol: prepare.phi brings the packing to that volume fractio
     s.get_string("protocol", std::nullopt);
     AnnealScene a = read_anneal_scene(s);
     s.finish();
-    CHECK(a.config.target_phi == 0.665);
+    CHECK(a.config.target_phi == 0.665);  // the key reaches the configuration
     a.config.trunk[0].steps = a.config.trunk[1].steps = 200;  // only the packing is under test here
     for (auto& b : a.config.branches) b.segments[0].steps = 200;
+    AnnealScene plain = a;  // the same run without the rescale: the packing at the pressure
+    plain.config.target_phi = 0;
+    const nlohmann::json r0 = run_in_scratch(plain, "anneal_plain");
+    CHECK(r0["prepared"]["rescaled_to_phi"] == false);
+    const double phi0 = r0["prepared"]["phi"].get<double>(), P0 = r0["prepared"]["pressure"]["value"].get<double>();
+    a.config.target_phi = phi0 + 0.01;
     const nlohmann::json r = run_in_scratch(a, "anneal_phi");
     CHECK(r["prepared"]["rescaled_to_phi"] == true);
-    CHECK(r["prepared"]["phi"].get<double>() == Approx(0.665).epsilon(1e-12));
-    // Denser than the packing at 10 MPa (phi about 0.65 at N = 32): the pressure rises.
-    CHECK(r["prepared"]["pressure"]["value"].get<double>() > 12e6);
+    CHECK(r["prepared"]["phi"].get<double>() == Approx(phi0 + 0.01).epsilon(1e-12));
+    // Denser is stiffer: as in the rescale_to_phi test, +0.01 in phi more than 1.5 times P.
+    CHECK(r["prepared"]["pressure"]["value"].get<double>() > 1.5 * P0);
     CHECK(r["prepared"]["residual_force"].get<double>() <= 1e-9 * 1.0001);
 
     Scene bad = Scene::from_string(text.replace(text.find("phi = 0.665"), 11, "phi = 1.200"), "bad_phi");
