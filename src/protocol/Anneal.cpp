@@ -102,7 +102,6 @@ AnnealSetup prepare_run(const AnnealConfig& cfg, AnnealResult& res) {
         throw PhysicsError("run_anneal: the preparation did not converge (pressure or force tolerance)");
     if (cfg.target_phi > 0) {
         res.packing = rescale_to_phi(res.packing, cfg.target_phi, cfg.prepare);
-        res.rescaled_to_phi = true;
         if (!res.packing.report.converged)
             throw PhysicsError(fmt::format("run_anneal: the packing rescaled to phi = {} did not relax to the "
                                            "force tolerance (residual {})",

@@ -257,12 +257,13 @@ std::string unit_definition(const AnnealConfig& a, double E_prep) {
 }
 
 /// The prepared packing: its state and Hessian (the reference of the end states' mean_log_lambda).
-nlohmann::json prepared_json(const AnnealResult& res, const Units& u, const SceneEnergyUnit& unit) {
+nlohmann::json prepared_json(const AnnealConfig& a, const AnnealResult& res, const Units& u,
+                             const SceneEnergyUnit& unit) {
     const auto& rep = res.packing.report;
     const HessianReport& h = res.prepared_hessian;
     return {{"N", res.packing.particles.size()},
             {"phi", rep.phi},
-            {"rescaled_to_phi", res.rescaled_to_phi},  // prepare.phi: compressed to the pressure, then rescaled
+            {"rescaled_to_phi", a.target_phi > 0},  // prepare.phi: compressed to the pressure, then rescaled
             {"pressure", value_with_unit(rep.pressure * u.stress, "Pa")},
             {"E", value_with_unit(unit(res.E_prepared), unit.name)},
             {"E_J", value_with_unit(res.E_prepared * u.energy(), "J")},
@@ -330,7 +331,7 @@ nlohmann::json run_anneal_protocol(const AnnealScene& cfg, const std::filesystem
           {"definition", unit_definition(a, res.E_prepared)}}},
         {"T_eff", value_with_unit(cfg.T_eff, unit.name)},
         {"steps_scale", cfg.steps_scale},
-        {"prepared", prepared_json(res, u, unit)},
+        {"prepared", prepared_json(a, res, u, unit)},
         {"jammed_energy_constant",
          {{"c", value_with_unit(res.c / (u.stress * u.length), "m/N")},
           {"k_ref", value_with_unit(a.c_factor / res.c * u.stress * u.length, "N/m")},

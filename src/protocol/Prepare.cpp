@@ -4,6 +4,7 @@
 #include <chrono>
 
 #include "edwards/analysis/ContactNetwork.hpp"
+#include "edwards/box/AffineScaling.hpp"
 #include "edwards/core/Packing.hpp"
 #include "edwards/integrate/Compression.hpp"
 #include "edwards/integrate/TimeStep.hpp"
@@ -73,9 +74,7 @@ PreparedPacking rescale_to_phi(const PreparedPacking& packing, double phi, const
     const auto t0 = std::chrono::steady_clock::now();
     PreparedPacking out = packing;
     Particles& p = out.particles;
-    const double s = std::cbrt(solid_volume(p) / out.box.volume() / phi);
-    out.box = PeriodicBox(out.box.lengths() * s);
-    for (Vec3& x : p.x) x *= s;
+    scale_affinely(p, out.box, std::cbrt(solid_volume(p) / out.box.volume() / phi));
     const ReducedElastic el(cfg.material.poisson_ratio);
     ForceField<FrictionlessContact, PeriodicBox> ff(FrictionlessContact{HertzNormal{el.E_star}}, cfg.skin);
     const double P0 = packing.report.pressure > 0 ? packing.report.pressure : 1e-4;

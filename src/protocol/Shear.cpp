@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "edwards/box/AffineScaling.hpp"
 #include "edwards/contact/ForceField.hpp"
 #include "edwards/core/Error.hpp"
 #include "edwards/core/Packing.hpp"
@@ -160,12 +161,6 @@ void record_frame(const Particles& p, const LeesEdwardsBox& box, long step, Shea
     rec.frame_step.push_back(step);
 }
 
-/// Box and positions scaled by s about the origin (the sheared frame's offset scales with the box).
-void scale_affinely(Particles& p, LeesEdwardsBox& box, double s) {
-    box.scale(s);
-    for (auto& x : p.x) x *= s;
-}
-
 /// Pressure-controlled pre-shear (Berendsen-type isotropic rescaling of box and positions): brings
 /// the packing to P_t in its sheared steady state before the constant-volume measurement. Returns
 /// the smoothed pressure at the end.
@@ -232,10 +227,10 @@ ShearRecord shear(const ShearConfig& cfg, Particles& p, const PeriodicBox& box0,
         rec.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
         return rec;
     }
-    const long n_eq = steps_for(cfg.equilibration_strain);
+    const long n_eq = steps_for(cfg.equilibration_strain);  // >= 1 when cfg.phi > 0 (run_stages)
     const long n_ramp = cfg.phi > 0 ? std::max<long>(1, n_eq / 2) : 0;  // to cfg.phi, then constant volume
     const double V_target = cfg.phi > 0 ? solid_volume(p) / cfg.phi : 0.0;
-    for (long k = 0; k < std::max(n_eq, n_ramp); ++k) {
+    for (long k = 0; k < n_eq; ++k) {
         if (k < n_ramp) ramp_volume(p, box, V_target, n_ramp - k);
         ft = sllod_step(p, box, ff, dt, false);
     }
@@ -256,7 +251,7 @@ ShearRecord shear(const ShearConfig& cfg, Particles& p, const PeriodicBox& box0,
         if (cfg.trajectory_every > 0 && (rec.t.size() - 1) % cfg.trajectory_every == 0)
             record_frame(p, box, k, rec);
     }
-    rec.steps = n_pre + std::max(n_eq, n_ramp) + every * cfg.samples;
+    rec.steps = n_pre + n_eq + every * cfg.samples;
     rec.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     return rec;
 }

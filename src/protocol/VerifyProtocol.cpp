@@ -182,7 +182,7 @@ private:
         m_packing = {{"phi", pr.phi},
                      {"pressure_Pa", pr.pressure * Units(m_cfg.shear.base.material).stress},
                      {"residual_force", pr.residual},
-                     {"rescaled_to_phi", r.rescaled_to_phi}};
+                     {"rescaled_to_phi", a.target_phi > 0}};
         if (!m_file.empty()) {
             m_cache.push_back({{"T_star", T}, {"E_end", e}, {"steps", r.total_steps}, {"packing", m_packing}});
             write_file_atomic(m_file, m_cache.dump(1) + "\n");

@@ -5,6 +5,7 @@
 #include <limits>
 #include <vector>
 
+#include "edwards/box/AffineScaling.hpp"
 #include "edwards/box/PeriodicBox.hpp"
 #include "edwards/core/Material.hpp"
 #include "edwards/core/Packing.hpp"
@@ -70,9 +71,7 @@ CompressionResult compress_to_pressure(Particles& p, PeriodicBox& box, FF& ff,
         return fr.converged;
     };
     auto rescale = [&](double dlnL) {
-        const double s = std::exp(dlnL);
-        box.scale(s);
-        for (auto& x : p.x) x *= s;
+        scale_affinely(p, box, std::exp(dlnL));
         ff.list().invalidate();
     };
 

@@ -80,7 +80,6 @@ struct AnnealReplicaResult {
 
 struct AnnealResult {
     PreparedPacking packing;
-    bool rescaled_to_phi = false;  ///< packing compressed to the pressure, then brought to cfg.target_phi
     double E_prepared = 0;    ///< [G d^3]
     HessianReport prepared_hessian;  ///< of the prepared packing (mean_log_lambda: compare end states)
     double energy_unit = 1;   ///< one scene energy unit in G d^3
