@@ -15,71 +15,11 @@
 #include "edwards/core/Parallel.hpp"
 #include "edwards/core/Progress.hpp"
 #include "edwards/io/H5Output.hpp"
-#include "edwards/io/Scene.hpp"
 #include "edwards/io/Summary.hpp"
 #include "edwards/protocol/Prepare.hpp"
 #include "edwards/protocol/Run.hpp"
 
 namespace edwards {
-
-ShearScene read_shear_scene(Scene& s) {
-    ShearScene c;
-    ShearConfig& b = c.base;
-    b.material = read_material(s);
-    b.seed = static_cast<std::uint64_t>(s.get_int("seed", 1, IntRange::non_negative()));
-    c.n = static_cast<std::size_t>(s.get_int("shear.n", 1000, IntRange::between(8, 10'000'000)));
-    b.pressure_Pa = 1e6 * s.get_double("shear.pressure_MPa", 10.0, Range::left_open(0, 1e4));
-    if (s.get_bool("shear.frictionless", true)) c.models.push_back("frictionless");
-    if (s.get_bool("shear.frictional", false)) c.models.push_back("frictional");
-    if (c.models.empty())
-        throw InputError(fmt::format("scene file '{}': keys 'shear.frictionless' and 'shear.frictional' are both "
-                                     "false; at least one model is needed", s.source()));
-    b.mu = s.get_double("shear.mu", 0.3, Range::non_negative());
-    b.restitution = s.get_double("shear.restitution", 0.5, Range::left_open(0, 1));
-    c.inertial_numbers = s.get_double_list("shear.inertial_numbers", std::vector<double>{1e-3}, Range::left_open(0, 1));
-    c.quasi_static_max_I = s.get_double("shear.quasi_static_max_I", 1e-2, Range::left_open(0, 1));
-    b.dt_fraction = s.get_double("shear.dt_fraction", 0.04, Range::left_open(0, 0.2));
-    b.skin = s.get_double("shear.skin", 0.1, Range::left_open(0, 1));
-    b.preshear_strain = s.get_double("shear.preshear_strain", 0.5, Range::non_negative());
-    b.barostat_time = s.get_double("shear.barostat_contact_times", 200.0, Range::left_open(0, 1e6));
-    b.equilibration_strain = s.get_double("shear.equilibration_strain", 0.5, Range::non_negative());
-    b.measure_strain = s.get_double("shear.measure_strain", 5.0, Range::left_open(0, 1e6));
-    b.samples = static_cast<int>(s.get_int("shear.samples", 2000, IntRange::between(64, 10'000'000)));
-    c.replicas = static_cast<int>(s.get_int("shear.replicas", 1, IntRange::between(1, 1000)));
-    c.common_phi = s.get_bool("shear.common_phi", false);
-    if (s.has("shear.phi")) {  // the constant-volume stages at this volume fraction, for every replica
-        if (c.common_phi)
-            throw InputError(fmt::format("scene file '{}': keys 'shear.phi' and 'shear.common_phi = true' both set "
-                                         "the volume of the constant-volume stages; give one",
-                                         s.source()));
-        b.phi = s.get_double("shear.phi", std::nullopt, Range::open(0, 1));
-    }
-    if ((b.phi > 0 || c.common_phi) && !(b.equilibration_strain > 0))
-        throw InputError(fmt::format("scene file '{}': 'shear.phi' or 'shear.common_phi' needs "
-                                     "'shear.equilibration_strain' > 0 (the volume is ramped in during it)",
-                                     s.source()));
-    c.threads = static_cast<int>(s.get_int("shear.threads", 0, IntRange::between(0, 1024)));
-    s.mark_execution_only("shear.threads");
-    c.energy_bins = static_cast<int>(s.get_int("shear.energy_bins", 50, IntRange::between(2, 100000)));
-    b.trajectory_every = static_cast<int>(s.get_int("output.trajectory_every", 0, IntRange::non_negative()));
-    b.quench_every = static_cast<int>(s.get_int("shear.quench_every", 0, IntRange::non_negative()));
-    b.quench_force_tol = s.get_double("shear.quench_force_tol", 1e-8, Range::left_open(0, 1e-2));
-    for (const std::string& name : s.table_keys("shear.tracers")) {
-        const std::string k = "shear.tracers." + name;
-        TracerSet t;
-        t.name = name;
-        const std::string sp = s.get_string(k + ".species", "any", {"any", "large", "small"});
-        t.species = sp == "large" ? 0 : (sp == "small" ? 1 : -1);
-        t.fraction = s.get_double(k + ".fraction", 0.5, Range::left_open(0, 1));
-        if (s.has(k + ".ids")) t.ids = s.get_int_list(k + ".ids", std::nullopt, IntRange::non_negative());
-        c.tracer_force_over_Pd2.push_back(s.get_double(k + ".force_over_Pd2", 0.05, Range::any()));
-        b.tracers.push_back(t);
-    }
-    if (b.tracers.empty())
-        throw InputError(fmt::format("scene file '{}': the shear protocol needs at least one tracer set "
-                                     "[shear.tracers.<name>] (species, fraction, force_over_Pd2)", s.source()));
-    return c;
-}
 
 namespace {
 
@@ -169,62 +109,60 @@ nlohmann::json flat_estimate(const ResponseEstimate& r) {
             {"T_eff_parametric_err", r.T_eff_parametric.error}, {"n_tracers", r.n_tracers}};
 }
 
-}  // namespace
+/// The packing of one (model, replica), prepared at the shear's pressure.
+PreparedPacking prepare_packing(const ShearScene& cfg, const std::string& model, int replica) {
+    PrepareConfig pc;
+    pc.material = cfg.base.material;
+    pc.n = cfg.n;
+    pc.pressures_Pa = {cfg.base.pressure_Pa};
+    pc.frictional = model == "frictional";
+    pc.mu = cfg.base.mu;
+    pc.restitution = cfg.base.restitution;
+    pc.skin = cfg.base.skin;
+    pc.seed = cfg.base.seed + static_cast<std::uint64_t>(replica);
+    return run_prepare(pc)[0];
+}
 
-nlohmann::json run_shear_protocol(const ShearScene& cfg, const std::filesystem::path& out_dir, H5Output& h5,
-                                  bool quiet) {
-    (void)out_dir;
-    const Units u(cfg.base.material);
-    const double P = cfg.base.pressure_Pa / u.stress;
+/// The shear configuration of one job: its model, rate (I = gamma_dot d sqrt(rho/P), d = rho = 1),
+/// seed and tracer forces; P the reduced pressure.
+ShearConfig job_config(const ShearScene& cfg, const Job& j, double P) {
+    ShearConfig sc = cfg.base;
+    sc.frictional = j.model == "frictional";
+    sc.shear_rate = j.I * std::sqrt(P);
+    sc.seed = cfg.base.seed + static_cast<std::uint64_t>(j.replica);
+    for (std::size_t t = 0; t < sc.tracers.size(); ++t) sc.tracers[t].force = cfg.tracer_force_over_Pd2[t] * P;
+    return sc;
+}
+
+/// Every (model, rate, replica) job sheared, on cfg.threads. With common_phi every job's pre-shear
+/// runs alone first (the stage its full run repeats bitwise), and every job of a (model, rate) then
+/// shears at the mean volume fraction of its group.
+std::vector<Job> run_jobs(const ShearScene& cfg, bool common_phi, bool quiet) {
+    const double P = cfg.base.pressure_Pa / Units(cfg.base.material).stress;
     std::vector<Job> jobs;
     for (const auto& m : cfg.models)
         for (double I : cfg.inertial_numbers)
             for (int r = 0; r < cfg.replicas; ++r) jobs.push_back({m, I, r, {}});
-    for (double I : cfg.inertial_numbers)
-        if (I > cfg.quasi_static_max_I)
-            std::fprintf(stderr, "edwards run: warning: inertial number %g is above the quasi-static range the "
-                         "scene declares (shear.quasi_static_max_I = %g)\n", I, cfg.quasi_static_max_I);
 
     // Packings: one per (model, replica), shared by the rates (prepared once, on the worker threads).
     std::map<std::pair<std::string, int>, PreparedPacking> packings;
     std::mutex pk_mutex;
-    auto packing = [&](const std::string& model, int replica) {
+    auto packing = [&](const Job& j) {
         {
             std::lock_guard<std::mutex> lk(pk_mutex);
-            auto it = packings.find({model, replica});
+            auto it = packings.find({j.model, j.replica});
             if (it != packings.end()) return it->second;
         }
-        PrepareConfig pc;
-        pc.material = cfg.base.material;
-        pc.n = cfg.n;
-        pc.pressures_Pa = {cfg.base.pressure_Pa};
-        pc.frictional = model == "frictional";
-        pc.mu = cfg.base.mu;
-        pc.restitution = cfg.base.restitution;
-        pc.skin = cfg.base.skin;
-        pc.seed = cfg.base.seed + static_cast<std::uint64_t>(replica);
-        PreparedPacking pk = run_prepare(pc)[0];
+        PreparedPacking pk = prepare_packing(cfg, j.model, j.replica);
         std::lock_guard<std::mutex> lk(pk_mutex);
-        return packings.emplace(std::make_pair(model, replica), pk).first->second;
+        return packings.emplace(std::make_pair(j.model, j.replica), pk).first->second;
     };
 
-    auto job_config = [&](const Job& j) {
-        ShearConfig sc = cfg.base;
-        sc.frictional = j.model == "frictional";
-        sc.shear_rate = j.I * std::sqrt(P);  // I = gamma_dot d sqrt(rho/P), d = rho = 1
-        sc.seed = cfg.base.seed + static_cast<std::uint64_t>(j.replica);
-        for (std::size_t t = 0; t < sc.tracers.size(); ++t) sc.tracers[t].force = cfg.tracer_force_over_Pd2[t] * P;
-        return sc;
-    };
-    // common_phi: every job's pre-shear alone (the same stage its full run repeats bitwise), then the
-    // mean volume fraction of its (model, rate) group.
     std::map<std::pair<std::string, double>, double> group_phi;
-    const bool common_phi = cfg.common_phi && cfg.replicas > 1;  // one replica keeps its own volume
     if (common_phi) {
         run_parallel(jobs.size(), cfg.threads, [&](std::size_t k) {
-            Job& j = jobs[k];
-            const PreparedPacking pk = packing(j.model, j.replica);
-            j.preshear_phi = run_preshear(job_config(j), pk.particles, pk.box).phi;
+            const PreparedPacking pk = packing(jobs[k]);
+            jobs[k].preshear_phi = run_preshear(job_config(cfg, jobs[k], P), pk.particles, pk.box).phi;
         });
         std::map<std::pair<std::string, double>, int> group_size;
         for (const Job& j : jobs) group_phi[{j.model, j.I}] += j.preshear_phi, ++group_size[{j.model, j.I}];
@@ -237,8 +175,8 @@ nlohmann::json run_shear_protocol(const ShearScene& cfg, const std::filesystem::
         jobs.size(), cfg.threads,
         [&](std::size_t k) {
             Job& j = jobs[k];
-            const PreparedPacking pk = packing(j.model, j.replica);
-            ShearConfig sc = job_config(j);
+            const PreparedPacking pk = packing(j);
+            ShearConfig sc = job_config(cfg, j, P);
             if (common_phi) sc.phi = group_phi.at({j.model, j.I});
             j.rec = run_shear(sc, pk.particles, pk.box);
             ++done;
@@ -246,6 +184,32 @@ nlohmann::json run_shear_protocol(const ShearScene& cfg, const std::filesystem::
         progress.enabled() ? std::function<void()>([&] { progress.update(done.load(), "shear runs"); })
                            : nullptr);
     progress.finish();
+    return jobs;
+}
+
+/// The volume keys of one (model, rate): each replica's phi, their mean, and with common_phi the
+/// volumes their pre-shears reached before the ramp to the mean.
+nlohmann::json volume_json(const std::vector<const Job*>& js, bool common_phi) {
+    std::vector<double> phi, pre;
+    for (const Job* j : js) phi.push_back(j->rec.phi), pre.push_back(j->preshear_phi);
+    nlohmann::json v = {{"phi_mean", mean_and_error(phi).first}, {"phi_replicas", phi}, {"common_phi", common_phi}};
+    if (common_phi) v["phi_after_preshear"] = pre;
+    return v;
+}
+
+}  // namespace
+
+nlohmann::json run_shear_protocol(const ShearScene& cfg, const std::filesystem::path& out_dir, H5Output& h5,
+                                  bool quiet) {
+    (void)out_dir;
+    const Units u(cfg.base.material);
+    const double P = cfg.base.pressure_Pa / u.stress;
+    for (double I : cfg.inertial_numbers)
+        if (I > cfg.quasi_static_max_I)
+            std::fprintf(stderr, "edwards run: warning: inertial number %g is above the quasi-static range the "
+                         "scene declares (shear.quasi_static_max_I = %g)\n", I, cfg.quasi_static_max_I);
+    const bool common_phi = cfg.common_phi && cfg.replicas > 1;  // one replica keeps its own volume
+    const std::vector<Job> jobs = run_jobs(cfg, common_phi, quiet);
 
     const ResponseUnits ru = reduced_units();
     nlohmann::json runs = nlohmann::json::array();
@@ -352,17 +316,7 @@ nlohmann::json run_shear_protocol(const ShearScene& cfg, const std::filesystem::
             run["Z_err"] = bZ.standard_error;
             run["inherent_structures"] = inherent_structures_json(js, u);
             run["phi"] = r0.phi;
-            double phi_sum = 0;
-            std::vector<double> phi_each;
-            for (const auto* j : js) phi_sum += j->rec.phi, phi_each.push_back(j->rec.phi);
-            run["phi_mean"] = phi_sum / static_cast<double>(js.size());  // over replicas (constant volume each)
-            run["phi_replicas"] = phi_each;
-            run["common_phi"] = common_phi;
-            if (common_phi) {
-                std::vector<double> pre;
-                for (const auto* j : js) pre.push_back(j->preshear_phi);
-                run["phi_after_preshear"] = pre;  // per replica, before the ramp to the common phi
-            }
+            run.update(volume_json(js, common_phi));
             run["phi_before_preshear"] = r0.preshear_phi_start;
             run["strain"] = r0.strain.empty() ? 0.0 : r0.strain.back();
             run["replicas"] = js.size();

@@ -38,11 +38,7 @@ VerifyScene read_verify_scene(Scene& s) {
     b.measure_strain = s.get_double("verify.shear.measure_strain", 20.0, Range::left_open(0, 1e6));
     b.samples = static_cast<int>(s.get_int("verify.shear.samples", 4000, IntRange::between(64, 10'000'000)));
     sh.replicas = static_cast<int>(s.get_int("verify.shear.replicas", 2, IntRange::between(1, 1000)));
-    sh.common_phi = s.get_bool("verify.shear.common_phi", true);  // one volume for the shear and the anneal
-    if (sh.common_phi && !(b.equilibration_strain > 0))
-        throw InputError(fmt::format("scene file '{}': 'verify.shear.common_phi = true' needs "
-                                     "'verify.shear.equilibration_strain' > 0 (the volume is ramped in during it)",
-                                     s.source()));
+    read_volume_keys(s, "verify.shear.", true, sh);  // by default one volume for the shear and the anneal
     const double F = s.get_double("verify.shear.force_over_Pd2", 0.05, Range::positive());
     b.quench_every = static_cast<int>(s.get_int("verify.shear.quench_every", 0, IntRange::non_negative()));
     c.target = s.get_string("verify.target", "sheared", {"sheared", "quenched"});

@@ -30,6 +30,10 @@ struct ShearScene {
 };
 
 ShearScene read_shear_scene(Scene& scene);
+/// The volume keys of a shear under `prefix` ("shear." or "verify.shear."): `common_phi` (default
+/// common_default) or `phi` (then common_phi is off; both set true is refused), either needing
+/// `equilibration_strain` > 0, which must already be in c.base.
+void read_volume_keys(Scene& scene, const std::string& prefix, bool common_default, ShearScene& c);
 nlohmann::json run_shear_protocol(const ShearScene& cfg, const std::filesystem::path& out_dir, H5Output& h5,
                                   bool quiet);
 
