@@ -11,7 +11,7 @@
 #include "edwards/core/Error.hpp"
 #include "edwards/io/Scene.hpp"
 #include "edwards/protocol/AnnealProtocol.hpp"
-#include "edwards/protocol/Run.hpp"
+#include "edwards/protocol/ConfigReaders.hpp"
 
 namespace edwards {
 
@@ -76,16 +76,9 @@ AnnealScene read_anneal_scene(Scene& s) {
     AnnealScene c;
     AnnealConfig& a = c.config;
     PrepareConfig& p = a.prepare;
-    p.material = read_material(s);
-    p.seed = static_cast<std::uint64_t>(s.get_int("seed", 1, IntRange::non_negative()));
-    p.n = static_cast<std::size_t>(s.get_int("prepare.n", 200, IntRange::between(2, 100000)));
-    p.small_fraction = s.get_double("prepare.small_fraction", 0.5, Range::closed(0, 1));
+    p = read_prepare_config(s, 100'000, p);  // the Hessians are dense: at most 1e5 grains
     p.pressures_Pa = {1e6 * s.get_double("prepare.pressure_MPa", 10, Range::left_open(0, 1e4))};
     p.frictional = false;
-    p.phi_start = s.get_double("prepare.phi_start", 0.3, Range::open(0, 0.45));
-    p.pressure_tol = s.get_double("prepare.pressure_tol", 1e-4, Range::left_open(0, 1e-3));
-    p.force_tol = s.get_double("prepare.force_tol", 1e-9, Range::left_open(0, 1e-2));
-    p.skin = s.get_double("prepare.skin", 0.1, Range::left_open(0, 1));
     // Optional: after the compression to the pressure, bring the packing to this volume fraction (e.g. the
     // sheared system's, which runs at constant volume), relaxed by FIRE (rescale_to_phi).
     if (s.has("prepare.phi")) a.target_phi = s.get_double("prepare.phi", std::nullopt, Range::open(0, 1));

@@ -17,23 +17,12 @@
 #include "edwards/io/H5Output.hpp"
 #include "edwards/io/Scene.hpp"
 #include "edwards/io/Summary.hpp"
-#include "edwards/protocol/PrepareProtocol.hpp"
-#include "edwards/protocol/AnnealProtocol.hpp"
 #include "edwards/protocol/Checkpoint.hpp"
-#include "edwards/protocol/ShearProtocol.hpp"
-#include "edwards/protocol/VerifyProtocol.hpp"
+#include "edwards/protocol/ConfigReaders.hpp"
+#include "edwards/protocol/ProtocolRegistry.hpp"
+#include "edwards/protocol/RunContext.hpp"
 
 namespace edwards {
-
-Material read_material(Scene& s) {
-    Material m;
-    m.shear_modulus = s.get_double("material.shear_modulus", m.shear_modulus, Range::positive());
-    m.poisson_ratio = s.get_double("material.poisson_ratio", m.poisson_ratio, Range::open(-1, 0.5));
-    m.density = s.get_double("material.density", m.density, Range::positive());
-    m.radius_large = s.get_double("material.radius_large", m.radius_large, Range::positive());
-    m.radius_ratio = s.get_double("material.radius_ratio", m.radius_ratio, Range::left_open(0, 1));
-    return m;
-}
 
 nlohmann::json engine_info() {
     return {{"name", "edwards"}, {"version", version}, {"git_hash", git_hash}};
@@ -51,6 +40,17 @@ std::pair<double, double> mean_and_error(const std::vector<double>& x) {
 }
 
 namespace {
+/// The checkpointed protocols, for messages: 'anneal' and 'verify'.
+std::string checkpointed_names() {
+    std::vector<std::string> names;
+    for (const ProtocolEntry& p : protocols())
+        if (p.checkpointed) names.push_back("'" + p.name + "'");
+    std::string text;
+    for (std::size_t i = 0; i < names.size(); ++i)
+        text += (i == 0 ? "" : i + 1 == names.size() ? " and " : ", ") + names[i];
+    return text;
+}
+
 nlohmann::json units_info(const Material& m) {
     const Units u(m);
     return {{"length", value_with_unit(u.length, "m")},  {"stress", value_with_unit(u.stress, "Pa")},
@@ -65,8 +65,8 @@ void check_output_dir(const RunOptions& opt, const std::string& protocol, bool c
     const std::filesystem::path ck_dir = opt.out_dir / "checkpoint";
     if (opt.resume) {
         if (!checkpointed)
-            throw InputError(fmt::format("--resume: protocol '{}' has no checkpoints (only 'anneal' and 'verify')",
-                                         protocol));
+            throw InputError(fmt::format("--resume: protocol '{}' has no checkpoints (only {})", protocol,
+                                         checkpointed_names()));
         if (std::filesystem::exists(opt.out_dir / "summary.json"))
             throw InputError(fmt::format("--resume: '{}' holds a summary.json: that run finished",
                                          opt.out_dir.string()));
@@ -117,21 +117,15 @@ nlohmann::json run_scene(const std::filesystem::path& scene_file, const RunOptio
     Scene scene = Scene::from_file(scene_file);
     for (const auto& o : opt.overrides) scene.set_override(o);
     if (opt.seed) scene.set_override(fmt::format("seed={}", *opt.seed));
-    const std::string protocol = scene.get_string("protocol", std::nullopt, {"prepare", "shear", "anneal", "verify"});
+    const std::string protocol = scene.get_string("protocol", std::nullopt, protocol_names());
     scene.get_string("description", "");
 
     // Every key is read and checked before anything is computed or written.
-    PrepareScene prepare;
-    ShearScene shear;
-    AnnealScene anneal;
-    VerifyScene verify;
-    if (protocol == "prepare") prepare = read_prepare_scene(scene);
-    if (protocol == "shear") shear = read_shear_scene(scene);
-    if (protocol == "anneal") anneal = read_anneal_scene(scene);
-    if (protocol == "verify") verify = read_verify_scene(scene);
+    const ProtocolEntry& entry = *find_protocol(protocol);
+    const ProtocolRun run = entry.read(scene);
     scene.finish();
 
-    const bool checkpointed = protocol == "anneal" || protocol == "verify";
+    const bool checkpointed = entry.checkpointed;
     check_output_dir(opt, protocol, checkpointed);
     std::optional<CheckpointLock> lock;
     CheckpointOptions ck;
@@ -141,11 +135,8 @@ nlohmann::json run_scene(const std::filesystem::path& scene_file, const RunOptio
     if (checkpointed) listening.emplace();
 
     H5Output h5(opt.out_dir / "run.h5");
-    nlohmann::json results;
-    if (protocol == "prepare") results = run_prepare_protocol(prepare, opt.out_dir, h5, opt.quiet);
-    if (protocol == "shear") results = run_shear_protocol(shear, opt.out_dir, h5, opt.quiet);
-    if (protocol == "anneal") results = run_anneal_protocol(anneal, opt.out_dir, h5, opt.quiet, &ck);
-    if (protocol == "verify") results = run_verify_protocol(verify, opt.out_dir, h5, opt.quiet, &ck);
+    RunContext ctx{opt.out_dir, h5, opt.quiet, checkpointed ? &ck : nullptr};
+    const nlohmann::json results = run(ctx);
 
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     h5.write_attribute("/", "protocol", protocol);

@@ -1,19 +1,20 @@
 // Shear protocol: the scene's keys ([shear], its tracer sets and volume keys) read into a ShearScene.
 #include <fmt/format.h>
 
+#include <cstdint>
 #include <string>
 
 #include "edwards/core/Error.hpp"
 #include "edwards/io/Scene.hpp"
-#include "edwards/protocol/Run.hpp"
+#include "edwards/protocol/ConfigReaders.hpp"
 #include "edwards/protocol/ShearProtocol.hpp"
 
 namespace edwards {
 
-void read_volume_keys(Scene& s, const std::string& prefix, bool common_default, ShearScene& c) {
+void read_volume_keys(Scene& s, const std::string& prefix, ShearScene& c) {
     const std::string common_key = prefix + "common_phi", phi_key = prefix + "phi";
     const bool common_given = s.has(common_key);
-    c.common_phi = s.get_bool(common_key, common_default);
+    c.common_phi = s.get_bool(common_key, c.common_phi);
     if (s.has(phi_key)) {  // the constant-volume stages at this volume fraction, for every replica
         if (common_given && c.common_phi)
             throw InputError(fmt::format("scene file '{}': keys '{}' and '{} = true' both set the volume of the "
@@ -31,34 +32,25 @@ void read_volume_keys(Scene& s, const std::string& prefix, bool common_default, 
 ShearScene read_shear_scene(Scene& s) {
     ShearScene c;
     ShearConfig& b = c.base;
-    b.material = read_material(s);
-    b.seed = static_cast<std::uint64_t>(s.get_int("seed", 1, IntRange::non_negative()));
-    c.n = static_cast<std::size_t>(s.get_int("shear.n", 1000, IntRange::between(8, 10'000'000)));
-    b.pressure_Pa = 1e6 * s.get_double("shear.pressure_MPa", 10.0, Range::left_open(0, 1e4));
+    b = read_shear_config(s, "shear.", b);
+    c.n = static_cast<std::size_t>(
+        s.get_int("shear.n", static_cast<std::int64_t>(c.n), IntRange::between(8, 10'000'000)));
+    b.pressure_Pa = 1e6 * s.get_double("shear.pressure_MPa", b.pressure_Pa / 1e6, Range::left_open(0, 1e4));
     if (s.get_bool("shear.frictionless", true)) c.models.push_back("frictionless");
     if (s.get_bool("shear.frictional", false)) c.models.push_back("frictional");
     if (c.models.empty())
         throw InputError(fmt::format("scene file '{}': keys 'shear.frictionless' and 'shear.frictional' are both "
                                      "false; at least one model is needed", s.source()));
-    b.mu = s.get_double("shear.mu", 0.3, Range::non_negative());
-    b.restitution = s.get_double("shear.restitution", 0.5, Range::left_open(0, 1));
-    c.inertial_numbers = s.get_double_list("shear.inertial_numbers", std::vector<double>{1e-3}, Range::left_open(0, 1));
-    c.quasi_static_max_I = s.get_double("shear.quasi_static_max_I", 1e-2, Range::left_open(0, 1));
-    b.dt_fraction = s.get_double("shear.dt_fraction", 0.04, Range::left_open(0, 0.2));
-    b.skin = s.get_double("shear.skin", 0.1, Range::left_open(0, 1));
-    b.preshear_strain = s.get_double("shear.preshear_strain", 0.5, Range::non_negative());
-    b.barostat_time = s.get_double("shear.barostat_contact_times", 200.0, Range::left_open(0, 1e6));
-    b.equilibration_strain = s.get_double("shear.equilibration_strain", 0.5, Range::non_negative());
-    b.measure_strain = s.get_double("shear.measure_strain", 5.0, Range::left_open(0, 1e6));
-    b.samples = static_cast<int>(s.get_int("shear.samples", 2000, IntRange::between(64, 10'000'000)));
-    c.replicas = static_cast<int>(s.get_int("shear.replicas", 1, IntRange::between(1, 1000)));
-    read_volume_keys(s, "shear.", false, c);
-    c.threads = static_cast<int>(s.get_int("shear.threads", 0, IntRange::between(0, 1024)));
+    b.mu = s.get_double("shear.mu", b.mu, Range::non_negative());
+    c.inertial_numbers = s.get_double_list("shear.inertial_numbers", c.inertial_numbers, Range::left_open(0, 1));
+    c.quasi_static_max_I = s.get_double("shear.quasi_static_max_I", c.quasi_static_max_I, Range::left_open(0, 1));
+    c.replicas = static_cast<int>(s.get_int("shear.replicas", c.replicas, IntRange::between(1, 1000)));
+    read_volume_keys(s, "shear.", c);
+    c.threads = static_cast<int>(s.get_int("shear.threads", c.threads, IntRange::between(0, 1024)));
     s.mark_execution_only("shear.threads");
-    c.energy_bins = static_cast<int>(s.get_int("shear.energy_bins", 50, IntRange::between(2, 100000)));
-    b.trajectory_every = static_cast<int>(s.get_int("output.trajectory_every", 0, IntRange::non_negative()));
-    b.quench_every = static_cast<int>(s.get_int("shear.quench_every", 0, IntRange::non_negative()));
-    b.quench_force_tol = s.get_double("shear.quench_force_tol", 1e-8, Range::left_open(0, 1e-2));
+    c.energy_bins = static_cast<int>(s.get_int("shear.energy_bins", c.energy_bins, IntRange::between(2, 100000)));
+    b.trajectory_every =
+        static_cast<int>(s.get_int("output.trajectory_every", b.trajectory_every, IntRange::non_negative()));
     for (const std::string& name : s.table_keys("shear.tracers")) {
         const std::string k = "shear.tracers." + name;
         TracerSet t;

@@ -1,15 +1,14 @@
 // The anneal protocol as a scene: schedule keys in a stated energy unit, outputs, the comparison with shear.
 #pragma once
-#include <filesystem>
-#include <nlohmann/json.hpp>
 #include <optional>
 
 #include "edwards/protocol/Anneal.hpp"
+#include "edwards/protocol/AnnealSummary.hpp"
+#include "edwards/protocol/RunContext.hpp"
 
 namespace edwards {
 
 class Scene;
-class H5Output;
 
 struct AnnealScene {
     AnnealConfig config;                        ///< steps already multiplied by steps_scale; T in energy_unit
@@ -24,11 +23,10 @@ struct AnnealScene {
 /// built and validated here, in the scene's energy unit. Keys: see protocols/anneal_seed.toml.
 AnnealScene read_anneal_scene(Scene& scene);
 
-/// Run it, write the series and end states into `h5`, return the "results" part of
-/// summary.json and print the table of the paths' final energies on stdout.
-/// With `checkpoint`, the jobs checkpoint and resume (run_anneal); its interval_seconds is
-/// taken from the scene.
-nlohmann::json run_anneal_protocol(const AnnealScene& cfg, const std::filesystem::path& out_dir, H5Output& h5,
-                                   bool quiet, const CheckpointOptions* checkpoint = nullptr);
+/// Run it, write the series and end states into ctx.h5 and print the table of the paths' final
+/// energies on stdout; the summary's to_json is the "results" part of summary.json. With
+/// ctx.checkpoint, the jobs checkpoint and resume (run_anneal); its interval_seconds is taken from
+/// the scene.
+AnnealSummary run_anneal_protocol(const AnnealScene& cfg, RunContext& ctx);
 
 }  // namespace edwards

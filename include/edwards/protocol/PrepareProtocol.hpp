@@ -1,35 +1,32 @@
 // The prepare protocol as a scene: models x pressures x replicas, outputs and the seed comparison.
 #pragma once
-#include <filesystem>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "edwards/protocol/Prepare.hpp"
+#include "edwards/protocol/PrepareSummary.hpp"
+#include "edwards/protocol/RunContext.hpp"
 
 namespace edwards {
 
 class Scene;
-class H5Output;
 
 struct PrepareScene {
     PrepareConfig base;                  ///< seed is the first replica's
     std::vector<std::string> models;     ///< "frictionless", "frictional"
-    int replicas = 1;                    ///< independent packings per (model, pressure)
+    int replicas = 3;                    ///< independent packings per (model, pressure)
     int threads = 0;                     ///< 0: all cores
     bool write_packings = true;          ///< DIR/packings/*.xyz and *.data
 };
 
-/// Declare and read every key of [prepare] (and [material]).
+/// Declare and read every key of [prepare] (and [material], seed, output.packings); defaults:
+/// PrepareScene's and PrepareConfig's (read_prepare_config).
 PrepareScene read_prepare_scene(Scene& scene);
 
-/// Run it, write packings and series into `h5` and DIR/packings/, return the
-/// "results" part of summary.json and print the table on stdout.
-nlohmann::json run_prepare_protocol(const PrepareScene& cfg, const std::filesystem::path& out_dir,
-                                    H5Output& h5, bool quiet);
-
-/// Volume fractions the seed reports for its jammed states (P in MPa -> phi).
-double seed_phi(double pressure_MPa);
+/// The packings of every (model, pressure, replica), on cfg.threads (nothing written).
+PrepareSummary prepare_packings(const PrepareScene& cfg, bool quiet);
+/// The protocol: prepare_packings, the packings into ctx.h5 and DIR/packings/ (cfg.write_packings),
+/// the table on stdout.
+PrepareSummary run_prepare_protocol(const PrepareScene& cfg, RunContext& ctx);
 
 }  // namespace edwards

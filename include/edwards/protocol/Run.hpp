@@ -8,8 +8,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include "edwards/core/Material.hpp"
-
 namespace edwards {
 
 class Scene;
@@ -23,17 +21,16 @@ struct RunOptions {
     bool resume = false;                    ///< continue the interrupted run in out_dir (DIR/checkpoint)
 };
 
-/// Read and validate the scene (every key, before any computation), run its
-/// protocol, write DIR/summary.json and DIR/run.h5. Returns the summary.
+/// Read and validate the scene (every key, before any computation), run its protocol (the
+/// registry entry named by its `protocol` key, ProtocolRegistry.hpp), write DIR/summary.json and
+/// DIR/run.h5. Returns the summary.
 /// Throws InputError for bad input (the output directory is then not touched).
-/// Protocols with checkpoints (anneal) keep them in DIR/checkpoint while they run; a stop
+/// Protocols with checkpoints (ProtocolEntry::checkpointed) keep them in DIR/checkpoint while they run; a stop
 /// request (stop_flag(), set by SIGINT/SIGTERM) checkpoints and throws Interrupted; with
 /// options.resume the run continues from DIR/checkpoint, bitwise as if uninterrupted.
 /// DIR/checkpoint is removed once summary.json is written.
 nlohmann::json run_scene(const std::filesystem::path& scene_file, const RunOptions& options);
 
-/// The [material] block of a scene (SI), defaults as in Material.
-Material read_material(Scene& scene);
 /// Engine identification for summary.json.
 nlohmann::json engine_info();
 /// Mean and standard error of a sample (error NaN, written as null, for n < 2).

@@ -1,23 +1,21 @@
 // The shear protocol as a scene: models x shear rates x replicas, T_eff estimators, sweep report.
 #pragma once
-#include <filesystem>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
+#include "edwards/protocol/RunContext.hpp"
 #include "edwards/protocol/Shear.hpp"
+#include "edwards/protocol/ShearSummary.hpp"
 
 namespace edwards {
 
 class Scene;
-class H5Output;
 
 struct ShearScene {
     ShearConfig base;                    ///< shear_rate, frictional and seed set per job
     std::size_t n = 1000;                ///< spheres
     std::vector<std::string> models;     ///< "frictionless", "frictional"
-    std::vector<double> inertial_numbers;   ///< I = gamma_dot d sqrt(rho / P)
+    std::vector<double> inertial_numbers = {1e-3};  ///< I = gamma_dot d sqrt(rho / P)
     double quasi_static_max_I = 1e-2;    ///< warn above this inertial number
     std::vector<double> tracer_force_over_Pd2;  ///< per tracer set, F / (P d_L^2)
     int replicas = 1;                    ///< independent packings, pooled tracers
@@ -29,12 +27,16 @@ struct ShearScene {
     int energy_bins = 50;
 };
 
+/// Every key of [shear] (and [material], seed, output.trajectory_every); defaults: ShearScene's and
+/// ShearConfig's (read_shear_config).
 ShearScene read_shear_scene(Scene& scene);
 /// The volume keys of a shear under `prefix` ("shear." or "verify.shear."): `common_phi` (default
-/// common_default) or `phi` (then common_phi is off; both set true is refused), either needing
+/// c.common_phi) or `phi` (then common_phi is off; both set true is refused), either needing
 /// `equilibration_strain` > 0, which must already be in c.base.
-void read_volume_keys(Scene& scene, const std::string& prefix, bool common_default, ShearScene& c);
-nlohmann::json run_shear_protocol(const ShearScene& cfg, const std::filesystem::path& out_dir, H5Output& h5,
-                                  bool quiet);
+void read_volume_keys(Scene& scene, const std::string& prefix, ShearScene& c);
+/// The sweep's runs and estimates (nothing written; progress on stderr unless quiet).
+ShearSummary measure_shear(const ShearScene& cfg, bool quiet);
+/// The protocol: measure_shear, its series into run.h5 and its table on stdout.
+ShearSummary run_shear_protocol(const ShearScene& cfg, RunContext& ctx);
 
 }  // namespace edwards

@@ -1,24 +1,25 @@
 // The verification protocol: shear (T_eff, <E>), inverse search (X_E), the seed's path test, verdict.
 #pragma once
-#include <filesystem>
 #include <string>
 
-#include <nlohmann/json.hpp>
-
-#include "edwards/match/InverseSearch.hpp"
 #include "edwards/protocol/Anneal.hpp"
-#include "edwards/protocol/Checkpoint.hpp"
+#include "edwards/protocol/RunContext.hpp"
 #include "edwards/protocol/ShearProtocol.hpp"
+#include "edwards/protocol/VerifySummary.hpp"
 
 namespace edwards {
 
 class Scene;
-class H5Output;
+
+/// The shear stage of a verification before its keys are read: the defaults that differ from a
+/// shear scene's (200 grains, frictionless, I = 1e-2, 2 replicas at a common phi, a longer
+/// measurement of 20 strain units in 4000 samples, large and small tracers at F = 0.05 P d^2).
+ShearScene verify_shear_defaults();
 
 /// The annealing path of the verification, stated relative to the measured T_eff (PHYSICS.md
 /// section 4: the seed's path is T*/T_eff = 1214 at A, 12.1 at B, T_aux/T* = 8.8e-7 at both).
 struct VerifyScene {
-    ShearScene shear;               ///< one model (frictionless), one rate
+    ShearScene shear = verify_shear_defaults();  ///< one model (frictionless), one rate
     AnnealConfig anneal;            ///< prepare, sampler, descent; schedule built per evaluation
     double A_over_T_eff = 1214, B_over_T_eff = 12.1, T_aux_over_T_star = 8.8e-7;
     double final_T_aux_factor = 1e-4;  ///< T_aux at the end of the cooling leg / T_aux at B (then T_aux = 0)
@@ -36,11 +37,13 @@ struct VerifyScene {
     bool anneal_at_shear_phi = true;
 };
 
+/// Every key of [verify] (and [material], seed); the shear stage through read_shear_config under
+/// "verify.shear.", its defaults those of verify_shear_defaults().
 VerifyScene read_verify_scene(Scene& scene);
-/// With `checkpoint`, the search evaluations share one annealed trunk per replica (computed once,
-/// checkpointed) and are cached, so a stop (Interrupted) can be resumed; results are bitwise those
-/// of an uninterrupted run.
-nlohmann::json run_verify_protocol(const VerifyScene& cfg, const std::filesystem::path& out_dir, H5Output& h5,
-                                   bool quiet, const CheckpointOptions* checkpoint = nullptr);
+/// The shear stage (its run.h5 series and table), the search and the path test; the search's
+/// series into run.h5 and the table on stdout. With ctx.checkpoint, the search evaluations share
+/// one annealed trunk per replica (computed once, checkpointed) and are cached, so a stop
+/// (Interrupted) can be resumed; results are bitwise those of an uninterrupted run.
+VerifySummary run_verify_protocol(const VerifyScene& cfg, RunContext& ctx);
 
 }  // namespace edwards

@@ -5,9 +5,7 @@
 #include <string>
 
 #include "edwards/io/Scene.hpp"
-#include "edwards/protocol/AnnealProtocol.hpp"
-#include "edwards/protocol/PrepareProtocol.hpp"
-#include "edwards/protocol/ShearProtocol.hpp"
+#include "edwards/protocol/ProtocolRegistry.hpp"
 #include "edwards/protocol/VerifyProtocol.hpp"
 
 using namespace edwards;
@@ -20,17 +18,20 @@ TEST_CASE("Every scene in protocols/ reads and validates") {
         ++files;
         INFO(e.path().filename().string());
         Scene s = Scene::from_file(e.path());
-        const std::string protocol = s.get_string("protocol", std::nullopt, {"prepare", "shear", "anneal", "verify"});
+        const std::string protocol = s.get_string("protocol", std::nullopt, protocol_names());
         s.get_string("description", "");
-        if (protocol == "prepare") (void)read_prepare_scene(s);
-        if (protocol == "shear") (void)read_shear_scene(s);
-        if (protocol == "anneal") (void)read_anneal_scene(s);
+        const ProtocolEntry* entry = find_protocol(protocol);
+        REQUIRE(entry != nullptr);
+        CHECK(entry->read(s) != nullptr);
+        CHECK_NOTHROW(s.finish());  // no unknown key
         if (protocol == "verify") {
-            const VerifyScene v = read_verify_scene(s);
+            Scene again = Scene::from_file(e.path());
+            again.get_string("protocol", std::nullopt);
+            again.get_string("description", "");
+            const VerifyScene v = read_verify_scene(again);
             CHECK(v.shear.common_phi);  // the shipped verifications compare at one volume
             CHECK(v.anneal_at_shear_phi);
         }
-        CHECK_NOTHROW(s.finish());  // no unknown key
     }
     CHECK(files >= 6);
 }

@@ -51,7 +51,8 @@ nlohmann::json run_in_scratch(const AnnealScene& a, const std::string& tag) {
     nlohmann::json r;
     {
         H5Output h5(dir.path / "run.h5");
-        r = run_anneal_protocol(a, dir.path, h5, true);
+        RunContext ctx{dir.path, h5, true};
+        r = run_anneal_protocol(a, ctx).to_json();
         h5.close();
     }
     CHECK(std::filesystem::exists(dir.path / "run.h5"));

@@ -1,0 +1,55 @@
+// Scene readers of the shared config structs (Material, PrepareConfig, ShearConfig), defaults from the structs.
+#include "edwards/protocol/ConfigReaders.hpp"
+
+#include <cstdint>
+
+#include "edwards/io/Scene.hpp"
+
+namespace edwards {
+
+namespace {
+std::uint64_t read_seed(Scene& s, std::uint64_t def) {
+    return static_cast<std::uint64_t>(s.get_int("seed", static_cast<std::int64_t>(def), IntRange::non_negative()));
+}
+}  // namespace
+
+Material read_material(Scene& s) {
+    Material m;
+    m.shear_modulus = s.get_double("material.shear_modulus", m.shear_modulus, Range::positive());
+    m.poisson_ratio = s.get_double("material.poisson_ratio", m.poisson_ratio, Range::open(-1, 0.5));
+    m.density = s.get_double("material.density", m.density, Range::positive());
+    m.radius_large = s.get_double("material.radius_large", m.radius_large, Range::positive());
+    m.radius_ratio = s.get_double("material.radius_ratio", m.radius_ratio, Range::left_open(0, 1));
+    return m;
+}
+
+PrepareConfig read_prepare_config(Scene& s, std::size_t n_max, PrepareConfig c) {
+    c.material = read_material(s);
+    c.seed = read_seed(s, c.seed);
+    c.n = static_cast<std::size_t>(s.get_int("prepare.n", static_cast<std::int64_t>(c.n),
+                                             IntRange::between(2, static_cast<std::int64_t>(n_max))));
+    c.small_fraction = s.get_double("prepare.small_fraction", c.small_fraction, Range::closed(0, 1));
+    c.phi_start = s.get_double("prepare.phi_start", c.phi_start, Range::open(0, 0.45));
+    c.pressure_tol = s.get_double("prepare.pressure_tol", c.pressure_tol, Range::left_open(0, 1e-3));
+    c.force_tol = s.get_double("prepare.force_tol", c.force_tol, Range::left_open(0, 1e-2));
+    c.skin = s.get_double("prepare.skin", c.skin, Range::left_open(0, 1));
+    return c;
+}
+
+ShearConfig read_shear_config(Scene& s, const std::string& prefix, ShearConfig c) {
+    c.material = read_material(s);
+    c.seed = read_seed(s, c.seed);
+    c.restitution = s.get_double(prefix + "restitution", c.restitution, Range::left_open(0, 1));
+    c.dt_fraction = s.get_double(prefix + "dt_fraction", c.dt_fraction, Range::left_open(0, 0.2));
+    c.skin = s.get_double(prefix + "skin", c.skin, Range::left_open(0, 1));
+    c.preshear_strain = s.get_double(prefix + "preshear_strain", c.preshear_strain, Range::non_negative());
+    c.barostat_time = s.get_double(prefix + "barostat_contact_times", c.barostat_time, Range::left_open(0, 1e6));
+    c.equilibration_strain = s.get_double(prefix + "equilibration_strain", c.equilibration_strain, Range::non_negative());
+    c.measure_strain = s.get_double(prefix + "measure_strain", c.measure_strain, Range::left_open(0, 1e6));
+    c.samples = static_cast<int>(s.get_int(prefix + "samples", c.samples, IntRange::between(64, 10'000'000)));
+    c.quench_every = static_cast<int>(s.get_int(prefix + "quench_every", c.quench_every, IntRange::non_negative()));
+    c.quench_force_tol = s.get_double(prefix + "quench_force_tol", c.quench_force_tol, Range::left_open(0, 1e-2));
+    return c;
+}
+
+}  // namespace edwards

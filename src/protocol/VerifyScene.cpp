@@ -1,0 +1,97 @@
+// Verification protocol: the scene's keys ([verify], its shear stage, anneal path and search) read into a VerifyScene.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+#include "edwards/core/Error.hpp"
+#include "edwards/io/Scene.hpp"
+#include "edwards/protocol/ConfigReaders.hpp"
+#include "edwards/protocol/VerifyProtocol.hpp"
+
+namespace edwards {
+
+ShearScene verify_shear_defaults() {
+    ShearScene sh;
+    sh.n = 200;
+    sh.models = {"frictionless"};  // only the frictionless system is conservative, so only it can be annealed
+    sh.inertial_numbers = {1e-2};
+    sh.replicas = 2;
+    sh.common_phi = true;  // one volume for the shear and the anneal
+    sh.base.measure_strain = 20.0;
+    sh.base.samples = 4000;
+    for (const char* sp : {"large", "small"}) {
+        TracerSet t;
+        t.name = sp;
+        t.species = std::string(sp) == "large" ? 0 : 1;
+        t.fraction = 0.5;
+        sh.base.tracers.push_back(t);
+        sh.tracer_force_over_Pd2.push_back(0.05);
+    }
+    return sh;
+}
+
+VerifyScene read_verify_scene(Scene& s) {
+    VerifyScene c;
+    ShearScene& sh = c.shear;
+    ShearConfig& b = sh.base;
+    b = read_shear_config(s, "verify.shear.", b);
+    sh.n = static_cast<std::size_t>(
+        s.get_int("verify.n", static_cast<std::int64_t>(sh.n), IntRange::between(8, 100000)));
+    b.pressure_Pa = 1e6 * s.get_double("verify.pressure_MPa", b.pressure_Pa / 1e6, Range::left_open(0, 1e4));
+    sh.inertial_numbers = {
+        s.get_double("verify.shear.inertial_number", sh.inertial_numbers.front(), Range::left_open(0, 1))};
+    sh.quasi_static_max_I =
+        s.get_double("verify.shear.quasi_static_max_I", sh.quasi_static_max_I, Range::left_open(0, 1));
+    sh.replicas = static_cast<int>(s.get_int("verify.shear.replicas", sh.replicas, IntRange::between(1, 1000)));
+    read_volume_keys(s, "verify.shear.", sh);
+    const double F =
+        s.get_double("verify.shear.force_over_Pd2", sh.tracer_force_over_Pd2.front(), Range::positive());
+    for (double& f : sh.tracer_force_over_Pd2) f = F;
+    c.target = s.get_string("verify.target", c.target, {"sheared", "quenched"});
+    c.anneal_at_shear_phi = s.get_bool("verify.anneal.at_shear_phi", c.anneal_at_shear_phi);
+    if (c.target == "quenched" && b.quench_every == 0)
+        throw InputError(fmt::format("scene file '{}': verify.target = \"quenched\" needs verify.shear.quench_every "
+                                     "> 0 (samples between quenches of the sheared state)",
+                                     s.source()));
+
+    AnnealConfig& a = c.anneal;
+    a.prepare.material = b.material;
+    a.prepare.n = sh.n;
+    a.prepare.pressures_Pa = {b.pressure_Pa};
+    a.prepare.seed = b.seed;  // the packing of the first shear replica: one system
+    a.energy_unit = EnergyUnit::G_d3;
+    a.replicas = static_cast<int>(s.get_int("verify.anneal.replicas", 4, IntRange::between(2, 1000)));
+    a.friction_per_contact_time = s.get_double("verify.anneal.friction", 0.5, Range::positive());
+    a.c_factor = s.get_double("verify.anneal.c_factor", 1.0, Range::positive());
+    c.steps_scale = s.get_double("verify.anneal.steps_scale", c.steps_scale, Range::left_open(0, 100));
+    auto steps = [&](const std::string& key) {
+        const auto n = s.get_int(key, 40'000'000, IntRange::positive());
+        return std::max<long>(1, std::lround(double(n) * c.steps_scale));
+    };
+    c.equilibrate_steps = steps("verify.anneal.equilibrate_steps");
+    c.anneal_steps = steps("verify.anneal.anneal_steps");
+    c.cool_steps = steps("verify.anneal.cool_steps");
+    c.A_over_T_eff = s.get_double("verify.anneal.A_over_T_eff", c.A_over_T_eff, Range::positive());
+    c.B_over_T_eff = s.get_double("verify.anneal.B_over_T_eff", c.B_over_T_eff, Range::positive());
+    c.T_aux_over_T_star = s.get_double("verify.anneal.T_aux_over_T_star", c.T_aux_over_T_star, Range::positive());
+    c.final_T_aux_factor =
+        s.get_double("verify.anneal.final_T_aux_factor", c.final_T_aux_factor, Range::left_open(0, 1));
+    const long samples = s.get_int("verify.anneal.samples_per_leg", 100, IntRange::positive());
+    a.sampler.sample_interval = std::max<long>(1, std::min({c.equilibrate_steps, c.anneal_steps, c.cool_steps}) / samples);
+    c.search_min_over_T_eff =
+        s.get_double("verify.search.min_over_T_eff", c.search_min_over_T_eff, Range::positive());
+    c.search_max_over_T_eff =
+        s.get_double("verify.search.max_over_T_eff", c.search_max_over_T_eff, Range::positive());
+    if (!(c.search_max_over_T_eff > c.search_min_over_T_eff))
+        throw InputError(fmt::format("scene file '{}': key 'verify.search.max_over_T_eff' must exceed "
+                                     "'verify.search.min_over_T_eff'", s.source()));
+    c.max_evaluations =
+        static_cast<int>(s.get_int("verify.search.max_evaluations", c.max_evaluations, IntRange::between(3, 1000)));
+    c.resolution = s.get_double("verify.search.resolution", c.resolution, Range::positive());
+    return c;
+}
+
+}  // namespace edwards
