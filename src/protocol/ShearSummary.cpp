@@ -62,6 +62,11 @@ nlohmann::json species_json(const ShearSummary::Species& s) {
     return e;
 }
 
+/// The run's T_k as summary.json and the table have always shown it: at float precision (it was read
+/// back from JSON with nlohmann's value("T_k", NAN), whose float default NAN made the result a float).
+/// Kept so that the outputs stay bitwise the same; the typed summary holds the double.
+double as_written(double T_k) { return static_cast<float>(T_k); }
+
 }  // namespace
 
 double ShearSummary::Run::T_k_large() const { return species[0].T_k ? species[0].T_k->mean : NAN; }
@@ -78,8 +83,8 @@ nlohmann::json ShearSummary::run_json(const Run& r) const {
     run["inertial_number"] = r.inertial_number;
     run["shear_rate"] = value_with_unit(r.shear_rate, "1/t0");
     run["shear_rate_SI"] = value_with_unit(r.shear_rate / u.time(), "1/s");
-    run["T_k"] = r.T_k_large();
-    run["T_k_err"] = r.T_k_large_err();
+    run["T_k"] = as_written(r.T_k_large());
+    run["T_k_err"] = as_written(r.T_k_large_err());
     run["E_mean"] = r.energy.mean;
     run["E_mean_err"] = r.energy.standard_error;
     run["E_std"] = std::sqrt(r.energy.variance);
@@ -173,7 +178,7 @@ std::string ShearSummary::table() const {
                              "{:>11.4g} {:>11.4g} {:>8.4f}\n",
                              r.model, r.inertial_number, r.shear_rate, all.T_eff.value, all.T_eff.error,
                              all.T_eff_parametric.value, all.T_eff_parametric.error, r.energy.mean,
-                             r.energy.standard_error, r.T_k_large(), r.pressure.mean * u.stress / 1e6, r.phi);
+                             r.energy.standard_error, as_written(r.T_k_large()), r.pressure.mean * u.stress / 1e6, r.phi);
     }
     return table;
 }

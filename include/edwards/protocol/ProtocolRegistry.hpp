@@ -28,13 +28,21 @@ struct ProtocolEntry {
 
 /// A registry entry from a scene reader `Config read(Scene&)` and a runner `R run(const Config&,
 /// RunContext&)`, where R is a summary struct with `nlohmann::json to_json() const` or nlohmann::json.
+/// A runner of the older form `R run(const Config&, const std::filesystem::path& out_dir, H5Output&,
+/// bool quiet)` (no checkpoints) is accepted too, so that it registers in the same one line.
 template <class Read, class Runner>
 ProtocolEntry make_protocol(std::string name, bool checkpointed, Read read, Runner run) {
     return {std::move(name), checkpointed, [read, run](Scene& scene) -> ProtocolRun {
                 using Config = std::decay_t<std::invoke_result_t<Read&, Scene&>>;
                 auto config = std::make_shared<const Config>(read(scene));
                 return [config, run](RunContext& ctx) -> nlohmann::json {
-                    auto result = run(*config, ctx);
+                    auto call = [&] {
+                        if constexpr (std::is_invocable_v<const Runner&, const Config&, RunContext&>)
+                            return run(*config, ctx);
+                        else
+                            return run(*config, ctx.out_dir, ctx.h5, ctx.quiet);
+                    };
+                    auto result = call();
                     if constexpr (std::is_same_v<decltype(result), nlohmann::json>)
                         return result;
                     else

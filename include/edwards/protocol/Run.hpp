@@ -10,8 +10,6 @@
 
 namespace edwards {
 
-class Scene;
-
 struct RunOptions {
     std::filesystem::path out_dir;
     std::vector<std::string> overrides;     ///< --set key=value

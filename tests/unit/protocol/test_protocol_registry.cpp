@@ -1,13 +1,16 @@
 // The protocol registry: every registered protocol has a shipped scene that reads and validates through it.
 #include <catch2/catch.hpp>
 
+#include <cstdint>
 #include <filesystem>
 #include <set>
 #include <string>
 
 #include "edwards/core/Error.hpp"
+#include "edwards/io/H5Output.hpp"
 #include "edwards/io/Scene.hpp"
 #include "edwards/protocol/ProtocolRegistry.hpp"
+#include "support/ScratchDir.hpp"
 
 using namespace edwards;
 using Catch::Matchers::Contains;
@@ -70,4 +73,31 @@ TEST_CASE("ProtocolRegistry: a protocol's reader refuses a bad key before anythi
                                  "bad_key");
     s.get_string("protocol", std::nullopt);
     CHECK_THROWS_WITH(find_protocol("shear")->read(s), Contains("shear.samples") && Contains("10"));
+}
+
+namespace {
+struct CountScene {
+    std::int64_t n = 0;
+};
+CountScene read_count_scene(Scene& s) { return {s.get_int("count.n", 3, IntRange::positive())}; }
+struct CountSummary {
+    std::int64_t n = 0;
+    nlohmann::json to_json() const { return {{"n", n}}; }
+};
+CountSummary run_count(const CountScene& c, RunContext&) { return {c.n}; }
+nlohmann::json run_count_json(const CountScene& c, const fs::path&, H5Output&, bool) { return {{"n", c.n}}; }
+}  // namespace
+
+TEST_CASE("ProtocolRegistry: make_protocol binds the typed scene to a runner returning a summary or JSON") {
+    for (const ProtocolEntry& p : {make_protocol("count", false, read_count_scene, run_count),
+                                   make_protocol("count", false, read_count_scene, run_count_json)}) {
+        Scene s = Scene::from_string("[count]\nn = 7\n", "count");
+        const ProtocolRun run = p.read(s);
+        CHECK_NOTHROW(s.finish());
+        const test::ScratchDir dir("registry_count");
+        H5Output h5(dir.path / "run.h5");
+        RunContext ctx{dir.path, h5, true};
+        CHECK(run(ctx) == nlohmann::json{{"n", 7}});
+        h5.close();
+    }
 }
