@@ -20,6 +20,7 @@ find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)  # CRC-32 of checkpoint archives
 
 # Engine version and git hash, recorded in every summary.json.
 execute_process(COMMAND git rev-parse --short=12 HEAD
@@ -42,7 +43,7 @@ target_include_directories(edwards PUBLIC
 target_include_directories(edwards SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(edwards PUBLIC Eigen3::Eigen GSL::gsl NLopt::nlopt
   ${HDF5_C_LIBRARIES} tomlplusplus::tomlplusplus fmt::fmt
-  nlohmann_json::nlohmann_json Threads::Threads)
+  nlohmann_json::nlohmann_json Threads::Threads ZLIB::ZLIB)
 # -fno-math-errno lets sqrt compile to one instruction (the engine never reads errno).
 target_compile_options(edwards PUBLIC -Wall -Wextra -fno-math-errno)
 if(EDWARDS_NATIVE)

@@ -2,6 +2,7 @@
 #include "edwards/io/Archive.hpp"
 
 #include <fmt/format.h>
+#include <zlib.h>
 
 #include <fstream>
 #include <sstream>
@@ -12,7 +13,23 @@
 namespace edwards {
 
 namespace {
-constexpr char magic[8] = {'E', 'D', 'W', 'C', 'K', 'P', 'T', '1'};
+constexpr char magic[8] = {'E', 'D', 'W', 'C', 'K', 'P', 'T', '2'};
+constexpr char magic_v1[8] = {'E', 'D', 'W', 'C', 'K', 'P', 'T', '1'};
+/// The trailer after the records: tag 'Z', the payload's length (uint64) and its CRC-32 (uint32).
+constexpr std::size_t trailer_size = 1 + sizeof(std::uint64_t) + sizeof(std::uint32_t);
+}  // namespace
+
+std::uint32_t archive_crc32(const void* data, std::size_t n) {
+    // zlib's crc32 takes a uInt length: feed it in chunks so any size is covered.
+    uLong crc = ::crc32(0L, Z_NULL, 0);
+    const auto* p = static_cast<const Bytef*>(data);
+    while (n > 0) {
+        const uInt chunk = n > (1u << 30) ? (1u << 30) : static_cast<uInt>(n);
+        crc = ::crc32(crc, p, chunk);
+        p += chunk;
+        n -= chunk;
+    }
+    return static_cast<std::uint32_t>(crc);
 }
 
 ArchiveWriter::ArchiveWriter(std::string kind) {
@@ -34,7 +51,17 @@ void ArchiveWriter::vec(char tag, const void* p, std::size_t count, std::size_t 
     if (count) m_buf.append(static_cast<const char*>(p), count * elem);
 }
 
-void ArchiveWriter::save(const std::filesystem::path& path) const { write_file_atomic(path, m_buf); }
+std::string ArchiveWriter::sealed() const {
+    std::string out = m_buf;
+    const std::uint64_t len = m_buf.size();
+    const std::uint32_t crc = archive_crc32(m_buf.data(), m_buf.size());
+    out.push_back('Z');
+    out.append(reinterpret_cast<const char*>(&len), sizeof len);
+    out.append(reinterpret_cast<const char*>(&crc), sizeof crc);
+    return out;
+}
+
+void ArchiveWriter::save(const std::filesystem::path& path) const { write_file_atomic(path, sealed()); }
 
 ArchiveReader::ArchiveReader(const std::filesystem::path& path, const std::string& kind) : m_path(path) {
     std::ifstream in(path, std::ios::binary);
@@ -42,11 +69,31 @@ ArchiveReader::ArchiveReader(const std::filesystem::path& path, const std::strin
     std::ostringstream ss;
     ss << in.rdbuf();
     m_buf = ss.str();
-    if (m_buf.size() < sizeof magic || m_buf.compare(0, sizeof magic, magic, sizeof magic) != 0)
-        fail("not an edwards checkpoint (bad magic)");
+    verify_seal();
     m_pos = sizeof magic;
     const std::string k = get_string();
     if (k != kind) fail(fmt::format("holds a '{}' checkpoint, expected '{}'", k, kind));
+}
+
+void ArchiveReader::verify_seal() {
+    if (m_buf.size() >= sizeof magic_v1 && m_buf.compare(0, sizeof magic_v1, magic_v1, sizeof magic_v1) == 0)
+        fail("written by an older build (format 1, no checksum); start the run afresh with --overwrite");
+    if (m_buf.size() < sizeof magic || m_buf.compare(0, sizeof magic, magic, sizeof magic) != 0)
+        fail("not an edwards checkpoint (bad magic)");
+    if (m_buf.size() < sizeof magic + trailer_size)
+        fail(fmt::format("truncated ({} bytes, no checksum trailer)", m_buf.size()));
+    const std::size_t at = m_buf.size() - trailer_size;
+    std::uint64_t len = 0;
+    std::uint32_t stored = 0;
+    std::memcpy(&len, m_buf.data() + at + 1, sizeof len);
+    std::memcpy(&stored, m_buf.data() + at + 1 + sizeof len, sizeof stored);
+    if (m_buf[at] != 'Z' || len != at)
+        fail(fmt::format("truncated or extended ({} bytes; its checksum trailer is missing or names another "
+                         "length)", m_buf.size()));
+    const std::uint32_t computed = archive_crc32(m_buf.data(), at);
+    if (computed != stored)
+        fail(fmt::format("damaged: CRC-32 {:08x} of its {} bytes, {:08x} stored", computed, at, stored));
+    m_buf.resize(at);
 }
 
 std::string ArchiveReader::get_string() {

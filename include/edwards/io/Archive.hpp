@@ -18,7 +18,9 @@ namespace edwards {
 /// Appends values to a byte buffer in the machine's native layout (a checkpoint is
 /// read back by the same build on the same machine: it is not an exchange format; the
 /// science output is run.h5 and summary.json). Every record is tagged with its kind
-/// and size, so a reader detects a truncated or mismatched file instead of reading junk.
+/// and size, and the saved file ends with a trailer holding the payload's length and
+/// CRC-32 (zlib), verified before any record is read: a truncated, extended or
+/// bit-flipped file is refused instead of read as junk.
 class ArchiveWriter {
 public:
     explicit ArchiveWriter(std::string kind);
@@ -41,8 +43,11 @@ public:
         for (auto x : a) put(x);
     }
 
+    /// The records so far (without the checksum trailer).
     const std::string& bytes() const { return m_buf; }
-    /// Write atomically (temp file, fsync, rename): `path` holds the old or the new archive, never a mix.
+    /// The records followed by the trailer: 'Z', payload length (uint64), CRC-32 (uint32).
+    std::string sealed() const;
+    /// Write sealed() atomically (temp file, fsync, rename): `path` holds the old or the new archive, never a mix.
     void save(const std::filesystem::path& path) const;
 
 private:
@@ -55,7 +60,7 @@ private:
 /// the record and what was expected.
 class ArchiveReader {
 public:
-    /// Read `path`; its kind must be `kind`.
+    /// Read `path`; its checksum must match and its kind must be `kind`.
     ArchiveReader(const std::filesystem::path& path, const std::string& kind);
 
     double get_double() { return scalar<double>('d'); }
@@ -91,6 +96,7 @@ private:
     void take(char tag, void* p, std::size_t n);
     std::size_t take_vector(char tag, std::size_t elem);
     [[noreturn]] void fail(const std::string& what) const;
+    void verify_seal();
 
     std::filesystem::path m_path;
     std::string m_buf;
@@ -121,6 +127,9 @@ std::vector<T> ArchiveReader::get_vector() {
     m_pos += count * sizeof(T);
     return v;
 }
+
+/// CRC-32 (zlib's polynomial, as in gzip and PNG) of `n` bytes.
+std::uint32_t archive_crc32(const void* data, std::size_t n);
 
 /// Every array of `p` (positions, velocities, forces, radii, masses, species, ids, images, spins,
 /// torques, external forces), bitwise.

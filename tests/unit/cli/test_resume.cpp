@@ -2,6 +2,7 @@
 // ends with exactly the results of an uninterrupted run.
 #include <catch2/catch.hpp>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -143,6 +144,41 @@ TEST_CASE("edwards run: SIGKILL then --resume, and SIGTERM then --resume, end bi
         // The thread count does not change results, so it may differ on resume.
         REQUIRE(run_cli({"run", sc, "--resume", out.string(), "--quiet", "--set", "anneal.threads=1"},
                         tmp.path / "t3.log") == 0);
+        CHECK(results_without_clocks(out) == expected);
+    }
+    SECTION("a checkpoint with one flipped bit is refused before any job runs; restored, it resumes bitwise") {
+        const fs::path out = tmp.path / "flipped";
+        {
+            Child c({EDWARDS_CLI, "run", sc, "--out", out.string(), "--quiet"}, (tmp.path / "f.log").string());
+            REQUIRE(c.wait_until([&] { return has_checkpoint(out, "trunk_"); }, 60));
+            c.signal(SIGTERM);
+            CHECK(c.wait() == 128 + SIGTERM);
+        }
+        fs::path victim;
+        for (const auto& e : fs::directory_iterator(out / "checkpoint"))
+            if (e.path().extension() == ".ckpt") victim = e.path();
+        REQUIRE_FALSE(victim.empty());
+        std::string bytes;
+        {
+            std::ifstream in(victim, std::ios::binary);
+            bytes.assign(std::istreambuf_iterator<char>(in), {});
+        }
+        const std::size_t at = bytes.size() / 2;  // inside the particle or series records
+        std::string bad = bytes;
+        bad[at] = static_cast<char>(bad[at] ^ 0x10);
+        std::ofstream(victim, std::ios::binary | std::ios::trunc).write(bad.data(), long(bad.size()));
+        const auto t0 = std::chrono::steady_clock::now();
+        CHECK(run_cli({"run", sc, "--resume", out.string(), "--quiet"}, tmp.path / "f2.log") == 2);
+        const double refused_after = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        std::ifstream log(tmp.path / "f2.log");
+        const std::string text((std::istreambuf_iterator<char>(log)), {});
+        CHECK_THAT(text, Catch::Contains(victim.filename().string()) && Catch::Contains("damaged"));
+        CHECK(refused_after < 5.0);  // refused while checking the directory, not after a preparation
+        CHECK_FALSE(fs::exists(out / "summary.json"));
+        {  // the refused attempt changed nothing: the other checkpoints still resume the run bitwise
+            std::ofstream(victim, std::ios::binary | std::ios::trunc).write(bytes.data(), long(bytes.size()));
+        }
+        REQUIRE(run_cli({"run", sc, "--resume", out.string(), "--quiet"}, tmp.path / "f3.log") == 0);
         CHECK(results_without_clocks(out) == expected);
     }
 }

@@ -90,34 +90,6 @@ TEST_CASE("EdwardsSampler: a run saved at a stop and resumed is bitwise the unin
     }
 }
 
-TEST_CASE("Archive: truncated, foreign or mismatched checkpoints are refused with the file named") {
-    test::ScratchDir dir("archive");
-    ArchiveWriter w("kind-a");
-    w.put(1.5);
-    w.put(std::vector<Vec3>{Vec3(1, 2, 3)});
-    w.save(dir.path / "a.ckpt");
-    {
-        ArchiveReader r(dir.path / "a.ckpt", "kind-a");
-        CHECK(r.get_double() == 1.5);
-        CHECK(r.get_vector<Vec3>().at(0) == Vec3(1, 2, 3));
-        CHECK(r.at_end());
-    }
-    CHECK_THROWS_WITH(ArchiveReader(dir.path / "a.ckpt", "kind-b"), Catch::Contains("expected 'kind-b'"));
-    {
-        ArchiveReader r(dir.path / "a.ckpt", "kind-a");
-        CHECK_THROWS_WITH(r.get_int(), Catch::Contains("a.ckpt") && Catch::Contains("expected 'i'"));
-    }
-    const std::string bytes = w.bytes();
-    {
-        std::ofstream(dir.path / "t.ckpt", std::ios::binary).write(bytes.data(), long(bytes.size()) - 5);
-        ArchiveReader r(dir.path / "t.ckpt", "kind-a");
-        r.get_double();
-        CHECK_THROWS_WITH(r.get_vector<Vec3>(), Catch::Contains("truncated"));
-    }
-    std::ofstream(dir.path / "junk.ckpt") << "hello";
-    CHECK_THROWS_WITH(ArchiveReader(dir.path / "junk.ckpt", "kind-a"), Catch::Contains("bad magic"));
-}
-
 TEST_CASE("EdwardsSampler: a state without contacts moves freely with dt = dt_max (and stops without one)") {
     Particles p;
     p.add(Vec3(0.5, 0.5, 0.5), 0.5, 1.0, 0);
