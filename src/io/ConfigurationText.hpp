@@ -4,6 +4,7 @@
 #include <charconv>
 #include <climits>
 #include <cmath>
+#include <cerrno>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -139,7 +140,8 @@ void check_writable(const std::string& name, const Configuration& config, bool l
 
 // ------------------------------------------------------------------ file writing
 
-/// Buffered text output; every failure is an InputError naming the file.
+/// Buffered text output. A file that cannot be opened is an InputError naming it; a failed
+/// write (a full disk) is a std::system_error naming the file and the system's reason.
 class FileWriter {
 public:
     explicit FileWriter(const std::filesystem::path& path) : m_name(path.string()) {
@@ -155,15 +157,21 @@ public:
 
     void close() {
         flush();
+        errno = 0;
         m_out.close();
-        if (!m_out) throw InputError(fmt::format("config '{}': write failed", m_name));
+        if (!m_out) write_failed();
     }
 
 private:
     void flush() {
+        errno = 0;
         m_out.write(m_buffer.data(), static_cast<std::streamsize>(m_buffer.size()));
         m_buffer.clear();
-        if (!m_out) throw InputError(fmt::format("config '{}': write failed", m_name));
+        if (!m_out) write_failed();
+    }
+    [[noreturn]] void write_failed() const {
+        const int error = errno != 0 ? errno : EIO;
+        throw std::system_error(error, std::generic_category(), fmt::format("config '{}': write failed", m_name));
     }
 
     std::string m_name;

@@ -2,6 +2,7 @@
 #include "H5Objects.hpp"
 
 #include <algorithm>
+#include <mutex>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -18,15 +19,54 @@ Handle utf8_string_type() {
     return type;
 }
 
+/// H5Ewalk2 callback: keep the innermost (first visited) frame's description.
+herr_t keep_innermost(unsigned n, const H5E_error2_t* frame, void* out) {
+    if (n == 0 && frame->desc != nullptr) *static_cast<std::string*>(out) = frame->desc;
+    return 0;
+}
+
+}  // namespace
+
+void init_library() {
+    static std::once_flag once;
+    std::call_once(once, [] {
+        // No exit-time clean-up: after a failed H5Fclose (a full disk) HDF5 1.10's own atexit
+        // handler crashes closing the half-closed file again. Every object is closed by its Handle
+        // and a file by H5Output::close, so nothing is left for the handler to flush.
+        H5dont_atexit();
+        // No printed error stack: failures become exceptions carrying the innermost message.
+        H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    });
+}
+
+std::string library_error() {
+    std::string desc;
+    H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, keep_innermost, &desc);
+    H5Eclear2(H5E_DEFAULT);
+    // The POSIX driver's message ends with "..., error message = 'No space left on device', buf = ...".
+    const std::string key = "error message = '";
+    const std::size_t at = desc.find(key);
+    if (at != std::string::npos) {
+        const std::size_t end = desc.find('\'', at + key.size());
+        return desc.substr(at + key.size(), end == std::string::npos ? std::string::npos : end - at - key.size());
+    }
+    return desc;
+}
+
+namespace {
+std::string failure(const std::string& what) {
+    const std::string why = library_error();
+    return why.empty() ? fmt::format("H5Output: {} failed", what) : fmt::format("H5Output: {} failed: {}", what, why);
+}
 }  // namespace
 
 Handle checked(hid_t id, Closer closer, const std::string& what) {
-    if (id < 0) throw std::runtime_error(fmt::format("H5Output: {} failed", what));
+    if (id < 0) throw std::runtime_error(failure(what));
     return Handle(id, closer);
 }
 
 void check(herr_t status, const std::string& what) {
-    if (status < 0) throw std::runtime_error(fmt::format("H5Output: {} failed", what));
+    if (status < 0) throw std::runtime_error(failure(what));
 }
 
 std::vector<std::string> split_path(const std::string& path) {

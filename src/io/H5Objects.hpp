@@ -2,6 +2,8 @@
 #pragma once
 #include <hdf5.h>
 
+#include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -43,6 +45,22 @@ private:
     hid_t m_id = H5I_INVALID_HID;
     Closer m_closer = nullptr;
 };
+
+/// Once per process, before any other HDF5 call: no printed error stack, no exit-time clean-up.
+void init_library();
+/// The innermost message of HDF5's error stack (for I/O failures, the system's text such as
+/// "No space left on device"), then clears the stack; empty if there is none.
+std::string library_error();
+
+/// Runs `f`; a std::runtime_error from it (a failed HDF5 call) is rethrown naming `file`.
+template <class F>
+decltype(auto) naming_file(const std::filesystem::path& file, F&& f) {
+    try {
+        return f();
+    } catch (const std::runtime_error& e) {
+        throw std::runtime_error(std::string(e.what()) + " (file '" + file.string() + "')");
+    }
+}
 
 /// A Handle owning `id`; std::runtime_error naming `what` if the call that returned it failed.
 Handle checked(hid_t id, Closer closer, const std::string& what);

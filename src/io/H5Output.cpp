@@ -62,6 +62,7 @@ H5Output::Impl& H5Output::open_impl(const char* what) {
 
 H5Output::H5Output(std::filesystem::path final_path)
     : m_impl(std::make_unique<Impl>(std::move(final_path))) {
+    init_library();
     const std::filesystem::path dir = m_impl->temp.final_path().parent_path();
     if (!dir.empty()) {
         std::error_code error;
@@ -103,60 +104,70 @@ H5Output& H5Output::operator=(H5Output&&) noexcept = default;
 void H5Output::write_series(const std::string& group_path, const std::string& name,
                             const std::vector<double>& values, const std::string& unit) {
     Impl& s = open_impl("write_series");
-    require_name(name, "H5Output", "dataset name");
-    const auto parts = split_path(group_path);
-    const std::string where = join_path(parts, name);
-    Handle parent = open_path(s.file.get(), parts, false);
-    Handle dataset =
-        create_dataset(parent.get(), name, where, H5T_IEEE_F64LE, {values.size()}, nullptr);
-    if (!values.empty())
-        check(H5Dwrite(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT,
-                       values.data()),
-              fmt::format("writing '{}'", where));
-    write_string_attribute(dataset.get(), "unit", unit);
+    naming_file(s.temp.final_path(), [&] {
+        require_name(name, "H5Output", "dataset name");
+        const auto parts = split_path(group_path);
+        const std::string where = join_path(parts, name);
+        Handle parent = open_path(s.file.get(), parts, false);
+        Handle dataset =
+            create_dataset(parent.get(), name, where, H5T_IEEE_F64LE, {values.size()}, nullptr);
+        if (!values.empty())
+            check(H5Dwrite(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT,
+                           values.data()),
+                  fmt::format("writing '{}'", where));
+        write_string_attribute(dataset.get(), "unit", unit);
+    });
 }
 
 void H5Output::write_matrix(const std::string& group_path, const std::string& name,
                             const std::vector<double>& row_major, std::size_t rows,
                             std::size_t cols, const std::string& unit) {
     Impl& s = open_impl("write_matrix");
-    require_name(name, "H5Output", "dataset name");
-    const auto parts = split_path(group_path);
-    const std::string where = join_path(parts, name);
-    if (row_major.size() != rows * cols)
-        throw std::invalid_argument(
-            fmt::format("H5Output: '{}' needs rows * cols = {} * {} = {} values, got {}", where,
-                        rows, cols, rows * cols, row_major.size()));
-    Handle parent = open_path(s.file.get(), parts, false);
-    Handle dataset =
-        create_dataset(parent.get(), name, where, H5T_IEEE_F64LE, {rows, cols}, nullptr);
-    if (!row_major.empty())
-        check(H5Dwrite(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT,
-                       row_major.data()),
-              fmt::format("writing '{}'", where));
-    write_string_attribute(dataset.get(), "unit", unit);
+    naming_file(s.temp.final_path(), [&] {
+        require_name(name, "H5Output", "dataset name");
+        const auto parts = split_path(group_path);
+        const std::string where = join_path(parts, name);
+        if (row_major.size() != rows * cols)
+            throw std::invalid_argument(
+                fmt::format("H5Output: '{}' needs rows * cols = {} * {} = {} values, got {}", where,
+                            rows, cols, rows * cols, row_major.size()));
+        Handle parent = open_path(s.file.get(), parts, false);
+        Handle dataset =
+            create_dataset(parent.get(), name, where, H5T_IEEE_F64LE, {rows, cols}, nullptr);
+        if (!row_major.empty())
+            check(H5Dwrite(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT,
+                           row_major.data()),
+                  fmt::format("writing '{}'", where));
+        write_string_attribute(dataset.get(), "unit", unit);
+    });
 }
 
 void H5Output::write_attribute(const std::string& group_path, const std::string& name,
                                const std::string& value) {
     Impl& s = open_impl("write_attribute");
-    require_name(name, "H5Output", "attribute name");
-    Handle object = open_path(s.file.get(), split_path(group_path), true);
-    write_string_attribute(object.get(), name, value);
+    naming_file(s.temp.final_path(), [&] {
+        require_name(name, "H5Output", "attribute name");
+        Handle object = open_path(s.file.get(), split_path(group_path), true);
+        write_string_attribute(object.get(), name, value);
+    });
 }
 
 void H5Output::write_attribute(const std::string& group_path, const std::string& name,
                                double value) {
     Impl& s = open_impl("write_attribute");
-    require_name(name, "H5Output", "attribute name");
-    Handle object = open_path(s.file.get(), split_path(group_path), true);
-    write_attribute_raw(object.get(), name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {}, &value);
+    naming_file(s.temp.final_path(), [&] {
+        require_name(name, "H5Output", "attribute name");
+        Handle object = open_path(s.file.get(), split_path(group_path), true);
+        write_attribute_raw(object.get(), name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {}, &value);
+    });
 }
 
 void H5Output::set_author(const std::string& name) {
     Impl& s = open_impl("set_author");
-    Handle author = open_path(s.file.get(), "h5md/author");
-    write_string_attribute(author.get(), "name", name);
+    naming_file(s.temp.final_path(), [&] {
+        Handle author = open_path(s.file.get(), "h5md/author");
+        write_string_attribute(author.get(), "name", name);
+    });
 }
 
 H5mdTrajectory& H5Output::trajectory(const std::string& group) {
@@ -167,6 +178,7 @@ H5mdTrajectory& H5Output::trajectory(const std::string& group) {
     auto impl = std::make_unique<H5mdTrajectory::Impl>();
     impl->file = s.file.get();
     impl->group = "particles/" + group;
+    impl->file_name = s.temp.final_path();
     std::unique_ptr<H5mdTrajectory> trajectory(new H5mdTrajectory(std::move(impl)));
     return *s.trajectories.emplace(group, std::move(trajectory)).first->second;
 }
@@ -177,9 +189,11 @@ void H5Output::close() {
     if (s.closed) return;
     s.closed = true;
     for (auto& [name, trajectory] : s.trajectories) trajectory->m_impl->release();
-    if (s.file.close() < 0)
-        throw std::runtime_error(
-            fmt::format("H5Output: closing '{}' failed", s.temp.temp().string()));
+    if (s.file.close() < 0) {
+        const std::string why = library_error();
+        throw std::runtime_error(fmt::format("H5Output: writing '{}' failed{}{} (the file is removed)",
+                                             s.temp.final_path().string(), why.empty() ? "" : ": ", why));
+    }
     s.temp.commit();
 }
 

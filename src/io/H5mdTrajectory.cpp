@@ -110,23 +110,24 @@ void H5mdTrajectory::append(std::int64_t step, double time, const std::vector<Ve
         if (step <= s.last_step)
             throw std::invalid_argument(fmt::format("{}: '{}' step must increase, got {} after {}",
                                                     who, s.group, step, s.last_step));
-    } else {
-        s.create(position.size(), velocity != nullptr);
     }
+    naming_file(s.file_name, [&] {
+        if (s.frames == 0) s.create(position.size(), velocity != nullptr);
 
-    double edges[9];
-    for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) edges[3 * i + j] = box_edges(i, j);
-    const hsize_t row = s.frames;
-    const hsize_t n = s.n_particles;
-    append_row(s.step.get(), row, H5T_NATIVE_INT64, {}, &step, "position/step");
-    append_row(s.time.get(), row, H5T_NATIVE_DOUBLE, {}, &time, "position/time");
-    append_row(s.edges.get(), row, H5T_NATIVE_DOUBLE, {3, 3}, edges, "box/edges/value");
-    append_row(s.position.get(), row, H5T_NATIVE_DOUBLE, {n, 3}, position.data()->data(),
-               "position/value");
-    if (velocity != nullptr)
-        append_row(s.velocity.get(), row, H5T_NATIVE_DOUBLE, {n, 3}, velocity->data()->data(),
-                   "velocity/value");
+        double edges[9];
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) edges[3 * i + j] = box_edges(i, j);
+        const hsize_t row = s.frames;
+        const hsize_t n = s.n_particles;
+        append_row(s.step.get(), row, H5T_NATIVE_INT64, {}, &step, "position/step");
+        append_row(s.time.get(), row, H5T_NATIVE_DOUBLE, {}, &time, "position/time");
+        append_row(s.edges.get(), row, H5T_NATIVE_DOUBLE, {3, 3}, edges, "box/edges/value");
+        append_row(s.position.get(), row, H5T_NATIVE_DOUBLE, {n, 3}, position.data()->data(),
+                   "position/value");
+        if (velocity != nullptr)
+            append_row(s.velocity.get(), row, H5T_NATIVE_DOUBLE, {n, 3}, velocity->data()->data(),
+                       "velocity/value");
+    });
     ++s.frames;
     s.last_step = step;
 }

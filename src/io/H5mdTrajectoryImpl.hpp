@@ -17,6 +17,7 @@ namespace edwards {
 struct H5mdTrajectory::Impl {
     hid_t file = H5I_INVALID_HID;  ///< not owned: the H5Output's file
     std::string group;             ///< "particles/<name>"
+    std::filesystem::path file_name;  ///< the H5Output's final path, for error messages
     std::string length_unit = "d_L";
     std::string time_unit = "t0";
     std::string velocity_unit = "d_L/t0";
