@@ -165,6 +165,22 @@ Scene Scene::from_string(std::string_view toml, std::string source_name) {
 
 const std::string& Scene::source() const { return m_impl->source; }
 
+namespace {
+/// Sets every key of `from` in `into`, merging nested tables; each key set is recorded as overridden.
+void merge_override(toml::table& into, toml::table& from, const std::string& prefix, std::set<std::string>& overridden) {
+    for (auto&& [k, v] : from) {
+        const std::string key = prefix + "." + std::string(k.str());
+        toml::node* existing = into.get(k.str());
+        if (v.is_table() && existing && existing->is_table()) {
+            merge_override(*existing->as_table(), *v.as_table(), key, overridden);
+            continue;
+        }
+        v.visit([&](auto& x) { into.insert_or_assign(k.str(), std::move(x)); });
+        overridden.insert(key);
+    }
+}
+}  // namespace
+
 void Scene::set_override(std::string_view assignment) {
     Impl& s = *m_impl;
     const auto bad = [&](const std::string& why) {
@@ -213,7 +229,17 @@ void Scene::set_override(std::string_view assignment) {
         table = n->as_table();
     }
     const std::string& leaf = path->back();
-    parsed.get("value")->visit([&](auto& v) { table->insert_or_assign(leaf, std::move(v)); });
+    toml::node* value_node = parsed.get("value");
+    toml::node* existing = table->get(leaf);
+    if (value_node->is_table() && existing && existing->is_table()) {
+        // key={a=1} on a table sets its key a and keeps the others (never a silent reset).
+        merge_override(*existing->as_table(), *value_node->as_table(), key, s.overridden);
+        return;
+    }
+    if (existing && existing->is_table())
+        bad(fmt::format("'{}' is a table; give one of its keys ({}.name=value) or a table ({}={{name=value}})", key,
+                        key, key));
+    value_node->visit([&](auto& v) { table->insert_or_assign(leaf, std::move(v)); });
     s.overridden.insert(key);
 }
 

@@ -325,6 +325,21 @@ TEST_CASE("overrides replace file values and are typed as TOML") {
     CHECK(s.resolved()["prepare"]["N"] == 200);
 }
 
+TEST_CASE("an override with a table merges into the table: the file's other keys stay") {
+    auto s = scene("[prepare]\nN = 100\nphi = 0.5\n[prepare.sub]\na = 1\nb = 2\n");
+    s.set_override("prepare={N=3, sub={b=5}}");
+    CHECK(s.get_int("prepare.N", std::nullopt, IntRange::positive()) == 3);
+    CHECK(s.get_double("prepare.phi", std::nullopt, Range::positive()) == 0.5);  // kept, not reset
+    CHECK(s.get_int("prepare.sub.a", std::nullopt, IntRange::positive()) == 1);
+    CHECK(s.get_int("prepare.sub.b", std::nullopt, IntRange::positive()) == 5);
+    CHECK_NOTHROW(s.finish());
+    // A scalar over a table would drop every key of it: refused, naming the key and the ways to set it.
+    auto t = scene("[prepare]\nN = 100\n");
+    const auto msg = error_of([&] { t.set_override("prepare=3"); });
+    check_message(msg, "bad override");
+    CHECK_THAT(msg, Contains("'prepare' is a table") && Contains("prepare.name=value"));
+}
+
 TEST_CASE("bad overrides") {
     auto s = scene("[prepare]\nN = 100\n");
     for (const char* bad : {"prepare.N", "=5", "prepare..N=1", "prepare.N=", "a b=1",
