@@ -126,10 +126,13 @@ InverseSearchResult inverse_search(const ReplicaObjective& objective, const Inve
     if (interrupted) std::rethrow_exception(interrupted);
     if (!failure.empty()) return finish("failed: " + failure);
 
-    // Best evaluated point (the optimiser's x may not have been evaluated last).
-    const auto best = std::min_element(r.history.begin(), r.history.end(), [&](const auto& a, const auto& b) {
-        return std::abs(a.mean - o.E_target) < std::abs(b.mean - o.E_target);
-    });
+    // Best evaluated point (the optimiser's x may not have been evaluated last); a copy, since the
+    // history grows below (an iterator into it would dangle after a reallocation).
+    const InverseEvaluation best_point =
+        *std::min_element(r.history.begin(), r.history.end(), [&](const auto& a, const auto& b) {
+            return std::abs(a.mean - o.E_target) < std::abs(b.mean - o.E_target);
+        });
+    const InverseEvaluation* const best = &best_point;
     r.T_star = best->T_star;
     r.E_at_root = best->mean;
     r.E_at_root_err = best->error;
