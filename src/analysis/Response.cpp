@@ -69,9 +69,7 @@ std::pair<std::size_t, bool> linear_onset(const std::vector<std::size_t>& lags, 
 
 BootstrapValue make_value(const BootstrapResult& r) { return {r.estimate, r.error, r.ci_low, r.ci_high}; }
 
-}  // namespace
-
-ResponseEstimate estimate_response(const TrajectorySet& z, double F, const ResponseOptions& o) {
+void check_inputs(const TrajectorySet& z, double F, const ResponseOptions& o) {
     z.validate();
     if (!std::isfinite(F)) throw InputError(fmt::format("estimate_response: F must be finite, got {}", F));
     if (z.size() < 2)
@@ -93,88 +91,103 @@ ResponseEstimate estimate_response(const TrajectorySet& z, double F, const Respo
         throw InputError(
             fmt::format("estimate_response: fit_window must be {{first, last}} lags, got {} values",
                         o.fit_window.size()));
+}
 
-    std::vector<std::size_t> spans;
+/// The tracers' spans [samples] in ascending order and the count of valid samples.
+struct Spans {
+    std::vector<std::size_t> sorted;
     double n_samples = 0;
+    std::size_t median() const { return sorted[sorted.size() / 2]; }
+    std::size_t longest() const { return sorted.back(); }
+};
+
+Spans tracer_spans(const TrajectorySet& z) {
+    Spans s;
     for (std::size_t i = 0; i < z.size(); ++i) {
-        spans.push_back(z.span(i));
-        for (std::size_t k = z.first(i); k < z.last(i); ++k) n_samples += std::isnan(z.z[i][k]) ? 0 : 1;
+        s.sorted.push_back(z.span(i));
+        for (std::size_t k = z.first(i); k < z.last(i); ++k) s.n_samples += std::isnan(z.z[i][k]) ? 0 : 1;
     }
-    std::sort(spans.begin(), spans.end());
-    const std::size_t median_span = spans[spans.size() / 2];
+    std::sort(s.sorted.begin(), s.sorted.end());
+    return s;
+}
+
+/// The largest lag [samples]: max_lag, or max_lag_fraction of the median span, at least the end of
+/// a fixed fit window; at least 8 and below the longest span.
+std::size_t largest_lag(const Spans& spans, const ResponseOptions& o) {
+    const std::size_t median_span = spans.median();
     std::size_t max_lag = o.max_lag;
     if (max_lag == 0)
         max_lag = static_cast<std::size_t>(std::floor(o.max_lag_fraction * static_cast<double>(median_span)));
     if (!o.fit_window.empty()) max_lag = std::max(max_lag, o.fit_window[1]);
-    if (max_lag < 8 || max_lag >= spans.back())
+    if (max_lag < 8 || max_lag >= spans.longest())
         throw InputError(
             fmt::format("estimate_response: the trajectories are too short: the median tracer spans {} "
                         "samples, which gives "
                         "a largest lag of {} samples (at least 8 are needed, below the longest span {})",
-                        median_span, max_lag, spans.back()));
+                        median_span, max_lag, spans.longest()));
+    return max_lag;
+}
 
-    const std::vector<std::size_t> lags = geometric_lags(max_lag, o.lags_per_decade);
+DisplacementOptions displacement_options(const ResponseOptions& o) {
     DisplacementOptions dopt;
     dopt.time_blocks = o.time_blocks;
     dopt.bootstrap = o.bootstrap;
     dopt.keep_replicates = true;
     dopt.histogram_bins = o.histogram_bins;
     dopt.histogram_range = o.histogram_range;
-    LagCurves curves = displacement_curves(z, lags, dopt);
-    const std::size_t n_units = curves.n_units;
+    return dopt;
+}
 
-    ResponseEstimate r;
-    r.F = F;
-    r.dt = z.dt;
-    r.n_tracers = z.size();
-    r.n_units = n_units;
-    r.n_samples = n_samples;
-    r.bootstrap = o.bootstrap;
-    r.time_blocks = o.time_blocks;
-    const bool forced = F != 0;
-
-    // Fit window.
-    std::size_t a = 0, b = lags.size() - 1;
-    FitWindow& w = r.window;
-    if (o.fit_window.empty()) {
-        std::size_t cap = 0;  // the window starts at t_last / 4 at the latest
-        for (std::size_t k = 0; k < lags.size(); ++k)
-            if (4 * lags[k] <= lags[b]) cap = k;
-        const auto [on_msd, lin_msd] =
-            linear_onset(lags, curves.msd_connected, curves.msd_connected_replicates, n_units, cap, o);
-        w.start_msd_lag = lags[on_msd];
-        w.linear = lin_msd;
-        a = on_msd;
-        if (forced) {
-            const auto [on_mean, lin_mean] =
-                linear_onset(lags, curves.mean, curves.mean_replicates, n_units, cap, o);
-            w.start_mean_lag = lags[on_mean];
-            w.linear = w.linear && lin_mean;
-            a = std::max(a, on_mean);
-        }
-    } else {
-        w.automatic = false;
-        const std::size_t lo = o.fit_window[0], hi = o.fit_window[1];
-        if (lo < 1 || hi <= lo)
-            throw InputError(fmt::format(
-                "estimate_response: fit_window must satisfy 1 <= first < last, got [{}, {}]", lo, hi));
-        a = lags.size();
-        for (std::size_t k = 0; k < lags.size(); ++k)
-            if (lags[k] >= lo && lags[k] <= hi) {
-                if (a == lags.size()) a = k;
-                b = k;
-            }
-        if (a == lags.size() || b < a + 2)
-            throw InputError(
-                fmt::format("estimate_response: fit_window [{}, {}] holds fewer than 3 lags", lo, hi));
+/// The fit window [a, b] (lag indices) found by the octave rule on <dz^2>_c and, when forced, <dz>;
+/// `w` receives the starts and whether the curves were found linear.
+std::pair<std::size_t, std::size_t> automatic_window(const std::vector<std::size_t>& lags,
+                                                     const LagCurves& curves, bool forced,
+                                                     const ResponseOptions& o, FitWindow& w) {
+    const std::size_t b = lags.size() - 1;
+    std::size_t cap = 0;  // the window starts at t_last / 4 at the latest
+    for (std::size_t k = 0; k < lags.size(); ++k)
+        if (4 * lags[k] <= lags[b]) cap = k;
+    const auto [on_msd, lin_msd] =
+        linear_onset(lags, curves.msd_connected, curves.msd_connected_replicates, curves.n_units, cap, o);
+    w.start_msd_lag = lags[on_msd];
+    w.linear = lin_msd;
+    std::size_t a = on_msd;
+    if (forced) {
+        const auto [on_mean, lin_mean] =
+            linear_onset(lags, curves.mean, curves.mean_replicates, curves.n_units, cap, o);
+        w.start_mean_lag = lags[on_mean];
+        w.linear = w.linear && lin_mean;
+        a = std::max(a, on_mean);
     }
-    w.first_lag = lags[a];
-    w.last_lag = lags[b];
-    w.t_first = curves.t[a];
-    w.t_last = curves.t[b];
-    w.n_points = b - a + 1;
+    return {a, b};
+}
 
-    // Fits on the estimate and on every replicate, over the same window.
+/// The fit window [a, b] (lag indices) of the lags inside the fixed fit_window; at least 3 lags.
+std::pair<std::size_t, std::size_t> fixed_window(const std::vector<std::size_t>& lags,
+                                                 const ResponseOptions& o) {
+    const std::size_t lo = o.fit_window[0], hi = o.fit_window[1];
+    if (lo < 1 || hi <= lo)
+        throw InputError(fmt::format(
+            "estimate_response: fit_window must satisfy 1 <= first < last, got [{}, {}]", lo, hi));
+    std::size_t a = lags.size(), b = lags.size() - 1;
+    for (std::size_t k = 0; k < lags.size(); ++k)
+        if (lags[k] >= lo && lags[k] <= hi) {
+            if (a == lags.size()) a = k;
+            b = k;
+        }
+    if (a == lags.size() || b < a + 2)
+        throw InputError(
+            fmt::format("estimate_response: fit_window [{}, {}] holds fewer than 3 lags", lo, hi));
+    return {a, b};
+}
+
+/// D, v, chi, T_eff and T_eff_parametric with their bootstrap errors: fits on the estimate and on
+/// every replicate, over the same window [a, b].
+void fit_response(ResponseEstimate& r, const LagCurves& curves, std::size_t a, std::size_t b,
+                  const ResponseOptions& o) {
+    const double F = r.F;
+    const bool forced = F != 0;
+    const std::size_t n_units = curves.n_units;
     struct Fits {
         double D, v, Tp, msd0, mean0;
     };
@@ -209,8 +222,12 @@ ResponseEstimate estimate_response(const TrajectorySet& z, double F, const Respo
         r.T_eff = make_value(summarize_replicates(est.D * F / est.v, T_rep, n_units, o.bootstrap));
         r.T_eff_parametric = make_value(summarize_replicates(est.Tp, Tp_rep, n_units, o.bootstrap));
     }
+}
 
-    // Displacement distributions.
+/// Lags [samples] of the displacement distributions: distribution_lags, or the first, middle
+/// (geometric) and last lag of the window; each in [1, longest span).
+std::vector<std::size_t> distribution_lags(const std::vector<std::size_t>& lags, const FitWindow& w,
+                                           std::size_t longest_span, const ResponseOptions& o) {
     std::vector<std::size_t> dlags = o.distribution_lags;
     if (dlags.empty()) {
         const double mid = std::sqrt(static_cast<double>(w.first_lag) * static_cast<double>(w.last_lag));
@@ -218,10 +235,41 @@ ResponseEstimate estimate_response(const TrajectorySet& z, double F, const Respo
         dlags.erase(std::unique(dlags.begin(), dlags.end()), dlags.end());
     }
     for (std::size_t lag : dlags)
-        if (lag < 1 || lag >= spans.back())
+        if (lag < 1 || lag >= longest_span)
             throw InputError(
-                fmt::format("estimate_response: distribution lag {} is outside [1, {})", lag, spans.back()));
-    r.distributions = displacement_distributions(z, dlags, dopt);
+                fmt::format("estimate_response: distribution lag {} is outside [1, {})", lag, longest_span));
+    return dlags;
+}
+
+}  // namespace
+
+ResponseEstimate estimate_response(const TrajectorySet& z, double F, const ResponseOptions& o) {
+    check_inputs(z, F, o);
+    const Spans spans = tracer_spans(z);
+    const std::vector<std::size_t> lags = geometric_lags(largest_lag(spans, o), o.lags_per_decade);
+    const DisplacementOptions dopt = displacement_options(o);
+    LagCurves curves = displacement_curves(z, lags, dopt);
+
+    ResponseEstimate r;
+    r.F = F;
+    r.dt = z.dt;
+    r.n_tracers = z.size();
+    r.n_units = curves.n_units;
+    r.n_samples = spans.n_samples;
+    r.bootstrap = o.bootstrap;
+    r.time_blocks = o.time_blocks;
+
+    FitWindow& w = r.window;
+    w.automatic = o.fit_window.empty();
+    const auto [a, b] = w.automatic ? automatic_window(lags, curves, F != 0, o, w) : fixed_window(lags, o);
+    w.first_lag = lags[a];
+    w.last_lag = lags[b];
+    w.t_first = curves.t[a];
+    w.t_last = curves.t[b];
+    w.n_points = b - a + 1;
+
+    fit_response(r, curves, a, b, o);
+    r.distributions = displacement_distributions(z, distribution_lags(lags, w, spans.longest(), o), dopt);
 
     curves.mean_replicates.clear();
     curves.msd_connected_replicates.clear();
