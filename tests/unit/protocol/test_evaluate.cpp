@@ -1,73 +1,29 @@
-// evaluate_configuration and `edwards eval`: Hertz by hand, F = -dE/dx, Lees-Edwards images, stress, formats.
-#include <sys/wait.h>
-
+// evaluate_configuration: Hertz by hand, F = -dE/dx, Lees-Edwards images, stress, formats, refused input.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <catch2/catch.hpp>
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
 #include "edwards/core/Error.hpp"
 #include "edwards/core/Material.hpp"
 #include "edwards/io/Configuration.hpp"
 #include "edwards/protocol/Evaluate.hpp"
+#include "support/EvalPackings.hpp"
+#include "support/TempDir.hpp"
 
 using namespace edwards;
+using namespace edwards::test;
 namespace fs = std::filesystem;
 
 namespace {
-
-/// A fresh directory under the system temp dir, removed at scope exit (ctest runs cases in parallel).
-class TempDir {
-public:
-    TempDir() {
-        std::random_device rd;
-        m_path = fs::temp_directory_path() /
-                 fmt::format("edwards_eval_{:016x}", (std::uint64_t(rd()) << 32) ^ rd());
-        fs::create_directories(m_path);
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(m_path, ec);
-    }
-    TempDir(const TempDir&) = delete;
-    TempDir& operator=(const TempDir&) = delete;
-    fs::path operator/(const std::string& name) const { return m_path / name; }
-
-private:
-    fs::path m_path;
-};
-
-Material glass() {
-    Material m;
-    m.shear_modulus = 29e9;
-    m.poisson_ratio = 0.2;
-    return m;
-}
-
-Configuration make_box(double Lx, double Ly, double Lz, double xy = 0) {
-    Configuration c;
-    c.box = Vec3(Lx, Ly, Lz).asDiagonal();
-    c.box(0, 1) = xy;
-    return c;
-}
-
-void add(Configuration& c, const Vec3& x, double R, int type = 1) {
-    c.positions.push_back(x);
-    c.radii.push_back(R);
-    c.types.push_back(type);
-}
 
 /// Hertz pair force magnitude and energy in long double, from the SI formula.
 struct HertzRef {
@@ -81,36 +37,6 @@ HertzRef hertz_ref(const Material& m, long double Ri, long double Rj, long doubl
 }
 
 double rel(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); }
-
-/// Bidisperse random packing, R_L = 1e-4 m, R_S = 0.818e-4 m, overlaps up to 25% of R_S
-/// (random insertion with rejection), in a box of volume fraction phi (tilt xy).
-Configuration random_packing(std::size_t n, double phi, double xy_over_Lx, std::uint64_t seed) {
-    const double RL = 1e-4, RS = 0.818e-4;
-    double vol = 0;
-    for (std::size_t i = 0; i < n; ++i) vol += sphere_volume(i % 2 ? RS : RL);
-    const double L = std::cbrt(vol / phi);
-    Configuration c = make_box(L, 1.1 * L, L / 1.1, xy_over_Lx * L);
-    std::mt19937_64 rng(seed);
-    std::uniform_real_distribution<double> u(0.0, 1.0);
-    const Mat3 B = c.box;
-    for (std::size_t attempt = 0; c.positions.size() < n; ++attempt) {
-        if (attempt > 1000000) throw std::runtime_error("random_packing: too dense");
-        const double R = c.positions.size() % 2 ? RS : RL;
-        const Vec3 x = B * Vec3(u(rng), u(rng), u(rng));
-        bool ok = true;
-        for (std::size_t j = 0; j < c.positions.size() && ok; ++j) {
-            // minimum image in the tilted cell (fractional coordinates)
-            Vec3 s = B.inverse() * (x - c.positions[j]);
-            for (int k = 0; k < 3; ++k) s[k] -= std::round(s[k]);
-            double best = 1e300;
-            for (int a = -1; a <= 1; ++a)
-                for (int b = -1; b <= 1; ++b) best = std::min(best, (B * (s + Vec3(a, b, 0))).norm());
-            ok = R + c.radii[j] - best < 0.25 * RS;
-        }
-        if (ok) add(c, x, R, c.positions.size() % 2 ? 2 : 1);
-    }
-    return c;
-}
 
 double max_force(const EvaluationResult& r) {
     double m = 0;
@@ -384,71 +310,4 @@ TEST_CASE("eval: file order is kept when the neighbour list reorders particles (
         INFO("particle " << i);
         CHECK((res.forces[i] - Fb).norm() < 1e-10 * max_force(res));
     }
-}
-
-TEST_CASE("eval: the CLI prints JSON that parses back to the library's doubles") {
-    const std::string cli = EDWARDS_CLI;
-    TempDir dir;
-    const int help_status =
-        std::system(fmt::format("'{}' eval --help > '{}' 2>&1", cli, (dir / "help.txt").string()).c_str());
-    std::stringstream help;
-    help << std::ifstream(dir / "help.txt").rdbuf();
-    if (help_status != 0 || help.str().find("--shear-modulus") == std::string::npos) {
-        WARN(
-            "edwards has no eval subcommand yet (add_eval_command not called from main.cpp): CLI test "
-            "skipped");
-        return;
-    }
-    const Material m = glass();
-    const Configuration c = random_packing(30, 0.45, 0.4, 21);
-    write_lammps_data(dir / "p.data", c);
-    {
-        std::ofstream scene(dir / "scene.toml");
-        scene << "[material]\nshear_modulus = 1e9\npoisson_ratio = 0.2\ndensity = 2500\n";
-    }
-    // The flag overrides the scene's shear modulus; the scene gives nu and density.
-    const std::string cmd = fmt::format("'{}' eval '{}' --scene '{}' --shear-modulus 29e9 > '{}' 2> '{}'",
-                                        cli, (dir / "p.data").string(), (dir / "scene.toml").string(),
-                                        (dir / "out.json").string(), (dir / "err.txt").string());
-    REQUIRE(std::system(cmd.c_str()) == 0);
-    std::ifstream in(dir / "out.json");
-    const nlohmann::json j = nlohmann::json::parse(in);
-    const EvaluationResult r = evaluate_configuration(read_configuration(dir / "p.data"), m);
-    CHECK(j.at("energy").get<double>() == r.energy);
-    CHECK(j.at("pressure").get<double>() == r.pressure);
-    CHECK(j.at("contacts").get<std::size_t>() == r.contacts);
-    CHECK(j.at("n_particles").get<std::size_t>() == c.positions.size());
-    REQUIRE(j.at("forces").size() == r.forces.size());
-    for (std::size_t i = 0; i < r.forces.size(); ++i)
-        for (int k = 0; k < 3; ++k) CHECK(j["forces"][i][k].get<double>() == r.forces[i][k]);
-    for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b) CHECK(j["stress"][a][b].get<double>() == r.stress(a, b));
-    CHECK(j["material"]["shear_modulus"].get<double>() == 29e9);
-    CHECK(j["material"]["density"].get<double>() == 2500);
-    CHECK(j["units"]["forces"] == "N");
-
-    // Errors: prefix, exit code 2, key and range named.
-    auto run_err = [&](const std::string& args, std::string& err) {
-        const int status = std::system(
-            fmt::format("'{}' eval {} > /dev/null 2> '{}'", cli, args, (dir / "err.txt").string()).c_str());
-        std::ifstream e(dir / "err.txt");
-        std::stringstream ss;
-        ss << e.rdbuf();
-        err = ss.str();
-        return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    };
-    std::string err;
-    CHECK(run_err(fmt::format("'{}' --shear-modulus 29e9 --poisson-ratio 0.6", (dir / "p.data").string()),
-                  err) == 2);
-    CHECK_THAT(err, Catch::StartsWith("edwards eval: ") &&
-                        Catch::Contains("--poisson-ratio must be a number in (-1, 0.5)"));
-    CHECK(run_err(fmt::format("'{}' --poisson-ratio 0.2", (dir / "p.data").string()), err) == 2);
-    CHECK_THAT(err, Catch::Contains("shear modulus is required"));
-    {
-        std::ofstream scene(dir / "bad.toml");
-        scene << "[material]\nshear_modulus = -3\n";
-    }
-    CHECK(run_err(fmt::format("'{}' --scene '{}'", (dir / "p.data").string(), (dir / "bad.toml").string()),
-                  err) == 2);
-    CHECK_THAT(err, Catch::Contains("material.shear_modulus") && Catch::Contains("(0, inf)"));
 }
