@@ -1,0 +1,152 @@
+// Tests of the H5MD trajectory of H5Output: read back with the HDF5 C API (layout, shapes, values, units).
+#include <catch2/catch.hpp>
+#include <cstdint>
+#include <filesystem>
+#include <set>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "H5Reader.hpp"
+#include "support/ScratchDir.hpp"
+#include "edwards/io/H5Output.hpp"
+
+namespace fs = std::filesystem;
+using edwards::H5Output;
+using edwards::Mat3;
+using edwards::Vec3;
+
+using edwards::test::H5Reader;
+using edwards::test::ScratchDir;
+using edwards::test::entries;
+using Shape = std::vector<hsize_t>;
+
+TEST_CASE("H5Output writes a 3-frame H5MD trajectory", "[io][h5][h5md]") {
+    ScratchDir dir("h5_trajectory");
+    const fs::path target = dir.path / "run.h5";
+    constexpr std::size_t n = 4;
+    constexpr int frames = 3;
+    const auto position_of = [](int frame, std::size_t i) {
+        return Vec3(0.5 * static_cast<double>(i) + frame, 0.25 * static_cast<double>(i),
+                    -1.0 * frame);
+    };
+    const auto velocity_of = [](int frame, std::size_t i) {
+        return Vec3(static_cast<double>(frame), static_cast<double>(i), 0.125);
+    };
+    // Lees-Edwards: rows are box vectors; row 1 carries the shear offset along x.
+    const auto box_of = [](int frame) {
+        Mat3 box;
+        // clang-format off
+        box << 10.0, 0.0, 0.0,
+               0.7 * frame, 11.0, 0.0,
+               0.0, 0.0, 12.0;
+        // clang-format on
+        return box;
+    };
+    {
+        H5Output out(target);
+        auto& all = out.trajectory();
+        CHECK(&all == &out.trajectory("all"));
+        all.set_units("d_L", "t0", "d_L/t0");
+        auto& tracer = out.trajectory("tracer");  // no velocities, custom units
+        tracer.set_units("m", "s", "m/s");
+        for (int f = 0; f < frames; ++f) {
+            std::vector<Vec3> x(n), v(n);
+            for (std::size_t i = 0; i < n; ++i) {
+                x[i] = position_of(f, i);
+                v[i] = velocity_of(f, i);
+            }
+            all.append(100 * f, 0.5 * f, x, &v, box_of(f));
+            tracer.append(100 * f, 0.5 * f, {x[0]}, nullptr, box_of(f));
+        }
+        CHECK(all.frames() == 3);
+        tracer.set_units("mm", "ms", "mm/ms");  // rewritten after creation
+
+        std::vector<Vec3> x(n, Vec3::Zero()), v(n, Vec3::Zero());
+        CHECK_THROWS_AS(all.append(100, 9.0, x, &v, box_of(0)),
+                        std::invalid_argument);  // step repeats
+        CHECK_THROWS_AS(all.append(900, 9.0, x, nullptr, box_of(0)), std::invalid_argument);
+        std::vector<Vec3> short_x(n - 1, Vec3::Zero());
+        CHECK_THROWS_AS(all.append(900, 9.0, short_x, &v, box_of(0)), std::invalid_argument);
+        CHECK_THROWS_AS(out.trajectory("a/b"), std::invalid_argument);
+        CHECK(all.frames() == 3);  // rejected frames wrote nothing
+        out.close();
+        CHECK_THROWS_AS(all.append(900, 9.0, x, &v, box_of(0)), std::logic_error);
+    }
+
+    const H5Reader in(target);
+    const std::string p = "particles/all";
+    CHECK(in.numeric_attribute(p + "/box", "dimension") == std::vector<double>{3});
+    CHECK(in.string_attribute(p + "/box", "boundary") ==
+          std::vector<std::string>{"periodic", "periodic", "periodic"});
+
+    CHECK(in.shape(p + "/position/value") == Shape{frames, n, 3});
+    CHECK(in.max_shape(p + "/position/value") == Shape{H5S_UNLIMITED, n, 3});
+    CHECK(in.shape(p + "/velocity/value") == Shape{frames, n, 3});
+    CHECK(in.shape(p + "/box/edges/value") == Shape{frames, 3, 3});
+    CHECK(in.shape(p + "/position/step") == Shape{frames});
+    CHECK(in.shape(p + "/position/time") == Shape{frames});
+    CHECK(in.max_shape(p + "/position/step") == Shape{H5S_UNLIMITED});
+    CHECK(in.dataset_type(p + "/position/step") == std::make_pair(H5T_INTEGER, std::size_t{8}));
+    CHECK(in.dataset_type(p + "/position/time") == std::make_pair(H5T_FLOAT, std::size_t{8}));
+
+    CHECK(in.int64s(p + "/position/step") == std::vector<std::int64_t>{0, 100, 200});
+    CHECK(in.doubles(p + "/position/time") == std::vector<double>{0.0, 0.5, 1.0});
+    for (const char* element : {"/velocity", "/box/edges"}) {
+        CHECK(in.same_object(p + element + "/step", p + "/position/step"));
+        CHECK(in.same_object(p + element + "/time", p + "/position/time"));
+    }
+
+    const auto x = in.doubles(p + "/position/value");
+    const auto v = in.doubles(p + "/velocity/value");
+    const auto edges = in.doubles(p + "/box/edges/value");
+    for (int f = 0; f < frames; ++f) {
+        for (std::size_t i = 0; i < n; ++i)
+            for (int d = 0; d < 3; ++d) {
+                const std::size_t k =
+                    (static_cast<std::size_t>(f) * n + i) * 3 + static_cast<std::size_t>(d);
+                CHECK(x[k] == position_of(f, i)[d]);  // exact: doubles stored as doubles
+                CHECK(v[k] == velocity_of(f, i)[d]);
+            }
+        for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 3; ++c)
+                CHECK(edges[static_cast<std::size_t>(f * 9 + r * 3 + c)] == box_of(f)(r, c));
+    }
+    CHECK(edges[1 * 9 + 3] == 0.7);  // frame 1, row 1 (second box vector), x component
+
+    CHECK(in.string_attr(p + "/position/value", "unit") == "d_L");
+    CHECK(in.string_attr(p + "/velocity/value", "unit") == "d_L/t0");
+    CHECK(in.string_attr(p + "/box/edges/value", "unit") == "d_L");
+    CHECK(in.string_attr(p + "/position/time", "unit") == "t0");
+
+    const std::string t = "particles/tracer";
+    CHECK(in.shape(t + "/position/value") == Shape{frames, 1, 3});
+    CHECK_FALSE(in.exists(t + "/velocity"));
+    CHECK(in.string_attr(t + "/position/value", "unit") == "mm");
+    CHECK(in.string_attr(t + "/position/time", "unit") == "ms");
+}
+
+TEST_CASE("H5mdTrajectory appends beyond one chunk", "[io][h5][h5md]") {
+    ScratchDir dir("h5_many_frames");
+    const fs::path target = dir.path / "run.h5";
+    constexpr int frames = 1500;  // more than the 1024-frame chunk of step/time
+    {
+        H5Output out(target);
+        auto& all = out.trajectory();
+        std::vector<Vec3> x(2, Vec3::Zero());
+        for (int f = 0; f < frames; ++f) {
+            x[1] = Vec3(f, 0, 0);
+            all.append(f, 0.1 * f, x, nullptr, Mat3::Identity());
+        }
+        out.close();
+    }
+    const H5Reader in(target);
+    CHECK(in.shape("particles/all/position/value") == Shape{frames, 2, 3});
+    const auto steps = in.int64s("particles/all/position/step");
+    REQUIRE(steps.size() == frames);
+    CHECK(steps.back() == frames - 1);
+    const auto x = in.doubles("particles/all/position/value");
+    CHECK(x[(static_cast<std::size_t>(frames - 1) * 2 + 1) * 3] == frames - 1);
+}
