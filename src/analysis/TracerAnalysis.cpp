@@ -54,24 +54,8 @@ std::string sci(double x, int digits = 3) {
     return std::isfinite(x) ? fmt::format("{:.{}e}", x, digits) : "-";
 }
 
-}  // namespace
-
-nlohmann::json analyze_tracers(const TracerAnalysisOptions& o, std::ostream& out) {
-    validate(o);
-    if (std::filesystem::exists(o.out_dir / "summary.json") && !o.overwrite)
-        throw InputError(
-            fmt::format("'{}' already holds a summary.json; choose another --out or pass --overwrite "
-                        "(nothing was written)",
-                        o.out_dir.string()));
-
-    TracerCsvOptions copt;
-    copt.frame_interval = o.frame_interval;
-    copt.min_samples = o.min_samples;
-    const TracerCsvData data = read_tracer_csv(o.csv, copt);
-    const double dt = data.trajectories.dt;
-
-    const double F = buoyant_force(o.tracer_diameter, o.tracer_density, o.background_density, o.gravity);
-    const double V = std::numbers::pi * std::pow(o.tracer_diameter, 3) / 6.0;
+/// The response options of the flags: bootstrap, and the lag flags [s] in frames of dt.
+ResponseOptions response_options(const TracerAnalysisOptions& o, double dt) {
     ResponseOptions ropt;
     ropt.bootstrap.n_replicates = o.bootstrap_replicates;
     ropt.bootstrap.seed = o.seed;
@@ -90,22 +74,12 @@ nlohmann::json analyze_tracers(const TracerAnalysisOptions& o, std::ostream& out
                             o.fit_window->first, o.fit_window->second, lo, hi, dt));
         ropt.fit_window = {lo, hi};
     }
-    ResponseEstimate r;
-    try {
-        r = estimate_response(data.trajectories, F, ropt);
-    } catch (const InputError& e) {
-        throw InputError(fmt::format("{}: {}", o.csv.string(), e.what()));
-    }
+    return ropt;
+}
 
-    nlohmann::json s = to_json(r, ResponseUnits{});
-    nlohmann::json& units = s["units"];
-    s["V"] = V;
-    units["V"] = "m^3";
-    s["F_convention"] =
-        "F = (rho_background - rho_tracer) V g, V = pi d^3/6, along +z pointing up: F > 0 for a "
-        "tracer lighter than the background, which drifts up (chi > 0 when z points up)";
-    s["command"] = "edwards analyze tracers";
-    s["engine"] = {{"name", "edwards"}, {"version", version}, {"git_hash", git_hash}};
+/// The "input" block of summary.json: the file, how it was read, the tracers and the flags.
+nlohmann::json input_json(const TracerAnalysisOptions& o, const TracerCsvData& data) {
+    const double dt = data.trajectories.dt;
     nlohmann::json tracers = nlohmann::json::array();
     for (std::size_t i = 0; i < data.ids.size(); ++i)
         tracers.push_back({{"particle", data.ids[i]},
@@ -113,31 +87,33 @@ nlohmann::json analyze_tracers(const TracerAnalysisOptions& o, std::ostream& out
                            {"lines", {data.first_line[i], data.last_line[i]}},
                            {"t_start", data.t_start[i]},
                            {"duration", static_cast<double>(data.trajectories.z[i].size() - 1) * dt}});
-    s["input"] = {{"file", o.csv.string()},
-                  {"rows", data.total_rows},
-                  {"particles", data.ids.size()},
-                  {"time_column", data.time_column},
-                  {"dt", dt},
-                  {"dt_source", data.dt_inferred ? "fitted to the times" : "--frame-interval"},
-                  {"missing_samples", data.missing_samples},
-                  {"has_xy", data.has_xy},
-                  {"ignored_columns", data.ignored_columns},
-                  {"tracer_diameter", o.tracer_diameter},
-                  {"tracer_density", o.tracer_density},
-                  {"background_density", o.background_density},
-                  {"gravity", o.gravity},
-                  {"tracers", tracers},
-                  {"units",
-                   {{"dt", "s"},
-                    {"tracer_diameter", "m"},
-                    {"tracer_density", "kg/m^3"},
-                    {"background_density", "kg/m^3"},
-                    {"gravity", "m/s^2"},
-                    {"t_start", "s"},
-                    {"duration", "s"}}}};
+    return {{"file", o.csv.string()},
+            {"rows", data.total_rows},
+            {"particles", data.ids.size()},
+            {"time_column", data.time_column},
+            {"dt", dt},
+            {"dt_source", data.dt_inferred ? "fitted to the times" : "--frame-interval"},
+            {"missing_samples", data.missing_samples},
+            {"has_xy", data.has_xy},
+            {"ignored_columns", data.ignored_columns},
+            {"tracer_diameter", o.tracer_diameter},
+            {"tracer_density", o.tracer_density},
+            {"background_density", o.background_density},
+            {"gravity", o.gravity},
+            {"tracers", tracers},
+            {"units",
+             {{"dt", "s"},
+              {"tracer_diameter", "m"},
+              {"tracer_density", "kg/m^3"},
+              {"background_density", "kg/m^3"},
+              {"gravity", "m/s^2"},
+              {"t_start", "s"},
+              {"duration", "s"}}}};
+}
 
-    // Gaussianity: |excess kurtosis| within z errors of 0 at every distribution lag, z the two-sided
-    // 5% threshold shared between the lags (Bonferroni: 2.39 for 3 lags).
+/// Gaussianity: |excess kurtosis| within z errors of 0 at every distribution lag, z the two-sided
+/// 5% threshold shared between the lags (Bonferroni: 2.39 for 3 lags).
+nlohmann::json gaussian_json(const ResponseEstimate& r) {
     const double z_gauss =
         gsl_cdf_ugaussian_Qinv(0.025 / static_cast<double>(std::max<std::size_t>(r.distributions.size(), 1)));
     bool gaussian = !r.distributions.empty();
@@ -146,13 +122,17 @@ nlohmann::json analyze_tracers(const TracerAnalysisOptions& o, std::ostream& out
         worst = std::max(worst, std::abs(d.excess_kurtosis) / d.excess_kurtosis_err);
         gaussian = gaussian && std::abs(d.excess_kurtosis) <= z_gauss * d.excess_kurtosis_err;
     }
-    s["gaussian"] = {{"consistent", gaussian},
-                     {"largest_kurtosis_over_error", worst},
-                     {"threshold", z_gauss},
-                     {"test",
-                      "|excess kurtosis| <= threshold x error at every distribution lag (Gaussian: 0); "
-                      "threshold: two-sided 5% shared between the lags (Bonferroni)"}};
+    return {{"consistent", gaussian},
+            {"largest_kurtosis_over_error", worst},
+            {"threshold", z_gauss},
+            {"test",
+             "|excess kurtosis| <= threshold x error at every distribution lag (Gaussian: 0); "
+             "threshold: two-sided 5% shared between the lags (Bonferroni)"}};
+}
 
+/// What the user should know before trusting the numbers (no force, no linear regime, drift not
+/// resolved, chi < 0).
+nlohmann::json warnings_json(double F, const ResponseEstimate& r) {
     nlohmann::json warnings = nlohmann::json::array();
     if (F == 0) warnings.push_back("F = 0 (equal densities or g = 0): D only; chi and T_eff are not defined");
     if (!r.window.linear)
@@ -166,13 +146,16 @@ nlohmann::json analyze_tracers(const TracerAnalysisOptions& o, std::ostream& out
         warnings.push_back(
             "chi < 0: the tracers drift against F; check that z points up (F > 0 means upward for a "
             "tracer lighter than the background)");
-    s["warnings"] = warnings;
-    write_summary(o.out_dir, s);
+    return warnings;
+}
 
-    // The table.
+/// The table of the results, from the summary `s`.
+void print_table(std::ostream& out, const TracerAnalysisOptions& o, const TracerCsvData& data,
+                 const ResponseEstimate& r, double F, const nlohmann::json& s) {
     out << fmt::format("edwards analyze tracers: {}\n", o.csv.string());
     out << fmt::format("  {} tracers, {} rows, dt = {:g} s ({}), {} missing samples\n", r.n_tracers,
-                       data.total_rows, dt, s["input"]["dt_source"].get<std::string>(), data.missing_samples);
+                       data.total_rows, data.trajectories.dt, s["input"]["dt_source"].get<std::string>(),
+                       data.missing_samples);
     out << fmt::format("  F = (rho_background - rho_tracer) V g = {} N ({})\n", sci(F),
                        F > 0   ? "upward"
                        : F < 0 ? "downward"
@@ -191,9 +174,51 @@ nlohmann::json analyze_tracers(const TracerAnalysisOptions& o, std::ostream& out
     for (const auto& d : r.distributions)
         out << fmt::format("  excess kurtosis at {:g} s: {:.3f} +- {:.3f} (Gaussian: 0)\n", d.t,
                            d.excess_kurtosis, d.excess_kurtosis_err);
-    out << fmt::format("  displacements {} Gaussian\n", gaussian ? "consistent with" : "NOT consistent with");
-    for (const auto& w : warnings) out << "  warning: " << w.get<std::string>() << "\n";
+    out << fmt::format("  displacements {} Gaussian\n",
+                       s["gaussian"]["consistent"].get<bool>() ? "consistent with" : "NOT consistent with");
+    for (const auto& w : s["warnings"]) out << "  warning: " << w.get<std::string>() << "\n";
     out << fmt::format("  wrote {}\n", (o.out_dir / "summary.json").string());
+}
+
+}  // namespace
+
+nlohmann::json analyze_tracers(const TracerAnalysisOptions& o, std::ostream& out) {
+    validate(o);
+    if (std::filesystem::exists(o.out_dir / "summary.json") && !o.overwrite)
+        throw InputError(
+            fmt::format("'{}' already holds a summary.json; choose another --out or pass --overwrite "
+                        "(nothing was written)",
+                        o.out_dir.string()));
+
+    TracerCsvOptions copt;
+    copt.frame_interval = o.frame_interval;
+    copt.min_samples = o.min_samples;
+    const TracerCsvData data = read_tracer_csv(o.csv, copt);
+
+    const double F = buoyant_force(o.tracer_diameter, o.tracer_density, o.background_density, o.gravity);
+    const double V = std::numbers::pi * std::pow(o.tracer_diameter, 3) / 6.0;
+    const ResponseOptions ropt = response_options(o, data.trajectories.dt);
+    ResponseEstimate r;
+    try {
+        r = estimate_response(data.trajectories, F, ropt);
+    } catch (const InputError& e) {
+        throw InputError(fmt::format("{}: {}", o.csv.string(), e.what()));
+    }
+
+    nlohmann::json s = to_json(r, ResponseUnits{});
+    nlohmann::json& units = s["units"];
+    s["V"] = V;
+    units["V"] = "m^3";
+    s["F_convention"] =
+        "F = (rho_background - rho_tracer) V g, V = pi d^3/6, along +z pointing up: F > 0 for a "
+        "tracer lighter than the background, which drifts up (chi > 0 when z points up)";
+    s["command"] = "edwards analyze tracers";
+    s["engine"] = {{"name", "edwards"}, {"version", version}, {"git_hash", git_hash}};
+    s["input"] = input_json(o, data);
+    s["gaussian"] = gaussian_json(r);
+    s["warnings"] = warnings_json(F, r);
+    write_summary(o.out_dir, s);
+    print_table(out, o, data, r, F, s);
     return s;
 }
 
