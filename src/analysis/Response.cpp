@@ -6,6 +6,7 @@
 #include <gsl/gsl_fit.h>
 
 #include <algorithm>
+#include <utility>
 
 #include "edwards/core/Error.hpp"
 
@@ -288,27 +289,10 @@ void put(nlohmann::json& j, nlohmann::json& units, nlohmann::json& ci, const std
     ci[key] = {e.ci_low, e.ci_high};
 }
 
-}  // namespace
-
-nlohmann::json to_json(const ResponseEstimate& r, const ResponseUnits& u) {
-    nlohmann::json j, units, ci;
-    put(j, units, ci, "D", r.D, u.diffusion);
-    put(j, units, ci, "chi", r.chi, u.mobility);
-    put(j, units, ci, "T_eff", r.T_eff, u.energy);
-    put(j, units, ci, "T_eff_parametric", r.T_eff_parametric, u.energy);
-    put(j, units, ci, "drift_velocity", r.drift_velocity, u.velocity);
-    j["F"] = r.F;
-    units["F"] = u.force;
-    j["n_tracers"] = r.n_tracers;
-    j["n_samples"] = r.n_samples;
-    j["dt"] = r.dt;
-    units["dt"] = u.time;
-    j["units"] = units;
-    ci["note"] = "2.5% and 97.5% percentiles of the bootstrap replicates";
-    j["ci95"] = ci;
-
+/// The fit window and how it was chosen, in the units of `u`.
+nlohmann::json fit_window_json(const ResponseEstimate& r, const ResponseUnits& u) {
     const FitWindow& w = r.window;
-    j["fit_window"] = {
+    return {
         {"t_first", w.t_first},
         {"t_last", w.t_last},
         {"unit", u.time},
@@ -328,9 +312,12 @@ nlohmann::json to_json(const ResponseEstimate& r, const ResponseUnits& u) {
         {"msd_intercept", r.msd_intercept},
         {"mean_intercept", r.mean_intercept},
         {"intercept_units", {{"msd_intercept", u.length + "^2"}, {"mean_intercept", u.length}}}};
+}
 
-    nlohmann::json kurt = nlohmann::json::array(), dists = nlohmann::json::array();
-    for (const auto& d : r.distributions) {
+/// The excess kurtosis and skewness per distribution lag.
+nlohmann::json kurtosis_json(const ResponseEstimate& r, const ResponseUnits& u) {
+    nlohmann::json kurt = nlohmann::json::array();
+    for (const auto& d : r.distributions)
         kurt.push_back({{"t", d.t},
                         {"t_unit", u.time},
                         {"excess_kurtosis", d.excess_kurtosis},
@@ -341,6 +328,13 @@ nlohmann::json to_json(const ResponseEstimate& r, const ResponseUnits& u) {
                         {"n_windows", d.n_windows},
                         {"gaussian_value", 0.0},
                         {"unit", "dimensionless (excess kurtosis, skewness)"}});
+    return kurt;
+}
+
+/// The histograms of the scaled displacements per distribution lag.
+nlohmann::json distributions_json(const ResponseEstimate& r, const ResponseUnits& u) {
+    nlohmann::json dists = nlohmann::json::array();
+    for (const auto& d : r.distributions)
         dists.push_back({{"t", d.t},
                          {"t_unit", u.time},
                          {"mean", d.mean},
@@ -351,28 +345,54 @@ nlohmann::json to_json(const ResponseEstimate& r, const ResponseUnits& u) {
                          {"density", d.density},
                          {"gaussian", d.gaussian},
                          {"n_outside", d.n_outside}});
-    }
-    j["kurtosis"] = kurt;
-    j["distributions"] = dists;
+    return dists;
+}
 
+/// The lag curves with their errors.
+nlohmann::json curves_json(const ResponseEstimate& r, const ResponseUnits& u) {
     const LagCurves& c = r.curves;
-    j["curves"] = {{"t", c.t},
-                   {"mean", c.mean},
-                   {"mean_err", c.mean_err},
-                   {"msd_connected", c.msd_connected},
-                   {"msd_connected_err", c.msd_connected_err},
-                   {"msd", c.msd},
-                   {"msd_err", c.msd_err},
-                   {"n_displacements", c.n_displacements},
-                   {"n_tracers", c.n_tracers},
-                   {"units",
-                    {{"t", u.time},
-                     {"mean", u.length},
-                     {"mean_err", u.length},
-                     {"msd_connected", u.length + "^2"},
-                     {"msd_connected_err", u.length + "^2"},
-                     {"msd", u.length + "^2"},
-                     {"msd_err", u.length + "^2"}}}};
+    return {{"t", c.t},
+            {"mean", c.mean},
+            {"mean_err", c.mean_err},
+            {"msd_connected", c.msd_connected},
+            {"msd_connected_err", c.msd_connected_err},
+            {"msd", c.msd},
+            {"msd_err", c.msd_err},
+            {"n_displacements", c.n_displacements},
+            {"n_tracers", c.n_tracers},
+            {"units",
+             {{"t", u.time},
+              {"mean", u.length},
+              {"mean_err", u.length},
+              {"msd_connected", u.length + "^2"},
+              {"msd_connected_err", u.length + "^2"},
+              {"msd", u.length + "^2"},
+              {"msd_err", u.length + "^2"}}}};
+}
+
+}  // namespace
+
+nlohmann::json to_json(const ResponseEstimate& r, const ResponseUnits& u) {
+    nlohmann::json j, units, ci;
+    put(j, units, ci, "D", r.D, u.diffusion);
+    put(j, units, ci, "chi", r.chi, u.mobility);
+    put(j, units, ci, "T_eff", r.T_eff, u.energy);
+    put(j, units, ci, "T_eff_parametric", r.T_eff_parametric, u.energy);
+    put(j, units, ci, "drift_velocity", r.drift_velocity, u.velocity);
+    j["F"] = r.F;
+    units["F"] = u.force;
+    j["n_tracers"] = r.n_tracers;
+    j["n_samples"] = r.n_samples;
+    j["dt"] = r.dt;
+    units["dt"] = u.time;
+    j["units"] = units;
+    ci["note"] = "2.5% and 97.5% percentiles of the bootstrap replicates";
+    j["ci95"] = ci;
+
+    j["fit_window"] = fit_window_json(r, u);
+    j["kurtosis"] = kurtosis_json(r, u);
+    j["distributions"] = distributions_json(r, u);
+    j["curves"] = curves_json(r, u);
     j["bootstrap"] = {
         {"units", r.time_blocks == 1 ? "tracers (or the set's unit groups)"
                                      : fmt::format("{} time blocks per tracer or unit group", r.time_blocks)},
