@@ -147,6 +147,64 @@ std::vector<double> mean_displacements(const TrajectorySet& set, const std::vect
     return mean;
 }
 
+/// Count, mean, variance, skewness and excess kurtosis of the displacements at lag index l.
+struct Moments {
+    double n, mean, m2, skew, kurt;
+};
+
+/// Central moments from power sums of (dz - shift) over the units weighted by `counts`: shift is the
+/// full-sample mean, so a1 is small.
+Moments moments(const DisplacementSums& sums, const std::vector<double>& shift,
+                std::span<const std::size_t> counts, std::size_t l) {
+    double S[5];
+    sums.pooled(counts, l, S);
+    Moments r{S[0], NAN, NAN, NAN, NAN};
+    if (S[0] == 0) return r;
+    const double a1 = S[1] / S[0], a2 = S[2] / S[0], a3 = S[3] / S[0], a4 = S[4] / S[0];
+    const double m2 = a2 - a1 * a1;
+    const double m3 = a3 - 3 * a1 * a2 + 2 * a1 * a1 * a1;
+    const double m4 = a4 - 4 * a1 * a3 + 6 * a1 * a1 * a2 - 3 * a1 * a1 * a1 * a1;
+    r.mean = shift[l] + a1;
+    r.m2 = m2;
+    if (m2 > 0) {
+        r.skew = m3 / std::pow(m2, 1.5);
+        r.kurt = m4 / (m2 * m2) - 3.0;
+    }
+    return r;
+}
+
+/// The histogram of u = (dz - mean) / sd at `lag` over [-R, R] in nb bins (density, the unit Gaussian at
+/// the bin centres, the count outside); `n` displacements in all.
+void fill_histogram(DisplacementDistribution& d, const TrajectorySet& set, std::size_t lag, double n,
+                    double m2, std::size_t nb, double R) {
+    const double width = 2 * R / static_cast<double>(nb);
+    d.bin_edges.resize(nb + 1);
+    for (std::size_t k = 0; k <= nb; ++k) d.bin_edges[k] = -R + width * static_cast<double>(k);
+    d.gaussian.resize(nb);
+    for (std::size_t k = 0; k < nb; ++k) {
+        const double u = -R + width * (static_cast<double>(k) + 0.5);
+        d.gaussian[k] = std::exp(-0.5 * u * u) / std::sqrt(2 * std::numbers::pi);
+    }
+    std::vector<double> counts(nb, 0.0);
+    const double sd = std::sqrt(m2);
+    if (sd > 0) {
+        for (std::size_t i = 0; i < set.size(); ++i) {
+            const std::vector<double>& z = set.z[i];
+            for (std::size_t t0 = set.first(i); t0 + lag < set.last(i); ++t0) {
+                const double u = (z[t0 + lag] - z[t0] - d.mean) / sd;
+                if (std::isnan(u)) continue;
+                const double k = std::floor((u + R) / width);
+                if (k < 0 || k >= static_cast<double>(nb))
+                    ++d.n_outside;
+                else
+                    counts[static_cast<std::size_t>(k)] += 1;
+            }
+        }
+    }
+    d.density.resize(nb);
+    for (std::size_t k = 0; k < nb; ++k) d.density[k] = n > 0 ? counts[k] / (n * width) : NAN;
+}
+
 }  // namespace
 
 LagCurves displacement_curves(const TrajectorySet& set, const std::vector<std::size_t>& lags,
@@ -219,31 +277,10 @@ std::vector<DisplacementDistribution> displacement_distributions(const Trajector
         mean_displacements(set, lags, options.time_blocks, "displacement_distributions");
     const DisplacementSums sums(set, lags, 4, options.time_blocks, shift);
 
-    // Central moments from power sums of (dz - shift): shift is the full-sample mean, so a1 is small.
-    struct Moments {
-        double n, mean, m2, skew, kurt;
-    };
-    auto moments = [&](std::span<const std::size_t> counts, std::size_t l) {
-        double S[5];
-        sums.pooled(counts, l, S);
-        Moments r{S[0], NAN, NAN, NAN, NAN};
-        if (S[0] == 0) return r;
-        const double a1 = S[1] / S[0], a2 = S[2] / S[0], a3 = S[3] / S[0], a4 = S[4] / S[0];
-        const double m2 = a2 - a1 * a1;
-        const double m3 = a3 - 3 * a1 * a2 + 2 * a1 * a1 * a1;
-        const double m4 = a4 - 4 * a1 * a3 + 6 * a1 * a1 * a2 - 3 * a1 * a1 * a1 * a1;
-        r.mean = shift[l] + a1;
-        r.m2 = m2;
-        if (m2 > 0) {
-            r.skew = m3 / std::pow(m2, 1.5);
-            r.kurt = m4 / (m2 * m2) - 3.0;
-        }
-        return r;
-    };
     auto statistic = [&](const Resample& r) {
         std::vector<double> v(2 * m);
         for (std::size_t l = 0; l < m; ++l) {
-            const Moments mo = moments(r.counts, l);
+            const Moments mo = moments(sums, shift, r.counts, l);
             v[l] = mo.skew;
             v[m + l] = mo.kurt;
         }
@@ -253,11 +290,9 @@ std::vector<DisplacementDistribution> displacement_distributions(const Trajector
 
     const std::vector<std::size_t> all(sums.n_units(), 1);
     std::vector<DisplacementDistribution> out(m);
-    const std::size_t nb = options.histogram_bins;
-    const double R = options.histogram_range, width = 2 * R / static_cast<double>(nb);
     for (std::size_t l = 0; l < m; ++l) {
         DisplacementDistribution& d = out[l];
-        const Moments mo = moments(all, l);
+        const Moments mo = moments(sums, shift, all, l);
         d.lag = lags[l];
         d.t = static_cast<double>(lags[l]) * set.dt;
         d.n_displacements = static_cast<std::size_t>(mo.n);
@@ -269,32 +304,7 @@ std::vector<DisplacementDistribution> displacement_distributions(const Trajector
         d.skewness_err = std::max(b.error[l], std::sqrt(4.0 / nw));
         d.excess_kurtosis = b.estimate[m + l];
         d.excess_kurtosis_err = std::max(b.error[m + l], std::sqrt(16.0 / nw));
-        d.bin_edges.resize(nb + 1);
-        for (std::size_t k = 0; k <= nb; ++k) d.bin_edges[k] = -R + width * static_cast<double>(k);
-        d.gaussian.resize(nb);
-        for (std::size_t k = 0; k < nb; ++k) {
-            const double u = -R + width * (static_cast<double>(k) + 0.5);
-            d.gaussian[k] = std::exp(-0.5 * u * u) / std::sqrt(2 * std::numbers::pi);
-        }
-        std::vector<double> counts(nb, 0.0);
-        const double sd = std::sqrt(mo.m2);
-        if (sd > 0) {
-            const std::size_t lag = lags[l];
-            for (std::size_t i = 0; i < set.size(); ++i) {
-                const std::vector<double>& z = set.z[i];
-                for (std::size_t t0 = set.first(i); t0 + lag < set.last(i); ++t0) {
-                    const double u = (z[t0 + lag] - z[t0] - d.mean) / sd;
-                    if (std::isnan(u)) continue;
-                    const double k = std::floor((u + R) / width);
-                    if (k < 0 || k >= static_cast<double>(nb))
-                        ++d.n_outside;
-                    else
-                        counts[static_cast<std::size_t>(k)] += 1;
-                }
-            }
-        }
-        d.density.resize(nb);
-        for (std::size_t k = 0; k < nb; ++k) d.density[k] = mo.n > 0 ? counts[k] / (mo.n * width) : NAN;
+        fill_histogram(d, set, lags[l], mo.n, mo.m2, options.histogram_bins, options.histogram_range);
     }
     return out;
 }
