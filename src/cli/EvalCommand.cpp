@@ -114,20 +114,24 @@ void print_json(std::string& out, const json& j, int indent) {
     }
 }
 
-std::string run_eval(const EvalArgs& a) {
-    if (a.config.empty())
-        throw InputError(
-            "CONFIG is required: an extended XYZ (.xyz, .extxyz) or LAMMPS data (.data, .lmp) file");
+/// The material of the flags and the --scene file, each value with where it came from.
+struct EvalMaterial {
+    edwards::Material material;
+    Sourced G, nu, rho;
+};
 
+/// Reads the --scene file (if any), resolves G, nu and rho against the flags and checks that G and
+/// nu are given.
+EvalMaterial resolve_material(const EvalArgs& a) {
     std::optional<edwards::Scene> scene;
     if (!a.scene.empty()) scene = edwards::Scene::from_file(a.scene);
     edwards::Scene* sp = scene ? &*scene : nullptr;
-    const Sourced G =
+    EvalMaterial em;
+    em.G =
         resolve(sp, "material.shear_modulus", a.shear_modulus_opt, a.shear_modulus, Range::positive(), "Pa");
-    const Sourced nu =
+    em.nu =
         resolve(sp, "material.poisson_ratio", a.poisson_ratio_opt, a.poisson_ratio, Range::open(-1, 0.5), "");
-    const Sourced rho =
-        resolve(sp, "material.density", a.density_opt, a.density, Range::positive(), "kg/m^3");
+    em.rho = resolve(sp, "material.density", a.density_opt, a.density, Range::positive(), "kg/m^3");
     if (scene) {
         // Accepted so that the [material] block of a protocol scene can be reused; eval takes its
         // length scale from the configuration and does not use them.
@@ -137,37 +141,40 @@ std::string run_eval(const EvalArgs& a) {
             scene->get_double("material.radius_ratio", std::nullopt, Range::left_open(0, 1));
         scene->finish();
     }
-    if (!G.value)
+    if (!em.G.value)
         throw InputError(
             "the shear modulus is required: give --shear-modulus PA or [material] shear_modulus in a --scene "
             "file");
-    if (!nu.value)
+    if (!em.nu.value)
         throw InputError(
             "the Poisson ratio is required: give --poisson-ratio NU or [material] poisson_ratio in a --scene "
             "file");
+    em.material.shear_modulus = *em.G.value;
+    em.material.poisson_ratio = *em.nu.value;
+    if (em.rho.value) em.material.density = *em.rho.value;
+    return em;
+}
 
-    edwards::Material m;
-    m.shear_modulus = *G.value;
-    m.poisson_ratio = *nu.value;
-    if (rho.value) m.density = *rho.value;
-
-    const edwards::Configuration config = edwards::read_configuration(a.config);
-    edwards::EvaluationResult r;
+/// evaluate_configuration on the file `path`, its errors prefixed with the file.
+edwards::EvaluationResult evaluate_file(const std::string& path, const edwards::Material& m) {
+    const edwards::Configuration config = edwards::read_configuration(path);
     try {
-        r = edwards::evaluate_configuration(config, m);
+        return edwards::evaluate_configuration(config, m);
     } catch (const InputError& e) {
-        throw InputError(fmt::format("config '{}': {}", a.config, e.what()));
+        throw InputError(fmt::format("config '{}': {}", path, e.what()));
     } catch (const edwards::PhysicsError& e) {
-        throw edwards::PhysicsError(fmt::format("config '{}': {}", a.config, e.what()));
+        throw edwards::PhysicsError(fmt::format("config '{}': {}", path, e.what()));
     }
+}
 
+/// The "material" block: the moduli, their sources and the matching LAMMPS pair_coeff line.
+json material_json(const EvalMaterial& em) {
+    const edwards::Material& m = em.material;
     const double E = 2.0 * m.shear_modulus * (1.0 + m.poisson_ratio);
-    json forces = json::array();
-    for (const auto& f : r.forces) forces.push_back(vec_json(f));
-    json material = {
+    return {
         {"shear_modulus", m.shear_modulus},
         {"poisson_ratio", m.poisson_ratio},
-        {"density", rho.value ? json(*rho.value) : json(nullptr)},
+        {"density", em.rho.value ? json(*em.rho.value) : json(nullptr)},
         {"youngs_modulus", E},
         {"effective_modulus", m.shear_modulus / (1.0 - m.poisson_ratio)},
         {"units",
@@ -176,13 +183,24 @@ std::string run_eval(const EvalArgs& a) {
           {"youngs_modulus", "Pa"},
           {"effective_modulus", "Pa"}}},
         {"source",
-         {{"shear_modulus", G.source},
-          {"poisson_ratio", nu.source},
-          {"density", rho.value ? rho.source : "not given"}}},
+         {{"shear_modulus", em.G.source},
+          {"poisson_ratio", em.nu.source},
+          {"density", em.rho.value ? em.rho.source : "not given"}}},
         {"lammps_pair_coeff",
          fmt::format("pair_coeff * * hertz/material {} 0.0 {} tangential linear_nohistory 0.0 0.0", E,
                      m.poisson_ratio)},
     };
+}
+
+std::string run_eval(const EvalArgs& a) {
+    if (a.config.empty())
+        throw InputError(
+            "CONFIG is required: an extended XYZ (.xyz, .extxyz) or LAMMPS data (.data, .lmp) file");
+    const EvalMaterial em = resolve_material(a);
+    const edwards::EvaluationResult r = evaluate_file(a.config, em.material);
+
+    json forces = json::array();
+    for (const auto& f : r.forces) forces.push_back(vec_json(f));
     json out;
     out["energy"] = r.energy;
     out["forces"] = forces;
@@ -195,7 +213,7 @@ std::string run_eval(const EvalArgs& a) {
     out["units"] = {
         {"energy", "J"}, {"forces", "N"}, {"stress", "Pa"}, {"pressure", "Pa"}, {"volume", "m^3"}};
     out["sign_convention"] = "stress = sum_contacts r_ij (x) F_ij / V, positive in compression";
-    out["material"] = material;
+    out["material"] = material_json(em);
     out["config"] = a.config;
 
     std::string text;
