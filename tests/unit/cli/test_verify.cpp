@@ -8,11 +8,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include "support/ScratchDir.hpp"
+
 namespace fs = std::filesystem;
 
 TEST_CASE("verify_quick.toml, shrunk, runs end to end and writes all summary keys") {
-    const fs::path out = fs::temp_directory_path() / "edwards_test_verify";
-    fs::remove_all(out);
+    edwards::test::ScratchDir tmp("verify");  // per process: parallel suites on one machine do not collide
+    const fs::path out = tmp.path / "out";
     const std::string cmd = std::string(EDWARDS_CLI) + " run " + EDWARDS_SOURCE_DIR +
                             "/protocols/verify_quick.toml --out " + out.string() +
                             " --quiet --set verify.n=32 --set verify.shear.measure_strain=2 --set verify.shear.samples=500"
