@@ -2,6 +2,7 @@
 #include "edwards/io/AtomicFile.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -118,6 +119,25 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view conte
         throw_errno(errno,
                     fmt::format("write_file_atomic: close of '{}' failed", temp.temp().string()));
     temp.commit();  // fsync, rename, fsync the directory
+}
+
+int remove_stale_temporaries(const std::filesystem::path& dir) {
+    int removed = 0;
+    std::error_code ec;
+    if (!std::filesystem::is_directory(dir, ec)) return 0;
+    for (auto it = std::filesystem::recursive_directory_iterator(dir, ec);
+         !ec && it != std::filesystem::recursive_directory_iterator(); it.increment(ec)) {
+        const std::string name = it->path().filename().string();
+        const std::size_t at = name.rfind(".tmp.");
+        if (at == std::string::npos || at + 5 >= name.size() || !it->is_regular_file(ec)) continue;
+        const std::string digits = name.substr(at + 5);
+        if (digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 9) continue;
+        const pid_t pid = static_cast<pid_t>(std::stol(digits));
+        if (pid > 0 && (::kill(pid, 0) == 0 || errno == EPERM)) continue;  // that process still runs
+        std::error_code gone;
+        if (std::filesystem::remove(it->path(), gone)) ++removed;
+    }
+    return removed;
 }
 
 }  // namespace edwards

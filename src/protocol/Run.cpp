@@ -130,6 +130,7 @@ nlohmann::json run_scene(const std::filesystem::path& scene_file, const RunOptio
     std::optional<CheckpointLock> lock;
     CheckpointOptions ck;
     if (checkpointed) ck = open_checkpoint_dir(opt, checkpoint_fingerprint(scene.results_fingerprint()), lock);
+    remove_stale_temporaries(opt.out_dir);  // left by a killed run (after the lock: no live run owns them)
     ck.stop = &stop_flag();
     std::optional<StopListener> listening;  // SIGINT/SIGTERM: checkpoint and stop (else: default action)
     if (checkpointed) listening.emplace();

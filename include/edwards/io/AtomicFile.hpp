@@ -51,4 +51,9 @@ private:
     bool m_committed = false;
 };
 
+/// Removes, anywhere below `dir`, the temporaries "<name>.tmp.<pid>" whose process is gone (a run
+/// killed by SIGKILL or a power cut leaves them); a live process's temporaries stay. Returns how
+/// many were removed.
+int remove_stale_temporaries(const std::filesystem::path& dir);
+
 }  // namespace edwards

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -79,6 +80,14 @@ bool has_checkpoint(const fs::path& dir, const std::string& prefix) {
     return false;
 }
 
+/// Files named "*.tmp.<pid>" anywhere below `dir`.
+std::vector<std::string> temporaries(const fs::path& dir) {
+    std::vector<std::string> found;
+    for (const auto& e : fs::recursive_directory_iterator(dir))
+        if (e.path().filename().string().find(".tmp.") != std::string::npos) found.push_back(e.path().string());
+    return found;
+}
+
 int run_cli(const std::vector<std::string>& args, const fs::path& log) {
     std::vector<std::string> argv{EDWARDS_CLI};
     argv.insert(argv.end(), args.begin(), args.end());
@@ -113,6 +122,7 @@ TEST_CASE("edwards run: SIGKILL then --resume, and SIGTERM then --resume, end bi
             CHECK(c.wait() == 128 + SIGKILL);
         }
         REQUIRE_FALSE(fs::exists(out / "summary.json"));
+        CHECK_FALSE(temporaries(out).empty());  // the killed run's run.h5.tmp.<pid> stays behind
         // Without --resume the interrupted run is protected.
         CHECK(run_cli({"run", sc, "--out", out.string(), "--quiet"}, tmp.path / "k2.log") == 2);
         REQUIRE(run_cli({"run", sc, "--resume", out.string(), "--quiet"}, tmp.path / "k3.log") == 0);
@@ -121,6 +131,7 @@ TEST_CASE("edwards run: SIGKILL then --resume, and SIGTERM then --resume, end bi
         CHECK(resumed_steps(out) >= 800000);
         CHECK(resumed_steps(out) < expected.at("md_steps").get<long>());
         CHECK_FALSE(fs::exists(out / "checkpoint"));
+        CHECK(temporaries(out).empty());  // the resume removed the dead run's temporaries
     }
     SECTION("SIGTERM in the trunk phase: checkpoints are written, the exit is clean (128 + 15)") {
         const fs::path out = tmp.path / "termed";

@@ -1,4 +1,5 @@
 // Tests of write_file_atomic and TempPath: no temporaries left, final content complete.
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
@@ -111,4 +112,23 @@ TEST_CASE("A moved TempPath is owned once", "[io][atomic]") {
     outer.commit();
     CHECK(slurp(target) == "payload");
     CHECK(entries(dir.path) == std::set<std::string>{"moved.txt"});
+}
+
+TEST_CASE("Stale temporaries of dead processes are removed; a live process's and other files stay", "[io][atomic]") {
+    ScratchDir dir("stale_tmp");
+    const pid_t dead = ::fork();  // a pid that surely ended: a reaped child's
+    if (dead == 0) ::_exit(0);
+    REQUIRE(dead > 0);
+    int status = 0;
+    ::waitpid(dead, &status, 0);
+    fs::create_directories(dir.path / "packings");
+    const std::string live = fmt::format("run.h5.tmp.{}", ::getpid());
+    const std::string stale = fmt::format("run.h5.tmp.{}", dead);
+    const std::string nested = fmt::format("packings/a.xyz.tmp.{}", dead);
+    for (const std::string& name : {live, stale, nested, std::string("notes.tmp.x"), std::string("summary.json")})
+        std::ofstream(dir.path / name) << "x";
+    CHECK(edwards::remove_stale_temporaries(dir.path) == 2);
+    CHECK(entries(dir.path) == std::set<std::string>{live, "notes.tmp.x", "summary.json", "packings"});
+    CHECK(entries(dir.path / "packings").empty());
+    CHECK(edwards::remove_stale_temporaries(dir.path / "missing") == 0);
 }
