@@ -120,12 +120,12 @@ std::size_t largest_lag(const Spans& spans, const ResponseOptions& o) {
     if (max_lag == 0)
         max_lag = static_cast<std::size_t>(std::floor(o.max_lag_fraction * static_cast<double>(median_span)));
     if (!o.fit_window.empty()) max_lag = std::max(max_lag, o.fit_window[1]);
-    if (max_lag < 8 || max_lag >= spans.longest())
+    if (max_lag < ResponseOptions::min_largest_lag || max_lag >= spans.longest())
         throw InputError(
             fmt::format("estimate_response: the trajectories are too short: the median tracer spans {} "
                         "samples, which gives "
-                        "a largest lag of {} samples (at least 8 are needed, below the longest span {})",
-                        median_span, max_lag, spans.longest()));
+                        "a largest lag of {} samples (at least {} are needed, below the longest span {})",
+                        median_span, max_lag, ResponseOptions::min_largest_lag, spans.longest()));
     return max_lag;
 }
 

@@ -51,7 +51,15 @@ std::vector<ScheduleSegment> read_segments(Scene& s, const std::string& table, T
         ScheduleSegment g;
         g.name = name;
         const std::int64_t steps = s.get_int(t + ".steps", std::nullopt, IntRange::non_negative());
-        g.steps = steps == 0 ? 0 : std::max<long>(1, std::lround(double(steps) * steps_scale));
+        // The scaled count must be a step count this run can hold; 1e15 steps is centuries of
+        // compute at any N, so a larger product is a typo, refused instead of clamped.
+        constexpr double max_steps = 1e15;
+        const double scaled = double(steps) * steps_scale;
+        if (scaled > max_steps)
+            throw InputError(fmt::format("scene file '{}': {}.steps x anneal.steps_scale = {} x {} = {:.3g} "
+                                         "steps; must be at most {:.0e}",
+                                         s.source(), t, steps, steps_scale, scaled, max_steps));
+        g.steps = steps == 0 ? 0 : std::max<long>(1, std::lround(scaled));
         g.to = read_point(s, t, start, T_eff);
         const std::string interp = s.get_string(t + ".interpolation", "log", {"log", "linear"});
         g.T_star_interpolation = read_interpolation(s, t + ".T_star_interpolation", interp);

@@ -1,6 +1,8 @@
 // Scene readers of the shared config structs (Material, PrepareConfig, ShearConfig), defaults from the structs.
 #include "edwards/protocol/ConfigReaders.hpp"
 
+#include "edwards/analysis/Response.hpp"
+
 #include <cstdint>
 
 #include "edwards/io/Scene.hpp"
@@ -46,7 +48,10 @@ ShearConfig read_shear_config(Scene& s, const std::string& prefix, ShearConfig c
     c.barostat_time = s.get_double(prefix + "barostat_contact_times", c.barostat_time, Range::left_open(0, 1e6));
     c.equilibration_strain = s.get_double(prefix + "equilibration_strain", c.equilibration_strain, Range::non_negative());
     c.measure_strain = s.get_double(prefix + "measure_strain", c.measure_strain, Range::left_open(0, 1e6));
-    c.samples = static_cast<int>(s.get_int(prefix + "samples", c.samples, IntRange::between(64, 10'000'000)));
+    // The response estimator's automatic lag choice (the shear uses its default lag fraction)
+    // needs this many samples per tracer; fewer would fail only after the whole shear.
+    const auto min_samples = static_cast<std::int64_t>(ResponseOptions{}.min_samples());
+    c.samples = static_cast<int>(s.get_int(prefix + "samples", c.samples, IntRange::between(min_samples, 10'000'000)));
     c.quench_every = static_cast<int>(s.get_int(prefix + "quench_every", c.quench_every, IntRange::non_negative()));
     c.quench_force_tol = s.get_double(prefix + "quench_force_tol", c.quench_force_tol, Range::left_open(0, 1e-2));
     return c;

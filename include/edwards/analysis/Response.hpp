@@ -56,6 +56,12 @@ struct ResponseOptions {
     /// Largest lag as a fraction of the median tracer span (used when max_lag == 0). A tenth leaves
     /// >= 10 independent windows per tracer at the largest lag; the error of D grows as its root.
     double max_lag_fraction = 0.1;
+    /// The largest lag must reach at least this many samples (fewer lags leave no fit window).
+    static constexpr std::size_t min_largest_lag = 8;
+    /// The fewest samples per trajectory the automatic lag choice accepts (max_lag == 0, no window).
+    std::size_t min_samples() const {
+        return static_cast<std::size_t>(std::ceil(static_cast<double>(min_largest_lag) / max_lag_fraction));
+    }
     /// Largest lag [samples]; 0: from max_lag_fraction. At least 8.
     std::size_t max_lag = 0;
     std::size_t lags_per_decade = 20;

@@ -1,0 +1,49 @@
+// Scene values that used to be clamped or to fail only at the end are refused when read, naming the key.
+#include <catch2/catch.hpp>
+
+#include <string>
+
+#include "edwards/core/Error.hpp"
+#include "edwards/io/Scene.hpp"
+#include "edwards/protocol/AnnealProtocol.hpp"
+#include "edwards/protocol/ShearProtocol.hpp"
+
+using namespace edwards;
+
+namespace {
+std::string shipped(const std::string& name) { return std::string(EDWARDS_SOURCE_DIR) + "/protocols/" + name; }
+
+template <class F>
+std::string error_of(F f) {
+    try {
+        f();
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return "";
+}
+}  // namespace
+
+TEST_CASE("anneal: a step count times steps_scale past 1e15 is refused, not clamped to one step") {
+    Scene s = Scene::from_file(shipped("anneal_seed.toml"));
+    s.set_override("anneal.steps_scale=100");
+    s.set_override("anneal.trunk.equilibrate.steps=1000000000000000000");
+    const std::string msg = error_of([&] { read_anneal_scene(s); });
+    CHECK_THAT(msg, Catch::Contains("anneal_seed.toml") && Catch::Contains("anneal.trunk.equilibrate.steps") &&
+                        Catch::Contains("anneal.steps_scale") && Catch::Contains("at most 1e+15"));
+    Scene ok = Scene::from_file(shipped("anneal_seed.toml"));
+    ok.set_override("anneal.steps_scale=100");  // 4e7 x 100 = 4e9 steps: long, but a number a run can hold
+    CHECK_NOTHROW(read_anneal_scene(ok));
+}
+
+TEST_CASE("shear: fewer samples than the response estimator needs are refused when the scene is read") {
+    const std::size_t needed = ResponseOptions{}.min_samples();
+    CHECK(needed == 80);  // 8 lags at a largest lag of a tenth of the trajectory
+    Scene s = Scene::from_file(shipped("shear_200.toml"));
+    s.set_override("shear.samples=" + std::to_string(needed - 1));
+    const std::string msg = error_of([&] { read_shear_scene(s); });
+    CHECK_THAT(msg, Catch::Contains("shear.samples") && Catch::Contains("[80, 10000000]"));
+    Scene ok = Scene::from_file(shipped("shear_200.toml"));
+    ok.set_override("shear.samples=" + std::to_string(needed));
+    CHECK_NOTHROW(read_shear_scene(ok));
+}
