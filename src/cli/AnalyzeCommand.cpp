@@ -15,6 +15,7 @@
 
 #include "edwards/analysis/TracerAnalysis.hpp"
 #include "edwards/core/Error.hpp"
+#include "edwards/core/Printable.hpp"
 
 namespace {
 
@@ -116,10 +117,10 @@ void add_analyze_command(CLI::App& app, std::ostream& out, std::ostream& err) {
         try {
             edwards::analyze_tracers(to_options(*args), out);
         } catch (const InputError& e) {
-            err << "edwards analyze tracers: " << e.what() << "\n";
+            err << "edwards analyze tracers: " << edwards::printable(e.what()) << "\n";
             throw CLI::RuntimeError(2);
         } catch (const std::system_error& e) {
-            err << "edwards analyze tracers: cannot write the summary: " << e.what() << "\n";
+            err << "edwards analyze tracers: cannot write the summary: " << edwards::printable(e.what()) << "\n";
             throw CLI::RuntimeError(1);
         }
     });

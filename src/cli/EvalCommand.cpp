@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "edwards/core/Error.hpp"
+#include "edwards/core/Printable.hpp"
 #include "edwards/core/Material.hpp"
 #include "edwards/io/Configuration.hpp"
 #include "edwards/io/Scene.hpp"
@@ -248,13 +249,13 @@ void add_eval_command(CLI::App& app) {
             std::fwrite(text.data(), 1, text.size(), stdout);
             std::fflush(stdout);
         } catch (const InputError& e) {
-            std::fprintf(stderr, "edwards eval: %s\n", e.what());
+            std::fprintf(stderr, "edwards eval: %s\n", edwards::printable(e.what()).c_str());
             throw CLI::RuntimeError(2);
         } catch (const edwards::PhysicsError& e) {
-            std::fprintf(stderr, "edwards eval: %s\n", e.what());
+            std::fprintf(stderr, "edwards eval: %s\n", edwards::printable(e.what()).c_str());
             throw CLI::RuntimeError(3);
         } catch (const std::exception& e) {
-            std::fprintf(stderr, "edwards eval: internal error: %s\n", e.what());
+            std::fprintf(stderr, "edwards eval: internal error: %s\n", edwards::printable(e.what()).c_str());
             throw CLI::RuntimeError(1);
         }
     });

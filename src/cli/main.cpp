@@ -1,18 +1,51 @@
 // The `edwards` command line: a thin layer over the library.
+#include <charconv>
 #include <cstdint>
 #include <cstdio>
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "AnalyzeCommand.hpp"
 #include "EvalCommand.hpp"
 #include "edwards/core/Error.hpp"
+#include "edwards/core/Printable.hpp"
 #include "edwards/core/Stop.hpp"
 #include "edwards/core/Version.hpp"
 #include "edwards/protocol/Run.hpp"
 
 namespace {
+
+/// --seed: a whole number in [0, 2^63 - 1], said so for any other text.
+CLI::Validator seed_check() {
+    return CLI::Validator(
+        [](std::string& text) -> std::string {
+            std::uint64_t v = 0;
+            const char* end = text.data() + text.size();
+            const auto [p, ec] = std::from_chars(text.data(), end, v);
+            if (text.empty() || ec != std::errc() || p != end || v > std::uint64_t{INT64_MAX})
+                return "expected a whole number from 0 to 9223372036854775807 (2^63 - 1), got '" +
+                       edwards::printable(text) + "'";
+            return "";
+        },
+        "SEED");
+}
+
+/// The command word, if it is missing or not one of `commands`: the message to print, else empty.
+std::string command_problem(int argc, char** argv, const std::vector<std::string>& commands) {
+    std::string list;
+    for (const auto& c : commands) list += (list.empty() ? "" : ", ") + c;
+    if (argc < 2)
+        return "edwards: a command is required: one of " + list + " (edwards --help, edwards run --help)";
+    const std::string word = argv[1];
+    if (word.starts_with("-")) return "";  // --help, --version: CLI11's
+    for (const auto& c : commands)
+        if (word == c) return "";
+    return "edwards: unknown command '" + edwards::printable(word) + "'; expected one of " + list +
+           " (edwards --help)";
+}
 
 void add_run_command(CLI::App& app, edwards::RunOptions& opt, std::string& scene) {
     CLI::App* run = app.add_subcommand("run", "Run a protocol scene file (TOML)");
@@ -26,7 +59,7 @@ void add_run_command(CLI::App& app, edwards::RunOptions& opt, std::string& scene
     run->add_flag("--overwrite", opt.overwrite, "Replace an existing summary.json (or checkpoint) in --out");
     run->add_option("--set", opt.overrides, "Override a scene key: --set prepare.n=200 (repeatable)");
     run->add_option("--seed", opt.seed, "Random seed (overrides the scene's `seed`)")
-        ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{INT64_MAX}));
+        ->check(seed_check());
     run->add_flag("--quiet,-q", opt.quiet, "No progress line on stderr");
     run->callback([&opt, &scene, out, resume] {
         if (!*out && !*resume) {
@@ -41,18 +74,18 @@ void add_run_command(CLI::App& app, edwards::RunOptions& opt, std::string& scene
         try {
             edwards::run_scene(scene, opt);
         } catch (const edwards::Interrupted& e) {
-            std::fprintf(stderr, "\nedwards run: %s\ncontinue with: edwards run %s --resume %s (and the same --set/--seed)\n", e.what(),
+            std::fprintf(stderr, "\nedwards run: %s\ncontinue with: edwards run %s --resume %s (and the same --set/--seed)\n", edwards::printable(e.what()).c_str(),
                          scene.c_str(), opt.out_dir.string().c_str());
             const int sig = edwards::stop_signal();
             throw CLI::RuntimeError(sig > 0 ? 128 + sig : 130);
         } catch (const edwards::InputError& e) {
-            std::fprintf(stderr, "edwards run: %s\n", e.what());
+            std::fprintf(stderr, "edwards run: %s\n", edwards::printable(e.what()).c_str());
             throw CLI::RuntimeError(2);
         } catch (const edwards::PhysicsError& e) {
-            std::fprintf(stderr, "edwards run: simulation stopped: %s\n", e.what());
+            std::fprintf(stderr, "edwards run: simulation stopped: %s\n", edwards::printable(e.what()).c_str());
             throw CLI::RuntimeError(3);
         } catch (const std::exception& e) {
-            std::fprintf(stderr, "edwards run: %s\n", e.what());
+            std::fprintf(stderr, "edwards run: %s\n", edwards::printable(e.what()).c_str());
             throw CLI::RuntimeError(1);
         }
     });
@@ -69,6 +102,10 @@ int main(int argc, char** argv) {
     add_run_command(app, run_options, scene);
     add_eval_command(app);
     add_analyze_command(app);
+    if (const std::string problem = command_problem(argc, argv, {"run", "eval", "analyze"}); !problem.empty()) {
+        std::fprintf(stderr, "%s\n", problem.c_str());
+        return 2;
+    }
     try {
         app.parse(argc, argv);
     } catch (const CLI::RuntimeError& e) {
