@@ -1,6 +1,8 @@
 // Lab tracer analysis: flags checked, CSV read, response estimated, summary.json written, table printed.
 #include "edwards/analysis/TracerAnalysis.hpp"
 
+#include <unistd.h>
+
 #include <fmt/format.h>
 #include <gsl/gsl_cdf.h>
 
@@ -189,6 +191,16 @@ nlohmann::json analyze_tracers(const TracerAnalysisOptions& o, std::ostream& out
             fmt::format("'{}' already holds a summary.json; choose another --out or pass --overwrite "
                         "(nothing was written)",
                         o.out_dir.string()));
+
+    // The output directory must be usable before the (possibly long) computation, not after it.
+    std::error_code ec;
+    std::filesystem::create_directories(o.out_dir, ec);
+    if (ec || !std::filesystem::is_directory(o.out_dir) || ::access(o.out_dir.c_str(), W_OK) != 0)
+        throw InputError(fmt::format("--out: cannot write to the output directory '{}': {} (nothing was computed)",
+                                     o.out_dir.string(),
+                                     ec ? ec.message()
+                                        : std::filesystem::is_directory(o.out_dir) ? "not writable"
+                                                                                   : "a file of that name exists"));
 
     TracerCsvOptions copt;
     copt.frame_interval = o.frame_interval;

@@ -67,3 +67,17 @@ TEST_CASE("edwards eval and analyze: binary input is quoted with its control byt
     CHECK_THAT(analyze.text, Catch::Contains("garbage.csv"));
     CHECK(analyze.text.find('\x1b') == std::string::npos);
 }
+
+TEST_CASE("edwards analyze tracers: an output directory that cannot be made is refused before the CSV is read") {
+    edwards::test::ScratchDir tmp("cli_analyze_out");
+    std::ofstream(tmp.path / "a_file") << "x";
+    const fs::path csv = tmp.path / "missing.csv";  // never opened: the --out check comes first
+    const auto r = run_cli({"analyze", "tracers", csv.string(), "--tracer-diameter", "0.004", "--tracer-density",
+                            "1120", "--background-density", "1190", "--gravity", "9.81", "--out",
+                            (tmp.path / "a_file" / "sub").string()},
+                           tmp.path / "analyze.log");
+    CHECK(r.code == 2);
+    CHECK_THAT(r.text, Catch::Contains("--out: cannot write to the output directory") && Catch::Contains("a_file") &&
+                           Catch::Contains("nothing was computed"));
+    CHECK(r.text.find("missing.csv") == std::string::npos);
+}
