@@ -1,0 +1,151 @@
+// The enumeration driver: parallel quenches in batches, then classification and ordered deduplication.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "edwards/core/Error.hpp"
+#include "edwards/core/Parallel.hpp"
+#include "edwards/core/Random.hpp"
+#include "edwards/enumerate/CubeSymmetry.hpp"
+#include "edwards/enumerate/EnumerationResult.hpp"
+#include "edwards/enumerate/Quench.hpp"
+#include "edwards/enumerate/RandomStart.hpp"
+#include "edwards/enumerate/StateCatalogue.hpp"
+
+namespace edwards {
+
+std::uint64_t quench_seed(std::uint64_t seed, std::uint64_t k) {
+    auto mix = [](std::uint64_t z) {
+        z += 0x9E3779B97F4A7C15ull;
+        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+        return z ^ (z >> 31);
+    };
+    return mix(mix(seed) ^ k);
+}
+
+std::vector<std::size_t> EnumerationResult::discovery_curve() const {
+    std::vector<std::size_t> curve;
+    curve.reserve(outcome.size());
+    std::int32_t seen = -1;
+    for (std::int32_t o : outcome) {
+        seen = std::max(seen, o);
+        curve.push_back(static_cast<std::size_t>(seen + 1));
+    }
+    return curve;
+}
+
+std::size_t EnumerationResult::last_discovery() const {
+    std::size_t last = 0;
+    std::int32_t seen = -1;
+    for (std::size_t k = 0; k < outcome.size(); ++k)
+        if (outcome[k] > seen) {
+            seen = outcome[k];
+            last = k + 1;
+        }
+    return last;
+}
+
+namespace {
+
+struct QuenchRecord {
+    QuenchResult quench;
+    StateAnalysis analysis;
+    Particles p;
+};
+
+void check_config(const EnumerationConfig& c) {
+    if (c.n < 2 || c.n > enumeration_dense_limit)
+        throw InputError(fmt::format("enumerate: n must be in [2, {}] (the dense-Hessian limit), got {}",
+                                     enumeration_dense_limit, c.n));
+    if (!(c.phi > 0 && c.phi < 1)) throw InputError(fmt::format("enumerate: phi must be in (0, 1), got {}", c.phi));
+    if (c.quenches < 1) throw InputError("enumerate: quenches must be >= 1, got 0");
+    if (c.batch < 1) throw InputError("enumerate: batch must be >= 1, got 0");
+}
+
+}  // namespace
+
+EnumerationResult run_enumeration(const EnumerationConfig& cfg, const std::function<void(std::size_t)>& progress) {
+    check_config(cfg);
+    const auto t0 = std::chrono::steady_clock::now();
+    EnumerationResult res;
+    res.config = cfg;
+    res.L = enumeration_box_length(cfg.n, cfg.radius_ratio, cfg.phi);
+    const PeriodicBox box(res.L);
+    const HertzNormal law{1.0 / (1.0 - cfg.poisson_ratio)};
+    StateCatalogue catalogue(cfg.energy_tol, cfg.spectrum_tol);
+    res.outcome.reserve(cfg.quenches);
+    double fire_sum = 0, newton_sum = 0;
+
+    std::vector<QuenchRecord> batch;
+    for (std::size_t first = 0; first < cfg.quenches; first += cfg.batch) {
+        const std::size_t m = std::min(cfg.batch, cfg.quenches - first);
+        batch.assign(m, QuenchRecord{});
+        run_parallel(m, cfg.threads, [&](std::size_t j) {
+            Random rng(quench_seed(cfg.seed, first + j));
+            QuenchRecord& r = batch[j];
+            r.p = enumeration_start(cfg.n, cfg.radius_ratio, res.L, rng);
+            r.quench = quench_to_balance(r.p, box, law, cfg.quench);
+            r.analysis = analyse_state(r.p, box, law, cfg.zero_tol, cfg.quench.skin);
+        });
+        for (std::size_t j = 0; j < m; ++j) {
+            const QuenchRecord& r = batch[j];
+            fire_sum += double(r.quench.fire_iterations);
+            newton_sum += double(r.quench.newton_iterations);
+            const StateAnalysis& a = r.analysis;
+            std::int32_t out = outcome_not_converged;
+            if (a.kind == StateKind::unjammed && (r.quench.no_contacts || r.quench.converged))
+                out = outcome_unjammed;
+            else if (!r.quench.converged)
+                out = outcome_not_converged;
+            else if (a.kind == StateKind::saddle)
+                out = outcome_saddle;
+            else if (a.kind == StateKind::floppy)
+                out = outcome_floppy;
+            else if (a.kind == StateKind::rigid) {
+                double dE = 0, dl = 0;
+                const std::ptrdiff_t k = catalogue.find(a, &dE, &dl);
+                if (k >= 0) {
+                    EnumeratedState& s = res.states[static_cast<std::size_t>(k)];
+                    ++s.count;
+                    s.max_dE_rel = std::max(s.max_dE_rel, dE);
+                    s.max_dlambda_rel = std::max(s.max_dlambda_rel, dl);
+                    s.max_residual = std::max(s.max_residual, a.residual);
+                    out = static_cast<std::int32_t>(k);
+                } else {
+                    EnumeratedState s;
+                    s.analysis = a;
+                    s.x = r.p.x;
+                    for (Vec3& x : s.x)
+                        for (int d = 0; d < 3; ++d) x[d] -= res.L * std::floor(x[d] / res.L);
+                    s.radius = r.p.radius;
+                    s.species = r.p.species;
+                    s.automorphisms = automorphism_count(s.x, s.species, a.rattler, res.L, cfg.symmetry_tol);
+                    s.count = 1;
+                    s.first_quench = first + j;
+                    s.max_residual = a.residual;
+                    out = static_cast<std::int32_t>(catalogue.add(a));
+                    res.states.push_back(std::move(s));
+                }
+                ++res.rigid;
+                res.rigid_with_rattlers += a.has_rattlers();
+            }
+            if (out == outcome_saddle) ++res.saddle;
+            if (out == outcome_floppy) ++res.floppy;
+            if (out == outcome_unjammed) ++res.unjammed;
+            if (out == outcome_not_converged) ++res.not_converged;
+            if (out != outcome_not_converged && !r.quench.no_contacts)
+                res.max_residual = std::max(res.max_residual, r.quench.residual);
+            res.outcome.push_back(out);
+        }
+        if (progress) progress(first + m);
+    }
+    res.mean_fire_iterations = fire_sum / double(cfg.quenches);
+    res.mean_newton_iterations = newton_sum / double(cfg.quenches);
+    res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return res;
+}
+
+}  // namespace edwards
