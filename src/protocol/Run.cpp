@@ -20,6 +20,7 @@
 #include "edwards/protocol/PrepareProtocol.hpp"
 #include "edwards/protocol/AnnealProtocol.hpp"
 #include "edwards/protocol/Checkpoint.hpp"
+#include "edwards/protocol/EnumerateProtocol.hpp"
 #include "edwards/protocol/ShearProtocol.hpp"
 #include "edwards/protocol/VerifyProtocol.hpp"
 
@@ -117,7 +118,7 @@ nlohmann::json run_scene(const std::filesystem::path& scene_file, const RunOptio
     Scene scene = Scene::from_file(scene_file);
     for (const auto& o : opt.overrides) scene.set_override(o);
     if (opt.seed) scene.set_override(fmt::format("seed={}", *opt.seed));
-    const std::string protocol = scene.get_string("protocol", std::nullopt, {"prepare", "shear", "anneal", "verify"});
+    const std::string protocol = scene.get_string("protocol", std::nullopt, {"prepare", "shear", "anneal", "verify", "enumerate"});
     scene.get_string("description", "");
 
     // Every key is read and checked before anything is computed or written.
@@ -125,10 +126,12 @@ nlohmann::json run_scene(const std::filesystem::path& scene_file, const RunOptio
     ShearScene shear;
     AnnealScene anneal;
     VerifyScene verify;
+    EnumerateScene enumerate;
     if (protocol == "prepare") prepare = read_prepare_scene(scene);
     if (protocol == "shear") shear = read_shear_scene(scene);
     if (protocol == "anneal") anneal = read_anneal_scene(scene);
     if (protocol == "verify") verify = read_verify_scene(scene);
+    if (protocol == "enumerate") enumerate = read_enumerate_scene(scene);
     scene.finish();
 
     const bool checkpointed = protocol == "anneal" || protocol == "verify";
@@ -146,6 +149,7 @@ nlohmann::json run_scene(const std::filesystem::path& scene_file, const RunOptio
     if (protocol == "shear") results = run_shear_protocol(shear, opt.out_dir, h5, opt.quiet);
     if (protocol == "anneal") results = run_anneal_protocol(anneal, opt.out_dir, h5, opt.quiet, &ck);
     if (protocol == "verify") results = run_verify_protocol(verify, opt.out_dir, h5, opt.quiet, &ck);
+    if (protocol == "enumerate") results = run_enumerate_protocol(enumerate, opt.out_dir, h5, opt.quiet);
 
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     h5.write_attribute("/", "protocol", protocol);

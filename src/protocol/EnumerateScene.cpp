@@ -1,0 +1,57 @@
+// Enumerate protocol: the scene's keys ([enumerate], [material], seed) read into an EnumerateScene.
+#include <fmt/format.h>
+
+#include "edwards/core/Error.hpp"
+#include "edwards/enumerate/StateAnalysis.hpp"
+#include "edwards/io/Scene.hpp"
+#include "edwards/protocol/EnumerateProtocol.hpp"
+#include "edwards/protocol/Run.hpp"
+
+namespace edwards {
+
+EnumerateScene read_enumerate_scene(Scene& s) {
+    EnumerateScene c;
+    EnumerationConfig& e = c.config;
+    c.material = read_material(s);
+    e.radius_ratio = c.material.radius_ratio;
+    e.poisson_ratio = c.material.poisson_ratio;
+    e.seed = static_cast<std::uint64_t>(s.get_int("seed", 1, IntRange::non_negative()));
+    const auto n = s.get_int("enumerate.n", 8, IntRange::at_least(2));
+    if (n > static_cast<std::int64_t>(enumeration_dense_limit))
+        throw InputError(fmt::format("scene file '{}': key 'enumerate.n' must be in [2, {}] (the dense-Hessian "
+                                     "limit: every state's 3N x 3N Hessian is diagonalised), got {}",
+                                     s.source(), enumeration_dense_limit, n));
+    e.n = static_cast<std::size_t>(n);
+    e.phi = s.get_double("enumerate.phi", 0.7, Range::open(0, 1));
+    e.quenches = static_cast<std::size_t>(s.get_int("enumerate.quenches", 1000, IntRange::positive()));
+    e.threads = static_cast<int>(s.get_int("enumerate.threads", 0, IntRange::between(0, 1024)));
+    s.mark_execution_only("enumerate.threads");
+    QuenchParams& q = e.quench;
+    q.fire_force_tol = s.get_double("enumerate.fire_force_tol", q.fire_force_tol, Range::open(0, 1));
+    q.fire_max_iterations = s.get_int("enumerate.fire_max_iterations", q.fire_max_iterations, IntRange::positive());
+    q.force_tol = s.get_double("enumerate.force_tol", q.force_tol, Range::left_open(0, 1e-6));
+    q.newton_max_iterations =
+        static_cast<int>(s.get_int("enumerate.newton_max_iterations", q.newton_max_iterations, IntRange::between(1, 1000)));
+    q.skin = s.get_double("enumerate.skin", q.skin, Range::left_open(0, 1));
+    e.zero_tol = s.get_double("enumerate.zero_tol", e.zero_tol, Range::open(0, 1e-3));
+    e.energy_tol = s.get_double("enumerate.energy_tol", e.energy_tol, Range::open(0, 1e-3));
+    e.spectrum_tol = s.get_double("enumerate.spectrum_tol", e.spectrum_tol, Range::open(0, 1e-1));
+    e.symmetry_tol = s.get_double("enumerate.symmetry_tol", e.symmetry_tol, Range::open(0, 1e-2));
+    EnsembleParams& m = c.ensemble;
+    m.X_points = static_cast<std::size_t>(s.get_int("enumerate.X_points", 25, IntRange::between(2, 10000)));
+    m.X_min_over_spread = s.get_double("enumerate.X_min_over_spread", m.X_min_over_spread, Range::positive());
+    m.X_max_over_spread = s.get_double("enumerate.X_max_over_spread", m.X_max_over_spread, Range::positive());
+    if (!(m.X_max_over_spread > m.X_min_over_spread))
+        throw InputError(fmt::format("scene file '{}': key 'enumerate.X_max_over_spread' ({}) must exceed "
+                                     "'enumerate.X_min_over_spread' ({})",
+                                     s.source(), m.X_max_over_spread, m.X_min_over_spread));
+    m.n_bootstrap = static_cast<std::size_t>(s.get_int("enumerate.bootstrap", 200, IntRange::between(0, 100000)));
+    m.entropy.bins = static_cast<std::size_t>(s.get_int("enumerate.energy_bins", 0, IntRange::between(0, 100000)));
+    m.entropy.min_states_per_bin =
+        static_cast<std::size_t>(s.get_int("enumerate.min_states_per_bin", 3, IntRange::between(1, 100000)));
+    m.entropy.n_bootstrap = m.n_bootstrap;
+    c.write_states = s.get_bool("output.states", true);
+    return c;
+}
+
+}  // namespace edwards
