@@ -118,12 +118,15 @@ EntropyCurve entropy_curve(const std::vector<double>& E, const std::vector<doubl
         for (std::size_t b = 0; b < prm.n_bootstrap; ++b) {
             fill_bins(E, weight, rs.next().counts, c.edges, st, sg);
             const Fit fb = fit_bins(c.edges, st, sg, prm.min_states_per_bin);
-            for (std::size_t g = 0; g < ng; ++g) boot[g].push_back(fb.ok ? 1.0 / fb.slope(c.E_grid[g]) : NAN);
+            for (std::size_t g = 0; g < ng; ++g) boot[g].push_back(fb.ok ? fb.slope(c.E_grid[g]) : NAN);
         }
     }
+    // The band of S' inverted: where it contains 0, X_E is unbounded (NaN, written as null).
     for (std::size_t g = 0; g < ng; ++g) {
-        c.X_E_lo.push_back(percentile(boot[g], 0.16));
-        c.X_E_hi.push_back(percentile(boot[g], 0.84));
+        const double s_lo = percentile(boot[g], 0.16), s_hi = percentile(boot[g], 0.84);
+        const bool bounded = (s_lo > 0 && s_hi > 0) || (s_lo < 0 && s_hi < 0);
+        c.X_E_lo.push_back(bounded ? 1.0 / s_hi : NAN);
+        c.X_E_hi.push_back(bounded ? 1.0 / s_lo : NAN);
     }
     return c;
 }

@@ -5,6 +5,7 @@ namespace edwards::bench {
 void add_force_benchmark(CLI::App& app);
 void add_shear_benchmark(CLI::App& app);
 void add_sampler_benchmark(CLI::App& app);
+void add_enumerate_benchmark(CLI::App& app);
 }
 
 int main(int argc, char** argv) {
@@ -13,6 +14,7 @@ int main(int argc, char** argv) {
     edwards::bench::add_force_benchmark(app);
     edwards::bench::add_shear_benchmark(app);
     edwards::bench::add_sampler_benchmark(app);
+    edwards::bench::add_enumerate_benchmark(app);
     CLI11_PARSE(app, argc, argv);
     return 0;
 }

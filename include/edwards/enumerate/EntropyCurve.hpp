@@ -18,8 +18,9 @@ struct EntropyCurveParams {
 /// w_s = 1 / |Aut s|) of the states in bin k of [E_min, E_max]; S_k = ln Sigma_k. The fit is
 /// weighted least squares of S(E) by a quadratic (a line with two usable bins) over the bins with
 /// at least min_states_per_bin states (weights = states in the bin: var ln n ~ 1/n); X_E = 1/S'(E)
-/// on a grid of the fitted range. The band is the 16th-84th percentile of X_E over resamples of
-/// the states (with replacement). Outside [fit_E_lo, fit_E_hi], and in any listed sparse bin, the
+/// on a grid of the fitted range. The band is 1/S' at the 84th and 16th percentiles of S' over
+/// resamples of the states (with replacement); where that S' band contains 0 (near the maximum of
+/// S, where X_E changes sign through infinity) the band is unbounded (NaN). Outside [fit_E_lo, fit_E_hi], and in any listed sparse bin, the
 /// count is too sparse for a derivative.
 struct EntropyCurve {
     std::vector<double> edges;          ///< bins + 1 edges [G d_L^3]

@@ -27,7 +27,7 @@ public:
         double lambda_max;
         std::size_t rattlers;
     };
-    /// The index of the stored state `s` matches (the first stored, if several), or -1.
+    /// The index of the stored state `s` matches (the one of lowest E, if several), or -1.
     /// dE_rel / dlambda_rel (if given) receive the match's deviations relative to the tolerances' scales.
     std::ptrdiff_t find(const StateAnalysis& s, double* dE_rel = nullptr, double* dlambda_rel = nullptr) const;
     /// Stores `s` as a new state; returns its index.

@@ -103,7 +103,8 @@ TEST_CASE("S(E) and X_E from states with an exact exponential density of states"
     for (std::size_t g = 0; g < c.E_grid.size(); ++g) {
         INFO("E = " << c.E_grid[g]);
         CHECK(c.X_E[g] == Approx(X0).epsilon(0.05));
-        CHECK(c.X_E_lo[g] <= c.X_E_hi[g]);
+        CHECK(c.X_E_lo[g] <= c.X_E[g] * 1.02);
+        CHECK(c.X_E_hi[g] >= c.X_E[g] * 0.98);
     }
     // S_k = ln(states in bin): bins summed give all states.
     std::size_t sum = 0;
