@@ -2,6 +2,7 @@
 #include "edwards/protocol/ProtocolRegistry.hpp"
 
 #include "edwards/protocol/AnnealProtocol.hpp"
+#include "edwards/protocol/EnumerateProtocol.hpp"
 #include "edwards/protocol/PrepareProtocol.hpp"
 #include "edwards/protocol/ShearProtocol.hpp"
 #include "edwards/protocol/VerifyProtocol.hpp"
@@ -14,6 +15,7 @@ const std::vector<ProtocolEntry>& protocols() {
         make_protocol("shear", false, read_shear_scene, run_shear_protocol),
         make_protocol("anneal", true, read_anneal_scene, run_anneal_protocol),
         make_protocol("verify", true, read_verify_scene, run_verify_protocol),
+        make_protocol("enumerate", false, read_enumerate_scene, run_enumerate_protocol),
     };
     return table;
 }
