@@ -60,5 +60,11 @@ if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()
 
+# Fuzz harnesses (clang only; tests/fuzz/run.sh configures and runs them).
+option(EDWARDS_FUZZ "Build the libFuzzer harnesses of tests/fuzz" OFF)
+if(EDWARDS_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
+
 # Benchmarks: built on demand (`cmake --build build --target bench`), never run by ctest.
 add_subdirectory(tests/bench EXCLUDE_FROM_ALL)

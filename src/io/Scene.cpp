@@ -175,7 +175,8 @@ void merge_override(toml::table& into, toml::table& from, const std::string& pre
             merge_override(*existing->as_table(), *v.as_table(), key, overridden);
             continue;
         }
-        v.visit([&](auto& x) { into.insert_or_assign(k.str(), std::move(x)); });
+        const std::string name(k.str());  // a named copy: lambdas cannot capture structured bindings in C++17 compilers
+        v.visit([&](auto& x) { into.insert_or_assign(name, std::move(x)); });
         overridden.insert(key);
     }
 }
