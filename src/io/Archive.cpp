@@ -128,34 +128,32 @@ void ArchiveReader::fail(const std::string& what) const {
     throw InputError(fmt::format("checkpoint '{}': {}", m_path.string(), what));
 }
 
+namespace {
+/// Every per-particle array of `p`, in the archive's order (one list for writing and reading).
+template <class P, class F>
+void for_each_array(P& p, F&& f) {
+    f(p.x);
+    f(p.v);
+    f(p.f);
+    f(p.radius);
+    f(p.mass);
+    f(p.species);
+    f(p.id);
+    f(p.image);
+    f(p.omega);
+    f(p.torque);
+    f(p.f_ext);
+}
+}  // namespace
+
 void save_particles(ArchiveWriter& a, const Particles& p) {
     a.put(static_cast<std::int64_t>(p.size()));
-    a.put(p.x);
-    a.put(p.v);
-    a.put(p.f);
-    a.put(p.radius);
-    a.put(p.mass);
-    a.put(p.species);
-    a.put(p.id);
-    a.put(p.image);
-    a.put(p.omega);
-    a.put(p.torque);
-    a.put(p.f_ext);
+    for_each_array(p, [&](const auto& v) { a.put(v); });
 }
 
 void load_particles(ArchiveReader& a, Particles& p) {
     const std::int64_t n = a.get_int();
-    a.get(p.x);
-    a.get(p.v);
-    a.get(p.f);
-    a.get(p.radius);
-    a.get(p.mass);
-    a.get(p.species);
-    a.get(p.id);
-    a.get(p.image);
-    a.get(p.omega);
-    a.get(p.torque);
-    a.get(p.f_ext);
+    for_each_array(p, [&](auto& v) { a.get(v); });
     const auto N = static_cast<std::size_t>(n);
     const bool ok = p.x.size() == N && p.v.size() == N && p.f.size() == N && p.radius.size() == N &&
                     p.mass.size() == N && p.species.size() == N && p.id.size() == N && p.image.size() == N &&
