@@ -14,6 +14,7 @@
 #include "edwards/contact/ForceField.hpp"
 #include "edwards/core/Error.hpp"
 #include "edwards/core/Particles.hpp"
+#include "edwards/neighbor/ForEachContact.hpp"
 
 namespace edwards {
 
@@ -61,24 +62,17 @@ ForceTotals contact_forces(Particles& p, const Box& box, double skin, double E_s
     ff.set_overlap_limit(std::numeric_limits<double>::infinity());
     ff.update(p, box);
 
-    const NeighborList& list = ff.list();
-    const auto& start = list.start();
-    const auto& partner = list.partner();
-    const auto& img = list.image_index();
-    for (std::size_t i = 0; i < p.size(); ++i)
-        for (std::uint32_t q = start[i]; q < start[i + 1]; ++q) {
-            const std::uint32_t j = partner[q];
-            const Vec3 dr = p.x[i] - p.x[j] - list.images().shift(img[q]);
-            const double r_min = std::min(p.radius[i], p.radius[j]);
-            if (dr.norm() < k_coincident * r_min) {
-                const auto a = std::min(p.id[i], p.id[j]), b = std::max(p.id[i], p.id[j]);
-                throw InputError(fmt::format(
-                    "evaluate_configuration: particles {} and {} (0-based, in the configuration's order; "
-                    "a LAMMPS data file is in atom-ID order) are coincident: centre distance {} m is below "
-                    "{} of the smaller radius {} m",
-                    a, b, dr.norm() * length_unit, k_coincident, r_min * length_unit));
-            }
+    for_each_pair(ff.list(), p, [&](const ListedPair& pr) {
+        const double r_min = std::min(p.radius[pr.i], p.radius[pr.j]);
+        if (pr.dr.norm() < k_coincident * r_min) {
+            const auto a = std::min(p.id[pr.i], p.id[pr.j]), b = std::max(p.id[pr.i], p.id[pr.j]);
+            throw InputError(fmt::format(
+                "evaluate_configuration: particles {} and {} (0-based, in the configuration's order; "
+                "a LAMMPS data file is in atom-ID order) are coincident: centre distance {} m is below "
+                "{} of the smaller radius {} m",
+                a, b, pr.dr.norm() * length_unit, k_coincident, r_min * length_unit));
         }
+    });
     return ff.compute(p, box, 0.0, /*virial=*/true);
 }
 

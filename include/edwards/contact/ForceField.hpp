@@ -3,14 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <utility>
 #include <vector>
 
-#include <fmt/format.h>
-
 #include "edwards/contact/Contact.hpp"
-#include "edwards/core/Error.hpp"
+#include "edwards/contact/OverlapError.hpp"
 #include "edwards/core/Particles.hpp"
+#include "edwards/neighbor/ForEachContact.hpp"
 #include "edwards/neighbor/NeighborList.hpp"
 
 namespace edwards {
@@ -75,7 +73,11 @@ private:
     };
     void save_history(const Particles& p);
     void restore_history(const Particles& p);
-    [[noreturn]] void fail(const Particles& p, std::size_t i, std::size_t j, double delta) const;
+    /// The velocity-dependent part of one contact: damping (which may lower fn, passed in as the
+    /// Hertz force) and the tangential spring (advanced by v_t dt_history; its energy into e_t,
+    /// its torques into p.torque). Returns the total force on i.
+    Vec3 dissipative_force(Particles& p, const Box& box, const PairContact& c, const HertzNormal::Result& hz,
+                           double& fn, double& e_t, double dt_history);
 
     Model m_model;
     NeighborList m_list;
@@ -93,82 +95,35 @@ ForceTotals ForceField<Model, Box>::compute_impl(Particles& p, const Box& box, d
         for (std::size_t i = 0; i < n; ++i) p.torque[i].setZero();
 
     ForceTotals t;
-    const auto& start = m_list.start();
-    const auto& partner = m_list.partner();
-    const auto& img = m_list.image_index();
-    const ImageTable& images = m_list.images();
     double energy = 0, e_t = 0, worst = 0, fn_sum = 0, f_check = 0;
     std::size_t contacts = 0;
     Mat3 virial = Mat3::Zero();
 
     for (std::size_t i = 0; i < n; ++i) {
-        const Vec3 xi_pos = p.x[i];
-        const double Ri = p.radius[i];
         Vec3 fi = Vec3::Zero();
-        for (std::uint32_t q = start[i]; q < start[i + 1]; ++q) {
-            const std::uint32_t j = partner[q];
-            const Vec3 dr = xi_pos - p.x[j] - images.shift(img[q]);
-            const double Rj = p.radius[j];
-            const double sigma = Ri + Rj;
-            const double r2 = dr.squaredNorm();
-            if (r2 >= sigma * sigma) {
-                if constexpr (Model::needs_history) m_xi[q].setZero();
-                continue;
-            }
-            const double r = std::sqrt(r2);
-            const double delta = sigma - r;
-            const Vec3 nrm = dr / r;
-            const double R_eff = Ri * Rj / sigma;
-            const auto hz = m_model.normal.evaluate(delta, R_eff);
-            double fn = hz.force;
-            energy += hz.energy;
-            ++contacts;
-            worst = std::max(worst, delta / std::min(Ri, Rj));
-
-            Vec3 F;
-            if constexpr (Model::needs_velocity) {
-                const double m_eff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
-                const Vec3 vrel = p.v[i] - p.v[j] + box.streaming_difference(dr);
-                const double vn = vrel.dot(nrm);
-                // sqrt(m* k_n): one square root serves the normal and (k_t / k_n is a material
-                // constant) the tangential damping.
-                [[maybe_unused]] double root_mkn = 0;
-                if constexpr (Model::damped) {
-                    root_mkn = std::sqrt(m_eff * hz.stiffness);
-                    // Contacts never pull; written so that a NaN propagates (std::max would hide it).
-                    const double total = fn - m_model.damping.gamma_n * root_mkn * vn;
-                    fn = total < 0.0 ? 0.0 : total;
+        for_each_contact_of(
+            m_list, p, i,
+            [&](const PairContact& c) {
+                const auto hz = m_model.normal.evaluate(c.delta, c.R_eff);
+                double fn = hz.force;
+                energy += hz.energy;
+                ++contacts;
+                worst = std::max(worst, c.overlap_ratio());
+                Vec3 F;
+                if constexpr (Model::needs_velocity) {
+                    F = dissipative_force(p, box, c, hz, fn, e_t, dt_history);
+                } else {
+                    F = fn * c.n;
                 }
-                F = fn * nrm;
-                if constexpr (Model::needs_history) {
-                    const double li = Ri - 0.5 * delta, lj = Rj - 0.5 * delta;
-                    const Vec3 vt = vrel - vn * nrm - (li * p.omega[i] + lj * p.omega[j]).cross(nrm);
-                    Vec3& xi = m_xi[q];
-                    MindlinTangential::rotate_history(xi, nrm);
-                    // The contact frame also turns with the mean spin about the normal (twist).
-                    MindlinTangential::twist_history(xi, nrm, 0.5 * (p.omega[i] + p.omega[j]).dot(nrm) * dt_history);
-                    xi += vt * dt_history;
-                    const double kt = m_model.tangential.stiffness_ratio(m_model.normal) * hz.stiffness;
-                    Vec3 fd = Vec3::Zero();
-                    if constexpr (Model::damped)
-                        fd = -(m_model.damping.gamma_t * root_mkn *
-                               m_model.tangential.root_stiffness_ratio(m_model.normal)) * vt;
-                    const Vec3 ft = m_model.tangential.force(xi, kt, fn, fd);
-                    e_t += 0.5 * kt * xi.squaredNorm();
-                    F += ft;
-                    const Vec3 nxft = nrm.cross(ft);
-                    p.torque[i] -= li * nxft;
-                    p.torque[j] -= lj * nxft;
-                }
-            } else {
-                F = fn * nrm;
-            }
-            fn_sum += fn;
-            f_check += F.x() + F.y() + F.z();  // cheap non-finite detector when the virial is off
-            fi += F;
-            p.f[j] -= F;
-            if constexpr (Virial) virial.noalias() += dr * F.transpose();
-        }
+                fn_sum += fn;
+                f_check += F.x() + F.y() + F.z();  // cheap non-finite detector when the virial is off
+                fi += F;
+                p.f[c.j] -= F;
+                if constexpr (Virial) virial.noalias() += c.dr * F.transpose();
+            },
+            [&](const ListedPair& pr) {
+                if constexpr (Model::needs_history) m_xi[pr.q].setZero();
+            });
         p.f[i] += fi;
     }
     t.energy = energy;
@@ -177,35 +132,46 @@ ForceTotals ForceField<Model, Box>::compute_impl(Particles& p, const Box& box, d
     t.contacts = contacts;
     t.normal_force_sum = fn_sum;
     t.max_overlap_ratio = worst;
-    if (!(worst <= m_overlap_limit) || !std::isfinite(energy) || !std::isfinite(f_check) || !virial.allFinite()) {
-        // Cold path: name the offending pair. First a pair beyond the overlap limit (coincident
-        // pairs included), then a pair with a non-finite separation, then a non-finite force.
-        for (int pass = 0; pass < 3; ++pass)
-            for (std::size_t i = 0; i < n; ++i)
-                for (std::uint32_t q = start[i]; q < start[i + 1]; ++q) {
-                    const std::uint32_t j = partner[q];
-                    const Vec3 dr = p.x[i] - p.x[j] - images.shift(img[q]);
-                    const double delta = p.radius[i] + p.radius[j] - dr.norm();
-                    const bool bad = pass == 0 ? delta / std::min(p.radius[i], p.radius[j]) > m_overlap_limit
-                                   : pass == 1 ? !std::isfinite(delta)
-                                               : delta > 0 && (!p.f[i].allFinite() || !p.f[j].allFinite());
-                    if (bad) fail(p, i, j, delta);
-                }
-        throw PhysicsError("ForceField: non-finite force or energy (no single pair identified; "
-                           "check velocities and positions for NaN)");
-    }
+    if (!(worst <= m_overlap_limit) || !std::isfinite(energy) || !std::isfinite(f_check) || !virial.allFinite())
+        throw_bad_pair("ForceField", m_list, p, m_overlap_limit, &p.f);
     return t;
 }
 
 template <class Model, class Box>
-void ForceField<Model, Box>::fail(const Particles& p, std::size_t i, std::size_t j, double delta) const {
-    throw PhysicsError(fmt::format(
-        "ForceField: pair (id {}, id {}) has overlap delta = {:.6g} d = {:.4g} of the smaller radius "
-        "(limit {}), force on id {} = ({:.6g}, {:.6g}, {:.6g}); positions ({:.6g}, {:.6g}, {:.6g}) and "
-        "({:.6g}, {:.6g}, {:.6g})",
-        p.id[i], p.id[j], delta, delta / std::min(p.radius[i], p.radius[j]), m_overlap_limit, p.id[i],
-        p.f[i].x(), p.f[i].y(), p.f[i].z(), p.x[i].x(), p.x[i].y(), p.x[i].z(), p.x[j].x(), p.x[j].y(),
-        p.x[j].z()));
+Vec3 ForceField<Model, Box>::dissipative_force(Particles& p, const Box& box, const PairContact& c,
+                                               const HertzNormal::Result& hz, double& fn, double& e_t,
+                                               [[maybe_unused]] double dt_history) {
+    const std::size_t i = c.i, j = c.j;
+    const Vec3 vrel = p.v[i] - p.v[j] + box.streaming_difference(c.dr);
+    const double vn = vrel.dot(c.n);
+    [[maybe_unused]] double root_mkn = 0;
+    if constexpr (Model::damped) {
+        root_mkn = ViscousDamping::root_mass_stiffness(effective_mass(p.mass[i], p.mass[j]), hz.stiffness);
+        // Contacts never pull; written so that a NaN propagates (std::max would hide it).
+        const double total = fn + m_model.damping.normal_from_root(root_mkn, vn);
+        fn = total < 0.0 ? 0.0 : total;
+    }
+    Vec3 F = fn * c.n;
+    if constexpr (Model::needs_history) {
+        const MindlinTangential& law = m_model.tangential;
+        const double li = c.Ri - 0.5 * c.delta, lj = c.Rj - 0.5 * c.delta;
+        const Vec3 vt = vrel - vn * c.n - (li * p.omega[i] + lj * p.omega[j]).cross(c.n);
+        Vec3& xi = m_xi[c.q];
+        // The contact frame also turns with the mean spin about the normal (twist).
+        law.advance_history(xi, c.n, 0.5 * (p.omega[i] + p.omega[j]).dot(c.n) * dt_history, vt, dt_history);
+        const double kt = law.stiffness_ratio(m_model.normal) * hz.stiffness;
+        Vec3 fd = Vec3::Zero();
+        if constexpr (Model::damped)
+            fd = -m_model.damping.tangential_coefficient_from_root(root_mkn, law.root_stiffness_ratio(m_model.normal)) *
+                 vt;
+        const Vec3 ft = law.force(xi, kt, fn, fd);
+        e_t += 0.5 * kt * xi.squaredNorm();
+        F += ft;
+        const Vec3 nxft = c.n.cross(ft);
+        p.torque[i] -= li * nxft;
+        p.torque[j] -= lj * nxft;
+    }
+    return F;
 }
 
 template <class Model, class Box>

@@ -66,6 +66,14 @@ struct MindlinTangential {
         xi *= x < 1e-5 ? 1.0 + 0.5 * x - 0.125 * x * x : std::sqrt(1.0 + x);
     }
 
+    /// Advance the spring over one step: rotate it into the tangent plane of the current normal n,
+    /// twist it about n by theta, then add the slip vt dt [d].
+    static void advance_history(Vec3& xi, const Vec3& n, double theta, const Vec3& vt, double dt) {
+        rotate_history(xi, n);
+        twist_history(xi, n, theta);
+        xi += vt * dt;
+    }
+
     /// Tangential force on i from the spring xi and a damping force fd (on i),
     /// applying the Coulomb limit mu F_n. On sliding, xi is rescaled so that
     /// -k_t xi + fd has magnitude mu F_n (the spring alone carries the limit

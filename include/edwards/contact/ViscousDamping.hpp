@@ -18,11 +18,25 @@ struct ViscousDamping {
     double gamma_n;  ///< normal damping coefficient [-], >= 0
     double gamma_t;  ///< tangential damping coefficient [-], >= 0
 
+    /// sqrt(m* k) [m_L / t0], the root both damping terms are made of. Since k_t / k_n is a
+    /// material constant (MindlinTangential::stiffness_ratio), the force loop takes this root once
+    /// per contact, for k_n, and scales it by sqrt(k_t / k_n) for the tangential term.
+    static double root_mass_stiffness(double m_eff, double k) { return std::sqrt(m_eff * k); }
+
+    /// Normal damping force -gamma_n sqrt(m* k_n) v_n [G d^2] from root_mkn = sqrt(m* k_n).
+    double normal_from_root(double root_mkn, double vn) const { return -gamma_n * root_mkn * vn; }
+    /// Normal damping force [G d^2]: m_eff = m* [m_L], kn = k_n [G d], vn = v_rel . n [d / t0].
     double normal(double m_eff, double kn, double vn) const {
-        return -gamma_n * std::sqrt(m_eff * kn) * vn;
+        return normal_from_root(root_mass_stiffness(m_eff, kn), vn);
     }
+
+    /// gamma_t sqrt(m* k_t) from root_mkn = sqrt(m* k_n) and root_ratio = sqrt(k_t / k_n).
+    double tangential_coefficient_from_root(double root_mkn, double root_ratio) const {
+        return gamma_t * root_mkn * root_ratio;
+    }
+    /// Tangential damping coefficient gamma_t sqrt(m* k_t) [G d^2 t0 / d]: F_t,d = -coefficient v_t.
     double tangential_coefficient(double m_eff, double kt) const {
-        return gamma_t * std::sqrt(m_eff * kt);
+        return gamma_t * root_mass_stiffness(m_eff, kt);
     }
 };
 

@@ -10,9 +10,11 @@
 #include <vector>
 
 #include "edwards/contact/HertzNormal.hpp"
+#include "edwards/contact/OverlapError.hpp"
 #include "edwards/core/Error.hpp"
 #include "edwards/core/Particles.hpp"
 #include "edwards/core/Random.hpp"
+#include "edwards/neighbor/ForEachContact.hpp"
 #include "edwards/neighbor/NeighborList.hpp"
 
 namespace edwards {
@@ -186,7 +188,6 @@ public:
 private:
     template <bool Compensated>
     JammedTotals force_pass(const Particles& p);
-    [[noreturn]] void fail(const Particles& p, std::size_t i, std::size_t j, double delta) const;
 
     HertzNormal m_law;
     double m_c;
@@ -219,40 +220,25 @@ JammedTotals JammedEnergy<Box>::force_pass(const Particles& p) {
     m_F.assign(n, Vec3::Zero());
     if constexpr (Compensated) m_comp.assign(n, Vec3::Zero());
     m_contacts.clear();
-    const auto& start = m_list.start();
-    const auto& partner = m_list.partner();
-    const auto& img = m_list.image_index();
-    const ImageTable& images = m_list.images();
     double energy = 0, fn_sum = 0, worst = 0;
 
     for (std::size_t i = 0; i < n; ++i) {
-        const Vec3 xi = p.x[i];
-        const double Ri = p.radius[i];
         Vec3 fi = Vec3::Zero(), ci = Vec3::Zero();
-        for (std::uint32_t q = start[i]; q < start[i + 1]; ++q) {
-            const std::uint32_t j = partner[q];
-            const Vec3 dr = (xi - p.x[j]) - images.shift(img[q]);
-            const double Rj = p.radius[j];
-            const double sigma = Ri + Rj;
-            const double r2 = dr.squaredNorm();
-            if (r2 >= sigma * sigma) continue;
-            const double r = std::sqrt(r2);
-            const double delta = sigma - r;
-            const Vec3 nrm = dr / r;
-            const auto hz = m_law.evaluate(delta, Ri * Rj / sigma);
+        for_each_contact_of(m_list, p, i, [&](const PairContact& c) {
+            const auto hz = m_law.evaluate(c.delta, c.R_eff);
             energy += hz.energy;
             fn_sum += hz.force;
-            worst = std::max(worst, delta / std::min(Ri, Rj));
-            const Vec3 F = hz.force * nrm;
+            worst = std::max(worst, c.overlap_ratio());
+            const Vec3 F = hz.force * c.n;
             if constexpr (Compensated) {
                 jammed_detail::two_sum_add(fi, ci, F);
-                jammed_detail::two_sum_add(m_F[j], m_comp[j], Vec3(-F));
+                jammed_detail::two_sum_add(m_F[c.j], m_comp[c.j], Vec3(-F));
             } else {
                 fi += F;
-                m_F[j] -= F;
+                m_F[c.j] -= F;
             }
-            m_contacts.push_back({static_cast<std::uint32_t>(i), j, nrm, hz.stiffness, hz.force / r});
-        }
+            m_contacts.push_back({static_cast<std::uint32_t>(i), c.j, c.n, hz.stiffness, hz.force / c.r});
+        });
         if constexpr (Compensated) {
             jammed_detail::two_sum_add(m_F[i], m_comp[i], fi);
             m_comp[i] += ci;
@@ -275,27 +261,14 @@ JammedTotals JammedEnergy<Box>::force_pass(const Particles& p) {
     t.normal_force_sum = fn_sum;
     t.max_force = std::sqrt(fmax2);
     t.max_overlap_ratio = worst;
-    if (!(worst <= m_overlap_limit) || !std::isfinite(sum2) || !std::isfinite(energy)) {
-        for (std::size_t i = 0; i < n; ++i)
-            for (std::uint32_t q = start[i]; q < start[i + 1]; ++q) {
-                const std::uint32_t j = partner[q];
-                const Vec3 dr = p.x[i] - p.x[j] - images.shift(img[q]);
-                const double delta = p.radius[i] + p.radius[j] - dr.norm();
-                if (!std::isfinite(delta) || delta / std::min(p.radius[i], p.radius[j]) > m_overlap_limit)
-                    fail(p, i, j, delta);
-            }
-        throw PhysicsError("JammedEnergy: non-finite force or energy (no single pair identified)");
-    }
+    if (!(worst <= m_overlap_limit) || !std::isfinite(sum2) || !std::isfinite(energy))
+        throw_bad_pair("JammedEnergy", m_list, p, m_overlap_limit, nullptr);
     return t;
 }
 
 template <class Box>
 JammedLaplacian JammedEnergy<Box>::laplacian(const Particles& p) const {
     const std::size_t n = p.size();
-    const auto& start = m_list.start();
-    const auto& partner = m_list.partner();
-    const auto& img = m_list.image_index();
-    const ImageTable& images = m_list.images();
     std::vector<Mat3> diag(n, Mat3::Zero());
     std::vector<Mat3> off;  // off-diagonal blocks of the partners of i, grouped by j
     std::vector<std::int64_t> slot(n, -1);
@@ -304,19 +277,11 @@ JammedLaplacian JammedEnergy<Box>::laplacian(const Particles& p) const {
     for (std::size_t i = 0; i < n; ++i) {
         off.clear();
         touched.clear();
-        const double Ri = p.radius[i];
-        for (std::uint32_t q = start[i]; q < start[i + 1]; ++q) {
-            const std::uint32_t j = partner[q];
-            const Vec3 dr = (p.x[i] - p.x[j]) - images.shift(img[q]);
-            const double Rj = p.radius[j];
-            const double sigma = Ri + Rj;
-            const double r2 = dr.squaredNorm();
-            if (r2 >= sigma * sigma || j == i) continue;
-            const double r = std::sqrt(r2);
-            const double delta = sigma - r;
-            const Vec3 nrm = dr / r;
-            const auto hz = m_law.evaluate(delta, Ri * Rj / sigma);
-            const Mat3 b = HertzNormal::stiffness_block(hz, nrm, r);
+        for_each_contact_of(m_list, p, i, [&](const PairContact& c) {
+            const std::uint32_t j = c.j;
+            if (j == i) return;  // a particle touching its own image: its blocks cancel
+            const auto hz = m_law.evaluate(c.delta, c.R_eff);
+            const Mat3 b = HertzNormal::stiffness_block(hz, c.n, c.r);
             trH += 2.0 * b.trace();
             diag[i] += b;
             diag[j] += b;
@@ -327,9 +292,10 @@ JammedLaplacian JammedEnergy<Box>::laplacian(const Particles& p) const {
             }
             off[static_cast<std::size_t>(slot[j])] += b;
             // lap_dr f = -(V''' + 2 V''/r - 2 V'/r^2) n with V' = -F_n, V'' = k_n, V''' = -k_n/(2 delta).
-            const double s = -(-hz.stiffness / (2.0 * delta) + 2.0 * hz.stiffness / r + 2.0 * hz.force / r2);
-            third += 2.0 * s * nrm.dot(m_F[i] - m_F[j]);
-        }
+            const double s =
+                -(-hz.stiffness / (2.0 * c.delta) + 2.0 * hz.stiffness / c.r + 2.0 * hz.force / c.r2);
+            third += 2.0 * s * c.n.dot(m_F[i] - m_F[j]);
+        });
         for (std::size_t k = 0; k < touched.size(); ++k) {
             off2 += 2.0 * off[k].squaredNorm();
             slot[touched[k]] = -1;
@@ -362,15 +328,6 @@ double JammedEnergy<Box>::round_off_floor(const Particles& p, Random& rng, int s
     m_F = F0;
     m_contacts = c0;
     return acc / samples;
-}
-
-template <class Box>
-void JammedEnergy<Box>::fail(const Particles& p, std::size_t i, std::size_t j, double delta) const {
-    throw PhysicsError(fmt::format(
-        "JammedEnergy: pair (id {}, id {}) has overlap delta = {:.6g} d = {:.4g} of the smaller radius "
-        "(limit {}); positions ({:.6g}, {:.6g}, {:.6g}) and ({:.6g}, {:.6g}, {:.6g})",
-        p.id[i], p.id[j], delta, delta / std::min(p.radius[i], p.radius[j]), m_overlap_limit, p.x[i].x(),
-        p.x[i].y(), p.x[i].z(), p.x[j].x(), p.x[j].y(), p.x[j].z()));
 }
 
 }  // namespace edwards
