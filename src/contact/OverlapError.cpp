@@ -36,7 +36,8 @@ void throw_bad_pair(const char* who, const NeighborList& list, const Particles& 
         for_each_pair(list, p, [&](const ListedPair& pr) {
             const std::size_t i = pr.i, j = pr.j;
             const double delta = p.radius[i] + p.radius[j] - pr.dr.norm();
-            const bool bad = pass == 0 ? delta / std::min(p.radius[i], p.radius[j]) > overlap_limit
+            const double ratio = delta / std::min(p.radius[i], p.radius[j]);
+            const bool bad = pass == 0 ? ratio > overlap_limit
                            : pass == 1 ? !std::isfinite(delta)
                                        : delta > 0 && (!(*forces)[i].allFinite() || !(*forces)[j].allFinite());
             if (bad) throw_pair(who, p, i, j, delta, overlap_limit, forces);

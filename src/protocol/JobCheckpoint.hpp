@@ -10,10 +10,10 @@
 #include <vector>
 
 #include "edwards/core/Error.hpp"
-#include "edwards/integrate/Schedule.hpp"
 #include "edwards/io/Archive.hpp"
 #include "edwards/protocol/Checkpoint.hpp"
 #include "edwards/sampler/SamplerTypes.hpp"
+#include "edwards/sampler/Schedule.hpp"
 
 namespace edwards {
 

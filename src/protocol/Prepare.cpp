@@ -2,25 +2,16 @@
 #include "edwards/protocol/Prepare.hpp"
 
 #include <chrono>
+#include <type_traits>
 
 #include "edwards/analysis/ContactNetwork.hpp"
 #include "edwards/box/AffineScaling.hpp"
+#include "edwards/contact/WithContactModel.hpp"
 #include "edwards/core/Packing.hpp"
 #include "edwards/integrate/Compression.hpp"
 #include "edwards/integrate/TimeStep.hpp"
 
 namespace edwards {
-
-FireParams fire_params_for_pressure(double pressure, double E_star, double force_tol) {
-    const double tc = hertz_contact_time(pressure, 0.5, sphere_volume(0.5), E_star);
-    FireParams f;
-    f.dt_max = 0.1 * tc;
-    f.dt_start = 0.02 * tc;
-    f.dt_min = 1e-4 * tc;
-    f.force_tol = force_tol;
-    f.max_iterations = 400000;
-    return f;
-}
 
 namespace {
 
@@ -96,6 +87,12 @@ std::vector<PreparedPacking> run_prepare(const PrepareConfig& cfg) {
     spec.phi = cfg.phi_start;
     spec.seed = cfg.seed;
 
+    ContactModelParams model;
+    model.E_star = el.E_star;
+    model.G_star = el.G_star;
+    model.mu = cfg.mu;
+    if (cfg.frictional) model.gamma = damping_from_restitution(cfg.restitution);
+
     std::vector<PreparedPacking> out;
     Particles p;
     PeriodicBox box = make_random_packing(spec, p);
@@ -111,15 +108,11 @@ std::vector<PreparedPacking> run_prepare(const PrepareConfig& cfg) {
             if (cfg.frictional) p.enable_rotation();
         }
         const double P = P_Pa / units.stress;
-        PackingReport r;
-        if (cfg.frictional) {
-            const double gamma = damping_from_restitution(cfg.restitution);
-            FrictionalContact model{HertzNormal{el.E_star}, ViscousDamping{gamma, gamma},
-                                    MindlinTangential{el.G_star, cfg.mu}};
-            r = compress(p, box, model, cfg, P, 2);
-        } else {
-            r = compress(p, box, FrictionlessContact{HertzNormal{el.E_star}}, cfg, P, 4);
-        }
+        // Frictional packings count rattlers with fewer than 2 contacts, frictionless ones with fewer than 4.
+        const char* name = cfg.frictional ? "frictional" : "frictionless";
+        PackingReport r = with_contact_model(name, model, [&](const auto& m) {
+            return compress(p, box, m, cfg, P, std::decay_t<decltype(m)>::needs_history ? 2 : 4);
+        });
         r.target_pressure_Pa = P_Pa;
         out.push_back({r, p, box});
     }

@@ -9,13 +9,13 @@
 
 #include "edwards/box/AffineScaling.hpp"
 #include "edwards/contact/ForceField.hpp"
+#include "edwards/contact/WithContactModel.hpp"
 #include "edwards/core/Error.hpp"
 #include "edwards/core/Packing.hpp"
 #include "edwards/core/Random.hpp"
 #include "edwards/integrate/Fire.hpp"
 #include "edwards/integrate/Sllod.hpp"
 #include "edwards/integrate/TimeStep.hpp"
-#include "edwards/protocol/Prepare.hpp"
 
 namespace edwards {
 
@@ -264,15 +264,14 @@ ShearRecord run_stages(const ShearConfig& cfg, Particles& p, const PeriodicBox& 
         throw InputError("run_shear: a given phi needs a constant-volume transient (equilibration_strain > 0) "
                          "to ramp the volume in and relax before the measurement");
     const ReducedElastic el(cfg.material.poisson_ratio);
-    const double gamma = damping_from_restitution(cfg.restitution);
-    if (cfg.frictional) {
-        if (!p.rotational()) p.enable_rotation();
-        return shear(cfg, p, box,
-                     FrictionalContact{HertzNormal{el.E_star}, ViscousDamping{gamma, gamma},
-                                       MindlinTangential{el.G_star, cfg.mu}},
-                     stages);
-    }
-    return shear(cfg, p, box, DampedContact{HertzNormal{el.E_star}, ViscousDamping{gamma, 0.0}}, stages);
+    ContactModelParams model;
+    model.E_star = el.E_star;
+    model.G_star = el.G_star;
+    model.gamma = damping_from_restitution(cfg.restitution);
+    model.mu = cfg.mu;
+    if (cfg.frictional && !p.rotational()) p.enable_rotation();
+    return with_contact_model(cfg.frictional ? "frictional" : "damped", model,
+                              [&](const auto& m) { return shear(cfg, p, box, m, stages); });
 }
 
 }  // namespace

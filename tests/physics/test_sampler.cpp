@@ -1,14 +1,16 @@
 // The flat sampler: exact canonical sampling of exp(-E/T* - E_jammed/T_aux) against quadrature, BAOAB
 // configurational and kinetic temperatures, and the T_aux -> 0 limit (force-balanced end states).
 #include <catch2/catch.hpp>
+
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <numbers>
 #include <vector>
 
+#include "edwards/analysis/SeriesError.hpp"
 #include "edwards/box/PeriodicBox.hpp"
 #include "edwards/protocol/Prepare.hpp"
 #include "edwards/sampler/EdwardsSampler.hpp"
-#include "edwards/sampler/SeriesError.hpp"
 #include "support/Packings.hpp"
 
 using namespace edwards;

@@ -64,8 +64,10 @@ public:
     }
 
 private:
+    /// Flattened: every call in the pair loop (the kernel's visitors, the laws) is inlined; a
+    /// contact visitor left out of line costs the frictional loop ~16% in instructions (callgrind).
     template <bool Virial>
-    ForceTotals compute_impl(Particles& p, const Box& box, double dt_history);
+    [[gnu::flatten]] ForceTotals compute_impl(Particles& p, const Box& box, double dt_history);
     struct Saved {
         std::int64_t a, b;  // ids, a < b
         Vec3 xi;            // oriented as the spring of a relative to b
@@ -132,7 +134,8 @@ ForceTotals ForceField<Model, Box>::compute_impl(Particles& p, const Box& box, d
     t.contacts = contacts;
     t.normal_force_sum = fn_sum;
     t.max_overlap_ratio = worst;
-    if (!(worst <= m_overlap_limit) || !std::isfinite(energy) || !std::isfinite(f_check) || !virial.allFinite())
+    if (!(worst <= m_overlap_limit) || !std::isfinite(energy) || !std::isfinite(f_check) ||
+        !virial.allFinite())
         throw_bad_pair("ForceField", m_list, p, m_overlap_limit, &p.f);
     return t;
 }
@@ -161,9 +164,10 @@ Vec3 ForceField<Model, Box>::dissipative_force(Particles& p, const Box& box, con
         law.advance_history(xi, c.n, 0.5 * (p.omega[i] + p.omega[j]).dot(c.n) * dt_history, vt, dt_history);
         const double kt = law.stiffness_ratio(m_model.normal) * hz.stiffness;
         Vec3 fd = Vec3::Zero();
-        if constexpr (Model::damped)
-            fd = -m_model.damping.tangential_coefficient_from_root(root_mkn, law.root_stiffness_ratio(m_model.normal)) *
-                 vt;
+        if constexpr (Model::damped) {
+            const double root_ratio = law.root_stiffness_ratio(m_model.normal);
+            fd = -m_model.damping.tangential_coefficient_from_root(root_mkn, root_ratio) * vt;
+        }
         const Vec3 ft = law.force(xi, kt, fn, fd);
         e_t += 0.5 * kt * xi.squaredNorm();
         F += ft;

@@ -4,7 +4,9 @@
 #include <cmath>
 
 #include "edwards/contact/ForceField.hpp"
+#include "edwards/core/Material.hpp"
 #include "edwards/core/Particles.hpp"
+#include "edwards/integrate/TimeStep.hpp"
 
 namespace edwards {
 
@@ -24,6 +26,20 @@ struct FireParams {
     /// Converged when max_i |F_i| (and |tau_i|/R_i) < force_tol * mean contact force.
     double force_tol = 1e-9;
 };
+
+/// FIRE steps scaled to the Hertz contact time t_c at `pressure` [G] (hertz_contact_time of two
+/// large spheres, E_star [G]): dt_max = 0.1 t_c, dt_start = 0.02 t_c, dt_min = 1e-4 t_c, at most
+/// 400000 iterations, converged at `force_tol` times the mean contact force.
+inline FireParams fire_params_for_pressure(double pressure, double E_star, double force_tol) {
+    const double tc = hertz_contact_time(pressure, 0.5, sphere_volume(0.5), E_star);
+    FireParams f;
+    f.dt_max = 0.1 * tc;
+    f.dt_start = 0.02 * tc;
+    f.dt_min = 1e-4 * tc;
+    f.force_tol = force_tol;
+    f.max_iterations = 400000;
+    return f;
+}
 
 struct FireResult {
     bool converged = false;

@@ -25,13 +25,13 @@ struct PairContact {
     std::size_t i;
     std::uint32_t j;
     std::uint32_t q;
-    Vec3 dr;       ///< x_i - x_j - shift [d_L]
-    double r2;     ///< |dr|^2 [d_L^2]
-    double r;      ///< |dr| [d_L]
-    double Ri, Rj; ///< radii [d_L]
-    double delta;  ///< overlap R_i + R_j - r > 0 [d_L]
-    Vec3 n;        ///< dr / r, the normal pointing from j to i
-    double R_eff;  ///< R* = R_i R_j / (R_i + R_j) [d_L]
+    Vec3 dr;        ///< x_i - x_j - shift [d_L]
+    double r2;      ///< |dr|^2 [d_L^2]
+    double r;       ///< |dr| [d_L]
+    double Ri, Rj;  ///< radii [d_L]
+    double delta;   ///< overlap R_i + R_j - r > 0 [d_L]
+    Vec3 n;         ///< dr / r, the normal pointing from j to i
+    double R_eff;   ///< R* = R_i R_j / (R_i + R_j) [d_L]
 
     /// delta / min(R_i, R_j), the overlap as a fraction of the smaller radius.
     double overlap_ratio() const { return delta / std::min(Ri, Rj); }
@@ -68,8 +68,8 @@ struct IgnoreSeparated {
 /// separated(ListedPair) for the others, in list order. Callers keep their per-particle
 /// accumulators in their own loop over i (so they stay in registers).
 template <class OnContact, class OnSeparated = IgnoreSeparated>
-inline void for_each_contact_of(const NeighborList& list, const Particles& p, std::size_t i, OnContact&& contact,
-                                OnSeparated&& separated = {}) {
+inline void for_each_contact_of(const NeighborList& list, const Particles& p, std::size_t i,
+                                OnContact&& contact, OnSeparated&& separated = {}) {
     const double Ri = p.radius[i];
     for_each_pair_of(list, p, i, [&](const ListedPair& pr) {
         const double Rj = p.radius[pr.j];
@@ -80,7 +80,8 @@ inline void for_each_contact_of(const NeighborList& list, const Particles& p, st
             return;
         }
         const double r = std::sqrt(r2);
-        contact(PairContact{pr.i, pr.j, pr.q, pr.dr, r2, r, Ri, Rj, sigma - r, Vec3(pr.dr / r), Ri * Rj / sigma});
+        contact(
+            PairContact{pr.i, pr.j, pr.q, pr.dr, r2, r, Ri, Rj, sigma - r, Vec3(pr.dr / r), Ri * Rj / sigma});
     });
 }
 

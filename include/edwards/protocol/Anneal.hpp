@@ -6,13 +6,13 @@
 #include <string>
 #include <vector>
 
+#include "edwards/analysis/SeriesError.hpp"
 #include "edwards/box/PeriodicBox.hpp"
 #include "edwards/core/Particles.hpp"
-#include "edwards/integrate/ScheduleTree.hpp"
 #include "edwards/protocol/Checkpoint.hpp"
 #include "edwards/protocol/Prepare.hpp"
 #include "edwards/sampler/EdwardsSampler.hpp"
-#include "edwards/sampler/SeriesError.hpp"
+#include "edwards/sampler/ScheduleTree.hpp"
 
 namespace edwards {
 

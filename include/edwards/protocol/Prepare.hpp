@@ -63,7 +63,4 @@ std::vector<PreparedPacking> run_prepare(const PrepareConfig& cfg);
 /// outside (0, 1).
 PreparedPacking rescale_to_phi(const PreparedPacking& packing, double phi, const PrepareConfig& cfg);
 
-/// FIRE settings scaled to the Hertz contact time at the given reduced pressure.
-FireParams fire_params_for_pressure(double pressure, double E_star, double force_tol);
-
 }  // namespace edwards

@@ -2,7 +2,6 @@
 #pragma once
 #include <fmt/format.h>
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -11,14 +10,13 @@
 #include <functional>
 #include <vector>
 
-#include "edwards/analysis/ContactNetwork.hpp"
 #include "edwards/core/Error.hpp"
 #include "edwards/core/Particles.hpp"
 #include "edwards/integrate/Langevin.hpp"
-#include "edwards/integrate/Schedule.hpp"
 #include "edwards/io/Archive.hpp"
 #include "edwards/sampler/JammedEnergy.hpp"
 #include "edwards/sampler/SamplerTypes.hpp"
+#include "edwards/sampler/Schedule.hpp"
 
 namespace edwards {
 
@@ -220,50 +218,10 @@ public:
     /// omega_max^2 = largest eigenvalue of M^{-1/2} (a H + b H^2) M^{-1/2} [1/t0^2], by power
     /// iteration (warm started from the previous dominant vector) with H products over the
     /// contacts of the last force pass. U has a = w, b = 2c.
-    double omega_max_squared(double a, double b, int iterations) {
-        const std::size_t n = m_p.size();
-        bool fresh = true;
-        for (const auto& v : m_mode)
-            if (v.squaredNorm() > 0) fresh = false;
-        if (fresh) {
-            NormalGenerator g(0x5eed);
-            for (auto& v : m_mode) g.fill3(v);
-        }
-        std::vector<Vec3> z(n), hz, hhz;
-        double lambda = 0;
-        for (int it = 0; it < iterations; ++it) {
-            double norm2 = 0;
-            for (const auto& v : m_mode) norm2 += v.squaredNorm();
-            const double inv = 1.0 / std::sqrt(norm2);
-            for (std::size_t k = 0; k < n; ++k) z[k] = (inv / std::sqrt(m_p.mass[k])) * m_mode[k];
-            m_energy.hessian_product(z, hz);
-            if (b != 0) m_energy.hessian_product(hz, hhz);
-            double ray = 0;
-            for (std::size_t k = 0; k < n; ++k) {
-                const Vec3 y =
-                    (b != 0 ? Vec3(a * hz[k] + b * hhz[k]) : Vec3(a * hz[k])) / std::sqrt(m_p.mass[k]);
-                ray += y.dot(m_mode[k]) * inv;
-                m_mode[k] = y;
-            }
-            lambda = ray;
-        }
-        return std::max(lambda, 0.0);
-    }
+    double omega_max_squared(double a, double b, int iterations);
 
     /// Re-choose dt from omega_max (SamplerParams::dt_safety); returns it [t0].
-    double choose_time_step() {
-        if (m_prm.dt_fixed > 0) return m_dt = m_prm.dt_fixed;
-        const int it = m_dt > 0 ? std::max(3, m_prm.power_iterations / 3) : m_prm.power_iterations;
-        const double w2 = omega_max_squared(m_w, 2.0 * m_energy.c(), it);
-        double dt = w2 > 0 ? m_prm.dt_safety * 2.0 / std::sqrt(w2) : m_prm.dt_max;
-        if (!std::isfinite(dt)) {
-            if (!std::isfinite(m_prm.dt_max))
-                throw PhysicsError("EdwardsSampler: no contacts and no dt_max: the time step is undefined");
-            dt = m_prm.dt_max;
-        }
-        m_dt = std::min(dt, m_prm.dt_max);
-        return m_dt;
-    }
+    double choose_time_step();
 
     /// T_aux -> 0 exactly: minimise E_jammed (FIRE on E_jammed, then Levenberg-Marquardt on F = 0);
     /// with DescentMethod::automatic, a state that stays above the round-off floor (a minimum of
@@ -273,42 +231,7 @@ public:
 
     /// Dense Hessian of E at the current state, rattlers (fewer than 4 contacts, iteratively)
     /// removed; eigenvalues with |lambda| <= zero_tol lambda_max count as zero modes.
-    HessianReport hessian(double zero_tol = 1e-9) {
-        m_energy.update(m_p, m_box);
-        m_energy.forces(m_p);
-        const ContactStatistics cs = contact_statistics(m_p, m_energy.list(), 4);
-        const Eigen::MatrixXd H = m_energy.dense_hessian(m_p.size(), &cs.rattler);
-        std::vector<Eigen::Index> keep;
-        for (std::size_t a = 0; a < m_p.size(); ++a)
-            if (!cs.rattler[a])
-                for (int d = 0; d < 3; ++d) keep.push_back(static_cast<Eigen::Index>(3 * a + d));
-        HessianReport r;
-        r.rattlers = m_p.size() - keep.size() / 3;
-        r.dof = keep.size();
-        r.zero_tol = zero_tol;
-        r.Z_without_rattlers = cs.Z_without_rattlers;
-        if (keep.empty()) return r;
-        Eigen::MatrixXd Hb(keep.size(), keep.size());
-        for (std::size_t a = 0; a < keep.size(); ++a)
-            for (std::size_t b = 0; b < keep.size(); ++b) Hb(a, b) = H(keep[a], keep[b]);
-        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Hb, Eigen::EigenvaluesOnly);
-        const Eigen::VectorXd& ev = es.eigenvalues();
-        r.lambda_max = ev.cwiseAbs().maxCoeff();
-        const double tol = zero_tol * r.lambda_max;
-        for (Eigen::Index k = 0; k < ev.size(); ++k) {
-            if (ev[k] < -tol)
-                ++r.negative;
-            else if (ev[k] <= tol)
-                ++r.zero;
-            if (std::abs(ev[k]) > tol) {
-                r.mean_log_lambda += std::log(std::abs(ev[k]));
-                ++r.nonzero;
-            }
-            if (k < 10) r.lowest.push_back(ev[k]);
-        }
-        if (r.nonzero > 0) r.mean_log_lambda /= r.nonzero;
-        return r;
-    }
+    HessianReport hessian(double zero_tol = 1e-9);
 
 private:
     double residual_of(const JammedTotals& t) const {
@@ -333,6 +256,3 @@ private:
 };
 
 }  // namespace edwards
-
-// The out-of-class definitions of descend() and its stages.
-#include "edwards/sampler/Descent.hpp"

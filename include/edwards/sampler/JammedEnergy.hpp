@@ -177,7 +177,7 @@ public:
     /// With f(dr) = F_n n the pair force on i, lap_dr f = -(V''' + 2V''/r - 2V'/r^2) n,
     /// V' = -F_n, V'' = k_n, V''' = -k_n / (2 delta) (Hertz), and
     /// lap E_jammed = 2c [sum_ab |H_ab|_F^2 + sum_pairs 2 (F_i - F_j) . lap_dr f_ij].
-    JammedLaplacian laplacian(const Particles& p) const;
+    [[gnu::flatten]] JammedLaplacian laplacian(const Particles& p) const;
 
     /// Round-off floor of E_jammed at the current positions: c <sum_a |dF_a|^2> over
     /// `samples` copies of the configuration with every coordinate moved by one ulp in
@@ -186,8 +186,9 @@ public:
     double round_off_floor(const Particles& p, Random& rng, int samples = 4);
 
 private:
+    /// Flattened like ForceField::compute_impl, so that the pair kernel's visitor is inlined.
     template <bool Compensated>
-    JammedTotals force_pass(const Particles& p);
+    [[gnu::flatten]] JammedTotals force_pass(const Particles& p);
 
     HertzNormal m_law;
     double m_c;

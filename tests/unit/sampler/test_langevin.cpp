@@ -4,9 +4,9 @@
 #include <cmath>
 #include <vector>
 
+#include "edwards/analysis/SeriesError.hpp"
 #include "edwards/integrate/Langevin.hpp"
 #include "edwards/integrate/LangevinNoise.hpp"
-#include "edwards/sampler/SeriesError.hpp"
 
 using namespace edwards;
 

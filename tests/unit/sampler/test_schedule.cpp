@@ -2,8 +2,8 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "edwards/integrate/Schedule.hpp"
-#include "edwards/integrate/ScheduleTree.hpp"
+#include "edwards/sampler/Schedule.hpp"
+#include "edwards/sampler/ScheduleTree.hpp"
 
 using namespace edwards;
 

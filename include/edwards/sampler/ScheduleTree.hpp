@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "edwards/integrate/Schedule.hpp"
+#include "edwards/sampler/Schedule.hpp"
 
 namespace edwards {
 

@@ -1,25 +1,26 @@
-// The T_aux = 0 descent of EdwardsSampler (descend, minimise_jammed, quench_energy) and FIRE's views
-// of E_jammed and E; included at the end of EdwardsSampler.hpp.
-#pragma once
+// The sampler's non-template-hot parts: power iteration and time step, the T_aux = 0 descent
+// (FIRE and Levenberg-Marquardt on E_jammed, the energy quench) and the Hessian report, instantiated
+// for PeriodicBox and LeesEdwardsBox.
+#include "edwards/sampler/EdwardsSampler.hpp"
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <vector>
 
+#include "edwards/analysis/ContactNetwork.hpp"
+#include "edwards/box/LeesEdwardsBox.hpp"
+#include "edwards/box/PeriodicBox.hpp"
 #include "edwards/core/Error.hpp"
-#include "edwards/core/Particles.hpp"
 #include "edwards/core/Random.hpp"
 #include "edwards/integrate/Fire.hpp"
-#include "edwards/sampler/EdwardsSampler.hpp"
-#include "edwards/sampler/JammedEnergy.hpp"
-#include "edwards/sampler/SamplerTypes.hpp"
 
 namespace edwards {
 
-namespace sampler_detail {
+namespace {
 
 /// What fire_minimize reads of a pass: the minimised energy and the contact totals.
-inline ForceTotals fire_totals(const JammedTotals& j, double energy) {
+ForceTotals fire_totals(const JammedTotals& j, double energy) {
     ForceTotals t;
     t.energy = energy;
     t.contacts = j.contacts;
@@ -53,7 +54,66 @@ struct EnergyField {
     }
 };
 
-}  // namespace sampler_detail
+/// FIRE settings for a descent whose stiffest mode is omega_max^2 = w2: semi-implicit Euler is
+/// stable below 2 / omega, so dt_max = 1 / omega_max.
+FireParams descent_fire_params(double w2, double max_step, long max_iterations, double force_tol) {
+    FireParams fp;
+    fp.dt_max = w2 > 0 ? 1.0 / std::sqrt(w2) : 1.0;
+    fp.dt_start = 0.1 * fp.dt_max;
+    fp.dt_min = 1e-4 * fp.dt_max;
+    fp.max_step = max_step;
+    fp.max_iterations = max_iterations;
+    fp.force_tol = force_tol;
+    return fp;
+}
+
+}  // namespace
+
+template <class Box>
+double EdwardsSampler<Box>::omega_max_squared(double a, double b, int iterations) {
+    const std::size_t n = m_p.size();
+    bool fresh = true;
+    for (const auto& v : m_mode)
+        if (v.squaredNorm() > 0) fresh = false;
+    if (fresh) {
+        NormalGenerator g(0x5eed);
+        for (auto& v : m_mode) g.fill3(v);
+    }
+    std::vector<Vec3> z(n), hz, hhz;
+    double lambda = 0;
+    for (int it = 0; it < iterations; ++it) {
+        double norm2 = 0;
+        for (const auto& v : m_mode) norm2 += v.squaredNorm();
+        const double inv = 1.0 / std::sqrt(norm2);
+        for (std::size_t k = 0; k < n; ++k) z[k] = (inv / std::sqrt(m_p.mass[k])) * m_mode[k];
+        m_energy.hessian_product(z, hz);
+        if (b != 0) m_energy.hessian_product(hz, hhz);
+        double ray = 0;
+        for (std::size_t k = 0; k < n; ++k) {
+            const Vec3 y =
+                (b != 0 ? Vec3(a * hz[k] + b * hhz[k]) : Vec3(a * hz[k])) / std::sqrt(m_p.mass[k]);
+            ray += y.dot(m_mode[k]) * inv;
+            m_mode[k] = y;
+        }
+        lambda = ray;
+    }
+    return std::max(lambda, 0.0);
+}
+
+template <class Box>
+double EdwardsSampler<Box>::choose_time_step() {
+    if (m_prm.dt_fixed > 0) return m_dt = m_prm.dt_fixed;
+    const int it = m_dt > 0 ? std::max(3, m_prm.power_iterations / 3) : m_prm.power_iterations;
+    const double w2 = omega_max_squared(m_w, 2.0 * m_energy.c(), it);
+    double dt = w2 > 0 ? m_prm.dt_safety * 2.0 / std::sqrt(w2) : m_prm.dt_max;
+    if (!std::isfinite(dt)) {
+        if (!std::isfinite(m_prm.dt_max))
+            throw PhysicsError("EdwardsSampler: no contacts and no dt_max: the time step is undefined");
+        dt = m_prm.dt_max;
+    }
+    m_dt = std::min(dt, m_prm.dt_max);
+    return m_dt;
+}
 
 template <class Box>
 void EdwardsSampler<Box>::minimise_jammed(const DescentParams& prm, DescentResult& res) {
@@ -61,14 +121,9 @@ void EdwardsSampler<Box>::minimise_jammed(const DescentParams& prm, DescentResul
     m_totals = m_energy.compute(m_p, 0.0);
     if (prm.fire_max_iterations > 0 && residual_of(m_totals) >= prm.fire_force_tol) {
         const double w2 = omega_max_squared(0.0, 2.0 * m_energy.c(), m_prm.power_iterations);
-        FireParams fp;
-        fp.dt_max = w2 > 0 ? 1.0 / std::sqrt(w2) : 1.0;  // semi-implicit Euler: stable below 2 / omega
-        fp.dt_start = 0.1 * fp.dt_max;
-        fp.dt_min = 1e-4 * fp.dt_max;
-        fp.max_step = 1e-3;
-        fp.max_iterations = prm.fire_max_iterations;
-        fp.force_tol = 0;  // the stop criterion below decides
-        sampler_detail::JammedDescentField<Box> field{m_energy};
+        // force_tol 0: the stop criterion below decides.
+        const FireParams fp = descent_fire_params(w2, 1e-3, prm.fire_max_iterations, 0.0);
+        JammedDescentField<Box> field{m_energy};
         const double tol = prm.fire_force_tol;
         auto stop = [&](const ForceTotals&) { return residual_of(field.last) < tol; };
         const FireResult fr = fire_minimize(m_p, m_box, field, fp, stop);
@@ -144,14 +199,8 @@ void EdwardsSampler<Box>::quench_energy(const DescentParams& prm, DescentResult&
     m_energy.update(m_p, m_box);
     m_energy.forces(m_p);
     const double w2 = omega_max_squared(1.0, 0.0, m_prm.power_iterations);
-    FireParams fp;
-    fp.dt_max = w2 > 0 ? 1.0 / std::sqrt(w2) : 1.0;
-    fp.dt_start = 0.1 * fp.dt_max;
-    fp.dt_min = 1e-4 * fp.dt_max;
-    fp.max_step = 1e-2;
-    fp.max_iterations = prm.quench_max_iterations;
-    fp.force_tol = prm.quench_force_tol;
-    sampler_detail::EnergyField<Box> field{m_energy};
+    const FireParams fp = descent_fire_params(w2, 1e-2, prm.quench_max_iterations, prm.quench_force_tol);
+    EnergyField<Box> field{m_energy};
     const FireResult fr = fire_minimize(m_p, m_box, field, fp);
     res.quench_iterations = fr.iterations;
     res.quenched = true;
@@ -189,5 +238,55 @@ DescentResult EdwardsSampler<Box>::descend(const DescentParams& prm) {
     m_prev_x = m_p.x;
     return res;
 }
+
+template <class Box>
+HessianReport EdwardsSampler<Box>::hessian(double zero_tol) {
+    m_energy.update(m_p, m_box);
+    m_energy.forces(m_p);
+    const ContactStatistics cs = contact_statistics(m_p, m_energy.list(), 4);
+    const Eigen::MatrixXd H = m_energy.dense_hessian(m_p.size(), &cs.rattler);
+    std::vector<Eigen::Index> keep;
+    for (std::size_t a = 0; a < m_p.size(); ++a)
+        if (!cs.rattler[a])
+            for (int d = 0; d < 3; ++d) keep.push_back(static_cast<Eigen::Index>(3 * a + d));
+    HessianReport r;
+    r.rattlers = m_p.size() - keep.size() / 3;
+    r.dof = keep.size();
+    r.zero_tol = zero_tol;
+    r.Z_without_rattlers = cs.Z_without_rattlers;
+    if (keep.empty()) return r;
+    Eigen::MatrixXd Hb(keep.size(), keep.size());
+    for (std::size_t a = 0; a < keep.size(); ++a)
+        for (std::size_t b = 0; b < keep.size(); ++b) Hb(a, b) = H(keep[a], keep[b]);
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Hb, Eigen::EigenvaluesOnly);
+    const Eigen::VectorXd& ev = es.eigenvalues();
+    r.lambda_max = ev.cwiseAbs().maxCoeff();
+    const double tol = zero_tol * r.lambda_max;
+    for (Eigen::Index k = 0; k < ev.size(); ++k) {
+        if (ev[k] < -tol)
+            ++r.negative;
+        else if (ev[k] <= tol)
+            ++r.zero;
+        if (std::abs(ev[k]) > tol) {
+            r.mean_log_lambda += std::log(std::abs(ev[k]));
+            ++r.nonzero;
+        }
+        if (k < 10) r.lowest.push_back(ev[k]);
+    }
+    if (r.nonzero > 0) r.mean_log_lambda /= r.nonzero;
+    return r;
+}
+
+#define EDWARDS_INSTANTIATE_SAMPLER(Box)                                                              \
+    template double EdwardsSampler<Box>::omega_max_squared(double, double, int);                      \
+    template double EdwardsSampler<Box>::choose_time_step();                                          \
+    template void EdwardsSampler<Box>::minimise_jammed(const DescentParams&, DescentResult&);         \
+    template void EdwardsSampler<Box>::quench_energy(const DescentParams&, DescentResult&);           \
+    template DescentResult EdwardsSampler<Box>::descend(const DescentParams&);                        \
+    template HessianReport EdwardsSampler<Box>::hessian(double);
+
+EDWARDS_INSTANTIATE_SAMPLER(PeriodicBox)
+EDWARDS_INSTANTIATE_SAMPLER(LeesEdwardsBox)
+#undef EDWARDS_INSTANTIATE_SAMPLER
 
 }  // namespace edwards
