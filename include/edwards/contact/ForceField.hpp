@@ -101,10 +101,11 @@ ForceTotals ForceField<Model, Box>::compute_impl(Particles& p, const Box& box, d
     std::size_t contacts = 0;
     Mat3 virial = Mat3::Zero();
 
+    const PairKernel kernel(m_list, p);
     for (std::size_t i = 0; i < n; ++i) {
         Vec3 fi = Vec3::Zero();
         for_each_contact_of(
-            m_list, p, i,
+            kernel, p, i,
             [&](const PairContact& c) {
                 const auto hz = m_model.normal.evaluate(c.delta, c.R_eff);
                 double fn = hz.force;

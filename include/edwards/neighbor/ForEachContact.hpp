@@ -37,26 +37,48 @@ struct PairContact {
     double overlap_ratio() const { return delta / std::min(Ri, Rj); }
 };
 
-/// Calls visit(ListedPair) for every pair in i's half list, in list order. The separation is
-/// formed as (x_i - x_j) - shift: the difference of the two positions first (exact by Sterbenz's
-/// lemma for nearby coordinates), then the image shift.
+/// The list's arrays, read once for a pass over all particles (a loop over i that calls the
+/// free functions below would reload them for every particle).
+class PairKernel {
+public:
+    PairKernel(const NeighborList& list, const Particles& p)
+        : m_start(list.start().data()),
+          m_partner(list.partner().data()),
+          m_img(list.image_index().data()),
+          m_images(list.images()),
+          m_p(p) {}
+
+    /// Calls visit(ListedPair) for every pair in i's half list, in list order. The separation is
+    /// formed as (x_i - x_j) - shift: the difference of the two positions first (exact by Sterbenz's
+    /// lemma for nearby coordinates), then the image shift.
+    template <class Visit>
+    void for_each_pair_of(std::size_t i, Visit&& visit) const {
+        const Vec3 xi = m_p.x[i];
+        for (std::uint32_t q = m_start[i]; q < m_start[i + 1]; ++q) {
+            const std::uint32_t j = m_partner[q];
+            visit(ListedPair{i, j, q, Vec3((xi - m_p.x[j]) - m_images.shift(m_img[q]))});
+        }
+    }
+
+private:
+    const std::uint32_t* m_start;
+    const std::uint32_t* m_partner;
+    const std::uint16_t* m_img;
+    const ImageTable& m_images;
+    const Particles& m_p;
+};
+
+/// PairKernel::for_each_pair_of for one particle.
 template <class Visit>
 inline void for_each_pair_of(const NeighborList& list, const Particles& p, std::size_t i, Visit&& visit) {
-    const auto& start = list.start();
-    const auto& partner = list.partner();
-    const auto& img = list.image_index();
-    const ImageTable& images = list.images();
-    const Vec3 xi = p.x[i];
-    for (std::uint32_t q = start[i]; q < start[i + 1]; ++q) {
-        const std::uint32_t j = partner[q];
-        visit(ListedPair{i, j, q, Vec3((xi - p.x[j]) - images.shift(img[q]))});
-    }
+    PairKernel(list, p).for_each_pair_of(i, visit);
 }
 
 /// for_each_pair_of over every particle.
 template <class Visit>
 inline void for_each_pair(const NeighborList& list, const Particles& p, Visit&& visit) {
-    for (std::size_t i = 0; i < p.size(); ++i) for_each_pair_of(list, p, i, visit);
+    const PairKernel kernel(list, p);
+    for (std::size_t i = 0; i < p.size(); ++i) kernel.for_each_pair_of(i, visit);
 }
 
 /// No-op for the pairs of a half list that are not in contact.
@@ -68,10 +90,10 @@ struct IgnoreSeparated {
 /// separated(ListedPair) for the others, in list order. Callers keep their per-particle
 /// accumulators in their own loop over i (so they stay in registers).
 template <class OnContact, class OnSeparated = IgnoreSeparated>
-inline void for_each_contact_of(const NeighborList& list, const Particles& p, std::size_t i,
+inline void for_each_contact_of(const PairKernel& kernel, const Particles& p, std::size_t i,
                                 OnContact&& contact, OnSeparated&& separated = {}) {
     const double Ri = p.radius[i];
-    for_each_pair_of(list, p, i, [&](const ListedPair& pr) {
+    kernel.for_each_pair_of(i, [&](const ListedPair& pr) {
         const double Rj = p.radius[pr.j];
         const double sigma = Ri + Rj;
         const double r2 = pr.dr.squaredNorm();
@@ -85,10 +107,18 @@ inline void for_each_contact_of(const NeighborList& list, const Particles& p, st
     });
 }
 
+/// for_each_contact_of with a kernel for this call.
+template <class OnContact, class OnSeparated = IgnoreSeparated>
+inline void for_each_contact_of(const NeighborList& list, const Particles& p, std::size_t i,
+                                OnContact&& contact, OnSeparated&& separated = {}) {
+    for_each_contact_of(PairKernel(list, p), p, i, contact, separated);
+}
+
 /// for_each_contact_of over every particle.
 template <class OnContact>
 inline void for_each_contact(const NeighborList& list, const Particles& p, OnContact&& contact) {
-    for (std::size_t i = 0; i < p.size(); ++i) for_each_contact_of(list, p, i, contact);
+    const PairKernel kernel(list, p);
+    for (std::size_t i = 0; i < p.size(); ++i) for_each_contact_of(kernel, p, i, contact);
 }
 
 }  // namespace edwards

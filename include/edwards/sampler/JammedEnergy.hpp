@@ -223,9 +223,10 @@ JammedTotals JammedEnergy<Box>::force_pass(const Particles& p) {
     m_contacts.clear();
     double energy = 0, fn_sum = 0, worst = 0;
 
+    const PairKernel kernel(m_list, p);
     for (std::size_t i = 0; i < n; ++i) {
         Vec3 fi = Vec3::Zero(), ci = Vec3::Zero();
-        for_each_contact_of(m_list, p, i, [&](const PairContact& c) {
+        for_each_contact_of(kernel, p, i, [&](const PairContact& c) {
             const auto hz = m_law.evaluate(c.delta, c.R_eff);
             energy += hz.energy;
             fn_sum += hz.force;
@@ -275,10 +276,11 @@ JammedLaplacian JammedEnergy<Box>::laplacian(const Particles& p) const {
     std::vector<std::int64_t> slot(n, -1);
     std::vector<std::uint32_t> touched;
     double trH = 0, off2 = 0, third = 0;
+    const PairKernel kernel(m_list, p);
     for (std::size_t i = 0; i < n; ++i) {
         off.clear();
         touched.clear();
-        for_each_contact_of(m_list, p, i, [&](const PairContact& c) {
+        for_each_contact_of(kernel, p, i, [&](const PairContact& c) {
             const std::uint32_t j = c.j;
             if (j == i) return;  // a particle touching its own image: its blocks cancel
             const auto hz = m_law.evaluate(c.delta, c.R_eff);
