@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <zlib.h>
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -162,6 +163,11 @@ void load_particles(ArchiveReader& a, Particles& p) {
     if (!ok)
         throw InputError(fmt::format("checkpoint '{}': particle arrays of inconsistent sizes (N = {})",
                                      a.path().string(), n));
+    for (std::size_t i = 0; i < N; ++i)
+        if (!(p.x[i].allFinite() && p.v[i].allFinite() && p.f[i].allFinite() && std::isfinite(p.radius[i]) &&
+              p.radius[i] > 0 && std::isfinite(p.mass[i]) && p.mass[i] > 0))
+            throw InputError(fmt::format("checkpoint '{}': particle {}: a non-finite or non-positive value",
+                                         a.path().string(), i));
 }
 
 }  // namespace edwards

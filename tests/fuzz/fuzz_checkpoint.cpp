@@ -3,6 +3,8 @@
 // Random bytes would otherwise stop at the CRC (tested in tests/unit/io/test_archive.cpp).
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -26,16 +28,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     sealed.append(reinterpret_cast<const char*>(&crc), sizeof crc);
     const auto path = fuzz::as_file(reinterpret_cast<const std::uint8_t*>(sealed.data()), sealed.size(), ".ckpt");
     try {
-        Particles p;  // the system a real job would load into: four spheres in a periodic box
-        for (int i = 0; i < 4; ++i) p.add(Vec3(0.4 * i, 0.3 * i, 0.2 * i), 0.5, 1.0, 0);
+        Particles p;  // a sampler to load into: four separated spheres in a periodic box (replaced by the load)
+        for (int i = 0; i < 4; ++i) p.add(Vec3(1.5 * i, 0.5, 0.5), 0.5, 1.0, 0);
         SamplerParams prm;
-        EdwardsSampler<PeriodicBox> sampler(p, PeriodicBox(2.0), HertzNormal{1.25}, 1.0, 0.2, prm, 1);
+        EdwardsSampler<PeriodicBox> sampler(p, PeriodicBox(6.0), HertzNormal{1.25}, 1.0, 0.2, prm, 1);
         ArchiveReader a(path, job_checkpoint_kind);
         a.get_string();  // the fingerprint
         sampler.load(a);
         load_series(a);
-    } catch (const InputError&) {
-    } catch (const PhysicsError&) {  // a loaded state may be unphysical (an overlap past the limit): refused
+    } catch (const std::runtime_error& e) {  // InputError, or PhysicsError for an unphysical loaded state
+        if (std::getenv("EDWARDS_FUZZ_VERBOSE")) std::fprintf(stderr, "refused: %s\n", e.what());
+        if (!dynamic_cast<const InputError*>(&e) && !dynamic_cast<const PhysicsError*>(&e)) throw;
     }
     return 0;
 }

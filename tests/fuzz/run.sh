@@ -54,7 +54,7 @@ status=0
 for r in scene configuration tracer_csv checkpoint; do
   mkdir -p "$b/crashes/$r"
   echo "== fuzz_$r: $secs s"
-  "$b/fuzz_$r" -max_total_time="$secs" -max_len=65536 -rss_limit_mb=4096 -artifact_prefix="$b/crashes/$r/" \
+  "$b/tests/fuzz/fuzz_$r" -max_total_time="$secs" -max_len=65536 -rss_limit_mb=4096 -artifact_prefix="$b/crashes/$r/" \
     -print_final_stats=1 "$corpus/$r" 2>&1 | grep -E "^#|stat::number_of_executed_units|ERROR|SUMMARY|Done" | tail -5 \
     || status=1
   if ls "$b/crashes/$r"/* >/dev/null 2>&1; then echo "fuzz_$r: crashes in $b/crashes/$r"; status=1; fi

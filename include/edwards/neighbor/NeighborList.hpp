@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include <fmt/format.h>
@@ -107,7 +108,9 @@ public:
     }
     /// Restore what save() wrote; the image shifts are recomputed at the next update()/refresh().
     template <class Archive>
-    void load(Archive& a) {
+    /// Restore what save() wrote for a system of `n` particles; every index is range-checked
+    /// (InputError naming the file) before the list is used.
+    void load(Archive& a, std::size_t n) {
         a.get(m_valid);
         m_builds = static_cast<std::size_t>(a.get_int());
         a.get(m_rmax);
@@ -120,9 +123,26 @@ public:
         a.get(m_offset_build);
         m_L_shifts = Vec3::Zero();  // forces refresh_shifts to recompute the table
         m_reordered = false;
+        if (const std::string bad = loaded_problem(n); !bad.empty())
+            throw InputError(fmt::format("checkpoint '{}': neighbour-list record: {}", a.path().string(), bad));
     }
 
 private:
+    /// Why the loaded list cannot belong to `n` particles, or an empty string.
+    std::string loaded_problem(std::size_t n) const {
+        if (!m_valid) return "";
+        if (m_start.size() != n + 1 || m_x_build.size() != n)
+            return fmt::format("{} row starts and {} build positions for N = {}", m_start.size(), m_x_build.size(), n);
+        if (m_start.front() != 0 || m_start.back() != m_j.size() || m_img.size() != m_j.size())
+            return fmt::format("rows end at {} for {} pairs and {} images", m_start.back(), m_j.size(), m_img.size());
+        for (std::size_t i = 0; i < n; ++i)
+            if (m_start[i] > m_start[i + 1]) return fmt::format("row {} starts after row {}", i, i + 1);
+        for (std::size_t q = 0; q < m_j.size(); ++q) {
+            if (m_j[q] >= n) return fmt::format("pair {} names particle {} of {}", q, m_j[q], n);
+            if (m_img[q] >= ImageTable::count) return fmt::format("pair {} has image index {}", q, m_img[q]);
+        }
+        return "";
+    }
     template <class Box>
     static double strain_of(const Box& box) {
         if constexpr (Box::sheared) return box.strain(); else return 0.0;
@@ -175,9 +195,14 @@ void NeighborList::build(Particles& p, const Box& box) {
     Eigen::Vector3i nc, reach;
     Vec3 w;
     for (int d = 0; d < 3; ++d) {
-        nc[d] = std::max(1, static_cast<int>(std::floor(L[d] / rc)));
+        const double cells = std::floor(L[d] / rc);  // compared as a double: no overflowing int cast
+        if (!(cells < 1e6))
+            throw InputError(fmt::format("NeighborList: box length {} along axis {} is over 1e6 interaction ranges {}",
+                                         L[d], d, rc));
+        nc[d] = std::max(1, static_cast<int>(cells));
         w[d] = L[d] / nc[d];
-        reach[d] = static_cast<int>(std::ceil(rc / w[d] - 1e-12));
+        const double span = std::ceil(rc / w[d] - 1e-12);
+        reach[d] = span <= 2 ? static_cast<int>(span) : 3;
         if (reach[d] > 2)
             throw InputError(fmt::format(
                 "NeighborList: box length {} along axis {} is below half the interaction range {}; "

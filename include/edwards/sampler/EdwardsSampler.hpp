@@ -147,8 +147,20 @@ public:
             throw InputError(fmt::format("checkpoint '{}': no sampler state where one was expected",
                                          a.path().string()));
         load_particles(a, m_p);
-        m_box.set_lengths(a.get_vec3());
-        m_energy.list().load(a);
+        const Vec3 L = a.get_vec3();
+        // A sane state only: between list builds a particle moves less than the skin, so a stored
+        // coordinate lies within a box length of the box (4 L leaves room; never used otherwise).
+        if (!L.allFinite() || L.minCoeff() <= 0)
+            throw InputError(fmt::format("checkpoint '{}': box record: lengths ({}, {}, {}) must be positive",
+                                         a.path().string(), L.x(), L.y(), L.z()));
+        for (std::size_t i = 0; i < m_p.size(); ++i)
+            if (!(m_p.x[i].array().abs() < 4 * L.array()).all())
+                throw InputError(fmt::format("checkpoint '{}': particle record: position {} ({}, {}, {}) is outside "
+                                             "the box of sides ({}, {}, {})",
+                                             a.path().string(), i, m_p.x[i].x(), m_p.x[i].y(), m_p.x[i].z(), L.x(),
+                                             L.y(), L.z()));
+        m_box.set_lengths(L);
+        m_energy.list().load(a, m_p.size());
         const double gamma = a.get_double();
         std::array<std::uint64_t, 4> st{};
         a.get(st);
@@ -163,6 +175,9 @@ public:
         m_cursor.w_dt = a.get_double();
         a.get(m_prev_x);
         a.get(m_mode);
+        if (!(std::isfinite(m_dt) && m_dt > 0 && std::isfinite(m_w) && m_w >= 0 && std::isfinite(gamma) && gamma >= 0))
+            throw InputError(fmt::format("checkpoint '{}': sampler record: dt {}, weight {}, friction {} out of range",
+                                         a.path().string(), m_dt, m_w, gamma));
         if (m_prev_x.size() != m_p.size() || m_mode.size() != m_p.size())
             throw InputError(fmt::format("checkpoint '{}': sampler arrays do not match N = {}",
                                          a.path().string(), m_p.size()));
