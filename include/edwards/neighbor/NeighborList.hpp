@@ -106,10 +106,10 @@ public:
         a.put(m_strain_build);
         a.put(m_offset_build);
     }
-    /// Restore what save() wrote; the image shifts are recomputed at the next update()/refresh().
-    template <class Archive>
     /// Restore what save() wrote for a system of `n` particles; every index is range-checked
-    /// (InputError naming the file) before the list is used.
+    /// (InputError naming the file) before the list is used. The image shifts are recomputed at
+    /// the next update()/refresh().
+    template <class Archive>
     void load(Archive& a, std::size_t n) {
         a.get(m_valid);
         m_builds = static_cast<std::size_t>(a.get_int());
