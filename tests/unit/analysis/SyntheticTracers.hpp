@@ -14,6 +14,7 @@
 
 #include "edwards/analysis/Displacement.hpp"
 #include "edwards/core/Random.hpp"
+#include "support/TempDir.hpp"  // TempDir
 
 namespace edwards::test {
 
@@ -52,30 +53,6 @@ inline TrajectorySet drift_diffusion(const WalkParams& p, std::uint64_t seed) {
     }
     return set;
 }
-
-/// A fresh directory under the system temp dir, removed at the end of the test.
-class TempDir {
-public:
-    explicit TempDir(const std::string& tag) {
-        static std::atomic<int> counter{0};
-        m_path =
-            std::filesystem::temp_directory_path() /
-            ("edwards_analysis_" + tag + "_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-        std::filesystem::remove_all(m_path);
-        std::filesystem::create_directories(m_path);
-    }
-    ~TempDir() {
-        std::error_code ignored;
-        std::filesystem::remove_all(m_path, ignored);
-    }
-    TempDir(const TempDir&) = delete;
-    TempDir& operator=(const TempDir&) = delete;
-    const std::filesystem::path& path() const { return m_path; }
-    std::filesystem::path operator/(const std::string& name) const { return m_path / name; }
-
-private:
-    std::filesystem::path m_path;
-};
 
 inline void write_text(const std::filesystem::path& path, const std::string& text) {
     std::ofstream out(path, std::ios::binary);
