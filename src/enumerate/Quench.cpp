@@ -93,18 +93,9 @@ bool free_rattlers(Particles& p, const PeriodicBox& box, Energy& e) {
     return moved;
 }
 
-}  // namespace
-
-QuenchResult quench_to_balance(Particles& p, const PeriodicBox& box, const HertzNormal& law,
-                               const QuenchParams& prm) {
-    QuenchResult res;
-    Energy e(law, 1.0, prm.skin);
-    e.set_overlap_limit(std::numeric_limits<double>::infinity());  // random starts overlap
-    res.fire_iterations += fire_stage(p, box, e, 1e-2, prm.fire_max_iterations);
-    res.fire_iterations += fire_stage(p, box, e, prm.fire_force_tol, prm.fire_max_iterations);
-    for (int k = 0; k < 3 && free_rattlers(p, box, e); ++k) {
-    }
-
+/// Newton on F(x) = 0 from the current state (the polish of quench_to_balance, see Quench.hpp),
+/// with the energy's list as it stands; fills the residual history, iterations and residual.
+void newton_polish(Particles& p, const PeriodicBox& box, Energy& e, const QuenchParams& prm, QuenchResult& res) {
     e.set_compensated(true);
     const std::size_t n = p.size();
     auto evaluate = [&]() {
@@ -149,6 +140,30 @@ QuenchResult quench_to_balance(Particles& p, const PeriodicBox& box, const Hertz
             break;
         }
     }
+}
+
+}  // namespace
+
+QuenchResult quench_to_balance(Particles& p, const PeriodicBox& box, const HertzNormal& law,
+                               const QuenchParams& prm) {
+    QuenchResult res;
+    Energy e(law, 1.0, prm.skin);
+    e.set_overlap_limit(std::numeric_limits<double>::infinity());  // random starts overlap
+    res.fire_iterations += fire_stage(p, box, e, 1e-2, prm.fire_max_iterations);
+    res.fire_iterations += fire_stage(p, box, e, prm.fire_force_tol, prm.fire_max_iterations);
+    for (int k = 0; k < 3 && free_rattlers(p, box, e); ++k) {
+    }
+
+    newton_polish(p, box, e, prm, res);
+    res.converged = res.no_contacts ? res.residual == 0 : res.residual <= prm.force_tol;
+    return res;
+}
+
+QuenchResult polish_to_balance(Particles& p, const PeriodicBox& box, const HertzNormal& law, const QuenchParams& prm) {
+    QuenchResult res;
+    Energy e(law, 1.0, prm.skin);
+    e.set_overlap_limit(std::numeric_limits<double>::infinity());
+    newton_polish(p, box, e, prm, res);
     res.converged = res.no_contacts ? res.residual == 0 : res.residual <= prm.force_tol;
     return res;
 }

@@ -3,6 +3,7 @@
 
 #include "edwards/protocol/AnnealProtocol.hpp"
 #include "edwards/protocol/EnumerateProtocol.hpp"
+#include "edwards/protocol/ExchangeProtocol.hpp"
 #include "edwards/protocol/PrepareProtocol.hpp"
 #include "edwards/protocol/ShearProtocol.hpp"
 #include "edwards/protocol/VerifyProtocol.hpp"
@@ -16,6 +17,7 @@ const std::vector<ProtocolEntry>& protocols() {
         make_protocol("anneal", true, read_anneal_scene, run_anneal_protocol),
         make_protocol("verify", true, read_verify_scene, run_verify_protocol),
         make_protocol("enumerate", false, read_enumerate_scene, run_enumerate_protocol),
+        make_protocol("exchange", true, read_exchange_scene, run_exchange_protocol),
     };
     return table;
 }

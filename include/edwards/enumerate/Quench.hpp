@@ -23,4 +23,10 @@ namespace edwards {
 QuenchResult quench_to_balance(Particles& p, const PeriodicBox& box, const HertzNormal& law,
                                const QuenchParams& prm);
 
+/// Stage 3 alone: Newton on F(x) = 0 from `p` as it is (no FIRE, no rattler moves), so a state near
+/// force balance goes to the balanced state it fluctuates about (a minimum or a saddle of E), not to
+/// the minimum an energy descent would reach. Used on the exchange sampler's bottom-rung samples.
+QuenchResult polish_to_balance(Particles& p, const PeriodicBox& box, const HertzNormal& law,
+                               const QuenchParams& prm);
+
 }  // namespace edwards

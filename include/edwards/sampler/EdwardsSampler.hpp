@@ -119,6 +119,25 @@ public:
         return true;
     }
 
+    /// `n` BAOAB steps at the fixed set-point `pt` with the fixed time step `dt` [t0]: no samples, no
+    /// re-estimate of dt, no cursor (the move of a replica-exchange rung, whose dt belongs to the rung).
+    void run_at(const TemperaturePoint& pt, double dt, long n) {
+        set_weight(pt.T_aux / pt.T_star);
+        m_dt = dt;
+        const double w = m_w;
+        for (long s = 0; s < n; ++s) {
+            m_totals = m_thermo.step(m_p, dt, pt.T_aux, [&](Particles& q) {
+                m_energy.update(q, m_box);
+                return m_energy.compute(q, w);
+            });
+            m_time += dt;
+        }
+    }
+    /// v -> f v for every particle (a replica moved to a rung at another T_aux: f = sqrt(T_new / T_old)).
+    void scale_velocities(double f) {
+        for (auto& v : m_p.v) v *= f;
+    }
+
     /// Write the whole dynamical state (particles, neighbour list, noise stream, weight, dt, clock,
     /// cursor, previous-sample positions, power-iteration vector) for load().
     void save(ArchiveWriter& a) const {

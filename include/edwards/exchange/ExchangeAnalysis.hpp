@@ -1,0 +1,71 @@
+// From an exchange run to the Edwards measure: per-T* averages over the bottom rung's rigid states (raw
+// 1/|det' H| and flat-corrected), block-bootstrap errors, diagnostics, and the exact test against a count.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "edwards/enumerate/EnumerationResult.hpp"
+#include "edwards/exchange/ExchangeRun.hpp"
+
+namespace edwards {
+
+struct ExchangeAnalysisParams {
+    std::size_t n_bootstrap = 200;      ///< block-bootstrap resamples
+    std::uint64_t seed = 11;
+    /// Blocks of the bootstrap: the larger of ceil(block_tau_factor * tau_int) samples (tau_int the
+    /// largest of the series that enter the averages, by blocking_analysis) and the samples per mean
+    /// round trip (a basin's stay at the bottom), at most n / 8. The chi-squared test counts one
+    /// independent visit per block.
+    double block_tau_factor = 4;
+    long min_round_trips = 5;           ///< per replica, for the verdict "equilibrated"
+    double chi2_p_min = 0.01;           ///< the frequency test passes above this p-value
+    double sigma_tolerance = 2;         ///< the exact test: |estimate - exact| <= this many sigma
+};
+
+/// What the bottom rung of one T* column reports (energies in G d_L^3).
+struct ColumnEstimate {
+    double T_star = 0;
+    std::size_t samples = 0, rigid = 0, saddle = 0, floppy = 0, unjammed = 0, unbalanced = 0, rattlers = 0;
+    std::size_t distinct_states = 0;  ///< rigid states visited in this column
+    /// <E> over the rigid states visited: raw (the sampler's own measure, 1/|det' H| in the T_aux -> 0
+    /// limit) and flat (each sample weighed by |det' H| of its state), with block-bootstrap errors.
+    double E_raw = NAN, E_raw_err = NAN, E_flat = NAN, E_flat_err = NAN;
+    double tau_int = NAN;       ///< of the bottom-rung E series [samples] (blocking)
+    double n_effective = NAN;   ///< samples / (2 tau_int)
+    std::size_t block = 1;      ///< bootstrap block length [samples]
+    // Against a reference count (NaN / 0 without one):
+    double E_raw_exact = NAN, E_flat_exact = NAN;
+    std::size_t unknown = 0;    ///< rigid samples in states the reference does not hold
+    double chi2 = NAN, chi2_p = NAN;
+    int chi2_dof = 0;
+    bool raw_ok = false, flat_ok = false, frequencies_ok = false;
+    /// Per reference state: its visits here and the predicted probability under the raw measure.
+    std::vector<std::size_t> reference_visits;
+    std::vector<double> reference_p_raw;
+};
+
+struct ExchangeAnalysis {
+    std::vector<ColumnEstimate> columns;
+    std::int64_t min_round_trips = 0;
+    double mean_round_trips = 0;
+    bool equilibrated = false;        ///< every replica made at least min_round_trips round trips
+    bool any_round_trip = false;      ///< every replica made at least one (else no equilibrium number)
+    double exchange_overhead = 0;     ///< (swap + bookkeeping seconds) / MD seconds
+    double assign_fraction = 0;       ///< assignment seconds / wall seconds
+    double atom_steps_per_second_per_rung = 0;
+    double seconds_to_5_round_trips = NAN;  ///< wall seconds x 5 / min round trips
+    bool has_reference = false;
+    bool exact_distinguishable = false;  ///< |E_raw_exact - E_flat_exact| > 3 sigma in some column
+    bool exact_passed = false;           ///< every column raw_ok, flat_ok and frequencies_ok
+    std::string verdict;
+};
+
+/// The analysis of `r`; `reference` (may be null) is a state count of the same system, matched state by
+/// state with the run's tolerances. Its exact values use the enumeration's weights: raw
+/// (48 / |Aut s|) e^{-E_s/T*} / |det' H_s|, flat (48 / |Aut s|) e^{-E_s/T*}.
+ExchangeAnalysis analyse_exchange(const ExchangeResult& r, const EnumerationResult* reference,
+                                  const ExchangeAnalysisParams& prm);
+
+}  // namespace edwards

@@ -1,0 +1,241 @@
+// Bottom-rung averages (raw and flat), block bootstrap, chi-squared of the state frequencies, verdict.
+#include "edwards/exchange/ExchangeAnalysis.hpp"
+
+#include <fmt/format.h>
+#include <gsl/gsl_cdf.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "edwards/analysis/Blocking.hpp"
+#include "edwards/core/Random.hpp"
+#include "edwards/enumerate/CanonicalAverage.hpp"
+#include "edwards/enumerate/StateCatalogue.hpp"
+
+namespace edwards {
+
+namespace {
+
+double stdev(const std::vector<double>& x) {
+    double m = 0;
+    std::size_t n = 0;
+    for (double v : x)
+        if (std::isfinite(v)) m += v, ++n;
+    if (n < 2) return NAN;
+    m /= double(n);
+    double s = 0;
+    for (double v : x)
+        if (std::isfinite(v)) s += (v - m) * (v - m);
+    return std::sqrt(s / double(n - 1));
+}
+
+double tau_of(const std::vector<double>& x) {
+    if (x.size() < 8) return NAN;
+    double lo = x[0], hi = x[0];
+    for (double v : x) lo = std::min(lo, v), hi = std::max(hi, v);
+    if (lo == hi) return 0.5;
+    return blocking_analysis(x).tau_int;
+}
+
+/// Raw and flat <E> of samples (a_t rigid, E_t, lw_t = ln|det' H| of the state) over the sample range.
+struct Sums {
+    double n = 0, e = 0, w = 0, we = 0;
+};
+
+/// Per-sample inputs of one column, rigid samples only carry weight.
+struct ColumnSeries {
+    std::vector<std::uint8_t> rigid;
+    std::vector<double> E, ln_det;
+};
+
+std::pair<double, double> ratio_estimates(const ColumnSeries& c, const std::vector<std::size_t>& take,
+                                          double ln_det_ref) {
+    Sums s;
+    for (std::size_t t : take) {
+        if (!c.rigid[t]) continue;
+        const double w = std::exp(c.ln_det[t] - ln_det_ref);
+        s.n += 1;
+        s.e += c.E[t];
+        s.w += w;
+        s.we += w * c.E[t];
+    }
+    return {s.n > 0 ? s.e / s.n : NAN, s.w > 0 ? s.we / s.w : NAN};
+}
+
+void averages(const ColumnSeries& c, const ExchangeAnalysisParams& prm, const std::vector<double>& bottom_E,
+              double mean_round_trips, ColumnEstimate& out) {
+    const std::size_t n = c.rigid.size();
+    double ref = -std::numeric_limits<double>::infinity();
+    for (std::size_t t = 0; t < n; ++t)
+        if (c.rigid[t]) ref = std::max(ref, c.ln_det[t]);
+    std::vector<std::size_t> all(n);
+    for (std::size_t t = 0; t < n; ++t) all[t] = t;
+    std::tie(out.E_raw, out.E_flat) = ratio_estimates(c, all, ref);
+    // Correlation: of the bottom-rung E, of the rigid indicator and of the rigid states' E.
+    std::vector<double> ind(n), er(n);
+    for (std::size_t t = 0; t < n; ++t) ind[t] = c.rigid[t], er[t] = c.rigid[t] ? c.E[t] : 0.0;
+    out.tau_int = tau_of(bottom_E);
+    out.n_effective = std::isfinite(out.tau_int) ? double(bottom_E.size()) / (2 * out.tau_int) : NAN;
+    double tau = out.tau_int;
+    for (double t : {tau_of(ind), tau_of(er)})
+        if (std::isfinite(t)) tau = std::isfinite(tau) ? std::max(tau, t) : t;
+    // A basin reaches the bottom from the top and leaves it again about once per round trip, so the
+    // state occupied at the bottom stays correlated for about the samples of one round trip, even where
+    // the blocking estimate of E's tau_int (dominated by the fast in-basin fluctuations) is short.
+    const double per_trip = mean_round_trips > 0 ? double(n) / mean_round_trips : double(n);
+    const double want = std::max(std::isfinite(tau) ? prm.block_tau_factor * tau : 1.0, per_trip);
+    out.block = std::max<std::size_t>(1, std::min<std::size_t>(n / 8, std::size_t(std::ceil(want))));
+    if (out.rigid < 2 || n < 16) return;
+    const std::size_t blocks = n / out.block;
+    Random rng(prm.seed);
+    std::vector<double> raw, flat;
+    std::vector<std::size_t> take;
+    for (std::size_t b = 0; b < prm.n_bootstrap; ++b) {
+        take.clear();
+        for (std::size_t k = 0; k < blocks; ++k) {
+            const auto first = static_cast<std::size_t>(rng.uniform() * double(blocks)) * out.block;
+            for (std::size_t t = first; t < first + out.block; ++t) take.push_back(t);
+        }
+        const auto [er_b, ef_b] = ratio_estimates(c, take, ref);
+        raw.push_back(er_b);
+        flat.push_back(ef_b);
+    }
+    out.E_raw_err = stdev(raw);
+    out.E_flat_err = stdev(flat);
+}
+
+/// Chi-squared of the visit counts against the predicted probabilities, counts divided by the
+/// statistical inefficiency g = 2 tau (correlated samples), bins with expected < 5 pooled.
+void frequency_test(ColumnEstimate& c, double g, double p_min) {
+    double n = 0;
+    for (auto v : c.reference_visits) n += double(v);
+    n += double(c.unknown);
+    if (n == 0) return;
+    const double ne = n / std::max(g, 1.0);
+    double chi2 = 0, pool_o = double(c.unknown) / std::max(g, 1.0), pool_e = 0;
+    int bins = 0;
+    for (std::size_t s = 0; s < c.reference_visits.size(); ++s) {
+        const double o = double(c.reference_visits[s]) / std::max(g, 1.0), e = ne * c.reference_p_raw[s];
+        if (e < 5) {
+            pool_o += o;
+            pool_e += e;
+            continue;
+        }
+        chi2 += (o - e) * (o - e) / e;
+        ++bins;
+    }
+    if (pool_e >= 5 || (pool_e > 0 && bins > 0)) {
+        chi2 += (pool_o - pool_e) * (pool_o - pool_e) / std::max(pool_e, 1e-300);
+        ++bins;
+    } else if (pool_o > 0 && pool_e == 0) {
+        chi2 = std::numeric_limits<double>::infinity();  // visits where the reference has no state
+        ++bins;
+    }
+    c.chi2_dof = std::max(bins - 1, 1);
+    c.chi2 = chi2;
+    c.chi2_p = std::isfinite(chi2) ? gsl_cdf_chisq_Q(chi2, c.chi2_dof) : 0.0;
+    c.frequencies_ok = c.chi2_p > p_min;
+}
+
+}  // namespace
+
+ExchangeAnalysis analyse_exchange(const ExchangeResult& r, const EnumerationResult* reference,
+                                  const ExchangeAnalysisParams& prm) {
+    ExchangeAnalysis a;
+    const ExchangeLadder& ladder = r.params.ladder;
+    a.has_reference = reference != nullptr;
+    // Run states -> reference states.
+    std::vector<std::ptrdiff_t> to_ref(r.states.size(), -1);
+    std::vector<double> ref_E, ref_lw_raw, ref_lw_flat;
+    if (reference) {
+        StateCatalogue cat(r.params.energy_tol, r.params.spectrum_tol);
+        for (const auto& s : reference->states) cat.add(s.analysis);
+        for (std::size_t k = 0; k < r.states.size(); ++k) to_ref[k] = cat.find(r.states[k].analysis);
+        for (const auto& s : reference->states) ref_E.push_back(s.analysis.E);
+        ref_lw_raw = det_h_log_weights(*reference);
+        ref_lw_flat = flat_log_weights(*reference);
+    }
+    double mean_trips = 0;
+    for (auto t : r.round_trips) mean_trips += double(t) / double(r.round_trips.size());
+    for (std::size_t m = 0; m < ladder.columns(); ++m) {
+        ColumnEstimate c;
+        c.T_star = ladder.T_star[m];
+        const auto& v = r.visits[m];
+        c.samples = v.size();
+        ColumnSeries cs;
+        std::vector<std::uint8_t> seen(r.states.size(), 0);
+        if (reference) c.reference_visits.assign(reference->states.size(), 0);
+        for (std::int32_t code : v) {
+            const bool rigid = code >= 0;
+            cs.rigid.push_back(rigid);
+            cs.E.push_back(rigid ? r.states[std::size_t(code)].analysis.E : 0.0);
+            cs.ln_det.push_back(rigid ? r.states[std::size_t(code)].analysis.ln_det_H : 0.0);
+            switch (code) {
+                case visit_saddle: ++c.saddle; break;
+                case visit_floppy: ++c.floppy; break;
+                case visit_unjammed: ++c.unjammed; break;
+                case visit_unbalanced: ++c.unbalanced; break;
+                case visit_rattlers: ++c.rattlers; break;
+                default:
+                    ++c.rigid;
+                    seen[std::size_t(code)] = 1;
+                    if (reference) {
+                        const auto k = to_ref[std::size_t(code)];
+                        if (k >= 0)
+                            ++c.reference_visits[std::size_t(k)];
+                        else
+                            ++c.unknown;
+                    }
+            }
+        }
+        for (auto s : seen) c.distinct_states += s;
+        averages(cs, prm, r.series[ladder.rung(m, 0)].E, mean_trips, c);
+        if (reference) {
+            c.E_raw_exact = canonical_average(ref_E, ref_lw_raw, c.T_star);
+            c.E_flat_exact = canonical_average(ref_E, ref_lw_flat, c.T_star);
+            double top = -std::numeric_limits<double>::infinity(), z = 0;
+            for (std::size_t s = 0; s < ref_E.size(); ++s) top = std::max(top, ref_lw_raw[s] - ref_E[s] / c.T_star);
+            for (std::size_t s = 0; s < ref_E.size(); ++s) z += std::exp(ref_lw_raw[s] - ref_E[s] / c.T_star - top);
+            for (std::size_t s = 0; s < ref_E.size(); ++s)
+                c.reference_p_raw.push_back(std::exp(ref_lw_raw[s] - ref_E[s] / c.T_star - top) / z);
+            c.raw_ok = std::abs(c.E_raw - c.E_raw_exact) <= prm.sigma_tolerance * c.E_raw_err;
+            c.flat_ok = std::abs(c.E_flat - c.E_flat_exact) <= prm.sigma_tolerance * c.E_flat_err;
+            // The statistical inefficiency of the visit counts: one independent visit per block.
+            frequency_test(c, double(c.block), prm.chi2_p_min);
+            const double sig = std::max(c.E_raw_err, c.E_flat_err);
+            if (std::abs(c.E_raw_exact - c.E_flat_exact) > 3 * sig) a.exact_distinguishable = true;
+        }
+        a.columns.push_back(std::move(c));
+    }
+    a.min_round_trips = r.round_trips.empty() ? 0 : *std::min_element(r.round_trips.begin(), r.round_trips.end());
+    double sum = 0;
+    for (auto t : r.round_trips) sum += double(t);
+    a.mean_round_trips = r.round_trips.empty() ? 0 : sum / double(r.round_trips.size());
+    a.any_round_trip = a.min_round_trips >= 1;
+    a.equilibrated = a.min_round_trips >= prm.min_round_trips;
+    a.exchange_overhead = r.md_seconds > 0 ? r.exchange_seconds / r.md_seconds : NAN;
+    a.assign_fraction = r.wall_seconds > 0 ? r.assign_seconds / r.wall_seconds : NAN;
+    a.atom_steps_per_second_per_rung =
+        r.md_seconds > 0 ? r.atom_steps / r.md_seconds / double(std::max<std::size_t>(1, ladder.rungs())) : NAN;
+    a.seconds_to_5_round_trips = a.min_round_trips > 0 ? r.wall_seconds * 5.0 / double(a.min_round_trips) : NAN;
+    if (!a.any_round_trip) {
+        for (auto& c : a.columns) c.E_raw = c.E_raw_err = c.E_flat = c.E_flat_err = NAN;
+        a.verdict = fmt::format("not equilibrated: a replica made no round trip bottom -> top -> bottom in {} rounds; "
+                                "no equilibrium number is given",
+                                r.rounds_done);
+        return a;
+    }
+    a.exact_passed = a.has_reference;
+    for (const auto& c : a.columns) a.exact_passed = a.exact_passed && c.raw_ok && c.flat_ok && c.frequencies_ok;
+    a.verdict = a.equilibrated ? fmt::format("equilibrated: every replica made >= {} round trips (min {}, mean {:.1f})",
+                                             prm.min_round_trips, a.min_round_trips, a.mean_round_trips)
+                               : fmt::format("short: the fewest round trips of a replica is {} (< {}): the errors are "
+                                             "lower bounds",
+                                             a.min_round_trips, prm.min_round_trips);
+    if (a.has_reference)
+        a.verdict += a.exact_passed ? "; exact test passed" : "; exact test FAILED (see the columns)";
+    return a;
+}
+
+}  // namespace edwards

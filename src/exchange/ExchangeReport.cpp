@@ -1,0 +1,174 @@
+// JSON, table and HDF5 views of an exchange run and its analysis.
+#include "edwards/exchange/ExchangeReport.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "edwards/io/H5Output.hpp"
+
+namespace edwards {
+
+namespace {
+
+nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+
+/// <E_jammed> / T_aux on each bottom row of column m (the harmonic value is (3N - 3) / 2 when every
+/// visited balanced state is rattler-free and non-degenerate).
+double equipartition(const ExchangeResult& r, std::size_t rung) {
+    const auto& s = r.series[rung].E_jammed;
+    if (s.empty()) return NAN;
+    double sum = 0;
+    for (double x : s) sum += x;
+    return sum / double(s.size()) / r.params.ladder.point(rung).T_aux;
+}
+
+nlohmann::json column_json(const ColumnEstimate& c, const ExchangeResult& r, std::size_t m) {
+    const std::size_t bottom = r.params.ladder.rung(m, 0);
+    return {{"T_star", c.T_star},
+            {"samples", c.samples},
+            {"rigid", c.rigid},
+            {"saddle", c.saddle},
+            {"floppy", c.floppy},
+            {"unjammed", c.unjammed},
+            {"unbalanced", c.unbalanced},
+            {"rigid_with_rattlers", c.rattlers},
+            {"rigid_fraction", c.samples ? double(c.rigid) / double(c.samples) : 0.0},
+            {"distinct_states", c.distinct_states},
+            {"E_raw", num(c.E_raw)},
+            {"E_raw_err", num(c.E_raw_err)},
+            {"E_flat", num(c.E_flat)},
+            {"E_flat_err", num(c.E_flat_err)},
+            {"tau_int_samples", num(c.tau_int)},
+            {"n_effective", num(c.n_effective)},
+            {"bootstrap_block", c.block},
+            {"E_jammed_over_T_aux_bottom", num(equipartition(r, bottom))},
+            {"E_jammed_over_T_aux_harmonic", 0.5 * double(3 * (r.states.empty() ? 0 : r.states[0].x.size()) - 3)}};
+}
+
+}  // namespace
+
+nlohmann::json exchange_json(const ExchangeResult& r, const ExchangeAnalysis& a, const EnumerationResult* reference) {
+    const ExchangeLadder& l = r.params.ladder;
+    nlohmann::json pairs = nlohmann::json::array();
+    for (const auto& p : r.pairs)
+        pairs.push_back({{"rung_a", p.rung_a},
+                         {"rung_b", p.rung_b},
+                         {"along", p.along_T_aux ? "T_aux" : "T_star"},
+                         {"T_star_a", l.point(p.rung_a).T_star},
+                         {"T_aux_a", l.point(p.rung_a).T_aux},
+                         {"T_star_b", l.point(p.rung_b).T_star},
+                         {"T_aux_b", l.point(p.rung_b).T_aux},
+                         {"attempts", p.attempts},
+                         {"acceptance", p.acceptance()}});
+    nlohmann::json columns = nlohmann::json::array(), exact = nlohmann::json::array();
+    for (std::size_t m = 0; m < a.columns.size(); ++m) {
+        const ColumnEstimate& c = a.columns[m];
+        columns.push_back(column_json(c, r, m));
+        if (a.has_reference)
+            exact.push_back({{"T_star", c.T_star},
+                             {"E_raw", num(c.E_raw)},
+                             {"E_raw_err", num(c.E_raw_err)},
+                             {"E_raw_exact", num(c.E_raw_exact)},
+                             {"E_flat", num(c.E_flat)},
+                             {"E_flat_err", num(c.E_flat_err)},
+                             {"E_flat_exact", num(c.E_flat_exact)},
+                             {"raw_ok", c.raw_ok},
+                             {"flat_ok", c.flat_ok},
+                             {"chi2", num(c.chi2)},
+                             {"chi2_dof", c.chi2_dof},
+                             {"chi2_p", num(c.chi2_p)},
+                             {"frequencies_ok", c.frequencies_ok},
+                             {"unknown_state_samples", c.unknown},
+                             {"visits", c.reference_visits},
+                             {"p_raw", c.reference_p_raw}});
+    }
+    nlohmann::json states = nlohmann::json::array();
+    for (std::size_t k = 0; k < r.states.size(); ++k) {
+        const auto& s = r.states[k];
+        states.push_back({{"index", k},
+                          {"E", s.analysis.E},
+                          {"P", s.analysis.P},
+                          {"ln_det_H", s.analysis.ln_det_H},
+                          {"automorphisms", s.automorphisms},
+                          {"visits", s.count}});
+    }
+    nlohmann::json j = {
+        {"n", r.states.empty() ? 0 : r.states[0].x.size()},
+        {"box_length", r.L},
+        {"ladder",
+         {{"T_star", l.T_star}, {"T_aux_over_T_star", l.ratio}, {"rows", l.rows()}, {"columns", l.columns()},
+          {"dt", r.dt}}},
+        {"rounds", r.rounds_done},
+        {"rounds_resumed", r.rounds_resumed},
+        {"steps_per_round", r.params.steps_per_round},
+        {"diagnostics",
+         {{"pairs", pairs},
+          {"round_trips", r.round_trips},
+          {"min_round_trips", a.min_round_trips},
+          {"mean_round_trips", a.mean_round_trips},
+          {"equilibrated", a.equilibrated},
+          {"exchange_overhead", num(a.exchange_overhead)},
+          {"assign_fraction", num(a.assign_fraction)},
+          {"atom_steps_per_second_per_rung", num(a.atom_steps_per_second_per_rung)},
+          {"seconds_to_5_round_trips", num(a.seconds_to_5_round_trips)},
+          {"md_seconds", r.md_seconds},
+          {"exchange_seconds", r.exchange_seconds},
+          {"assign_seconds", r.assign_seconds},
+          {"wall_seconds", r.wall_seconds}}},
+        {"columns", columns},
+        {"states", states},
+        {"verdict", a.verdict},
+        {"units", {{"E", "G d_L^3"}, {"T", "G d_L^3"}, {"dt", "t0"}, {"ln_det_H", "ln of the product of the non-zero "
+                                                                                  "backbone eigenvalues, each in G d_L"}}},
+    };
+    if (reference) {
+        j["exact_test"] = exact;
+        j["exact_passed"] = a.exact_passed;
+        j["exact_distinguishable"] = a.exact_distinguishable;
+        j["reference_states"] = reference->states.size();
+        j["reference_quenches"] = reference->outcome.size();
+    }
+    return j;
+}
+
+std::string exchange_table(const ExchangeResult& r, const ExchangeAnalysis& a) {
+    const ExchangeLadder& l = r.params.ladder;
+    double acc_min = 1, acc_max = 0;
+    for (const auto& p : r.pairs) acc_min = std::min(acc_min, p.acceptance()), acc_max = std::max(acc_max, p.acceptance());
+    std::string t = fmt::format(
+        "exchange: N = {}, L = {:.6f} d_L, {} T* x {} T_aux rows (T_aux/T* {:.3g} .. {:.3g}), {} rounds of {} steps "
+        "in {:.1f} s\n"
+        "  swap acceptance {:.3f} .. {:.3f}; round trips per replica min {} mean {:.1f}; exchange overhead {:.2f}% of "
+        "MD; assignment {:.1f}% of wall; {:.3g} atom-steps/s per rung\n",
+        r.states.empty() ? 0 : r.states[0].x.size(), r.L, l.columns(), l.rows(), l.ratio.front(), l.ratio.back(),
+        r.rounds_done, r.params.steps_per_round, r.wall_seconds, acc_min, acc_max, a.min_round_trips,
+        a.mean_round_trips, 100 * a.exchange_overhead, 100 * a.assign_fraction, a.atom_steps_per_second_per_rung);
+    t += "      T*     samples  rigid  saddle unbal.  states  tau_int        <E>_raw                 <E>_flat";
+    t += a.has_reference ? "            exact raw    exact flat   chi2 p\n" : "\n";
+    for (const auto& c : a.columns) {
+        t += fmt::format("  {:.4e} {:7d} {:6d} {:7d} {:6d} {:7d} {:8.1f}  {:.6e}+-{:.1e}  {:.6e}+-{:.1e}", c.T_star,
+                         c.samples, c.rigid, c.saddle, c.unbalanced, c.distinct_states, c.tau_int, c.E_raw, c.E_raw_err,
+                         c.E_flat, c.E_flat_err);
+        if (a.has_reference)
+            t += fmt::format("  {:.6e}{} {:.6e}{} {:.3f}{}", c.E_raw_exact, c.raw_ok ? ' ' : '!', c.E_flat_exact,
+                             c.flat_ok ? ' ' : '!', c.chi2_p, c.frequencies_ok ? ' ' : '!');
+        t += "\n";
+    }
+    t += "  " + a.verdict + "\n";
+    return t;
+}
+
+void write_exchange_h5(H5Output& h5, const ExchangeResult& r) {
+    for (std::size_t k = 0; k < r.series.size(); ++k) {
+        const std::string g = fmt::format("exchange/rung_{}", k);
+        h5.write_series(g, "E", r.series[k].E, "G d_L^3");
+        h5.write_series(g, "E_jammed", r.series[k].E_jammed, "G d_L^3");
+        h5.write_series(g, "replica", std::vector<double>(r.series[k].replica.begin(), r.series[k].replica.end()), "1");
+    }
+    for (std::size_t m = 0; m < r.visits.size(); ++m)
+        h5.write_series(fmt::format("exchange/column_{}", m), "visit",
+                        std::vector<double>(r.visits[m].begin(), r.visits[m].end()), "1");
+}
+
+}  // namespace edwards

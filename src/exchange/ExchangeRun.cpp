@@ -1,0 +1,278 @@
+// The replica-exchange driver: replicas on threads between rounds, swaps in order, samples, assignment,
+// checkpoints.
+#include "edwards/exchange/ExchangeRun.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+#include "edwards/core/Error.hpp"
+#include "edwards/core/Parallel.hpp"
+#include "edwards/sampler/EdwardsSampler.hpp"
+
+namespace edwards {
+
+namespace {
+
+using Sampler = EdwardsSampler<PeriodicBox>;
+using clock_type = std::chrono::steady_clock;
+
+double seconds_since(clock_type::time_point t0) {
+    return std::chrono::duration<double>(clock_type::now() - t0).count();
+}
+
+/// The noise stream of replica r: splitmix64 of (seed, r), apart from the swap numbers' keys.
+std::uint64_t replica_seed(std::uint64_t seed, std::size_t r) {
+    std::uint64_t z = (seed ^ 0x5eedface5eedfaceull) * 0x9E3779B97F4A7C15ull + (r + 1) * 0xD1B54A32D192ED03ull;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+}
+
+SamplerParams sampler_params(const ExchangeParams& prm) {
+    SamplerParams s;
+    s.friction = prm.friction;
+    s.dt_safety = prm.dt_safety;
+    s.configurational_temperature = false;
+    return s;
+}
+
+void check(const ExchangeParams& prm, std::size_t starts) {
+    if (prm.ladder.rungs() == 0) throw InputError("run_exchange: the ladder has no rung");
+    if (starts == 0) throw InputError("run_exchange: no start configuration");
+    if (prm.steps_per_round < 1 || prm.rounds < 1 || prm.equilibration_rounds < 0 || prm.sample_every < 1)
+        throw InputError(fmt::format("run_exchange: steps_per_round {} and rounds {} must be >= 1, "
+                                     "equilibration_rounds {} >= 0, sample_every {} >= 1",
+                                     prm.steps_per_round, prm.rounds, prm.equilibration_rounds, prm.sample_every));
+    if (!(prm.dt_safety > 0 && prm.dt_safety < 1))
+        throw InputError(fmt::format("run_exchange: dt_safety must be in (0, 1), got {}", prm.dt_safety));
+}
+
+/// Everything that evolves, and its checkpoint.
+struct ExchangeState {
+    const ExchangeParams& prm;
+    const PeriodicBox& box;
+    HertzNormal law;
+    std::vector<Sampler> samplers;
+    ReplicaExchange exchange;
+    StateAssigner assigner;
+    ExchangeResult res;
+    long round = 0;  ///< rounds done, equilibration included
+
+    ExchangeState(const ExchangeParams& p, const PeriodicBox& b, HertzNormal l)
+        : prm(p), box(b), law(l), exchange(p.ladder, p.seed, p.swap_sweeps), assigner(p, b.lengths().x()) {}
+
+    std::vector<double> energies(bool jammed) const {
+        std::vector<double> v;
+        for (const auto& s : samplers) v.push_back(jammed ? s.totals().jammed_energy : s.totals().energy);
+        return v;
+    }
+
+    void save(ArchiveWriter& a) const {
+        a.put(static_cast<std::int64_t>(round));
+        exchange.save(a);
+        for (const auto& s : samplers) s.save(a);
+        for (const auto& r : res.series) {
+            a.put(r.E);
+            a.put(r.E_jammed);
+            a.put(std::vector<int>(r.replica.begin(), r.replica.end()));
+        }
+        for (const auto& v : res.visits) a.put(std::vector<int>(v.begin(), v.end()));
+        a.put(static_cast<std::int64_t>(assigner.size()));
+        for (const auto& s : assigner.states()) {
+            a.put(s.x);
+            a.put(static_cast<std::int64_t>(s.count));
+        }
+        a.put(res.md_seconds);
+        a.put(res.exchange_seconds);
+        a.put(res.assign_seconds);
+        a.put(res.atom_steps);
+    }
+
+    void load(ArchiveReader& a, const Particles& like) {
+        const std::string where = fmt::format("checkpoint '{}'", a.path().string());
+        round = a.get_int();
+        if (round < 0 || round > prm.equilibration_rounds + prm.rounds)
+            throw InputError(fmt::format("{}: round {} is outside [0, {}]", where, round,
+                                         prm.equilibration_rounds + prm.rounds));
+        exchange.load(a);
+        for (auto& s : samplers) s.load(a);
+        const long samples_max = prm.rounds / prm.sample_every + 1;
+        auto bounded = [&](std::size_t n) {
+            if (n > static_cast<std::size_t>(samples_max))
+                throw InputError(fmt::format("{}: {} samples, more than the run can take ({})", where, n, samples_max));
+        };
+        const auto R = static_cast<std::int32_t>(samplers.size());
+        for (auto& r : res.series) {
+            r.E = a.get_vector<double>();
+            r.E_jammed = a.get_vector<double>();
+            const auto rep = a.get_vector<int>();
+            bounded(r.E.size());
+            if (r.E_jammed.size() != r.E.size() || rep.size() != r.E.size())
+                throw InputError(where + ": rung series of unequal lengths");
+            for (int x : rep)
+                if (x < 0 || x >= R) throw InputError(where + ": a replica index outside the ladder");
+            r.replica.assign(rep.begin(), rep.end());
+        }
+        std::vector<std::vector<int>> visits;
+        for (auto& v : res.visits) {
+            const auto w = a.get_vector<int>();
+            bounded(w.size());
+            visits.push_back(w);
+            v.assign(w.begin(), w.end());
+        }
+        const std::int64_t n_states = a.get_int();
+        if (n_states < 0 || n_states > samples_max * static_cast<std::int64_t>(res.visits.size()))
+            throw InputError(fmt::format("{}: {} states is out of range", where, n_states));
+        // The catalogue is rebuilt from the states' positions (the analysis is deterministic).
+        std::vector<std::size_t> counts;
+        for (std::int64_t k = 0; k < n_states; ++k) {
+            Particles p = like;
+            p.x = a.get_vector<Vec3>();
+            if (p.x.size() != like.size()) throw InputError(where + ": a state's positions do not match N");
+            const std::int64_t count = a.get_int();
+            PolishedSample s;
+            s.converged = true;
+            s.x = p.x;
+            s.analysis = analyse_state(p, box, law, prm.zero_tol, prm.polish.skin);
+            if (assigner.assign(s, like.radius, like.species) != static_cast<std::int32_t>(k) || count < 1)
+                throw InputError(fmt::format("{}: stored state {} does not rebuild the catalogue", where, k));
+            counts.push_back(static_cast<std::size_t>(count));
+        }
+        for (const auto& v : visits)
+            for (int x : v)
+                if (x >= n_states || x < visit_rattlers) throw InputError(where + ": a visit code out of range");
+        assigner.set_counts(counts);
+        res.md_seconds = a.get_double();
+        res.exchange_seconds = a.get_double();
+        res.assign_seconds = a.get_double();
+        res.atom_steps = a.get_double();
+    }
+};
+
+}  // namespace
+
+ExchangeResult run_exchange(const ExchangeParams& prm, const std::vector<Particles>& starts, const PeriodicBox& box,
+                            const HertzNormal& law, const std::function<void(long, long)>& progress,
+                            const CheckpointOptions* checkpoint) {
+    const auto t_start = clock_type::now();
+    check(prm, starts.size());
+    const ExchangeLadder& ladder = prm.ladder;
+    const std::size_t R = ladder.rungs(), cols = ladder.columns();
+    ExchangeState st(prm, box, law);
+    ExchangeResult& res = st.res;
+    res.params = prm;
+    res.L = box.lengths().x();
+    res.series.resize(R);
+    res.visits.resize(cols);
+
+    // Each rung's dt from the stiffness of its U at the first start state.
+    const SamplerParams sp = sampler_params(prm);
+    {
+        Sampler probe(starts[0], box, law, prm.c, prm.skin, sp, 0);
+        probe.energy().set_overlap_limit(std::numeric_limits<double>::infinity());
+        for (std::size_t k = 0; k < R; ++k) {
+            const TemperaturePoint pt = ladder.point(k);
+            const double w2 = probe.omega_max_squared(pt.T_aux / pt.T_star, 2.0 * prm.c, sp.power_iterations);
+            if (!(w2 > 0)) throw PhysicsError("run_exchange: the start state has no contact (omega_max = 0)");
+            res.dt.push_back(prm.dt_safety * 2.0 / std::sqrt(w2));
+        }
+    }
+    for (std::size_t r = 0; r < R; ++r) {
+        st.samplers.emplace_back(starts[r % starts.size()], box, law, prm.c, prm.skin, sp, replica_seed(prm.seed, r));
+        // Upper rungs sample exp(-E/T*) nearly canonically, and T* ~ E per mode is hot: overlaps beyond
+        // the shear runs' safety limit are states of the measure here, not a failure.
+        st.samplers.back().energy().set_overlap_limit(std::numeric_limits<double>::infinity());
+        st.samplers.back().thermalize(ladder.point(r).T_aux);
+    }
+
+    const std::filesystem::path ck_path =
+        checkpoint && checkpoint->enabled() ? checkpoint->dir / "exchange.ckpt" : std::filesystem::path();
+    auto save = [&] {
+        if (ck_path.empty()) return;
+        ArchiveWriter a(job_checkpoint_kind);
+        a.put(checkpoint->fingerprint);
+        st.save(a);
+        a.save(ck_path);
+    };
+    if (!ck_path.empty() && checkpoint->resume && std::filesystem::exists(ck_path)) {
+        ArchiveReader a(ck_path, job_checkpoint_kind);
+        if (a.get_string() != checkpoint->fingerprint)
+            throw InputError(fmt::format("checkpoint '{}' was written by another scene (or other --set/--seed "
+                                         "options); resume with the scene and options that started the run",
+                                         ck_path.string()));
+        st.load(a, starts[0]);
+        if (!a.at_end()) throw InputError(fmt::format("checkpoint '{}': unexpected data at the end", ck_path.string()));
+        res.rounds_resumed = st.round;
+    }
+
+    const long total = prm.equilibration_rounds + prm.rounds;
+    const double n_atoms = double(starts[0].size());
+    auto last_checkpoint = clock_type::now();
+    std::vector<PolishedSample> polished(cols);
+    while (st.round < total) {
+        if (checkpoint && checkpoint->stop && checkpoint->stop->load()) {
+            save();
+            throw Interrupted(ck_path.empty() ? std::string("stopped (no checkpoint directory)")
+                                              : fmt::format("stopped; checkpoint in '{}'", checkpoint->dir.string()));
+        }
+        auto t0 = clock_type::now();
+        run_parallel(R, prm.threads, [&](std::size_t r) {
+            const std::size_t k = st.exchange.rung_of(r);
+            st.samplers[r].run_at(ladder.point(k), res.dt[k], prm.steps_per_round);
+        });
+        res.md_seconds += seconds_since(t0);
+        res.atom_steps += n_atoms * double(prm.steps_per_round) * double(R);
+        t0 = clock_type::now();
+        const std::vector<double> Ta_before = [&] {
+            std::vector<double> v;
+            for (std::size_t r = 0; r < R; ++r) v.push_back(ladder.point(st.exchange.rung_of(r)).T_aux);
+            return v;
+        }();
+        st.exchange.exchange(st.energies(false), st.energies(true));
+        for (std::size_t r = 0; r < R; ++r) {  // velocities to the new rung's T_aux (once per replica)
+            const double Ta = ladder.point(st.exchange.rung_of(r)).T_aux;
+            if (Ta != Ta_before[r]) st.samplers[r].scale_velocities(std::sqrt(Ta / Ta_before[r]));
+        }
+        ++st.round;
+        const long production = st.round - prm.equilibration_rounds;
+        if (production > 0 && production % prm.sample_every == 0) {
+            for (std::size_t k = 0; k < R; ++k) {
+                const std::size_t r = st.exchange.replica_at(k);
+                res.series[k].E.push_back(st.samplers[r].totals().energy);
+                res.series[k].E_jammed.push_back(st.samplers[r].totals().jammed_energy);
+                res.series[k].replica.push_back(static_cast<std::int32_t>(r));
+            }
+            res.exchange_seconds += seconds_since(t0);
+            t0 = clock_type::now();
+            run_parallel(cols, prm.threads, [&](std::size_t m) {
+                const Sampler& s = st.samplers[st.exchange.replica_at(ladder.rung(m, 0))];
+                polished[m] = polish_sample(s.particles(), box, law, prm);
+            });
+            for (std::size_t m = 0; m < cols; ++m)
+                res.visits[m].push_back(st.assigner.assign(polished[m], starts[0].radius, starts[0].species));
+            res.assign_seconds += seconds_since(t0);
+        } else {
+            res.exchange_seconds += seconds_since(t0);
+        }
+        if (progress) progress(st.round, total);
+        if (!ck_path.empty() && checkpoint->interval_seconds > 0 &&
+            seconds_since(last_checkpoint) >= checkpoint->interval_seconds) {
+            save();
+            last_checkpoint = clock_type::now();
+        }
+    }
+    save();
+    res.rounds_done = st.round;
+    res.states = st.assigner.states();
+    res.pairs = st.exchange.pairs();
+    res.round_trips = st.exchange.round_trips();
+    res.row_visits = st.exchange.row_visits();
+    res.wall_seconds = seconds_since(t_start);
+    return std::move(st.res);
+}
+
+}  // namespace edwards

@@ -1,0 +1,77 @@
+// Exchange protocol: the reference count, force-balanced starts, the exchange run, its analysis, outputs.
+#include "edwards/protocol/ExchangeProtocol.hpp"
+
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <optional>
+
+#include "edwards/core/Progress.hpp"
+#include "edwards/enumerate/Quench.hpp"
+#include "edwards/enumerate/RandomStart.hpp"
+#include "edwards/enumerate/StatesXyz.hpp"
+#include "edwards/exchange/ExchangeReport.hpp"
+#include "edwards/io/AtomicFile.hpp"
+
+namespace edwards {
+
+namespace {
+
+/// `count` random starts quenched to force balance (FIRE on E, then Newton): the replicas' first states.
+std::vector<Particles> balanced_starts(const EnumerationConfig& sys, std::size_t count, const PeriodicBox& box,
+                                       const HertzNormal& law) {
+    std::vector<Particles> starts;
+    const double L = box.lengths().x();
+    for (std::size_t k = 0; k < count; ++k) {
+        Random rng(quench_seed(sys.seed ^ 0x57a27ull, k));
+        Particles p = enumeration_start(sys.n, sys.radius_ratio, L, rng);
+        quench_to_balance(p, box, law, sys.quench);
+        starts.push_back(std::move(p));
+    }
+    return starts;
+}
+
+}  // namespace
+
+nlohmann::json run_exchange_protocol(const ExchangeScene& cfg, RunContext& ctx) {
+    const EnumerationConfig& sys = cfg.system;
+    const double L = enumeration_box_length(sys.n, sys.radius_ratio, sys.phi);
+    const PeriodicBox box(Vec3(L, L, L));
+    const HertzNormal law{1.0 / (1.0 - sys.poisson_ratio)};
+
+    std::optional<EnumerationResult> reference;
+    if (sys.quenches > 0) {
+        Progress p("count", static_cast<long>(sys.quenches), !ctx.quiet);
+        reference = run_enumeration(sys, p.enabled() ? std::function<void(std::size_t)>([&](std::size_t done) {
+            p.update(static_cast<long>(done), "quenches");
+        })
+                                                     : nullptr);
+        p.finish();
+        TempPath xyz(ctx.out_dir / "states.xyz");
+        write_states_xyz(xyz.temp(), *reference, Units(cfg.material));
+        xyz.commit();
+    }
+
+    std::optional<CheckpointOptions> ck;
+    if (ctx.checkpoint) {
+        ck = *ctx.checkpoint;
+        ck->interval_seconds = cfg.checkpoint_seconds;
+    }
+    const std::vector<Particles> starts = balanced_starts(sys, cfg.starts, box, law);
+    Progress progress("exchange", cfg.exchange.equilibration_rounds + cfg.exchange.rounds, !ctx.quiet);
+    const ExchangeResult r = run_exchange(
+        cfg.exchange, starts, box, law,
+        [&](long done, long total) { progress.update(done, fmt::format("of {} rounds", total)); }, ck ? &*ck : nullptr);
+    progress.finish();
+    const ExchangeAnalysis a = analyse_exchange(r, reference ? &*reference : nullptr, cfg.analysis);
+
+    write_exchange_h5(ctx.h5, r);
+    const std::string text = exchange_table(r, a);
+    std::fputs(text.c_str(), stdout);
+    nlohmann::json results = exchange_json(r, a, reference ? &*reference : nullptr);
+    if (reference) results["states_xyz"] = "states.xyz";
+    results["table"] = text;
+    return results;
+}
+
+}  // namespace edwards

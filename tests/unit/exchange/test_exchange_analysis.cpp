@@ -1,0 +1,77 @@
+// The analysis of an exchange run: raw and flat averages of the bottom visits, the verdict without round
+// trips, the exact values from a reference count.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "edwards/exchange/ExchangeAnalysis.hpp"
+
+using namespace edwards;
+
+namespace {
+
+/// A run whose bottom rung visited two rigid states (E 1 and 2, ln|det' H| 0 and ln 3) in turn.
+ExchangeResult two_state_run(long trips) {
+    ExchangeResult r;
+    r.params.ladder = geometric_ladder({1.0}, 0.1, 1.0, 2);
+    r.series.resize(2);
+    r.visits.resize(1);
+    for (int k = 0; k < 2; ++k) {
+        EnumeratedState s;
+        s.analysis.E = 1.0 + k;
+        s.analysis.ln_det_H = k == 0 ? 0.0 : std::log(3.0);
+        s.analysis.kind = StateKind::rigid;
+        s.x.assign(2, Vec3::Zero());
+        r.states.push_back(s);
+    }
+    for (int t = 0; t < 400; ++t) {
+        const int code = t % 4 == 3 ? visit_saddle : (t / 4) % 2;  // a saddle every 4th sample
+        r.visits[0].push_back(code);
+        r.series[0].E.push_back(code >= 0 ? 1.0 + code : 5.0);
+        r.series[0].E_jammed.push_back(0.1);
+        r.series[0].replica.push_back(0);
+    }
+    r.round_trips = {trips, trips};
+    r.rounds_done = 400;
+    return r;
+}
+
+}  // namespace
+
+TEST_CASE("analyse_exchange: raw mean over rigid visits, flat mean weighed by |det' H|, saddles counted") {
+    const ExchangeAnalysis a = analyse_exchange(two_state_run(10), nullptr, ExchangeAnalysisParams{});
+    REQUIRE(a.columns.size() == 1);
+    const ColumnEstimate& c = a.columns[0];
+    CHECK(c.rigid == 300);
+    CHECK(c.saddle == 100);
+    CHECK(c.distinct_states == 2);
+    // Equal visits of E = 1 and E = 2: raw 1.5; weights 1 and 3: flat (1 + 6) / 4 = 1.75.
+    CHECK(c.E_raw == Approx(1.5).epsilon(1e-14));
+    CHECK(c.E_flat == Approx(1.75).epsilon(1e-14));
+    CHECK(std::isfinite(c.E_raw_err));
+    CHECK(a.equilibrated);
+}
+
+TEST_CASE("analyse_exchange: without a round trip the verdict says so and gives no equilibrium number") {
+    const ExchangeAnalysis a = analyse_exchange(two_state_run(0), nullptr, ExchangeAnalysisParams{});
+    CHECK_FALSE(a.any_round_trip);
+    CHECK(std::isnan(a.columns[0].E_raw));
+    CHECK(std::isnan(a.columns[0].E_flat));
+    CHECK(a.verdict.find("no round trip") != std::string::npos);
+}
+
+TEST_CASE("analyse_exchange: exact values from the reference count's weights") {
+    const ExchangeResult r = two_state_run(10);
+    EnumerationResult ref;
+    ref.states = r.states;
+    ref.states[0].automorphisms = 1;
+    ref.states[1].automorphisms = 2;  // flat weights 48 and 24
+    ref.outcome = {0, 1};
+    const ExchangeAnalysis a = analyse_exchange(r, &ref, ExchangeAnalysisParams{});
+    const ColumnEstimate& c = a.columns[0];
+    // T* = 1: flat weights 48 e^-1 and 24 e^-2; raw ones divided by |det' H| = 1 and 3.
+    const double w0 = 48 * std::exp(-1.0), w1 = 24 * std::exp(-2.0);
+    CHECK(c.E_flat_exact == Approx((w0 + 2 * w1) / (w0 + w1)).epsilon(1e-12));
+    CHECK(c.E_raw_exact == Approx((w0 + 2 * w1 / 3) / (w0 + w1 / 3)).epsilon(1e-12));
+    CHECK(c.reference_visits == std::vector<std::size_t>{150, 150});
+    CHECK(c.unknown == 0);
+}
