@@ -1,0 +1,458 @@
+// MBAR free energies (self-consistent warm-up, then Newton with an exact line search), reweighting and block bootstrap.
+#include "edwards/analysis/Mbar.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <limits>
+#include <numeric>
+
+namespace edwards {
+
+namespace {
+
+constexpr double inf = std::numeric_limits<double>::infinity();
+
+/// Running log-sum-exp: add(v) accumulates exp(v) with the largest v factored out.
+class LogSumExp {
+public:
+    void add(double v) {
+        if (v == -inf) return;
+        if (m_max == -inf) {
+            m_max = v;
+            m_sum = 1.0;
+        } else if (v > m_max) {
+            m_sum = m_sum * std::exp(m_max - v) + 1.0;
+            m_max = v;
+        } else {
+            m_sum += std::exp(v - m_max);
+        }
+    }
+    double value() const { return m_max == -inf ? -inf : m_sum == 1.0 ? m_max : m_max + std::log(m_sum); }
+
+private:
+    double m_max = -inf;
+    double m_sum = 0.0;
+};
+
+/// The sampled states of a (possibly resampled) data set. Loops run over every sample and skip
+/// those of multiplicity 0 (a third of a bootstrap replicate): cheaper than a compacted copy,
+/// whose memory a replicate would have to fault in again.
+struct Problem {
+    const Eigen::MatrixXd& u;
+    const std::vector<std::size_t>& multiplicity;  ///< c_n of every sample
+    std::vector<std::size_t> states;               ///< the sampled states (weighted count > 0), ascending
+    Eigen::VectorXd count;                         ///< weighted count N_s of each sampled state
+    Eigen::VectorXd log_count;                     ///< ln N_s
+    std::size_t size() const { return multiplicity.size(); }
+    double u_of(Eigen::Index s, std::size_t n) const {
+        return u(static_cast<Eigen::Index>(states[static_cast<std::size_t>(s)]), static_cast<Eigen::Index>(n));
+    }
+    double log_c(std::size_t n) const {
+        return multiplicity[n] == 1 ? 0.0 : std::log(static_cast<double>(multiplicity[n]));
+    }
+};
+
+/// ln sum_s exp(a_s - u(k_s, n)) over the sampled states.
+double sample_log_denominator(const Problem& p, const Eigen::VectorXd& a, std::size_t n) {
+    LogSumExp lse;
+    for (Eigen::Index s = 0; s < a.size(); ++s) lse.add(a[s] - p.u_of(s, n));
+    return lse.value();
+}
+
+/// One pass over the samples at a = ln N + f: ld_n (samples of multiplicity > 0), the gradient of F
+/// and (if hessian) its Hessian.
+void evaluate(const Problem& p, const Eigen::VectorXd& a, std::vector<double>& ld, Eigen::VectorXd& gradient,
+              Eigen::MatrixXd* hessian) {
+    const Eigen::Index S = a.size();
+    constexpr Eigen::Index chunk = 256;
+    Eigen::MatrixXd block(S, chunk);
+    gradient = -p.count;
+    if (hessian) hessian->setZero(S, S);
+    Eigen::Index filled = 0;
+    auto flush = [&] {
+        if (hessian && filled > 0) hessian->selfadjointView<Eigen::Lower>().rankUpdate(block.leftCols(filled), -1.0);
+        filled = 0;
+    };
+    for (std::size_t n = 0; n < p.size(); ++n) {
+        if (p.multiplicity[n] == 0) continue;
+        const auto c = static_cast<double>(p.multiplicity[n]);
+        ld[n] = sample_log_denominator(p, a, n);
+        const double root_c = std::sqrt(c);
+        for (Eigen::Index s = 0; s < S; ++s) {
+            const double P = std::exp(a[s] - p.u_of(s, n) - ld[n]);
+            gradient[s] += c * P;
+            block(s, filled) = root_c * P;
+        }
+        if (++filled == chunk) flush();
+    }
+    flush();
+    if (hessian) {
+        // diag(sum_n c_n P_sn) = gradient + N.
+        hessian->diagonal() += gradient + p.count;
+        for (Eigen::Index j = 1; j < S; ++j)
+            for (Eigen::Index i = 0; i < j; ++i) (*hessian)(i, j) = (*hessian)(j, i);
+    }
+}
+
+/// F(f + d) - F(f), with ld the denominators at a = ln N + f (see the header: exact to round-off
+/// for small steps, direct difference for large ones).
+double objective_change(const Problem& p, const Eigen::VectorXd& a, const std::vector<double>& ld,
+                        const Eigen::VectorXd& d) {
+    const double largest = d.cwiseAbs().maxCoeff();
+    const Eigen::Index S = d.size();
+    double change = -p.count.dot(d);
+    if (largest <= 1.0) {
+        Eigen::VectorXd em1(S);
+        for (Eigen::Index s = 0; s < S; ++s) em1[s] = std::expm1(d[s]);
+        for (std::size_t n = 0; n < p.size(); ++n) {
+            if (p.multiplicity[n] == 0) continue;
+            double x = 0.0;
+            for (Eigen::Index s = 0; s < S; ++s) x += std::exp(a[s] - p.u_of(s, n) - ld[n]) * em1[s];
+            change += static_cast<double>(p.multiplicity[n]) * std::log1p(x);
+        }
+    } else {
+        const Eigen::VectorXd a_new = a + d;
+        for (std::size_t n = 0; n < p.size(); ++n)
+            if (p.multiplicity[n] > 0)
+                change += static_cast<double>(p.multiplicity[n]) * (sample_log_denominator(p, a_new, n) - ld[n]);
+    }
+    return change;
+}
+
+/// The self-consistent map f_k = -ln sum_n c_n exp(-u_k(x_n) - ld_n) for any state k.
+double self_consistent(const Problem& p, const std::vector<double>& ld, std::size_t k) {
+    LogSumExp lse;
+    const auto row = static_cast<Eigen::Index>(k);
+    for (std::size_t n = 0; n < p.size(); ++n)
+        if (p.multiplicity[n] > 0) lse.add(p.log_c(n) - p.u(row, static_cast<Eigen::Index>(n)) - ld[n]);
+    return -lse.value();
+}
+
+}  // namespace
+
+double MbarReweighting::expectation(std::span<const double> observable) const {
+    if (observable.size() != weights.size())
+        throw InputError(fmt::format("MbarReweighting::expectation: the observable has {} values, expected {} "
+                                     "(one per sample)",
+                                     observable.size(), weights.size()));
+    double sum = 0.0;
+    for (std::size_t n = 0; n < weights.size(); ++n)
+        if (weights[n] != 0.0) sum += weights[n] * observable[n];
+    return sum;
+}
+
+Mbar::Mbar(Eigen::MatrixXd u, std::vector<std::size_t> n_per_state, const MbarOptions& options)
+    : m_u(std::make_shared<const Eigen::MatrixXd>(std::move(u))), m_n_per_state(std::move(n_per_state)) {
+    const auto K = static_cast<std::size_t>(m_u->rows());
+    const auto N = static_cast<std::size_t>(m_u->cols());
+    if (K < 1 || N < 1)
+        throw InputError(fmt::format("Mbar: the reduced potentials must be K x N with K, N >= 1, got {} x {}", K, N));
+    if (m_n_per_state.size() != K)
+        throw InputError(fmt::format("Mbar: n_per_state has {} entries, expected one per state (K = {})",
+                                     m_n_per_state.size(), K));
+    const std::size_t total = std::accumulate(m_n_per_state.begin(), m_n_per_state.end(), std::size_t{0});
+    if (total != N)
+        throw InputError(fmt::format("Mbar: n_per_state sums to {}, expected the number of samples N = {}", total, N));
+    m_first.assign(K + 1, 0);
+    for (std::size_t k = 0; k < K; ++k) m_first[k + 1] = m_first[k] + m_n_per_state[k];
+    for (std::size_t k = 0; k < K; ++k)
+        for (std::size_t n = 0; n < N; ++n) {
+            const double v = (*m_u)(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(n));
+            if (std::isnan(v) || v == -inf)
+                throw InputError(fmt::format("Mbar: u({}, {}) = {}; reduced potentials must be finite or +inf", k,
+                                             n, v));
+        }
+    for (std::size_t k = 0; k < K; ++k)
+        for (std::size_t n = m_first[k]; n < m_first[k + 1]; ++n)
+            if (!std::isfinite((*m_u)(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(n))))
+                throw InputError(fmt::format("Mbar: sample {} was drawn from state {} but u({}, {}) = inf; a "
+                                             "state's own samples must have finite reduced potentials",
+                                             n, k, k, n));
+    m_count.assign(N, 1);
+    solve(options);
+}
+
+Mbar::Mbar(std::shared_ptr<const Eigen::MatrixXd> u, std::vector<std::size_t> n_per_state,
+           std::vector<std::size_t> multiplicity, const MbarOptions& options)
+    : m_u(std::move(u)), m_n_per_state(std::move(n_per_state)), m_count(std::move(multiplicity)) {
+    m_first.assign(m_n_per_state.size() + 1, 0);
+    for (std::size_t k = 0; k < m_n_per_state.size(); ++k) m_first[k + 1] = m_first[k] + m_n_per_state[k];
+    solve(options);
+}
+
+Mbar Mbar::resampled(std::vector<std::size_t> multiplicity) const {
+    if (multiplicity.size() != n_samples())
+        throw InputError(fmt::format("Mbar::resampled: {} multiplicities, expected one per sample (N = {})",
+                                     multiplicity.size(), n_samples()));
+    if (std::all_of(multiplicity.begin(), multiplicity.end(), [](std::size_t c) { return c == 0; }))
+        throw InputError("Mbar::resampled: every multiplicity is 0");
+    MbarOptions options = m_options;
+    options.initial_free_energies = m_f;
+    return Mbar(m_u, m_n_per_state, std::move(multiplicity), options);
+}
+
+void Mbar::solve(const MbarOptions& options) {
+    if (!(options.tolerance > 0.0))
+        throw InputError(fmt::format("Mbar: tolerance must be > 0, got {}", options.tolerance));
+    if (options.max_iterations < 1) throw InputError("Mbar: max_iterations must be >= 1, got 0");
+    const std::size_t K = n_states();
+    const std::size_t N = n_samples();
+    const bool warm = !options.initial_free_energies.empty();
+    if (warm && options.initial_free_energies.size() != K)
+        throw InputError(fmt::format("Mbar: initial_free_energies has {} entries, expected {} (one per state)",
+                                     options.initial_free_energies.size(), K));
+    m_options = options;
+    m_options.initial_free_energies.clear();
+
+    Problem p{*m_u, m_count, {}, {}, {}};
+    std::vector<double> state_count(K, 0.0);
+    for (std::size_t k = 0; k < K; ++k)
+        for (std::size_t n = m_first[k]; n < m_first[k + 1]; ++n) state_count[k] += static_cast<double>(m_count[n]);
+    for (std::size_t k = 0; k < K; ++k)
+        if (state_count[k] > 0.0) p.states.push_back(k);
+    m_state_count = state_count;
+    if (p.states.empty()) throw InputError("Mbar: no state has samples (every N_k is 0)");
+    const auto S = static_cast<Eigen::Index>(p.states.size());
+    p.count.resize(S);
+    for (Eigen::Index s = 0; s < S; ++s) p.count[s] = state_count[p.states[s]];
+    p.log_count = p.count.array().log();
+
+    // Start: warm, or the mean own reduced potential of each state; the first sampled state is the
+    // gauge (f = 0 while solving).
+    Eigen::VectorXd f(S);
+    for (Eigen::Index s = 0; s < S; ++s) {
+        const std::size_t k = p.states[s];
+        if (warm) {
+            f[s] = options.initial_free_energies[k];
+        } else {
+            double sum = 0.0;
+            for (std::size_t n = m_first[k]; n < m_first[k + 1]; ++n)
+                sum += static_cast<double>(m_count[n]) *
+                       (*m_u)(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(n));
+            f[s] = sum / state_count[k];
+        }
+    }
+    if (!f.allFinite()) throw InputError("Mbar: initial_free_energies must be finite for the sampled states");
+    f.array() -= f[0];
+
+    // ld_n lives in m_log_denominator: the working denominators, then the final ones.
+    std::vector<double>& ld = m_log_denominator;
+    ld.assign(N, 0.0);
+    Eigen::VectorXd gradient(S);
+    Eigen::MatrixXd hessian(S, S);
+    m_iterations = 0;
+    bool converged = S == 1;
+    double last_change = 0.0;
+    while (!converged) {
+        if (m_iterations == options.max_iterations)
+            throw PhysicsError(fmt::format(
+                "Mbar: the free energies did not converge in {} iterations (last max |df| = {:.3g}, tolerance "
+                "{:.3g}); the states may not overlap",
+                options.max_iterations, last_change, options.tolerance));
+        ++m_iterations;
+        const Eigen::VectorXd a = f + p.log_count;
+        const bool try_newton = options.newton && (warm || m_iterations > options.self_consistent_warmup);
+        evaluate(p, a, ld, gradient, try_newton ? &hessian : nullptr);
+        Eigen::VectorXd step;
+        if (try_newton) {
+            const Eigen::LDLT<Eigen::MatrixXd> ldlt(hessian.bottomRightCorner(S - 1, S - 1));
+            if (ldlt.info() == Eigen::Success && ldlt.isPositive()) {
+                Eigen::VectorXd d = Eigen::VectorXd::Zero(S);
+                d.tail(S - 1) = -ldlt.solve(gradient.tail(S - 1));
+                const double slope = gradient.dot(d);
+                if (d.allFinite() && slope < 0.0) {
+                    double t = 1.0;
+                    for (int halving = 0; halving < 60; ++halving, t *= 0.5) {
+                        const double largest = t * d.cwiseAbs().maxCoeff();
+                        if (largest < options.tolerance ||
+                            objective_change(p, a, ld, t * d) <= 1e-4 * t * slope) {
+                            step = t * d;
+                            break;
+                        }
+                    }
+                } else if (d.allFinite() && d.cwiseAbs().maxCoeff() < options.tolerance) {
+                    step = d;  // at the minimum to round-off: the gradient is noise
+                }
+            }
+        }
+        if (step.size() == 0) {
+            step.resize(S);
+            for (Eigen::Index s = 0; s < S; ++s) step[s] = self_consistent(p, ld, p.states[s]);
+            step.array() -= step[0];
+            step -= f;
+        }
+        f += step;
+        last_change = step.cwiseAbs().maxCoeff();
+        if (!std::isfinite(last_change))
+            throw PhysicsError(fmt::format("Mbar: a free energy became non-finite at iteration {}", m_iterations));
+        converged = last_change < options.tolerance;
+    }
+
+    // Denominators of every sample (multiplicity 0 included), unsampled states from the
+    // self-consistent map, then the gauge f_0 = 0.
+    const Eigen::VectorXd a = f + p.log_count;
+    for (std::size_t n = 0; n < N; ++n) ld[n] = sample_log_denominator(p, a, n);
+    m_f.assign(K, 0.0);
+    for (std::size_t k = 0, s = 0; k < K; ++k) {
+        if (s < p.states.size() && p.states[s] == k)
+            m_f[k] = f[static_cast<Eigen::Index>(s++)];
+        else
+            m_f[k] = self_consistent(p, ld, k);
+    }
+    const double f0 = m_f[0];
+    if (!std::isfinite(f0))
+        throw InputError("Mbar: state 0 gives every sample zero weight (u_0 = +inf); its f cannot be the reference");
+    for (double& v : m_f) v -= f0;
+    for (double& v : m_log_denominator) v -= f0;
+}
+
+Eigen::MatrixXd Mbar::overlap_matrix() const {
+    const auto K = static_cast<Eigen::Index>(n_states());
+    Eigen::MatrixXd overlap = Eigen::MatrixXd::Zero(K, K);
+    Eigen::VectorXd w(K), count(K);
+    for (Eigen::Index k = 0; k < K; ++k) count[k] = m_state_count[static_cast<std::size_t>(k)];
+    for (std::size_t n = 0; n < n_samples(); ++n) {
+        if (m_count[n] == 0) continue;
+        for (Eigen::Index k = 0; k < K; ++k)
+            w[k] = std::exp(m_f[static_cast<std::size_t>(k)] - (*m_u)(k, static_cast<Eigen::Index>(n)) -
+                            m_log_denominator[n]);
+        overlap.noalias() += static_cast<double>(m_count[n]) * w * w.cwiseProduct(count).transpose();
+    }
+    return overlap;
+}
+
+MbarReweighting Mbar::reweight(std::span<const double> u_target, std::span<const double> log_g) const {
+    const std::size_t N = n_samples();
+    if (u_target.size() != N)
+        throw InputError(fmt::format("Mbar::reweight: u_target has {} values, expected {} (one per sample)",
+                                     u_target.size(), N));
+    if (!log_g.empty() && log_g.size() != N)
+        throw InputError(fmt::format("Mbar::reweight: log_g has {} values, expected {} (one per sample) or none",
+                                     log_g.size(), N));
+    MbarReweighting r;
+    r.log_weights.assign(N, -inf);
+    r.weights.assign(N, 0.0);
+    double largest = -inf;
+    for (std::size_t n = 0; n < N; ++n) {
+        const double g = log_g.empty() ? 0.0 : log_g[n];
+        if (std::isnan(u_target[n]) || u_target[n] == -inf)
+            throw InputError(fmt::format("Mbar::reweight: u_target[{}] = {}; must be finite or +inf", n, u_target[n]));
+        if (std::isnan(g) || g == inf)
+            throw InputError(fmt::format("Mbar::reweight: log_g[{}] = {}; must be finite or -inf", n, g));
+        if (m_count[n] == 0 || u_target[n] == inf || g == -inf) continue;
+        const double log_c = m_count[n] == 1 ? 0.0 : std::log(static_cast<double>(m_count[n]));
+        r.log_weights[n] = log_c - u_target[n] + g - m_log_denominator[n];
+        largest = std::max(largest, r.log_weights[n]);
+    }
+    if (largest == -inf) throw InputError("Mbar::reweight: every sample has weight zero in the target");
+    double sum = 0.0;
+    for (std::size_t n = 0; n < N; ++n)
+        if (r.log_weights[n] != -inf) sum += r.weights[n] = std::exp(r.log_weights[n] - largest);
+    const double log_z = largest + std::log(sum);
+    r.free_energy = -log_z;
+    double sum_w2 = 0.0;
+    for (std::size_t n = 0; n < N; ++n) {
+        if (r.log_weights[n] == -inf) continue;
+        r.log_weights[n] -= log_z;
+        r.weights[n] /= sum;
+        sum_w2 += r.weights[n] * r.weights[n] / static_cast<double>(m_count[n]);
+    }
+    r.effective_samples = 1.0 / sum_w2;
+    return r;
+}
+
+MbarReweighting Mbar::reweight_state(std::size_t k, std::span<const double> log_g) const {
+    if (k >= n_states())
+        throw InputError(fmt::format("Mbar::reweight_state: state {} out of range (K = {})", k, n_states()));
+    std::vector<double> row(n_samples());
+    for (std::size_t n = 0; n < row.size(); ++n)
+        row[n] = (*m_u)(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(n));
+    return reweight(row, log_g);
+}
+
+double Mbar::expectation(std::span<const double> u_target, std::span<const double> observable,
+                         std::span<const double> log_g) const {
+    // reweight(...).expectation(observable) without its two vectors of N (a bootstrap calls this
+    // once per target and replicate): one pass for the largest log-weight, one for the sums.
+    const std::size_t N = n_samples();
+    if (u_target.size() != N || (!log_g.empty() && log_g.size() != N) || observable.size() != N)
+        throw InputError(fmt::format("Mbar::expectation: u_target, observable and log_g have {}, {} and {} values, "
+                                     "expected {} each (one per sample; log_g may be empty)",
+                                     u_target.size(), observable.size(), log_g.size(), N));
+    const auto log_weight = [&](std::size_t n) {
+        const double g = log_g.empty() ? 0.0 : log_g[n];
+        if (std::isnan(u_target[n]) || u_target[n] == -inf || std::isnan(g) || g == inf)
+            throw InputError(fmt::format("Mbar::expectation: u_target[{}] = {} (must be finite or +inf), log_g[{}] "
+                                         "= {} (must be finite or -inf)",
+                                         n, u_target[n], n, g));
+        if (m_count[n] == 0 || u_target[n] == inf || g == -inf) return -inf;
+        const double log_c = m_count[n] == 1 ? 0.0 : std::log(static_cast<double>(m_count[n]));
+        return log_c - u_target[n] + g - m_log_denominator[n];
+    };
+    double largest = -inf;
+    for (std::size_t n = 0; n < N; ++n) largest = std::max(largest, log_weight(n));
+    if (largest == -inf) throw InputError("Mbar::expectation: every sample has weight zero in the target");
+    double sum_w = 0.0, sum_wa = 0.0;
+    for (std::size_t n = 0; n < N; ++n) {
+        const double w = std::exp(log_weight(n) - largest);
+        if (w == 0.0) continue;
+        sum_w += w;
+        sum_wa += w * observable[n];
+    }
+    return sum_wa / sum_w;
+}
+
+MbarBlockResampler::MbarBlockResampler(std::vector<std::size_t> n_per_state,
+                                       std::span<const std::size_t> block_lengths, std::uint64_t seed)
+    : m_random(seed), m_n_per_state(std::move(n_per_state)) {
+    const std::size_t K = m_n_per_state.size();
+    if (block_lengths.size() != 1 && block_lengths.size() != K)
+        throw InputError(fmt::format("MbarBlockResampler: block_lengths has {} entries, expected 1 or one per "
+                                     "state ({})",
+                                     block_lengths.size(), K));
+    m_block.resize(K);
+    std::size_t N = 0;
+    for (std::size_t k = 0; k < K; ++k) {
+        const std::size_t L = block_lengths.size() == 1 ? block_lengths[0] : block_lengths[k];
+        if (L < 1)
+            throw InputError(fmt::format("MbarBlockResampler: block length of state {} must be >= 1, got 0", k));
+        m_block[k] = std::min(L, m_n_per_state[k]);
+        if (m_n_per_state[k] > 0) m_n_blocks += (m_n_per_state[k] + m_block[k] - 1) / m_block[k];
+        N += m_n_per_state[k];
+    }
+    m_count.assign(N, 0);
+}
+
+const std::vector<std::size_t>& MbarBlockResampler::next() {
+    std::fill(m_count.begin(), m_count.end(), std::size_t{0});
+    std::size_t first = 0;
+    for (std::size_t k = 0; k < m_n_per_state.size(); ++k) {
+        const std::size_t n_k = m_n_per_state[k];
+        for (std::size_t drawn = 0; drawn < n_k;) {
+            // floor(u n_k) as in Resampler::next(): portable.
+            std::size_t start = static_cast<std::size_t>(m_random.uniform() * static_cast<double>(n_k));
+            if (start >= n_k) start = n_k - 1;
+            const std::size_t length = std::min(m_block[k], n_k - drawn);
+            for (std::size_t j = 0; j < length; ++j) ++m_count[first + (start + j) % n_k];
+            drawn += length;
+        }
+        first += n_k;
+    }
+    return m_count;
+}
+
+BootstrapVectorResult bootstrap_expectations(const Mbar& mbar, std::span<const MbarExpectation> targets,
+                                             const MbarBootstrapOptions& options) {
+    return mbar_bootstrap(
+        mbar,
+        [&](const Mbar& m) {
+            std::vector<double> values;
+            values.reserve(targets.size());
+            for (const MbarExpectation& t : targets) values.push_back(m.expectation(t.u_target, t.observable, t.log_g));
+            return values;
+        },
+        options);
+}
+
+}  // namespace edwards
