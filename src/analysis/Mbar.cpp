@@ -1,4 +1,5 @@
-// MBAR free energies (self-consistent warm-up, then Newton with an exact line search), reweighting and block bootstrap.
+// MBAR free energies (self-consistent warm-up, Newton with an exact line search), reweighting, block
+// bootstrap.
 #include "edwards/analysis/Mbar.hpp"
 
 #include <fmt/format.h>
@@ -35,58 +36,76 @@ private:
     double m_sum = 0.0;
 };
 
-/// The sampled states of a (possibly resampled) data set. Loops run over every sample and skip
-/// those of multiplicity 0 (a third of a bootstrap replicate): cheaper than a compacted copy,
-/// whose memory a replicate would have to fault in again.
+/// Samples per chunk of the vectorised passes (an S x 256 block of doubles stays in cache).
+constexpr Eigen::Index chunk_size = 256;
+
+/// The sampled states of a (possibly resampled) data set. Passes run over every sample in chunks
+/// and give those of multiplicity 0 (a third of a bootstrap replicate) weight 0: cheaper than a
+/// compacted copy, whose memory every replicate would fault in again.
 struct Problem {
     const Eigen::MatrixXd& u;
     const std::vector<std::size_t>& multiplicity;  ///< c_n of every sample
-    std::vector<std::size_t> states;               ///< the sampled states (weighted count > 0), ascending
+    std::vector<Eigen::Index> rows;                ///< the sampled states (weighted count > 0), ascending
     Eigen::VectorXd count;                         ///< weighted count N_s of each sampled state
     Eigen::VectorXd log_count;                     ///< ln N_s
-    std::size_t size() const { return multiplicity.size(); }
-    double u_of(Eigen::Index s, std::size_t n) const {
-        return u(static_cast<Eigen::Index>(states[static_cast<std::size_t>(s)]), static_cast<Eigen::Index>(n));
-    }
-    double log_c(std::size_t n) const {
-        return multiplicity[n] == 1 ? 0.0 : std::log(static_cast<double>(multiplicity[n]));
-    }
+    Eigen::Index size() const { return u.cols(); }
+    double c(Eigen::Index n) const { return static_cast<double>(multiplicity[static_cast<std::size_t>(n)]); }
 };
 
-/// ln sum_s exp(a_s - u(k_s, n)) over the sampled states.
-double sample_log_denominator(const Problem& p, const Eigen::VectorXd& a, std::size_t n) {
-    LogSumExp lse;
-    for (Eigen::Index s = 0; s < a.size(); ++s) lse.add(a[s] - p.u_of(s, n));
-    return lse.value();
+/// For samples [n0, n0 + B): ld_n = ln sum_s exp(a_s - u(k_s, n)) and the posteriors
+/// P(s, j) = exp(a_s - u(k_s, n0 + j) - ld_{n0+j}) (columns sum to 1; a sample impossible in every
+/// sampled state gets ld = -inf and P = 0). a = ln N + f over the sampled states.
+void posteriors(const Problem& p, const Eigen::VectorXd& a, Eigen::Index n0, Eigen::Index B,
+                Eigen::ArrayXXd& P, Eigen::Ref<Eigen::ArrayXd> ld) {
+    if (a.size() == 1) {  // one sampled state: ld = a - u, P = 1, no exponential
+        for (Eigen::Index j = 0; j < B; ++j) {
+            ld[j] = a[0] - p.u(p.rows[0], n0 + j);
+            P(0, j) = ld[j] == -inf ? 0.0 : 1.0;
+        }
+        return;
+    }
+    P.leftCols(B) = (-p.u(p.rows, Eigen::seqN(n0, B)).array()).colwise() + a.array();
+    Eigen::Array<double, 1, Eigen::Dynamic> largest = P.leftCols(B).colwise().maxCoeff();
+    const Eigen::Array<bool, 1, Eigen::Dynamic> impossible = largest == -inf;
+    largest = impossible.select(0.0, largest);
+    // std::exp, not Eigen's packet exp: glibc's (FMA) is faster than Eigen's SSE2 one (3.2 against
+    // 4.7 ns per value measured here) and every pass is bound by these exponentials; arguments
+    // below -745 (most of them between distant states) are 0 without glibc's slow underflow path.
+    P.leftCols(B) = (P.leftCols(B).rowwise() - largest).unaryExpr([](double v) {
+        return v < -745.2 ? 0.0 : std::exp(v);
+    });
+    const Eigen::Array<double, 1, Eigen::Dynamic> sum = P.leftCols(B).colwise().sum();
+    for (Eigen::Index j = 0; j < B; ++j) {
+        if (impossible[j]) {
+            ld[j] = -inf;
+            P.col(j).setZero();
+        } else {
+            ld[j] = sum[j] == 1.0 ? largest[j] : largest[j] + std::log(sum[j]);
+            P.col(j) /= sum[j];
+        }
+    }
 }
 
-/// One pass over the samples at a = ln N + f: ld_n (samples of multiplicity > 0), the gradient of F
-/// and (if hessian) its Hessian.
+/// One pass over the samples at a = ln N + f: ld_n of every sample, the gradient of F and (if
+/// hessian) its Hessian. gradient + N = sum_n c_n P_sn is what the self-consistent step uses.
 void evaluate(const Problem& p, const Eigen::VectorXd& a, std::vector<double>& ld, Eigen::VectorXd& gradient,
               Eigen::MatrixXd* hessian) {
     const Eigen::Index S = a.size();
-    constexpr Eigen::Index chunk = 256;
-    Eigen::MatrixXd block(S, chunk);
+    Eigen::ArrayXXd P(S, chunk_size);
+    Eigen::VectorXd c(chunk_size);
+    Eigen::Map<Eigen::ArrayXd> ld_all(ld.data(), p.size());
     gradient = -p.count;
     if (hessian) hessian->setZero(S, S);
-    Eigen::Index filled = 0;
-    auto flush = [&] {
-        if (hessian && filled > 0) hessian->selfadjointView<Eigen::Lower>().rankUpdate(block.leftCols(filled), -1.0);
-        filled = 0;
-    };
-    for (std::size_t n = 0; n < p.size(); ++n) {
-        if (p.multiplicity[n] == 0) continue;
-        const auto c = static_cast<double>(p.multiplicity[n]);
-        ld[n] = sample_log_denominator(p, a, n);
-        const double root_c = std::sqrt(c);
-        for (Eigen::Index s = 0; s < S; ++s) {
-            const double P = std::exp(a[s] - p.u_of(s, n) - ld[n]);
-            gradient[s] += c * P;
-            block(s, filled) = root_c * P;
+    for (Eigen::Index n0 = 0; n0 < p.size(); n0 += chunk_size) {
+        const Eigen::Index B = std::min(chunk_size, p.size() - n0);
+        posteriors(p, a, n0, B, P, ld_all.segment(n0, B));
+        for (Eigen::Index j = 0; j < B; ++j) c[j] = p.c(n0 + j);
+        gradient.noalias() += P.leftCols(B).matrix() * c.head(B);
+        if (hessian) {
+            P.leftCols(B).rowwise() *= c.head(B).cwiseSqrt().transpose().array();
+            hessian->selfadjointView<Eigen::Lower>().rankUpdate(P.leftCols(B).matrix(), -1.0);
         }
-        if (++filled == chunk) flush();
     }
-    flush();
     if (hessian) {
         // diag(sum_n c_n P_sn) = gradient + N.
         hessian->diagonal() += gradient + p.count;
@@ -99,33 +118,41 @@ void evaluate(const Problem& p, const Eigen::VectorXd& a, std::vector<double>& l
 /// for small steps, direct difference for large ones).
 double objective_change(const Problem& p, const Eigen::VectorXd& a, const std::vector<double>& ld,
                         const Eigen::VectorXd& d) {
-    const double largest = d.cwiseAbs().maxCoeff();
+    const bool small = d.cwiseAbs().maxCoeff() <= 1.0;
     const Eigen::Index S = d.size();
+    const Eigen::RowVectorXd em1 = d.array().expm1().matrix().transpose();
+    const Eigen::VectorXd a_new = a + d;
+    Eigen::ArrayXXd P(S, chunk_size);
+    Eigen::ArrayXd ld_new(chunk_size);
     double change = -p.count.dot(d);
-    if (largest <= 1.0) {
-        Eigen::VectorXd em1(S);
-        for (Eigen::Index s = 0; s < S; ++s) em1[s] = std::expm1(d[s]);
-        for (std::size_t n = 0; n < p.size(); ++n) {
-            if (p.multiplicity[n] == 0) continue;
-            double x = 0.0;
-            for (Eigen::Index s = 0; s < S; ++s) x += std::exp(a[s] - p.u_of(s, n) - ld[n]) * em1[s];
-            change += static_cast<double>(p.multiplicity[n]) * std::log1p(x);
+    for (Eigen::Index n0 = 0; n0 < p.size(); n0 += chunk_size) {
+        const Eigen::Index B = std::min(chunk_size, p.size() - n0);
+        if (small) {
+            // ld_new - ld = ln sum_s P_s exp(d_s) = log1p(sum_s P_s expm1(d_s)).
+            posteriors(p, a, n0, B, P, ld_new.head(B));
+            const Eigen::RowVectorXd x = em1 * P.leftCols(B).matrix();
+            for (Eigen::Index j = 0; j < B; ++j)
+                if (p.c(n0 + j) > 0.0) change += p.c(n0 + j) * std::log1p(x[j]);
+        } else {
+            posteriors(p, a_new, n0, B, P, ld_new.head(B));
+            for (Eigen::Index j = 0; j < B; ++j)
+                if (p.c(n0 + j) > 0.0)
+                    change += p.c(n0 + j) * (ld_new[j] - ld[static_cast<std::size_t>(n0 + j)]);
         }
-    } else {
-        const Eigen::VectorXd a_new = a + d;
-        for (std::size_t n = 0; n < p.size(); ++n)
-            if (p.multiplicity[n] > 0)
-                change += static_cast<double>(p.multiplicity[n]) * (sample_log_denominator(p, a_new, n) - ld[n]);
     }
     return change;
 }
 
-/// The self-consistent map f_k = -ln sum_n c_n exp(-u_k(x_n) - ld_n) for any state k.
+/// The self-consistent map f_k = -ln sum_n c_n exp(-u_k(x_n) - ld_n) for any state k, in log space.
 double self_consistent(const Problem& p, const std::vector<double>& ld, std::size_t k) {
     LogSumExp lse;
     const auto row = static_cast<Eigen::Index>(k);
-    for (std::size_t n = 0; n < p.size(); ++n)
-        if (p.multiplicity[n] > 0) lse.add(p.log_c(n) - p.u(row, static_cast<Eigen::Index>(n)) - ld[n]);
+    for (Eigen::Index n = 0; n < p.size(); ++n) {
+        const std::size_t c = p.multiplicity[static_cast<std::size_t>(n)];
+        if (c == 0) continue;
+        lse.add((c == 1 ? 0.0 : std::log(static_cast<double>(c))) - p.u(row, n) -
+                ld[static_cast<std::size_t>(n)]);
+    }
     return -lse.value();
 }
 
@@ -133,9 +160,10 @@ double self_consistent(const Problem& p, const std::vector<double>& ld, std::siz
 
 double MbarReweighting::expectation(std::span<const double> observable) const {
     if (observable.size() != weights.size())
-        throw InputError(fmt::format("MbarReweighting::expectation: the observable has {} values, expected {} "
-                                     "(one per sample)",
-                                     observable.size(), weights.size()));
+        throw InputError(
+            fmt::format("MbarReweighting::expectation: the observable has {} values, expected {} "
+                        "(one per sample)",
+                        observable.size(), weights.size()));
     double sum = 0.0;
     for (std::size_t n = 0; n < weights.size(); ++n)
         if (weights[n] != 0.0) sum += weights[n] * observable[n];
@@ -147,28 +175,31 @@ Mbar::Mbar(Eigen::MatrixXd u, std::vector<std::size_t> n_per_state, const MbarOp
     const auto K = static_cast<std::size_t>(m_u->rows());
     const auto N = static_cast<std::size_t>(m_u->cols());
     if (K < 1 || N < 1)
-        throw InputError(fmt::format("Mbar: the reduced potentials must be K x N with K, N >= 1, got {} x {}", K, N));
+        throw InputError(
+            fmt::format("Mbar: the reduced potentials must be K x N with K, N >= 1, got {} x {}", K, N));
     if (m_n_per_state.size() != K)
         throw InputError(fmt::format("Mbar: n_per_state has {} entries, expected one per state (K = {})",
                                      m_n_per_state.size(), K));
     const std::size_t total = std::accumulate(m_n_per_state.begin(), m_n_per_state.end(), std::size_t{0});
     if (total != N)
-        throw InputError(fmt::format("Mbar: n_per_state sums to {}, expected the number of samples N = {}", total, N));
+        throw InputError(
+            fmt::format("Mbar: n_per_state sums to {}, expected the number of samples N = {}", total, N));
     m_first.assign(K + 1, 0);
     for (std::size_t k = 0; k < K; ++k) m_first[k + 1] = m_first[k] + m_n_per_state[k];
     for (std::size_t k = 0; k < K; ++k)
         for (std::size_t n = 0; n < N; ++n) {
             const double v = (*m_u)(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(n));
             if (std::isnan(v) || v == -inf)
-                throw InputError(fmt::format("Mbar: u({}, {}) = {}; reduced potentials must be finite or +inf", k,
-                                             n, v));
+                throw InputError(
+                    fmt::format("Mbar: u({}, {}) = {}; reduced potentials must be finite or +inf", k, n, v));
         }
     for (std::size_t k = 0; k < K; ++k)
         for (std::size_t n = m_first[k]; n < m_first[k + 1]; ++n)
             if (!std::isfinite((*m_u)(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(n))))
-                throw InputError(fmt::format("Mbar: sample {} was drawn from state {} but u({}, {}) = inf; a "
-                                             "state's own samples must have finite reduced potentials",
-                                             n, k, k, n));
+                throw InputError(
+                    fmt::format("Mbar: sample {} was drawn from state {} but u({}, {}) = inf; a "
+                                "state's own samples must have finite reduced potentials",
+                                n, k, k, n));
     m_count.assign(N, 1);
     solve(options);
 }
@@ -200,29 +231,31 @@ void Mbar::solve(const MbarOptions& options) {
     const std::size_t N = n_samples();
     const bool warm = !options.initial_free_energies.empty();
     if (warm && options.initial_free_energies.size() != K)
-        throw InputError(fmt::format("Mbar: initial_free_energies has {} entries, expected {} (one per state)",
-                                     options.initial_free_energies.size(), K));
+        throw InputError(
+            fmt::format("Mbar: initial_free_energies has {} entries, expected {} (one per state)",
+                        options.initial_free_energies.size(), K));
     m_options = options;
     m_options.initial_free_energies.clear();
 
     Problem p{*m_u, m_count, {}, {}, {}};
     std::vector<double> state_count(K, 0.0);
     for (std::size_t k = 0; k < K; ++k)
-        for (std::size_t n = m_first[k]; n < m_first[k + 1]; ++n) state_count[k] += static_cast<double>(m_count[n]);
+        for (std::size_t n = m_first[k]; n < m_first[k + 1]; ++n)
+            state_count[k] += static_cast<double>(m_count[n]);
     for (std::size_t k = 0; k < K; ++k)
-        if (state_count[k] > 0.0) p.states.push_back(k);
+        if (state_count[k] > 0.0) p.rows.push_back(static_cast<Eigen::Index>(k));
     m_state_count = state_count;
-    if (p.states.empty()) throw InputError("Mbar: no state has samples (every N_k is 0)");
-    const auto S = static_cast<Eigen::Index>(p.states.size());
+    if (p.rows.empty()) throw InputError("Mbar: no state has samples (every N_k is 0)");
+    const auto S = static_cast<Eigen::Index>(p.rows.size());
     p.count.resize(S);
-    for (Eigen::Index s = 0; s < S; ++s) p.count[s] = state_count[p.states[s]];
+    for (Eigen::Index s = 0; s < S; ++s) p.count[s] = state_count[static_cast<std::size_t>(p.rows[s])];
     p.log_count = p.count.array().log();
 
     // Start: warm, or the mean own reduced potential of each state; the first sampled state is the
     // gauge (f = 0 while solving).
     Eigen::VectorXd f(S);
     for (Eigen::Index s = 0; s < S; ++s) {
-        const std::size_t k = p.states[s];
+        const auto k = static_cast<std::size_t>(p.rows[s]);
         if (warm) {
             f[s] = options.initial_free_energies[k];
         } else {
@@ -246,10 +279,11 @@ void Mbar::solve(const MbarOptions& options) {
     double last_change = 0.0;
     while (!converged) {
         if (m_iterations == options.max_iterations)
-            throw PhysicsError(fmt::format(
-                "Mbar: the free energies did not converge in {} iterations (last max |df| = {:.3g}, tolerance "
-                "{:.3g}); the states may not overlap",
-                options.max_iterations, last_change, options.tolerance));
+            throw PhysicsError(
+                fmt::format("Mbar: the free energies did not converge in {} iterations (last max |df| = "
+                            "{:.3g}, tolerance "
+                            "{:.3g}); the states may not overlap",
+                            options.max_iterations, last_change, options.tolerance));
         ++m_iterations;
         const Eigen::VectorXd a = f + p.log_count;
         const bool try_newton = options.newton && (warm || m_iterations > options.self_consistent_warmup);
@@ -262,10 +296,12 @@ void Mbar::solve(const MbarOptions& options) {
                 d.tail(S - 1) = -ldlt.solve(gradient.tail(S - 1));
                 const double slope = gradient.dot(d);
                 if (d.allFinite() && slope < 0.0) {
-                    double t = 1.0;
-                    for (int halving = 0; halving < 60; ++halving, t *= 0.5) {
-                        const double largest = t * d.cwiseAbs().maxCoeff();
-                        if (largest < options.tolerance ||
+                    // Backtracking (Armijo). A full step below 1e-4 is taken unchecked: there the
+                    // quadratic model is exact to ~1e-12 of the step (F is smooth), and the check
+                    // costs a pass. No decrease down to a step of 1e-3 tolerance: self-consistent step.
+                    const double full = d.cwiseAbs().maxCoeff();
+                    for (double t = 1.0; t * full >= 1e-3 * options.tolerance; t *= 0.5) {
+                        if ((t == 1.0 && full < 1e-4) ||
                             objective_change(p, a, ld, t * d) <= 1e-4 * t * slope) {
                             step = t * d;
                             break;
@@ -277,32 +313,44 @@ void Mbar::solve(const MbarOptions& options) {
             }
         }
         if (step.size() == 0) {
-            step.resize(S);
-            for (Eigen::Index s = 0; s < S; ++s) step[s] = self_consistent(p, ld, p.states[s]);
+            // Self-consistent: exp(-f_s^new) = sum_n c_n exp(-u_s - ld_n) = exp(-f_s) sum_n c_n P_sn / N_s,
+            // from the column sums of this pass; in log space where they underflow.
+            step = -((gradient + p.count).array() / p.count.array()).log().matrix();
+            if (!step.allFinite())
+                for (Eigen::Index s = 0; s < S; ++s)
+                    step[s] = self_consistent(p, ld, static_cast<std::size_t>(p.rows[s])) - f[s];
             step.array() -= step[0];
-            step -= f;
         }
         f += step;
         last_change = step.cwiseAbs().maxCoeff();
         if (!std::isfinite(last_change))
-            throw PhysicsError(fmt::format("Mbar: a free energy became non-finite at iteration {}", m_iterations));
+            throw PhysicsError(
+                fmt::format("Mbar: a free energy became non-finite at iteration {}", m_iterations));
         converged = last_change < options.tolerance;
     }
 
     // Denominators of every sample (multiplicity 0 included), unsampled states from the
     // self-consistent map, then the gauge f_0 = 0.
     const Eigen::VectorXd a = f + p.log_count;
-    for (std::size_t n = 0; n < N; ++n) ld[n] = sample_log_denominator(p, a, n);
+    {
+        Eigen::ArrayXXd P(S, chunk_size);
+        Eigen::Map<Eigen::ArrayXd> ld_all(ld.data(), p.size());
+        for (Eigen::Index n0 = 0; n0 < p.size(); n0 += chunk_size) {
+            const Eigen::Index B = std::min(chunk_size, p.size() - n0);
+            posteriors(p, a, n0, B, P, ld_all.segment(n0, B));
+        }
+    }
     m_f.assign(K, 0.0);
     for (std::size_t k = 0, s = 0; k < K; ++k) {
-        if (s < p.states.size() && p.states[s] == k)
+        if (s < p.rows.size() && static_cast<std::size_t>(p.rows[s]) == k)
             m_f[k] = f[static_cast<Eigen::Index>(s++)];
         else
             m_f[k] = self_consistent(p, ld, k);
     }
     const double f0 = m_f[0];
     if (!std::isfinite(f0))
-        throw InputError("Mbar: state 0 gives every sample zero weight (u_0 = +inf); its f cannot be the reference");
+        throw InputError(
+            "Mbar: state 0 gives every sample zero weight (u_0 = +inf); its f cannot be the reference");
     for (double& v : m_f) v -= f0;
     for (double& v : m_log_denominator) v -= f0;
 }
@@ -328,8 +376,8 @@ MbarReweighting Mbar::reweight(std::span<const double> u_target, std::span<const
         throw InputError(fmt::format("Mbar::reweight: u_target has {} values, expected {} (one per sample)",
                                      u_target.size(), N));
     if (!log_g.empty() && log_g.size() != N)
-        throw InputError(fmt::format("Mbar::reweight: log_g has {} values, expected {} (one per sample) or none",
-                                     log_g.size(), N));
+        throw InputError(fmt::format(
+            "Mbar::reweight: log_g has {} values, expected {} (one per sample) or none", log_g.size(), N));
     MbarReweighting r;
     r.log_weights.assign(N, -inf);
     r.weights.assign(N, 0.0);
@@ -337,7 +385,8 @@ MbarReweighting Mbar::reweight(std::span<const double> u_target, std::span<const
     for (std::size_t n = 0; n < N; ++n) {
         const double g = log_g.empty() ? 0.0 : log_g[n];
         if (std::isnan(u_target[n]) || u_target[n] == -inf)
-            throw InputError(fmt::format("Mbar::reweight: u_target[{}] = {}; must be finite or +inf", n, u_target[n]));
+            throw InputError(
+                fmt::format("Mbar::reweight: u_target[{}] = {}; must be finite or +inf", n, u_target[n]));
         if (std::isnan(g) || g == inf)
             throw InputError(fmt::format("Mbar::reweight: log_g[{}] = {}; must be finite or -inf", n, g));
         if (m_count[n] == 0 || u_target[n] == inf || g == -inf) continue;
@@ -374,32 +423,40 @@ MbarReweighting Mbar::reweight_state(std::size_t k, std::span<const double> log_
 double Mbar::expectation(std::span<const double> u_target, std::span<const double> observable,
                          std::span<const double> log_g) const {
     // reweight(...).expectation(observable) without its two vectors of N (a bootstrap calls this
-    // once per target and replicate): one pass for the largest log-weight, one for the sums.
+    // once per target and replicate): one pass, the sums rescaled whenever the largest log-weight grows.
     const std::size_t N = n_samples();
     if (u_target.size() != N || (!log_g.empty() && log_g.size() != N) || observable.size() != N)
-        throw InputError(fmt::format("Mbar::expectation: u_target, observable and log_g have {}, {} and {} values, "
-                                     "expected {} each (one per sample; log_g may be empty)",
-                                     u_target.size(), observable.size(), log_g.size(), N));
+        throw InputError(
+            fmt::format("Mbar::expectation: u_target, observable and log_g have {}, {} and {} values, "
+                        "expected {} each (one per sample; log_g may be empty)",
+                        u_target.size(), observable.size(), log_g.size(), N));
     const auto log_weight = [&](std::size_t n) {
         const double g = log_g.empty() ? 0.0 : log_g[n];
         if (std::isnan(u_target[n]) || u_target[n] == -inf || std::isnan(g) || g == inf)
-            throw InputError(fmt::format("Mbar::expectation: u_target[{}] = {} (must be finite or +inf), log_g[{}] "
-                                         "= {} (must be finite or -inf)",
-                                         n, u_target[n], n, g));
+            throw InputError(
+                fmt::format("Mbar::expectation: u_target[{}] = {} (must be finite or +inf), log_g[{}] "
+                            "= {} (must be finite or -inf)",
+                            n, u_target[n], n, g));
         if (m_count[n] == 0 || u_target[n] == inf || g == -inf) return -inf;
         const double log_c = m_count[n] == 1 ? 0.0 : std::log(static_cast<double>(m_count[n]));
         return log_c - u_target[n] + g - m_log_denominator[n];
     };
-    double largest = -inf;
-    for (std::size_t n = 0; n < N; ++n) largest = std::max(largest, log_weight(n));
-    if (largest == -inf) throw InputError("Mbar::expectation: every sample has weight zero in the target");
-    double sum_w = 0.0, sum_wa = 0.0;
+    double largest = -inf, sum_w = 0.0, sum_wa = 0.0;  // sums of w exp(-largest), rescaled as it grows
     for (std::size_t n = 0; n < N; ++n) {
-        const double w = std::exp(log_weight(n) - largest);
+        const double lw = log_weight(n);
+        if (lw == -inf) continue;
+        if (lw > largest) {
+            const double scale = largest == -inf ? 0.0 : std::exp(largest - lw);
+            sum_w *= scale;
+            sum_wa *= scale;
+            largest = lw;
+        }
+        const double w = lw - largest < -745.2 ? 0.0 : std::exp(lw - largest);
         if (w == 0.0) continue;
         sum_w += w;
         sum_wa += w * observable[n];
     }
+    if (largest == -inf) throw InputError("Mbar::expectation: every sample has weight zero in the target");
     return sum_wa / sum_w;
 }
 
@@ -408,15 +465,17 @@ MbarBlockResampler::MbarBlockResampler(std::vector<std::size_t> n_per_state,
     : m_random(seed), m_n_per_state(std::move(n_per_state)) {
     const std::size_t K = m_n_per_state.size();
     if (block_lengths.size() != 1 && block_lengths.size() != K)
-        throw InputError(fmt::format("MbarBlockResampler: block_lengths has {} entries, expected 1 or one per "
-                                     "state ({})",
-                                     block_lengths.size(), K));
+        throw InputError(
+            fmt::format("MbarBlockResampler: block_lengths has {} entries, expected 1 or one per "
+                        "state ({})",
+                        block_lengths.size(), K));
     m_block.resize(K);
     std::size_t N = 0;
     for (std::size_t k = 0; k < K; ++k) {
         const std::size_t L = block_lengths.size() == 1 ? block_lengths[0] : block_lengths[k];
         if (L < 1)
-            throw InputError(fmt::format("MbarBlockResampler: block length of state {} must be >= 1, got 0", k));
+            throw InputError(
+                fmt::format("MbarBlockResampler: block length of state {} must be >= 1, got 0", k));
         m_block[k] = std::min(L, m_n_per_state[k]);
         if (m_n_per_state[k] > 0) m_n_blocks += (m_n_per_state[k] + m_block[k] - 1) / m_block[k];
         N += m_n_per_state[k];
@@ -449,7 +508,8 @@ BootstrapVectorResult bootstrap_expectations(const Mbar& mbar, std::span<const M
         [&](const Mbar& m) {
             std::vector<double> values;
             values.reserve(targets.size());
-            for (const MbarExpectation& t : targets) values.push_back(m.expectation(t.u_target, t.observable, t.log_g));
+            for (const MbarExpectation& t : targets)
+                values.push_back(m.expectation(t.u_target, t.observable, t.log_g));
             return values;
         },
         options);

@@ -1,14 +1,14 @@
 // Multistate Bennett acceptance ratio (MBAR): free energies of K sampled states, reweighting to any target.
 //
-// Estimator (Shirts & Chodera, J. Chem. Phys. 129, 124105 (2008), Eqs. 11 and 15). K states with
-// reduced potentials u_k(x) (dimensionless: u = E / T* + E_jammed / T_aux for a rung of the
-// exchange ladder); N_k samples x_n drawn from state k, N = sum_k N_k in all. The dimensionless
-// free energies f_k = -ln Z_k solve
+// Estimator (Shirts & Chodera, J. Chem. Phys. 129, 124105 (2008); equation numbers as pymbar cites
+// them). K states with reduced potentials u_k(x) (dimensionless: u = E / T* + E_jammed / T_aux for
+// a rung of the exchange ladder); N_k samples x_n drawn from state k, N = sum_k N_k in all. The
+// dimensionless free energies f_k = -ln Z_k solve (Eq. C3)
 //     f_i = -ln sum_n exp(-u_i(x_n) - ld_n),    ld_n = ln sum_k N_k exp(f_k - u_k(x_n)),
 // up to one additive constant, fixed by f_0 = 0 (state 0 may be unsampled: it is evaluated like any
 // other). Every sample of every state enters every f_i: the pooled samples are a sample of the
 // mixture sum_k N_k exp(f_k - u_k) / N, and exp(-ld_n) is the weight that turns the mixture into
-// the unnormalised measure 1. A target measure exp(-u_t(x) + g(x)) is then reached with
+// the unnormalised measure 1. A target measure exp(-u_t(x) + g(x)) is then reached with (Eq. 9)
 //     w_n = exp(-u_t(x_n) + g_n - ld_n) / sum_m exp(-u_t(x_m) + g_m - ld_m),
 //     f_t = -ln sum_n exp(-u_t(x_n) + g_n - ld_n),     <A>_t = sum_n w_n A_n.
 // g_n is an extra log-weight per sample (g_n = ln|det' H| of the state a sample belongs to turns the
@@ -16,21 +16,25 @@
 // measure (a saddle, an unjammed state), while it still counts in the free energies, as it must.
 // States with N_k = 0 are allowed: they are targets only (ld_n sums over the sampled states).
 //
-// Solver. The f of the sampled states minimise the convex function (Shirts & Chodera, Eq. C6)
+// Solver. The f of the sampled states minimise the convex function
 //     F(f) = sum_n ld_n(f) - sum_k N_k f_k,
-// whose gradient is g_i = sum_n P_in - N_i, with P_in = N_i exp(f_i - u_i(x_n) - ld_n) the
-// probability that sample n came from state i, and whose Hessian is diag(sum_n P_in) - sum_n P_n P_n^T.
+// whose gradient is g_i = sum_n P_in - N_i (Eq. C6), with P_in = N_i exp(f_i - u_i(x_n) - ld_n)
+// the probability that sample n came from state i, and whose Hessian is
+// diag(sum_n P_in) - sum_n P_n P_n^T (Eq. C9).
 // From a start f_k^0 = <u_k>_k (the mean of each state's own reduced potential, exact for a constant
 // shift of u_k) a few self-consistent iterations (the first equation above) bring f near the
-// minimum; Newton-Raphson then converges quadratically, with f of the first sampled state held
-// fixed (the Hessian's null direction) and a backtracking line search on F. The change of F along a
-// step d is evaluated as sum_n ln(1 + sum_i P_in expm1(d_i)) - sum_i N_i d_i, so that it stays exact
-// to round-off even when the u (and so ld_n) are of order 1e5: F itself would lose every digit of
-// a step of 1e-8. If the Hessian is not positive definite or the line search fails, the step is a
-// self-consistent one instead. Converged when the largest change of any f in a step is below
-// MbarOptions::tolerance; the iteration cap throws PhysicsError naming the iteration and the last
-// change. Everything is in log space (log-sum-exp with the maximum factored out), so reduced
-// potentials spanning hundreds of decades in exp(-u) neither overflow nor underflow to NaN.
+// minimum; Newton-Raphson then converges quadratically (typically 3-7 steps cold, 3-4 from a warm
+// start), with f of the first sampled state held fixed (the Hessian's null direction) and a
+// backtracking (Armijo) line search on F. The change of F along a step d is evaluated as
+// sum_n ln(1 + sum_i P_in expm1(d_i)) - sum_i N_i d_i, so that it stays exact to round-off even
+// when the u (and so ld_n) are of order 1e5: F itself would lose every digit of a step of 1e-8;
+// full steps below 1e-4 are taken unchecked. If the Hessian is not positive definite or the line
+// search fails, the step is a self-consistent one instead. Converged when the largest change of
+// any f in a step is below MbarOptions::tolerance; the iteration cap throws PhysicsError naming
+// the cap and the last change. Everything is in log space (log-sum-exp with the maximum factored
+// out), so reduced potentials spanning hundreds of decades in exp(-u) neither overflow nor
+// underflow to NaN. Cost: one pass over the K x N matrix per step (K exponentials per sample),
+// plus one for the line search; K = 20, N = 1e5 solves cold in ~0.3 s on one core.
 //
 // Storage. u is a K x N Eigen matrix, u(k, n) = u_k(x_n), column n one sample; the samples are
 // stored state by state: the first N_0 columns were drawn from state 0, the next N_1 from state 1,
@@ -132,11 +136,11 @@ public:
 
     /// Overlap matrix O_ij = sum_n c_n W_ni W_nj N_j (K x K), W_ni = exp(f_i - u_i(x_n) - ld_n) the
     /// normalised weight of sample n in state i, c_n its multiplicity, N_j the (weighted) count of
-    /// state j: the probability that a sample of state i is attributed to state j (Shirts & Chodera,
-    /// Eq. D4 and after; pymbar's compute_overlap). Each row sums to 1; columns of unsampled states
-    /// are 0. Neighbouring states with O_ij below a few per cent barely inform each other, and
-    /// states with no overlap at all leave their relative f arbitrary (the solve cannot see that:
-    /// look here). Costs one pass over the samples.
+    /// state j: the probability that a sample of state i is attributed to state j (pymbar's
+    /// compute_overlap; 1 - its second eigenvalue is pymbar's scalar overlap). Each row sums to 1;
+    /// columns of unsampled states are 0. Neighbouring states with O_ij below a few per cent barely
+    /// inform each other, and states with no overlap at all leave their relative f arbitrary (the
+    /// solve cannot see that: look here). Costs one pass over the samples.
     Eigen::MatrixXd overlap_matrix() const;
 
     /// Weights of every sample in the target exp(-u_target + log_g): u_target[n] = u_t(x_n)

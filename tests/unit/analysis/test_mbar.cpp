@@ -1,4 +1,4 @@
-// MBAR: exact harmonic free energies, unsampled targets, K = 1, invariances, extreme scales, block bootstrap errors.
+// MBAR: exact harmonic free energies, unsampled targets, K = 1, invariances, extreme scales, block errors.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
@@ -77,7 +77,8 @@ TEST_CASE("MBAR free energies of harmonic states agree with (1/2) ln(k_k / k_0)"
 
     edwards::MbarBootstrapOptions o;
     o.bootstrap.n_replicates = 400;
-    const auto boot = edwards::mbar_bootstrap(mbar, [](const Mbar& m) { return m.free_energies(); }, o);
+    const auto boot = edwards::mbar_bootstrap(
+        mbar, [](const Mbar& m) { return m.free_energies(); }, o);
     for (std::size_t k = 1; k < springs.size(); ++k) {
         // 4 sigma: a chance failure of any of the three is below 2e-4.
         CHECK(std::abs(mbar.free_energies()[k] - h.exact_f(k)) < 4 * boot.error[k]);
@@ -111,7 +112,8 @@ TEST_CASE("MBAR free energies of harmonic states agree with (1/2) ln(k_k / k_0)"
     sc.newton = false;
     const Mbar plain(h.matrix(), n, sc);
     CHECK(plain.iterations() > mbar.iterations());
-    for (std::size_t k = 0; k < 4; ++k) CHECK(plain.free_energies()[k] == Approx(mbar.free_energies()[k]).margin(1e-8));
+    for (std::size_t k = 0; k < 4; ++k)
+        CHECK(plain.free_energies()[k] == Approx(mbar.free_energies()[k]).margin(1e-8));
 
     // Reweighting to a sampled state reproduces its f; the overlap matrix is row-stochastic and
     // neighbours (spring ratio 2) overlap strongly.
@@ -133,7 +135,8 @@ TEST_CASE("MBAR reaches an unsampled intermediate state: <x^2> = 1 / k_t") {
 
     const auto r = mbar.reweight(u_t);
     CHECK(r.free_energy == Approx(mbar.free_energies()[1]).margin(1e-12));
-    CHECK(r.effective_samples > 500);  // about half of the 4000 samples lie in the middle state's range
+    // k_t = 2 lies between the sampled 1 and 4: almost every one of the 4000 samples counts (3897).
+    CHECK(r.effective_samples > 2000);
     CHECK(r.effective_samples < 4000);
     double total = 0;
     for (double lw : r.log_weights) total += std::exp(lw);
@@ -146,9 +149,12 @@ TEST_CASE("MBAR reaches an unsampled intermediate state: <x^2> = 1 / k_t") {
     CHECK(boot.estimate[0] == Approx(r.expectation(x2)).epsilon(1e-13));
     // 4 sigma (sigma from the bootstrap, itself good to 1/sqrt(400) = 5%).
     CHECK(std::abs(boot.estimate[0] - 0.5) < 4 * boot.error[0]);
-    // The error of a mean of x^2 (variance 2 / k^2 = 0.5) from ~ r.effective_samples samples.
+    // Roughly the error of a mean of x^2 (variance 2 / k_t^2 = 0.5) over the Kish count: only a
+    // guide (it ignores the error of the f), hence 50%; a bootstrap that resampled nothing, or
+    // every sample as a block of one state, would miss it by far more.
     CHECK(boot.error[0] == Approx(std::sqrt(0.5 / r.effective_samples)).epsilon(0.5));
-    const auto f = edwards::mbar_bootstrap(mbar, [](const Mbar& m) { return m.free_energies(); }, o);
+    const auto f = edwards::mbar_bootstrap(
+        mbar, [](const Mbar& m) { return m.free_energies(); }, o);
     CHECK(std::abs(f.estimate[1] - h.exact_f(1)) < 4 * f.error[1]);
 }
 
@@ -199,7 +205,8 @@ TEST_CASE("MBAR is invariant under permutations within a state and covariant und
         }
     REQUIRE(permuted.x != h.x);
     const Mbar mp(permuted.matrix(), n);
-    for (std::size_t k = 0; k < 3; ++k) CHECK(mp.free_energies()[k] == Approx(mbar.free_energies()[k]).margin(1e-12));
+    for (std::size_t k = 0; k < 3; ++k)
+        CHECK(mp.free_energies()[k] == Approx(mbar.free_energies()[k]).margin(1e-12));
 
     Harmonic shifted = h;
     shifted.shift = {250.0, -1000.0, 37.5};
@@ -208,9 +215,16 @@ TEST_CASE("MBAR is invariant under permutations within a state and covariant und
         // f ~ 1e3: the 1e-10 convergence tolerance, not round-off (1e-13), sets the margin.
         CHECK(ms.free_energies()[k] ==
               Approx(mbar.free_energies()[k] + shifted.shift[k] - shifted.shift[0]).margin(1e-9));
+    // A warm start 40 off converges to the same f (Newton from the start, line search).
+    edwards::MbarOptions far;
+    far.initial_free_energies = {0.0, 40.0, -40.0};
+    const Mbar mf(h.matrix(), n, far);
+    for (std::size_t k = 0; k < 3; ++k)
+        CHECK(mf.free_energies()[k] == Approx(mbar.free_energies()[k]).margin(1e-10));
     // Expectations do not see the shifts at all.
     const auto x2 = h.x2();
-    CHECK(ms.reweight_state(1).expectation(x2) == Approx(mbar.reweight_state(1).expectation(x2)).epsilon(1e-9));
+    CHECK(ms.reweight_state(1).expectation(x2) ==
+          Approx(mbar.reweight_state(1).expectation(x2)).epsilon(1e-9));
 }
 
 TEST_CASE("MBAR stays finite for reduced potentials of 1e3 to 1e5 with large gaps") {
@@ -226,7 +240,8 @@ TEST_CASE("MBAR stays finite for reduced potentials of 1e3 to 1e5 with large gap
     const Mbar mbar(h.matrix(), n);
     edwards::MbarBootstrapOptions o;
     o.bootstrap.n_replicates = 100;
-    const auto boot = edwards::mbar_bootstrap(mbar, [](const Mbar& m) { return m.free_energies(); }, o);
+    const auto boot = edwards::mbar_bootstrap(
+        mbar, [](const Mbar& m) { return m.free_energies(); }, o);
     for (std::size_t k = 1; k < K; ++k) {
         INFO("state " << k << " beta " << beta[k]);
         REQUIRE(std::isfinite(mbar.free_energies()[k]));
