@@ -149,7 +149,8 @@ public:
     MbarReweighting reweight(std::span<const double> u_target, std::span<const double> log_g = {}) const;
     /// reweight() to state k's own reduced potential (row k of u).
     MbarReweighting reweight_state(std::size_t k, std::span<const double> log_g = {}) const;
-    /// <A>_t in the target exp(-u_target + log_g) (reweight(...).expectation(observable)).
+    /// <A>_t in the target exp(-u_target + log_g): reweight(...).expectation(observable) in one pass
+    /// without reweight's two vectors of N (what a bootstrap statistic should call).
     double expectation(std::span<const double> u_target, std::span<const double> observable,
                        std::span<const double> log_g = {}) const;
 
