@@ -69,7 +69,7 @@ std::vector<double> ar1(std::size_t n, double a, std::uint64_t seed) {
 
 TEST_CASE("MBAR free energies of harmonic states agree with (1/2) ln(k_k / k_0)") {
     const std::vector<double> springs{1.0, 2.0, 4.0, 8.0};
-    const std::vector<std::size_t> n(4, 500);
+    const std::vector<std::size_t> n{500, 300, 700, 400};  // unequal: the ln N_k in ld_n matter
     const Harmonic h(springs, n, 7);
     const Mbar mbar(h.matrix(), n);
     REQUIRE(mbar.free_energies()[0] == 0.0);
