@@ -138,6 +138,24 @@ void frequency_test(ColumnEstimate& c, double g, double p_min) {
     c.frequencies_ok = c.chi2_p > p_min;
 }
 
+/// The statistical inefficiency g = 2 tau_int of the visit counts: the largest over the states holding
+/// at least 5% of the rigid visits of their occupation indicator (blocking_analysis), at least 1.
+double visit_inefficiency(const std::vector<std::int32_t>& visits, std::size_t states) {
+    std::vector<std::size_t> count(states, 0);
+    std::size_t rigid = 0;
+    for (auto v : visits)
+        if (v >= 0) ++count[std::size_t(v)], ++rigid;
+    double g = 1;
+    for (std::size_t s = 0; s < states; ++s) {
+        if (double(count[s]) < 0.05 * double(rigid)) continue;
+        std::vector<double> ind;
+        for (auto v : visits) ind.push_back(v == std::int32_t(s) ? 1.0 : 0.0);
+        const double tau = tau_of(ind);
+        if (std::isfinite(tau)) g = std::max(g, 2 * tau);
+    }
+    return g;
+}
+
 }  // namespace
 
 ExchangeAnalysis analyse_exchange(const ExchangeResult& r, const EnumerationResult* reference,
@@ -201,8 +219,7 @@ ExchangeAnalysis analyse_exchange(const ExchangeResult& r, const EnumerationResu
                 c.reference_p_raw.push_back(std::exp(ref_lw_raw[s] - ref_E[s] / c.T_star - top) / z);
             c.raw_ok = std::abs(c.E_raw - c.E_raw_exact) <= prm.sigma_tolerance * c.E_raw_err;
             c.flat_ok = std::abs(c.E_flat - c.E_flat_exact) <= prm.sigma_tolerance * c.E_flat_err;
-            // The statistical inefficiency of the visit counts: one independent visit per block.
-            frequency_test(c, double(c.block), prm.chi2_p_min);
+            frequency_test(c, visit_inefficiency(v, r.states.size()), prm.chi2_p_min);
             const double sig = std::max(c.E_raw_err, c.E_flat_err);
             if (std::abs(c.E_raw_exact - c.E_flat_exact) > 3 * sig) a.exact_distinguishable = true;
         }

@@ -16,8 +16,8 @@ struct ExchangeAnalysisParams {
     std::uint64_t seed = 11;
     /// Blocks of the bootstrap: the larger of ceil(block_tau_factor * tau_int) samples (tau_int the
     /// largest of the series that enter the averages, by blocking_analysis) and the samples per mean
-    /// round trip (a basin's stay at the bottom), at most n / 8. The chi-squared test counts one
-    /// independent visit per block.
+    /// round trip (a basin's stay at the bottom), at most n / 8. The chi-squared test of the visit
+    /// counts divides them by g = 2 tau_int of the occupation of the most visited states (>= 5%).
     double block_tau_factor = 4;
     long min_round_trips = 5;           ///< per replica, for the verdict "equilibrated"
     double chi2_p_min = 0.01;           ///< the frequency test passes above this p-value
