@@ -138,6 +138,25 @@ void frequency_test(ColumnEstimate& c, double g, double p_min) {
     c.frequencies_ok = c.chi2_p > p_min;
 }
 
+/// The top rung's basin statistics of column m (see ColumnEstimate).
+void top_mobility(const ExchangeResult& r, std::size_t m, ColumnEstimate& c) {
+    if (m >= r.top_basins.size()) return;
+    const auto& b = r.top_basins[m];
+    const auto& rep = r.top_replicas[m];
+    c.top_samples = b.size();
+    std::vector<std::uint8_t> seen(r.top_states.size(), 0);
+    for (auto x : b)
+        if (x >= 0) seen[std::size_t(x)] = 1;
+    for (auto x : seen) c.top_basins += x;
+    std::size_t pairs = 0, changes = 0;
+    for (std::size_t t = 1; t < b.size(); ++t)
+        if (rep[t] == rep[t - 1] && b[t] >= 0 && b[t - 1] >= 0) {
+            ++pairs;
+            changes += b[t] != b[t - 1];
+        }
+    c.top_change_fraction = pairs > 0 ? double(changes) / double(pairs) : NAN;
+}
+
 /// The statistical inefficiency g = 2 tau_int of the visit counts: the largest over the states holding
 /// at least 5% of the rigid visits of their occupation indicator (blocking_analysis), at least 1.
 double visit_inefficiency(const std::vector<std::int32_t>& visits, std::size_t states) {
@@ -209,6 +228,7 @@ ExchangeAnalysis analyse_exchange(const ExchangeResult& r, const EnumerationResu
         }
         for (auto s : seen) c.distinct_states += s;
         averages(cs, prm, r.series[ladder.rung(m, 0)].E, mean_trips, c);
+        top_mobility(r, m, c);
         if (reference) {
             c.E_raw_exact = canonical_average(ref_E, ref_lw_raw, c.T_star);
             c.E_flat_exact = canonical_average(ref_E, ref_lw_flat, c.T_star);

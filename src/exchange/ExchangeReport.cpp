@@ -42,6 +42,9 @@ nlohmann::json column_json(const ColumnEstimate& c, const ExchangeResult& r, std
             {"tau_int_samples", num(c.tau_int)},
             {"n_effective", num(c.n_effective)},
             {"bootstrap_block", c.block},
+            {"top_quenched_samples", c.top_samples},
+            {"top_distinct_basins", c.top_basins},
+            {"top_basin_change_fraction", num(c.top_change_fraction)},
             {"E_jammed_over_T_aux_bottom", num(equipartition(r, bottom))},
             {"E_jammed_over_T_aux_harmonic", 0.5 * double(3 * (r.states.empty() ? 0 : r.states[0].x.size()) - 3)}};
 }
@@ -155,7 +158,10 @@ std::string exchange_table(const ExchangeResult& r, const ExchangeAnalysis& a) {
                              c.flat_ok ? ' ' : '!', c.chi2_p, c.frequencies_ok ? ' ' : '!');
         t += "\n";
     }
-    t += "  " + a.verdict + "\n";
+    t += "  top rung (quenched every few samples): ";
+    for (const auto& c : a.columns)
+        t += fmt::format("T* {:.3g}: {} basins, changes {:.3f};  ", c.T_star, c.top_basins, c.top_change_fraction);
+    t += "\n  " + a.verdict + "\n";
     return t;
 }
 

@@ -51,6 +51,38 @@ void check(const ExchangeParams& prm, std::size_t starts) {
         throw InputError(fmt::format("run_exchange: dt_safety must be in (0, 1), got {}", prm.dt_safety));
 }
 
+/// The catalogue's states (positions and visit counts); the analysis is recomputed on load.
+void save_catalogue(ArchiveWriter& a, const StateAssigner& c) {
+    a.put(static_cast<std::int64_t>(c.size()));
+    for (const auto& s : c.states()) {
+        a.put(s.x);
+        a.put(static_cast<std::int64_t>(s.count));
+    }
+}
+
+/// Rebuilds a catalogue written by save_catalogue (every state must come back as itself); returns its size.
+std::int64_t load_catalogue(ArchiveReader& a, const Particles& like, StateAssigner& c, std::int64_t max_states) {
+    const std::string where = fmt::format("checkpoint '{}'", a.path().string());
+    const std::int64_t n = a.get_int();
+    if (n < 0 || n > max_states) throw InputError(fmt::format("{}: {} catalogued states is out of range", where, n));
+    std::vector<std::size_t> counts;
+    for (std::int64_t k = 0; k < n; ++k) {
+        Particles p = like;
+        p.x = a.get_vector<Vec3>();
+        if (p.x.size() != like.size()) throw InputError(where + ": a state's positions do not match N");
+        const std::int64_t count = a.get_int();
+        PolishedSample s;
+        s.converged = true;
+        s.x = p.x;
+        s.analysis = c.analyse(p);
+        if (count < 1 || c.assign(s, like.radius, like.species) != static_cast<std::int32_t>(k))
+            throw InputError(fmt::format("{}: stored state {} does not rebuild the catalogue", where, k));
+        counts.push_back(static_cast<std::size_t>(count));
+    }
+    c.set_counts(counts);
+    return n;
+}
+
 /// Everything that evolves, and its checkpoint.
 struct ExchangeState {
     const ExchangeParams& prm;
@@ -58,12 +90,13 @@ struct ExchangeState {
     HertzNormal law;
     std::vector<Sampler> samplers;
     ReplicaExchange exchange;
-    StateAssigner assigner;
+    StateAssigner assigner;      ///< the bottom rungs' balanced states
+    StateAssigner top_assigner;  ///< the top rungs' quenched basins (the mobility diagnostic)
     ExchangeResult res;
     long round = 0;  ///< rounds done, equilibration included
 
     ExchangeState(const ExchangeParams& p, const PeriodicBox& b, HertzNormal l)
-        : prm(p), box(b), law(l), exchange(p.ladder, p.seed, p.swap_sweeps), assigner(p, b.lengths().x()) {}
+        : prm(p), box(b), law(l), exchange(p.ladder, p.seed, p.swap_sweeps), assigner(p, b.lengths().x(), l), top_assigner(p, b.lengths().x(), l) {}
 
     std::vector<double> energies(bool jammed) const {
         std::vector<double> v;
@@ -81,10 +114,11 @@ struct ExchangeState {
             a.put(std::vector<int>(r.replica.begin(), r.replica.end()));
         }
         for (const auto& v : res.visits) a.put(std::vector<int>(v.begin(), v.end()));
-        a.put(static_cast<std::int64_t>(assigner.size()));
-        for (const auto& s : assigner.states()) {
-            a.put(s.x);
-            a.put(static_cast<std::int64_t>(s.count));
+        save_catalogue(a, assigner);
+        save_catalogue(a, top_assigner);
+        for (std::size_t m = 0; m < res.top_basins.size(); ++m) {
+            a.put(std::vector<int>(res.top_basins[m].begin(), res.top_basins[m].end()));
+            a.put(std::vector<int>(res.top_replicas[m].begin(), res.top_replicas[m].end()));
         }
         a.put(res.md_seconds);
         a.put(res.exchange_seconds);
@@ -124,28 +158,21 @@ struct ExchangeState {
             visits.push_back(w);
             v.assign(w.begin(), w.end());
         }
-        const std::int64_t n_states = a.get_int();
-        if (n_states < 0 || n_states > samples_max * static_cast<std::int64_t>(res.visits.size()))
-            throw InputError(fmt::format("{}: {} states is out of range", where, n_states));
-        // The catalogue is rebuilt from the states' positions (the analysis is deterministic).
-        std::vector<std::size_t> counts;
-        for (std::int64_t k = 0; k < n_states; ++k) {
-            Particles p = like;
-            p.x = a.get_vector<Vec3>();
-            if (p.x.size() != like.size()) throw InputError(where + ": a state's positions do not match N");
-            const std::int64_t count = a.get_int();
-            PolishedSample s;
-            s.converged = true;
-            s.x = p.x;
-            s.analysis = analyse_state(p, box, law, prm.zero_tol, prm.polish.skin);
-            if (assigner.assign(s, like.radius, like.species) != static_cast<std::int32_t>(k) || count < 1)
-                throw InputError(fmt::format("{}: stored state {} does not rebuild the catalogue", where, k));
-            counts.push_back(static_cast<std::size_t>(count));
-        }
+        const std::int64_t n_states = load_catalogue(a, like, assigner, samples_max * std::int64_t(res.visits.size()));
         for (const auto& v : visits)
             for (int x : v)
                 if (x >= n_states || x < visit_rattlers) throw InputError(where + ": a visit code out of range");
-        assigner.set_counts(counts);
+        const std::int64_t n_top = load_catalogue(a, like, top_assigner, samples_max * std::int64_t(res.visits.size()));
+        for (std::size_t m = 0; m < res.top_basins.size(); ++m) {
+            const auto b = a.get_vector<int>(), rep = a.get_vector<int>();
+            bounded(b.size());
+            if (rep.size() != b.size()) throw InputError(where + ": top-basin series of unequal lengths");
+            for (std::size_t t = 0; t < b.size(); ++t)
+                if (b[t] >= n_top || b[t] < visit_rattlers || rep[t] < 0 || rep[t] >= R)
+                    throw InputError(where + ": a top-basin code or replica out of range");
+            res.top_basins[m].assign(b.begin(), b.end());
+            res.top_replicas[m].assign(rep.begin(), rep.end());
+        }
         res.md_seconds = a.get_double();
         res.exchange_seconds = a.get_double();
         res.assign_seconds = a.get_double();
@@ -168,6 +195,8 @@ ExchangeResult run_exchange(const ExchangeParams& prm, const std::vector<Particl
     res.L = box.lengths().x();
     res.series.resize(R);
     res.visits.resize(cols);
+    res.top_basins.resize(cols);
+    res.top_replicas.resize(cols);
 
     // Each rung's dt from the stiffness of its U at the first start state.
     const SamplerParams sp = sampler_params(prm);
@@ -254,6 +283,18 @@ ExchangeResult run_exchange(const ExchangeParams& prm, const std::vector<Particl
             });
             for (std::size_t m = 0; m < cols; ++m)
                 res.visits[m].push_back(st.assigner.assign(polished[m], starts[0].radius, starts[0].species));
+            const long sample = production / prm.sample_every;
+            if (prm.top_quench_every > 0 && sample % prm.top_quench_every == 0) {
+                const std::size_t top = ladder.rows() - 1;
+                run_parallel(cols, prm.threads, [&](std::size_t m) {
+                    polished[m] = quench_sample(st.samplers[st.exchange.replica_at(ladder.rung(m, top))].particles(),
+                                                box, law, prm);
+                });
+                for (std::size_t m = 0; m < cols; ++m) {
+                    res.top_basins[m].push_back(st.top_assigner.assign(polished[m], starts[0].radius, starts[0].species));
+                    res.top_replicas[m].push_back(static_cast<std::int32_t>(st.exchange.replica_at(ladder.rung(m, top))));
+                }
+            }
             res.assign_seconds += seconds_since(t0);
         } else {
             res.exchange_seconds += seconds_since(t0);
@@ -268,6 +309,7 @@ ExchangeResult run_exchange(const ExchangeParams& prm, const std::vector<Particl
     save();
     res.rounds_done = st.round;
     res.states = st.assigner.states();
+    res.top_states = st.top_assigner.states();
     res.pairs = st.exchange.pairs();
     res.round_trips = st.exchange.round_trips();
     res.row_visits = st.exchange.row_visits();

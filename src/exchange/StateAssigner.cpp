@@ -23,8 +23,30 @@ PolishedSample polish_sample(const Particles& p_in, const PeriodicBox& box, cons
     return s;
 }
 
-StateAssigner::StateAssigner(const ExchangeParams& prm, double L)
-    : m_prm(prm), m_L(L), m_catalogue(prm.energy_tol, prm.spectrum_tol) {}
+PolishedSample quench_sample(const Particles& p_in, const PeriodicBox& box, const HertzNormal& law,
+                             const ExchangeParams& prm) {
+    Particles p = p_in;
+    const QuenchResult q = quench_to_balance(p, box, law, prm.polish);
+    PolishedSample s;
+    s.converged = q.converged;
+    s.newton_iterations = q.newton_iterations;
+    for (Vec3 x : p.x) {
+        Eigen::Vector3i img = Eigen::Vector3i::Zero();
+        box.wrap(x, img);
+        s.x.push_back(x);
+    }
+    p.x = s.x;
+    s.analysis = analyse_state(p, box, law, prm.zero_tol, prm.polish.skin);
+    return s;
+}
+
+StateAssigner::StateAssigner(const ExchangeParams& prm, double L, HertzNormal law)
+    : m_prm(prm), m_L(L), m_law(law), m_catalogue(prm.energy_tol, prm.spectrum_tol) {}
+
+StateAnalysis StateAssigner::analyse(const Particles& p) const {
+    const PeriodicBox box(Vec3(m_L, m_L, m_L));
+    return analyse_state(p, box, m_law, m_prm.zero_tol, m_prm.polish.skin);
+}
 
 std::int32_t StateAssigner::assign(const PolishedSample& s, const std::vector<double>& radius,
                                    const std::vector<int>& species) {

@@ -35,6 +35,11 @@ struct ColumnEstimate {
     double tau_int = NAN;       ///< of the bottom-rung E series [samples] (blocking)
     double n_effective = NAN;   ///< samples / (2 tau_int)
     std::size_t block = 1;      ///< bootstrap block length [samples]
+    /// The top rung's mobility: quenched top samples, the distinct rigid basins among them, and the
+    /// fraction of consecutive top visits of one replica (the same replica at the top twice in a row of
+    /// quenched samples) whose basins differ; 0 means the top does not change basins.
+    std::size_t top_samples = 0, top_basins = 0;
+    double top_change_fraction = NAN;
     // Against a reference count (NaN / 0 without one):
     double E_raw_exact = NAN, E_flat_exact = NAN;
     std::size_t unknown = 0;    ///< rigid samples in states the reference does not hold

@@ -22,6 +22,9 @@ struct ExchangeParams {
     long rounds = 10000;                ///< rounds after it (the production)
     long sample_every = 10;             ///< rounds between samples of every rung
     int swap_sweeps = 1;                ///< passes over the swap pairs per round (ReplicaExchange)
+    /// Every this many samples the top rung of each column is quenched to its basin (0: never), to
+    /// measure whether the top is mobile (grains change basins there).
+    long top_quench_every = 4;
     std::uint64_t seed = 1;             ///< noise streams and swap numbers
     int threads = 0;                    ///< 0: all cores (results do not depend on it)
     /// Assignment of a bottom-rung sample: Newton on F = 0 from the sample (polish_to_balance), then

@@ -28,6 +28,10 @@ struct ExchangeResult {
     /// Per column: the visit code of each bottom-rung sample (StateAssigner), and the Newton iterations.
     std::vector<std::vector<std::int32_t>> visits;
     std::vector<EnumeratedState> states;  ///< the rigid states visited (StateAssigner::states)
+    /// Per column, every top_quench_every-th sample: the top rung's configuration quenched (FIRE on E,
+    /// then Newton) to its basin's minimum, its visit code in a catalogue of top basins, and the replica.
+    std::vector<std::vector<std::int32_t>> top_basins, top_replicas;
+    std::vector<EnumeratedState> top_states;
     std::vector<PairStatistics> pairs;
     std::vector<std::int64_t> round_trips;  ///< per replica
     std::vector<std::vector<std::int64_t>> row_visits;  ///< per replica, rounds on each row

@@ -34,23 +34,31 @@ struct PolishedSample {
 PolishedSample polish_sample(const Particles& p, const PeriodicBox& box, const HertzNormal& law,
                              const ExchangeParams& prm);
 
+/// A sample quenched to its basin's minimum (quench_to_balance: FIRE on E, rattlers out, Newton), then
+/// analysed: the basin an energy descent reaches (for the top rung's mobility diagnostic).
+PolishedSample quench_sample(const Particles& p, const PeriodicBox& box, const HertzNormal& law,
+                             const ExchangeParams& prm);
+
 /// The rigid, rattler-free states the bottom rungs visited, in order of first visit, with their
 /// analysis, positions, |Aut| and visit counts (over all columns).
 class StateAssigner {
 public:
-    StateAssigner(const ExchangeParams& prm, double L);
+    StateAssigner(const ExchangeParams& prm, double L, HertzNormal law);
     /// The visit code of a polished sample (a new rigid state is added, its |Aut| computed).
     std::int32_t assign(const PolishedSample& s, const std::vector<double>& radius, const std::vector<int>& species);
     const std::vector<EnumeratedState>& states() const { return m_states; }
     std::size_t size() const { return m_states.size(); }
     /// The index of a reference state (e.g. from an enumeration) in this catalogue's sense, or -1.
     std::ptrdiff_t find(const StateAnalysis& a) const { return m_catalogue.find(a); }
+    /// analyse_state of positions in this catalogue's box, with its zero tolerance.
+    StateAnalysis analyse(const Particles& p) const;
     /// Overwrites the visit counts (a catalogue rebuilt from a checkpoint); one per state.
     void set_counts(const std::vector<std::size_t>& counts);
 
 private:
     const ExchangeParams& m_prm;
     double m_L;
+    HertzNormal m_law;
     StateCatalogue m_catalogue;
     std::vector<EnumeratedState> m_states;
 };

@@ -28,7 +28,7 @@ TEST_CASE("StateAssigner: samples about each rigid state at the bottom rung's T_
     const double T_aux = 2.2e-8;
     Random start_rng(9), rng(1);
     const Particles like = enumeration_start(6, ec.radius_ratio, er.L, start_rng);
-    StateAssigner assigner(prm, er.L);
+    StateAssigner assigner(prm, er.L, law);
     std::vector<std::int32_t> index_of_state;
     for (const auto& s : er.states) {
         Particles p = like;
