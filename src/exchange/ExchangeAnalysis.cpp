@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "edwards/analysis/Blocking.hpp"
+#include "edwards/analysis/Mbar.hpp"
 #include "edwards/core/Random.hpp"
 #include "edwards/enumerate/CanonicalAverage.hpp"
 #include "edwards/enumerate/StateCatalogue.hpp"
@@ -175,6 +176,61 @@ double visit_inefficiency(const std::vector<std::int32_t>& visits, std::size_t s
     return g;
 }
 
+/// <E>(T*) raw and flat by MBAR over the bottom rungs (CurvePoint).
+std::vector<CurvePoint> mbar_curve(const ExchangeResult& r, const std::vector<ColumnEstimate>& cols,
+                                   const ExchangeAnalysisParams& prm) {
+    const ExchangeLadder& l = r.params.ladder;
+    const std::size_t K = l.columns();
+    if (K < 2 || prm.curve_points < 2) return {};
+    std::vector<std::size_t> n_k;
+    std::vector<double> E, Ej, Es, lg_raw, lg_flat;
+    for (std::size_t m = 0; m < K; ++m) {
+        const RungSeries& s = r.series[l.rung(m, 0)];
+        n_k.push_back(s.E.size());
+        for (std::size_t t = 0; t < s.E.size(); ++t) {
+            const std::int32_t v = r.visits[m][t];
+            E.push_back(s.E[t]);
+            Ej.push_back(s.E_jammed[t]);
+            const bool rigid = v >= 0;
+            Es.push_back(rigid ? r.states[std::size_t(v)].analysis.E : 0.0);
+            lg_raw.push_back(rigid ? 0.0 : -std::numeric_limits<double>::infinity());
+            lg_flat.push_back(rigid ? r.states[std::size_t(v)].analysis.ln_det_H : -std::numeric_limits<double>::infinity());
+        }
+    }
+    const std::size_t N = E.size();
+    Eigen::MatrixXd u(K, N);
+    for (std::size_t k = 0; k < K; ++k) {
+        const TemperaturePoint p = l.point(l.rung(k, 0));
+        for (std::size_t n = 0; n < N; ++n) u(Eigen::Index(k), Eigen::Index(n)) = E[n] / p.T_star + Ej[n] / p.T_aux;
+    }
+    const Mbar mbar(u, n_k);
+    std::vector<CurvePoint> out(prm.curve_points);
+    std::vector<std::vector<double>> u_t(prm.curve_points, std::vector<double>(N));
+    std::vector<MbarExpectation> targets;
+    const double lo = l.T_star.front(), hi = l.T_star.back(), r0 = l.ratio.front();
+    for (std::size_t i = 0; i < prm.curve_points; ++i) {
+        const double ts = lo * std::pow(hi / lo, double(i) / double(prm.curve_points - 1));
+        out[i].T_star = ts;
+        for (std::size_t n = 0; n < N; ++n) u_t[i][n] = E[n] / ts + Ej[n] / (r0 * ts);
+        out[i].effective_samples = mbar.reweight(u_t[i], lg_raw).effective_samples;
+    }
+    for (std::size_t i = 0; i < prm.curve_points; ++i) targets.push_back({u_t[i], Es, lg_raw});
+    for (std::size_t i = 0; i < prm.curve_points; ++i) targets.push_back({u_t[i], Es, lg_flat});
+    MbarBootstrapOptions bo;
+    for (const auto& c : cols) bo.block_lengths.push_back(c.block);
+    bo.block_lengths.erase(bo.block_lengths.begin());  // the default {1}
+    bo.bootstrap.n_replicates = prm.curve_bootstrap;
+    bo.bootstrap.seed = prm.seed;
+    const BootstrapVectorResult b = bootstrap_expectations(mbar, targets, bo);
+    for (std::size_t i = 0; i < prm.curve_points; ++i) {
+        out[i].E_raw = b.estimate[i];
+        out[i].E_raw_err = b.error[i];
+        out[i].E_flat = b.estimate[prm.curve_points + i];
+        out[i].E_flat_err = b.error[prm.curve_points + i];
+    }
+    return out;
+}
+
 }  // namespace
 
 ExchangeAnalysis analyse_exchange(const ExchangeResult& r, const EnumerationResult* reference,
@@ -245,6 +301,12 @@ ExchangeAnalysis analyse_exchange(const ExchangeResult& r, const EnumerationResu
         }
         a.columns.push_back(std::move(c));
     }
+    a.curve = mbar_curve(r, a.columns, prm);
+    if (reference)
+        for (auto& p : a.curve) {
+            p.E_raw_exact = canonical_average(ref_E, ref_lw_raw, p.T_star);
+            p.E_flat_exact = canonical_average(ref_E, ref_lw_flat, p.T_star);
+        }
     a.min_round_trips = r.round_trips.empty() ? 0 : *std::min_element(r.round_trips.begin(), r.round_trips.end());
     double sum = 0;
     for (auto t : r.round_trips) sum += double(t);
@@ -258,6 +320,7 @@ ExchangeAnalysis analyse_exchange(const ExchangeResult& r, const EnumerationResu
     a.seconds_to_5_round_trips = a.min_round_trips > 0 ? r.wall_seconds * 5.0 / double(a.min_round_trips) : NAN;
     if (!a.any_round_trip) {
         for (auto& c : a.columns) c.E_raw = c.E_raw_err = c.E_flat = c.E_flat_err = NAN;
+        a.curve.clear();
         a.verdict = fmt::format("not equilibrated: a replica made no round trip bottom -> top -> bottom in {} rounds; "
                                 "no equilibrium number is given",
                                 r.rounds_done);

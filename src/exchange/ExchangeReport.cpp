@@ -86,6 +86,16 @@ nlohmann::json exchange_json(const ExchangeResult& r, const ExchangeAnalysis& a,
                              {"visits", c.reference_visits},
                              {"p_raw", c.reference_p_raw}});
     }
+    nlohmann::json curve = nlohmann::json::array();
+    for (const auto& p : a.curve)
+        curve.push_back({{"T_star", p.T_star},
+                         {"E_raw", num(p.E_raw)},
+                         {"E_raw_err", num(p.E_raw_err)},
+                         {"E_flat", num(p.E_flat)},
+                         {"E_flat_err", num(p.E_flat_err)},
+                         {"effective_samples", num(p.effective_samples)},
+                         {"E_raw_exact", num(p.E_raw_exact)},
+                         {"E_flat_exact", num(p.E_flat_exact)}});
     nlohmann::json states = nlohmann::json::array();
     for (std::size_t k = 0; k < r.states.size(); ++k) {
         const auto& s = r.states[k];
@@ -120,6 +130,7 @@ nlohmann::json exchange_json(const ExchangeResult& r, const ExchangeAnalysis& a,
           {"assign_seconds", r.assign_seconds},
           {"wall_seconds", r.wall_seconds}}},
         {"columns", columns},
+        {"curve", curve},
         {"states", states},
         {"verdict", a.verdict},
         {"units", {{"E", "G d_L^3"}, {"T", "G d_L^3"}, {"dt", "t0"}, {"ln_det_H", "ln of the product of the non-zero "
@@ -157,6 +168,12 @@ std::string exchange_table(const ExchangeResult& r, const ExchangeAnalysis& a) {
             t += fmt::format("  {:.6e}{} {:.6e}{} {:.3f}{}", c.E_raw_exact, c.raw_ok ? ' ' : '!', c.E_flat_exact,
                              c.flat_ok ? ' ' : '!', c.chi2_p, c.frequencies_ok ? ' ' : '!');
         t += "\n";
+    }
+    if (!a.curve.empty()) {
+        t += "  MBAR over the bottom rungs:      T*        <E>_raw                 <E>_flat\n";
+        for (const auto& p : a.curve)
+            t += fmt::format("                               {:.4e}  {:.6e}+-{:.1e}  {:.6e}+-{:.1e}\n", p.T_star, p.E_raw,
+                             p.E_raw_err, p.E_flat, p.E_flat_err);
     }
     t += "  top rung (quenched every few samples): ";
     for (const auto& c : a.columns)

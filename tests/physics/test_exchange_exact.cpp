@@ -40,6 +40,14 @@ TEST_CASE("exchange_quick.toml: raw and corrected <E>(T*) agree with the count, 
         CHECK(e.at("unknown_state_samples").get<long>() == 0);  // every rigid state visited is in the count
         CHECK(e.at("chi2_p").get<double>() > 0.01);
     }
+    // The MBAR curve between the columns (9 points) follows the exact curves too.
+    REQUIRE(r.at("curve").size() == 9);
+    for (const auto& p : r.at("curve")) {
+        CHECK(std::abs(p.at("E_raw").get<double>() - p.at("E_raw_exact").get<double>()) <=
+              3 * p.at("E_raw_err").get<double>());
+        CHECK(std::abs(p.at("E_flat").get<double>() - p.at("E_flat_exact").get<double>()) <=
+              3 * p.at("E_flat_err").get<double>());
+    }
     // E_jammed at the bottom rung equipartitions over the 3N - 3 = 15 modes (7.5); 5% covers its error.
     for (const auto& c : r.at("columns"))
         CHECK(c.at("E_jammed_over_T_aux_bottom").get<double>() == Approx(7.5).epsilon(0.05));

@@ -22,6 +22,8 @@ struct ExchangeAnalysisParams {
     long min_round_trips = 5;           ///< per replica, for the verdict "equilibrated"
     double chi2_p_min = 0.01;           ///< the frequency test passes above this p-value
     double sigma_tolerance = 2;         ///< the exact test: |estimate - exact| <= this many sigma
+    std::size_t curve_points = 9;       ///< MBAR curve points (0: none)
+    std::size_t curve_bootstrap = 100;  ///< its block-bootstrap resamples
 };
 
 /// What the bottom rung of one T* column reports (energies in G d_L^3).
@@ -51,8 +53,21 @@ struct ColumnEstimate {
     std::vector<double> reference_p_raw;
 };
 
+/// One point of the continuous curves: MBAR over the bottom rungs of every column (reduced potentials
+/// u_k = E / T*_k + E_jammed / T_aux_k of each sample; target u = E / T* + E_jammed / (r_0 T*), r_0 the
+/// bottom's T_aux / T*), rigid samples only (log g = -inf for the others), their state's E as the
+/// observable, and for the flat curve log g = ln |det' H| of the state. Errors: block bootstrap within
+/// each rung, blocks as for the column estimates.
+struct CurvePoint {
+    double T_star = 0;
+    double E_raw = NAN, E_raw_err = NAN, E_flat = NAN, E_flat_err = NAN;
+    double effective_samples = NAN;  ///< Kish count of the raw target's weights
+    double E_raw_exact = NAN, E_flat_exact = NAN;  ///< with a reference
+};
+
 struct ExchangeAnalysis {
     std::vector<ColumnEstimate> columns;
+    std::vector<CurvePoint> curve;  ///< log-spaced over [T*_min, T*_max] (empty with one column)
     std::int64_t min_round_trips = 0;
     double mean_round_trips = 0;
     bool equilibrated = false;        ///< every replica made at least min_round_trips round trips
