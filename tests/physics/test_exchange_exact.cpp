@@ -49,8 +49,13 @@ TEST_CASE("exchange_quick.toml: raw and corrected <E>(T*) agree with the count, 
               3 * p.at("E_flat_err").get<double>());
     }
     // E_jammed at the bottom rung equipartitions over the 3N - 3 = 15 modes (7.5); 5% covers its error.
-    for (const auto& c : r.at("columns"))
+    // phi = 0.80 was chosen so that no state has rattlers (their cage volume would enter the T_aux -> 0
+    // weight instead of a Gaussian) and no overlap-free region exists: neither may be visited.
+    for (const auto& c : r.at("columns")) {
         CHECK(c.at("E_jammed_over_T_aux_bottom").get<double>() == Approx(7.5).epsilon(0.05));
+        CHECK(c.at("rigid_with_rattlers").get<long>() == 0);
+        CHECK(c.at("unjammed").get<long>() == 0);
+    }
     CHECK(fs::exists(out / "states.xyz"));
     CHECK(fs::exists(out / "run.h5"));
 }
