@@ -65,8 +65,10 @@ nlohmann::json results_without_clocks(const fs::path& dir) {
     nlohmann::json flat = r.flatten();
     for (auto it = flat.begin(); it != flat.end();)
         it = it.key().find("wall") != std::string::npos || it.key().find("per_second") != std::string::npos ||
+                     it.key().find("seconds") != std::string::npos || it.key().find("overhead") != std::string::npos ||
+                     it.key().find("fraction") != std::string::npos && it.key().find("assign") != std::string::npos ||
                      it.key() == "/table" ||  // the printed table ends with the wall time
-                     it.key() == "/md_steps_resumed"
+                     it.key() == "/md_steps_resumed" || it.key() == "/rounds_resumed"
                  ? flat.erase(it)
                  : std::next(it);
     return flat.unflatten();
@@ -232,4 +234,30 @@ TEST_CASE("edwards run verify: SIGTERM during the search, then --resume, ends as
     REQUIRE(run_cli(args("--resume", out), tmp.path / "t2.log") == 0);
     CHECK(results_without_clocks(out) == expected);
     CHECK_FALSE(fs::exists(out / "checkpoint"));
+}
+
+TEST_CASE("edwards run exchange: SIGTERM mid-run, then --resume, ends bitwise as an uninterrupted run") {
+    edwards::test::ScratchDir tmp("resume_exchange");
+    const std::string sc = std::string(EDWARDS_SOURCE_DIR) + "/protocols/exchange_quick.toml";
+    // No reference count, fewer rounds, a checkpoint every 0.2 s.
+    const std::vector<std::string> set = {"--set", "exchange.reference_quenches=0", "--set", "exchange.rounds=4000",
+                                          "--set", "exchange.checkpoint_seconds=0.2", "--quiet"};
+    auto args = [&](std::vector<std::string> a) {
+        a.insert(a.end(), set.begin(), set.end());
+        return a;
+    };
+    const fs::path ref = tmp.path / "ref";
+    REQUIRE(run_cli(args({"run", sc, "--out", ref.string()}), tmp.path / "ref.log") == 0);
+    const fs::path out = tmp.path / "termed";
+    {
+        Child c(args({EDWARDS_CLI, "run", sc, "--out", out.string()}), (tmp.path / "t.log").string());
+        REQUIRE(c.wait_until([&] { return has_checkpoint(out, "exchange"); }, 60));
+        c.signal(SIGTERM);
+        CHECK(c.wait() == 128 + SIGTERM);
+    }
+    CHECK_FALSE(fs::exists(out / "summary.json"));
+    REQUIRE(run_cli(args({"run", sc, "--resume", out.string()}), tmp.path / "t2.log") == 0);
+    std::ifstream in(out / "summary.json");
+    CHECK(nlohmann::json::parse(in).at("results").at("rounds_resumed").get<long>() > 0);
+    CHECK(results_without_clocks(out) == results_without_clocks(ref));
 }
