@@ -6,6 +6,7 @@
 #include "edwards/core/Error.hpp"
 #include "edwards/io/Scene.hpp"
 #include "edwards/protocol/AnnealProtocol.hpp"
+#include "edwards/protocol/ExchangeProtocol.hpp"
 #include "edwards/protocol/ShearProtocol.hpp"
 
 using namespace edwards;
@@ -46,4 +47,24 @@ TEST_CASE("shear: fewer samples than the response estimator needs are refused wh
     Scene ok = Scene::from_file(shipped("shear_200.toml"));
     ok.set_override("shear.samples=" + std::to_string(needed));
     CHECK_NOTHROW(read_shear_scene(ok));
+}
+
+TEST_CASE("exchange: a bad ladder or too few samples is refused when the scene is read, naming the key") {
+    auto msg_for = [](const std::string& override_text) {
+        Scene s = Scene::from_file(shipped("exchange_quick.toml"));
+        s.set_override(override_text);
+        return error_of([&] { read_exchange_scene(s); });
+    };
+    CHECK_THAT(msg_for("exchange.T_star=[2e-3, 1e-3]"),
+               Catch::Contains("exchange_quick.toml") && Catch::Contains("exchange.T_star") && Catch::Contains("ascending"));
+    CHECK_THAT(msg_for("exchange.T_aux_over_T_star=[1.0, 1e-5]"),
+               Catch::Contains("exchange.T_aux_over_T_star") && Catch::Contains("bottom < top"));
+    CHECK_THAT(msg_for("exchange.rows=1"), Catch::Contains("exchange.rows") && Catch::Contains("at least 2"));
+    CHECK_THAT(msg_for("exchange.sample_every=10000"),
+               Catch::Contains("exchange.rounds") && Catch::Contains("exchange.sample_every") && Catch::Contains("16"));
+    CHECK_THAT(msg_for("exchange.n=300"), Catch::Contains("exchange.n") && Catch::Contains("[2, 256]"));
+    Scene ok = Scene::from_file(shipped("exchange_quick.toml"));
+    const ExchangeScene c = read_exchange_scene(ok);
+    CHECK(c.exchange.ladder.rows() == 28);  // from target_acceptance 0.4 over 15 modes and 5 decades
+    CHECK(c.exchange.ladder.columns() == 2);
 }
