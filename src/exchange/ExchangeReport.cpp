@@ -99,7 +99,11 @@ nlohmann::json exchange_json(const ExchangeResult& r, const ExchangeAnalysis& a,
     nlohmann::json states = nlohmann::json::array();
     for (std::size_t k = 0; k < r.states.size(); ++k) {
         const auto& s = r.states[k];
+        const StateWeight* w = k < a.state_weights.size() ? &a.state_weights[k] : nullptr;
         states.push_back({{"index", k},
+                          {"ln_flat_weight", num(w ? w->ln_g : NAN)},
+                          {"ln_flat_weight_err", num(w ? w->ln_g_err : NAN)},
+                          {"ln_flat_weight_exact", num(w ? w->ln_g_exact : NAN)},
                           {"E", s.analysis.E},
                           {"P", s.analysis.P},
                           {"ln_det_H", s.analysis.ln_det_H},
@@ -174,6 +178,12 @@ std::string exchange_table(const ExchangeResult& r, const ExchangeAnalysis& a) {
         for (const auto& p : a.curve)
             t += fmt::format("                               {:.4e}  {:.6e}+-{:.1e}  {:.6e}+-{:.1e}\n", p.T_star, p.E_raw,
                              p.E_raw_err, p.E_flat, p.E_flat_err);
+    }
+    if (!a.state_weights.empty()) {
+        t += "  flat weight of each visited state (MBAR; ln g, the visited states' weights summing to 1):\n";
+        for (const auto& w : a.state_weights)
+            t += fmt::format("    E {:.6e}  ln g {:8.3f} +- {:.3f}{}\n", w.E, w.ln_g, w.ln_g_err,
+                             std::isfinite(w.ln_g_exact) ? fmt::format("   count {:8.3f}", w.ln_g_exact) : "");
     }
     t += "  top rung (quenched every few samples): ";
     for (const auto& c : a.columns)

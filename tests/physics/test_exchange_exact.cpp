@@ -49,6 +49,16 @@ TEST_CASE("exchange_quick.toml: raw and corrected <E>(T*) agree with the count, 
               3 * p.at("E_flat_err").get<double>());
     }
     // E_jammed at the bottom rung equipartitions over the 3N - 3 = 15 modes (7.5); 5% covers its error.
+    // The flat weight 48/|Aut| of each visited state, recovered from the sampler by MBAR and the |det' H|
+    // correction (ln g normalised over the visited states), against the count.
+    std::size_t weighed = 0;
+    for (const auto& st : r.at("states")) {
+        if (st.at("ln_flat_weight").is_null() || st.at("ln_flat_weight_exact").is_null()) continue;
+        ++weighed;
+        CHECK(std::abs(st.at("ln_flat_weight").get<double>() - st.at("ln_flat_weight_exact").get<double>()) <=
+              3 * st.at("ln_flat_weight_err").get<double>());
+    }
+    CHECK(weighed >= 4);
     // phi = 0.80 was chosen so that no state has rattlers (their cage volume would enter the T_aux -> 0
     // weight instead of a Gaussian) and no overlap-free region exists: neither may be visited.
     for (const auto& c : r.at("columns")) {

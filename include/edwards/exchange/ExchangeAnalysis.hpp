@@ -65,8 +65,21 @@ struct CurvePoint {
     double E_raw_exact = NAN, E_flat_exact = NAN;  ///< with a reference
 };
 
+/// The flat weight of one visited rigid state, recovered from the sampler: MBAR's |det' H|-weighted
+/// occupation p_s(T*) of the state at the grid T* where it is largest, ln g_s = ln p_s + E_s / T* -
+/// f(T*) - ((3N-3)/2) ln T* (f the MBAR free energy of the flat target: the normalisations of different
+/// T* made consistent; the last term is the Gaussian volume (pi T_aux / c)^{(3N-3)/2}, T_aux = r_0 T*),
+/// normalised so that the visited states' weights sum to 1. S(E) = ln sum over a bin of g_s follows.
+struct StateWeight {
+    std::size_t state = 0;      ///< index into ExchangeResult::states
+    double E = 0;               ///< [G d_L^3]
+    double ln_g = NAN, ln_g_err = NAN;
+    double ln_g_exact = NAN;    ///< ln(48/|Aut|) of the matching reference state, normalised the same way
+};
+
 struct ExchangeAnalysis {
     std::vector<ColumnEstimate> columns;
+    std::vector<StateWeight> state_weights;  ///< per visited rigid state (needs >= 2 columns)
     std::vector<CurvePoint> curve;  ///< log-spaced over [T*_min, T*_max] (empty with one column)
     std::int64_t min_round_trips = 0;
     double mean_round_trips = 0;
