@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "edwards/analysis/Blocking.hpp"
+#include "edwards/analysis/Bootstrap.hpp"
 #include "edwards/analysis/Mbar.hpp"
 #include "edwards/core/Random.hpp"
 #include "edwards/enumerate/CanonicalAverage.hpp"
@@ -17,19 +18,6 @@
 namespace edwards {
 
 namespace {
-
-double stdev(const std::vector<double>& x) {
-    double m = 0;
-    std::size_t n = 0;
-    for (double v : x)
-        if (std::isfinite(v)) m += v, ++n;
-    if (n < 2) return NAN;
-    m /= double(n);
-    double s = 0;
-    for (double v : x)
-        if (std::isfinite(v)) s += (v - m) * (v - m);
-    return std::sqrt(s / double(n - 1));
-}
 
 double tau_of(const std::vector<double>& x) {
     if (x.size() < 8) return NAN;
@@ -102,8 +90,9 @@ void averages(const ColumnSeries& c, const ExchangeAnalysisParams& prm, const st
         raw.push_back(er_b);
         flat.push_back(ef_b);
     }
-    out.E_raw_err = stdev(raw);
-    out.E_flat_err = stdev(flat);
+    BootstrapOptions bo;
+    out.E_raw_err = summarize_replicates(out.E_raw, raw, blocks, bo).error;
+    out.E_flat_err = summarize_replicates(out.E_flat, flat, blocks, bo).error;
 }
 
 /// Chi-squared of the visit counts against the predicted probabilities, counts divided by the

@@ -6,10 +6,14 @@
 
 namespace edwards {
 
-PolishedSample polish_sample(const Particles& p_in, const PeriodicBox& box, const HertzNormal& law,
-                             const ExchangeParams& prm) {
+namespace {
+
+/// The sample after `move` (a polish or a quench) brought it to balance: wrapped positions and analysis.
+template <class Move>
+PolishedSample settle(const Particles& p_in, const PeriodicBox& box, const HertzNormal& law, const ExchangeParams& prm,
+                      Move&& move) {
     Particles p = p_in;
-    const QuenchResult q = polish_to_balance(p, box, law, prm.polish);
+    const QuenchResult q = move(p);
     PolishedSample s;
     s.converged = q.converged;
     s.newton_iterations = q.newton_iterations;
@@ -23,21 +27,16 @@ PolishedSample polish_sample(const Particles& p_in, const PeriodicBox& box, cons
     return s;
 }
 
-PolishedSample quench_sample(const Particles& p_in, const PeriodicBox& box, const HertzNormal& law,
+}  // namespace
+
+PolishedSample polish_sample(const Particles& p, const PeriodicBox& box, const HertzNormal& law,
                              const ExchangeParams& prm) {
-    Particles p = p_in;
-    const QuenchResult q = quench_to_balance(p, box, law, prm.polish);
-    PolishedSample s;
-    s.converged = q.converged;
-    s.newton_iterations = q.newton_iterations;
-    for (Vec3 x : p.x) {
-        Eigen::Vector3i img = Eigen::Vector3i::Zero();
-        box.wrap(x, img);
-        s.x.push_back(x);
-    }
-    p.x = s.x;
-    s.analysis = analyse_state(p, box, law, prm.zero_tol, prm.polish.skin);
-    return s;
+    return settle(p, box, law, prm, [&](Particles& q) { return polish_to_balance(q, box, law, prm.polish); });
+}
+
+PolishedSample quench_sample(const Particles& p, const PeriodicBox& box, const HertzNormal& law,
+                             const ExchangeParams& prm) {
+    return settle(p, box, law, prm, [&](Particles& q) { return quench_to_balance(q, box, law, prm.polish); });
 }
 
 StateAssigner::StateAssigner(const ExchangeParams& prm, double L, HertzNormal law)
