@@ -182,6 +182,118 @@ struct ExchangeState {
 
 }  // namespace
 
+namespace {
+
+/// Each rung's dt from the stiffness of its U at the first start state (fixed for the run).
+std::vector<double> rung_time_steps(const ExchangeParams& prm, const Particles& start, const PeriodicBox& box,
+                                    const HertzNormal& law) {
+    const SamplerParams sp = sampler_params(prm);
+    Sampler probe(start, box, law, prm.c, prm.skin, sp, 0);
+    probe.energy().set_overlap_limit(std::numeric_limits<double>::infinity());
+    std::vector<double> dt;
+    for (std::size_t k = 0; k < prm.ladder.rungs(); ++k) {
+        const TemperaturePoint pt = prm.ladder.point(k);
+        const double w2 = probe.omega_max_squared(pt.T_aux / pt.T_star, 2.0 * prm.c, sp.power_iterations);
+        if (!(w2 > 0)) throw PhysicsError("run_exchange: the start state has no contact (omega_max = 0)");
+        dt.push_back(prm.dt_safety * 2.0 / std::sqrt(w2));
+    }
+    return dt;
+}
+
+/// The MD of every replica between two rounds (threads), then the swaps and the velocity rescaling.
+void advance_round(ExchangeState& st) {
+    const ExchangeParams& prm = st.prm;
+    const ExchangeLadder& ladder = prm.ladder;
+    ExchangeResult& res = st.res;
+    const std::size_t R = ladder.rungs();
+    auto t0 = clock_type::now();
+    run_parallel(R, prm.threads, [&](std::size_t r) {
+        const std::size_t k = st.exchange.rung_of(r);
+        st.samplers[r].run_at(ladder.point(k), res.dt[k], prm.steps_per_round);
+    });
+    res.md_seconds += seconds_since(t0);
+    res.atom_steps += double(st.samplers[0].particles().size()) * double(prm.steps_per_round) * double(R);
+    t0 = clock_type::now();
+    std::vector<double> Ta_before;
+    for (std::size_t r = 0; r < R; ++r) Ta_before.push_back(ladder.point(st.exchange.rung_of(r)).T_aux);
+    st.exchange.exchange(st.energies(false), st.energies(true));
+    for (std::size_t r = 0; r < R; ++r) {  // velocities to the new rung's T_aux (once per replica)
+        const double Ta = ladder.point(st.exchange.rung_of(r)).T_aux;
+        if (Ta != Ta_before[r]) st.samplers[r].scale_velocities(std::sqrt(Ta / Ta_before[r]));
+    }
+    ++st.round;
+    res.exchange_seconds += seconds_since(t0);
+}
+
+/// A sample of every rung; the bottom rungs assigned to states, every top_quench_every-th sample the top
+/// rungs quenched to their basins (polish and quench on threads, catalogue lookups in column order).
+void take_sample(ExchangeState& st, const Particles& like, long sample, std::vector<PolishedSample>& polished) {
+    const ExchangeParams& prm = st.prm;
+    const ExchangeLadder& ladder = prm.ladder;
+    ExchangeResult& res = st.res;
+    auto t0 = clock_type::now();
+    for (std::size_t k = 0; k < ladder.rungs(); ++k) {
+        const std::size_t r = st.exchange.replica_at(k);
+        res.series[k].E.push_back(st.samplers[r].totals().energy);
+        res.series[k].E_jammed.push_back(st.samplers[r].totals().jammed_energy);
+        res.series[k].replica.push_back(static_cast<std::int32_t>(r));
+    }
+    res.exchange_seconds += seconds_since(t0);
+    t0 = clock_type::now();
+    const std::size_t cols = ladder.columns();
+    auto at_row = [&](std::size_t m, std::size_t row) -> const Particles& {
+        return st.samplers[st.exchange.replica_at(ladder.rung(m, row))].particles();
+    };
+    run_parallel(cols, prm.threads, [&](std::size_t m) { polished[m] = polish_sample(at_row(m, 0), st.box, st.law, prm); });
+    for (std::size_t m = 0; m < cols; ++m) res.visits[m].push_back(st.assigner.assign(polished[m], like.radius, like.species));
+    if (prm.top_quench_every > 0 && sample % prm.top_quench_every == 0) {
+        const std::size_t top = ladder.rows() - 1;
+        run_parallel(cols, prm.threads,
+                     [&](std::size_t m) { polished[m] = quench_sample(at_row(m, top), st.box, st.law, prm); });
+        for (std::size_t m = 0; m < cols; ++m) {
+            res.top_basins[m].push_back(st.top_assigner.assign(polished[m], like.radius, like.species));
+            res.top_replicas[m].push_back(static_cast<std::int32_t>(st.exchange.replica_at(ladder.rung(m, top))));
+        }
+    }
+    res.assign_seconds += seconds_since(t0);
+}
+
+/// Where the exchange checkpoints: DIR/checkpoint/exchange.ckpt, the fingerprint first.
+struct ExchangeCheckpoint {
+    const CheckpointOptions* opt = nullptr;
+    std::filesystem::path path;
+    explicit ExchangeCheckpoint(const CheckpointOptions* o) : opt(o) {
+        if (o && o->enabled()) path = o->dir / "exchange.ckpt";
+    }
+    void save(const ExchangeState& st) const {
+        if (path.empty()) return;
+        ArchiveWriter a(job_checkpoint_kind);
+        a.put(opt->fingerprint);
+        st.save(a);
+        a.save(path);
+    }
+    /// Resume into `st` if the run resumes and the archive exists; true if it did.
+    bool load(ExchangeState& st, const Particles& like) const {
+        if (path.empty() || !opt->resume || !std::filesystem::exists(path)) return false;
+        ArchiveReader a(path, job_checkpoint_kind);
+        if (a.get_string() != opt->fingerprint)
+            throw InputError(fmt::format("checkpoint '{}' was written by another scene (or other --set/--seed "
+                                         "options); resume with the scene and options that started the run",
+                                         path.string()));
+        st.load(a, like);
+        if (!a.at_end()) throw InputError(fmt::format("checkpoint '{}': unexpected data at the end", path.string()));
+        return true;
+    }
+    bool stop_requested() const { return opt && opt->stop && opt->stop->load(); }
+    [[noreturn]] void interrupt(const ExchangeState& st) const {
+        save(st);
+        throw Interrupted(path.empty() ? std::string("stopped (no checkpoint directory)")
+                                       : fmt::format("stopped; checkpoint in '{}'", opt->dir.string()));
+    }
+};
+
+}  // namespace
+
 ExchangeResult run_exchange(const ExchangeParams& prm, const std::vector<Particles>& starts, const PeriodicBox& box,
                             const HertzNormal& law, const std::function<void(long, long)>& progress,
                             const CheckpointOptions* checkpoint) {
@@ -197,19 +309,8 @@ ExchangeResult run_exchange(const ExchangeParams& prm, const std::vector<Particl
     res.visits.resize(cols);
     res.top_basins.resize(cols);
     res.top_replicas.resize(cols);
-
-    // Each rung's dt from the stiffness of its U at the first start state.
+    res.dt = rung_time_steps(prm, starts[0], box, law);
     const SamplerParams sp = sampler_params(prm);
-    {
-        Sampler probe(starts[0], box, law, prm.c, prm.skin, sp, 0);
-        probe.energy().set_overlap_limit(std::numeric_limits<double>::infinity());
-        for (std::size_t k = 0; k < R; ++k) {
-            const TemperaturePoint pt = ladder.point(k);
-            const double w2 = probe.omega_max_squared(pt.T_aux / pt.T_star, 2.0 * prm.c, sp.power_iterations);
-            if (!(w2 > 0)) throw PhysicsError("run_exchange: the start state has no contact (omega_max = 0)");
-            res.dt.push_back(prm.dt_safety * 2.0 / std::sqrt(w2));
-        }
-    }
     for (std::size_t r = 0; r < R; ++r) {
         st.samplers.emplace_back(starts[r % starts.size()], box, law, prm.c, prm.skin, sp, replica_seed(prm.seed, r));
         // Upper rungs sample exp(-E/T*) nearly canonically, and T* ~ E per mode is hot: overlaps beyond
@@ -217,96 +318,26 @@ ExchangeResult run_exchange(const ExchangeParams& prm, const std::vector<Particl
         st.samplers.back().energy().set_overlap_limit(std::numeric_limits<double>::infinity());
         st.samplers.back().thermalize(ladder.point(r).T_aux);
     }
-
-    const std::filesystem::path ck_path =
-        checkpoint && checkpoint->enabled() ? checkpoint->dir / "exchange.ckpt" : std::filesystem::path();
-    auto save = [&] {
-        if (ck_path.empty()) return;
-        ArchiveWriter a(job_checkpoint_kind);
-        a.put(checkpoint->fingerprint);
-        st.save(a);
-        a.save(ck_path);
-    };
-    if (!ck_path.empty() && checkpoint->resume && std::filesystem::exists(ck_path)) {
-        ArchiveReader a(ck_path, job_checkpoint_kind);
-        if (a.get_string() != checkpoint->fingerprint)
-            throw InputError(fmt::format("checkpoint '{}' was written by another scene (or other --set/--seed "
-                                         "options); resume with the scene and options that started the run",
-                                         ck_path.string()));
-        st.load(a, starts[0]);
-        if (!a.at_end()) throw InputError(fmt::format("checkpoint '{}': unexpected data at the end", ck_path.string()));
-        res.rounds_resumed = st.round;
-    }
+    const ExchangeCheckpoint ck(checkpoint);
+    if (ck.load(st, starts[0])) res.rounds_resumed = st.round;
 
     const long total = prm.equilibration_rounds + prm.rounds;
-    const double n_atoms = double(starts[0].size());
     auto last_checkpoint = clock_type::now();
     std::vector<PolishedSample> polished(cols);
     while (st.round < total) {
-        if (checkpoint && checkpoint->stop && checkpoint->stop->load()) {
-            save();
-            throw Interrupted(ck_path.empty() ? std::string("stopped (no checkpoint directory)")
-                                              : fmt::format("stopped; checkpoint in '{}'", checkpoint->dir.string()));
-        }
-        auto t0 = clock_type::now();
-        run_parallel(R, prm.threads, [&](std::size_t r) {
-            const std::size_t k = st.exchange.rung_of(r);
-            st.samplers[r].run_at(ladder.point(k), res.dt[k], prm.steps_per_round);
-        });
-        res.md_seconds += seconds_since(t0);
-        res.atom_steps += n_atoms * double(prm.steps_per_round) * double(R);
-        t0 = clock_type::now();
-        const std::vector<double> Ta_before = [&] {
-            std::vector<double> v;
-            for (std::size_t r = 0; r < R; ++r) v.push_back(ladder.point(st.exchange.rung_of(r)).T_aux);
-            return v;
-        }();
-        st.exchange.exchange(st.energies(false), st.energies(true));
-        for (std::size_t r = 0; r < R; ++r) {  // velocities to the new rung's T_aux (once per replica)
-            const double Ta = ladder.point(st.exchange.rung_of(r)).T_aux;
-            if (Ta != Ta_before[r]) st.samplers[r].scale_velocities(std::sqrt(Ta / Ta_before[r]));
-        }
-        ++st.round;
+        if (ck.stop_requested()) ck.interrupt(st);
+        advance_round(st);
         const long production = st.round - prm.equilibration_rounds;
-        if (production > 0 && production % prm.sample_every == 0) {
-            for (std::size_t k = 0; k < R; ++k) {
-                const std::size_t r = st.exchange.replica_at(k);
-                res.series[k].E.push_back(st.samplers[r].totals().energy);
-                res.series[k].E_jammed.push_back(st.samplers[r].totals().jammed_energy);
-                res.series[k].replica.push_back(static_cast<std::int32_t>(r));
-            }
-            res.exchange_seconds += seconds_since(t0);
-            t0 = clock_type::now();
-            run_parallel(cols, prm.threads, [&](std::size_t m) {
-                const Sampler& s = st.samplers[st.exchange.replica_at(ladder.rung(m, 0))];
-                polished[m] = polish_sample(s.particles(), box, law, prm);
-            });
-            for (std::size_t m = 0; m < cols; ++m)
-                res.visits[m].push_back(st.assigner.assign(polished[m], starts[0].radius, starts[0].species));
-            const long sample = production / prm.sample_every;
-            if (prm.top_quench_every > 0 && sample % prm.top_quench_every == 0) {
-                const std::size_t top = ladder.rows() - 1;
-                run_parallel(cols, prm.threads, [&](std::size_t m) {
-                    polished[m] = quench_sample(st.samplers[st.exchange.replica_at(ladder.rung(m, top))].particles(),
-                                                box, law, prm);
-                });
-                for (std::size_t m = 0; m < cols; ++m) {
-                    res.top_basins[m].push_back(st.top_assigner.assign(polished[m], starts[0].radius, starts[0].species));
-                    res.top_replicas[m].push_back(static_cast<std::int32_t>(st.exchange.replica_at(ladder.rung(m, top))));
-                }
-            }
-            res.assign_seconds += seconds_since(t0);
-        } else {
-            res.exchange_seconds += seconds_since(t0);
-        }
+        if (production > 0 && production % prm.sample_every == 0)
+            take_sample(st, starts[0], production / prm.sample_every, polished);
         if (progress) progress(st.round, total);
-        if (!ck_path.empty() && checkpoint->interval_seconds > 0 &&
+        if (!ck.path.empty() && checkpoint->interval_seconds > 0 &&
             seconds_since(last_checkpoint) >= checkpoint->interval_seconds) {
-            save();
+            ck.save(st);
             last_checkpoint = clock_type::now();
         }
     }
-    save();
+    ck.save(st);
     res.rounds_done = st.round;
     res.states = st.assigner.states();
     res.top_states = st.top_assigner.states();
