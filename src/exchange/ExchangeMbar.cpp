@@ -1,0 +1,154 @@
+// The MBAR views of an exchange run: the bottom rungs' samples as MBAR input, <E>(T*) curves, flat weights.
+#include "ExchangeMbar.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "edwards/analysis/Mbar.hpp"
+
+namespace edwards {
+
+namespace {
+
+/// The bottom rungs' samples as MBAR input: per sample E, E_jammed, the state's E, its visit code, and
+/// the log weights of the raw (0) and flat (ln|det' H|) targets (-inf for samples not in a rigid state).
+struct BottomSamples {
+    std::vector<std::size_t> n_k;
+    std::vector<double> E, Ej, Es, lg_raw, lg_flat;
+    std::vector<std::int32_t> code;
+};
+
+BottomSamples bottom_samples(const ExchangeResult& r) {
+    const ExchangeLadder& l = r.params.ladder;
+    BottomSamples b;
+    for (std::size_t m = 0; m < l.columns(); ++m) {
+        const RungSeries& s = r.series[l.rung(m, 0)];
+        b.n_k.push_back(s.E.size());
+        for (std::size_t t = 0; t < s.E.size(); ++t) {
+            const std::int32_t v = r.visits[m][t];
+            const bool rigid = v >= 0;
+            b.E.push_back(s.E[t]);
+            b.Ej.push_back(s.E_jammed[t]);
+            b.code.push_back(v);
+            b.Es.push_back(rigid ? r.states[std::size_t(v)].analysis.E : 0.0);
+            b.lg_raw.push_back(rigid ? 0.0 : -std::numeric_limits<double>::infinity());
+            b.lg_flat.push_back(rigid ? r.states[std::size_t(v)].analysis.ln_det_H
+                                      : -std::numeric_limits<double>::infinity());
+        }
+    }
+    return b;
+}
+
+Mbar bottom_mbar(const ExchangeResult& r, const BottomSamples& b) {
+    const ExchangeLadder& l = r.params.ladder;
+    const std::size_t K = l.columns(), N = b.E.size();
+    Eigen::MatrixXd u(K, N);
+    for (std::size_t k = 0; k < K; ++k) {
+        const TemperaturePoint p = l.point(l.rung(k, 0));
+        for (std::size_t n = 0; n < N; ++n) u(Eigen::Index(k), Eigen::Index(n)) = b.E[n] / p.T_star + b.Ej[n] / p.T_aux;
+    }
+    return Mbar(u, b.n_k);
+}
+
+std::vector<double> target_potential(const BottomSamples& b, double T_star, double r0) {
+    std::vector<double> u(b.E.size());
+    for (std::size_t n = 0; n < u.size(); ++n) u[n] = b.E[n] / T_star + b.Ej[n] / (r0 * T_star);
+    return u;
+}
+
+/// ln g_s of every visited state (StateWeight), normalised over them, from one MBAR fit.
+std::vector<double> state_log_weights(const Mbar& mbar, const BottomSamples& b, const std::vector<double>& grid,
+                                      double r0, std::size_t states, std::size_t modes) {
+    std::vector<double> best_p(states, 0.0), ln_g(states, NAN);
+    for (double ts : grid) {
+        const MbarReweighting w = mbar.reweight(target_potential(b, ts, r0), b.lg_flat);
+        std::vector<double> p(states, 0.0);
+        for (std::size_t n = 0; n < b.code.size(); ++n)
+            if (b.code[n] >= 0) p[std::size_t(b.code[n])] += w.weights[n];
+        for (std::size_t s = 0; s < states; ++s)
+            if (p[s] > best_p[s]) {
+                best_p[s] = p[s];
+                double E_s = 0;
+                for (std::size_t n = 0; n < b.code.size(); ++n)
+                    if (b.code[n] == std::int32_t(s)) {
+                        E_s = b.Es[n];
+                        break;
+                    }
+                ln_g[s] = std::log(p[s]) + E_s / ts - w.free_energy - 0.5 * double(modes) * std::log(ts);
+            }
+    }
+    double top = -std::numeric_limits<double>::infinity();
+    for (double x : ln_g)
+        if (std::isfinite(x)) top = std::max(top, x);
+    double z = 0;
+    for (double x : ln_g)
+        if (std::isfinite(x)) z += std::exp(x - top);
+    for (double& x : ln_g)
+        if (std::isfinite(x)) x -= top + std::log(z);
+    return ln_g;
+}
+
+}  // namespace
+
+/// <E>(T*) raw and flat by MBAR over the bottom rungs (CurvePoint).
+std::vector<CurvePoint> mbar_curve(const ExchangeResult& r, const std::vector<ColumnEstimate>& cols,
+                                   const ExchangeAnalysisParams& prm) {
+    const ExchangeLadder& l = r.params.ladder;
+    const std::size_t K = l.columns();
+    if (K < 2 || prm.curve_points < 2) return {};
+    const BottomSamples b = bottom_samples(r);
+    const Mbar mbar = bottom_mbar(r, b);
+    std::vector<CurvePoint> out(prm.curve_points);
+    std::vector<std::vector<double>> u_t(prm.curve_points);
+    std::vector<MbarExpectation> targets;
+    const double lo = l.T_star.front(), hi = l.T_star.back(), r0 = l.ratio.front();
+    for (std::size_t i = 0; i < prm.curve_points; ++i) {
+        const double ts = lo * std::pow(hi / lo, double(i) / double(prm.curve_points - 1));
+        out[i].T_star = ts;
+        u_t[i] = target_potential(b, ts, r0);
+        out[i].effective_samples = mbar.reweight(u_t[i], b.lg_raw).effective_samples;
+    }
+    for (std::size_t i = 0; i < prm.curve_points; ++i) targets.push_back({u_t[i], b.Es, b.lg_raw});
+    for (std::size_t i = 0; i < prm.curve_points; ++i) targets.push_back({u_t[i], b.Es, b.lg_flat});
+    MbarBootstrapOptions bo;
+    for (const auto& c : cols) bo.block_lengths.push_back(c.block);
+    bo.block_lengths.erase(bo.block_lengths.begin());  // the default {1}
+    bo.bootstrap.n_replicates = prm.curve_bootstrap;
+    bo.bootstrap.seed = prm.seed;
+    const BootstrapVectorResult e = bootstrap_expectations(mbar, targets, bo);
+    for (std::size_t i = 0; i < prm.curve_points; ++i) {
+        out[i].E_raw = e.estimate[i];
+        out[i].E_raw_err = e.error[i];
+        out[i].E_flat = e.estimate[prm.curve_points + i];
+        out[i].E_flat_err = e.error[prm.curve_points + i];
+    }
+    return out;
+}
+
+/// StateWeight of every visited state, with block-bootstrap errors (blocks as for the columns).
+std::vector<StateWeight> state_weights(const ExchangeResult& r, const std::vector<ColumnEstimate>& cols,
+                                       const ExchangeAnalysisParams& prm) {
+    const ExchangeLadder& l = r.params.ladder;
+    if (l.columns() < 2 || r.states.empty()) return {};
+    const BottomSamples b = bottom_samples(r);
+    const Mbar mbar = bottom_mbar(r, b);
+    std::vector<double> grid;
+    const std::size_t points = std::max<std::size_t>(prm.curve_points, 2);
+    for (std::size_t i = 0; i < points; ++i)
+        grid.push_back(l.T_star.front() * std::pow(l.T_star.back() / l.T_star.front(), double(i) / double(points - 1)));
+    const std::size_t modes = 3 * r.states[0].x.size() - 3;
+    MbarBootstrapOptions bo;
+    bo.block_lengths.clear();
+    for (const auto& c : cols) bo.block_lengths.push_back(c.block);
+    bo.bootstrap.n_replicates = prm.curve_bootstrap;
+    bo.bootstrap.seed = prm.seed + 1;
+    const BootstrapVectorResult res = mbar_bootstrap(
+        mbar, [&](const Mbar& m) { return state_log_weights(m, b, grid, l.ratio.front(), r.states.size(), modes); },
+        bo);
+    std::vector<StateWeight> out;
+    for (std::size_t s = 0; s < r.states.size(); ++s)
+        out.push_back({s, r.states[s].analysis.E, res.estimate[s], res.error[s], NAN});
+    return out;
+}
+
+}  // namespace edwards
