@@ -2,6 +2,7 @@
 #include "H5Objects.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <mutex>
 #include <stdexcept>
 
@@ -156,6 +157,48 @@ void write_strings_attribute(hid_t object, const std::string& name,
     write_attribute_raw(object, name, type.get(), type.get(), {values.size()}, texts.data());
 }
 
+void write_doubles_attribute(hid_t object, const std::string& name,
+                             const std::vector<double>& values) {
+    write_attribute_raw(object, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {values.size()},
+                        values.data());
+}
+
+SiUnit to_si(const std::string& unit, const ReducedScale& scale, const std::string& who) {
+    struct Entry {
+        const char* given;
+        const char* si;
+        int d_L, t0, G;  // exponents of the reduced scale in the factor
+    };
+    static const Entry table[] = {
+        {"1", "", 0, 0, 0},           {"d_L", "m", 1, 0, 0},      {"t0", "s", 0, 1, 0},
+        {"1/t0", "s-1", 0, -1, 0},    {"d_L/t0", "m s-1", 1, -1, 0}, {"G", "Pa", 0, 0, 1},
+        {"G d_L", "N m-1", 1, 0, 1},  {"G d_L^3", "J", 3, 0, 1},  {"1/(G d_L^3)", "J-1", -3, 0, -1},
+        {"m", "m", 0, 0, 0},          {"s", "s", 0, 0, 0},        {"Pa", "Pa", 0, 0, 0},
+        {"J", "J", 0, 0, 0},          {"kg", "kg", 0, 0, 0},
+    };
+    if (unit == "ln (G d_L)^n") return {"", 1.0, unit};
+    for (const Entry& e : table) {
+        if (unit != e.given) continue;
+        const bool reduced = e.d_L != 0 || e.t0 != 0 || e.G != 0;
+        if (reduced && !scale.set())
+            throw std::logic_error(fmt::format(
+                "{}: unit '{}' is reduced and H5Output::set_reduced_units() was not called", who,
+                unit));
+        const double factor = std::pow(scale.d_L, e.d_L) * std::pow(scale.t0, e.t0) *
+                              std::pow(scale.G, e.G);
+        return {e.si, reduced ? factor : 1.0, ""};
+    }
+    std::string allowed;
+    for (const Entry& e : table) allowed += fmt::format("{}'{}'", allowed.empty() ? "" : ", ", e.given);
+    throw std::invalid_argument(fmt::format("{}: unit '{}' is not one of {}, 'ln (G d_L)^n'", who,
+                                            unit, allowed));
+}
+
+void write_unit_attribute(hid_t object, const SiUnit& si) {
+    if (!si.unit.empty()) write_string_attribute(object, "unit", si.unit);
+    if (!si.reduced.empty()) write_string_attribute(object, "reduced_unit", si.reduced);
+}
+
 void write_int_attribute(hid_t object, const std::string& name, const std::vector<int>& values,
                          bool scalar) {
     const std::vector<hsize_t> dims =
@@ -177,6 +220,12 @@ Handle create_dataset(hid_t parent, const std::string& name, const std::string& 
         max_dims[0] = H5S_UNLIMITED;
         check(H5Pset_chunk(dcpl.get(), static_cast<int>(chunk->size()), chunk->data()),
               fmt::format("setting the chunk shape of '{}'", where));
+        // Why deflate (level 1): a chunk takes its full size on disk however little of it is
+        // filled, and a one-frame group (a prepared packing, an end state) fills a few percent of
+        // its chunks; compressed, the empty rest costs almost nothing. Every HDF5 reader (h5py,
+        // MDAnalysis) decodes deflate. Without the filter the chunks are stored as they are.
+        if (H5Zfilter_avail(H5Z_FILTER_DEFLATE) > 0)
+            check(H5Pset_deflate(dcpl.get(), 1), fmt::format("setting the compression of '{}'", where));
     }
     Handle space =
         checked(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), max_dims.data()),

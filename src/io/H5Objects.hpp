@@ -46,6 +46,28 @@ private:
     Closer m_closer = nullptr;
 };
 
+/// The reduced units of a file: d_L [m], t0 [s], G [Pa]; zero until set.
+struct ReducedScale {
+    double d_L = 0, t0 = 0, G = 0;
+    bool set() const { return d_L > 0; }
+};
+
+/// A unit as written: the SI unit string in the H5MD grammar ("" for
+/// dimensionless: no attribute) and the factor from the given unit to it.
+struct SiUnit {
+    std::string unit;
+    double factor = 1.0;
+    std::string reduced;  ///< non-empty: kept as given, named in a `reduced_unit` attribute
+};
+
+/// The SI form of `unit` (see H5Output::write_series for the accepted names);
+/// std::invalid_argument from `who` for another, std::logic_error if `unit` is
+/// reduced and `scale` is not set.
+SiUnit to_si(const std::string& unit, const ReducedScale& scale, const std::string& who);
+
+/// Write `unit` and `reduced_unit` attributes of `si` on `object` (none if dimensionless).
+void write_unit_attribute(hid_t object, const SiUnit& si);
+
 /// Once per process, before any other HDF5 call: no printed error stack, no exit-time clean-up.
 void init_library();
 /// The innermost message of HDF5's error stack (for I/O failures, the system's text such as
@@ -96,6 +118,10 @@ void write_string_attribute(hid_t object, const std::string& name, const std::st
 /// A 1-D attribute of variable-length UTF-8 strings.
 void write_strings_attribute(hid_t object, const std::string& name,
                              const std::vector<std::string>& values);
+
+/// A 1-D attribute of doubles.
+void write_doubles_attribute(hid_t object, const std::string& name,
+                             const std::vector<double>& values);
 
 /// Scalar (dims empty) or 1-D 32-bit integer attribute.
 void write_int_attribute(hid_t object, const std::string& name, const std::vector<int>& values,

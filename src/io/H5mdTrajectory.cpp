@@ -36,7 +36,19 @@ std::vector<hsize_t> frame_chunk(hsize_t n) {
 
 }  // namespace
 
-void H5mdTrajectory::Impl::create(std::size_t n, bool with_velocity) {
+double H5mdTrajectory::Impl::nm_per_d_L() const {
+    if (scale == nullptr || !scale->set())
+        throw std::logic_error(fmt::format(
+            "H5mdTrajectory: '{}' needs H5Output::set_reduced_units() before its first frame", group));
+    return scale->d_L * 1e9;
+}
+
+double H5mdTrajectory::Impl::ps_per_t0() const {
+    nm_per_d_L();  // the same check
+    return scale->t0 * 1e12;
+}
+
+void H5mdTrajectory::Impl::create(std::size_t n, bool with_velocity, bool with_image) {
     const hsize_t n_h = n;
     const std::vector<hsize_t> series_chunk{max_frames_per_chunk};
     const std::vector<hsize_t> edges_chunk{max_frames_per_chunk, 3, 3};
@@ -70,25 +82,28 @@ void H5mdTrajectory::Impl::create(std::size_t n, bool with_velocity) {
         velocity = create_dataset(vel_group.get(), "value", group + "/velocity/value",
                                   H5T_IEEE_F64LE, {0, n_h, 3}, &value_chunk);
         link_clock(vel_group.get(), group + "/velocity");
+        write_string_attribute(velocity.get(), "unit", "nm ps-1");
     }
+    if (with_image) {
+        Handle image_group = open_path(file, group + "/image");
+        image = create_dataset(image_group.get(), "value", group + "/image/value", H5T_STD_I32LE,
+                               {0, n_h, 3}, &value_chunk);
+        link_clock(image_group.get(), group + "/image");
+    }
+    write_string_attribute(time.get(), "unit", "ps");
+    write_string_attribute(position.get(), "unit", "nm");
+    write_string_attribute(edges.get(), "unit", "nm");
     n_particles = n;
     has_velocity = with_velocity;
-    write_units();
-}
-
-void H5mdTrajectory::Impl::write_units() {
-    if (!step.valid()) return;  // datasets not created yet: units applied on creation
-    write_string_attribute(time.get(), "unit", time_unit);
-    write_string_attribute(position.get(), "unit", length_unit);
-    write_string_attribute(edges.get(), "unit", length_unit);
-    if (velocity.valid()) write_string_attribute(velocity.get(), "unit", velocity_unit);
+    has_image = with_image;
 }
 
 H5mdTrajectory::H5mdTrajectory(std::unique_ptr<Impl> impl) : m_impl(std::move(impl)) {}
 H5mdTrajectory::~H5mdTrajectory() = default;
 
 void H5mdTrajectory::append(std::int64_t step, double time, const std::vector<Vec3>& position,
-                            const std::vector<Vec3>* velocity, const Mat3& box_edges) {
+                            const std::vector<Vec3>* velocity, const Mat3& box_edges,
+                            const std::vector<Eigen::Vector3i>* image) {
     Impl& s = *m_impl;
     s.require_open();
     const char* who = "H5mdTrajectory";
@@ -98,6 +113,14 @@ void H5mdTrajectory::append(std::int64_t step, double time, const std::vector<Ve
     if (velocity != nullptr && velocity->size() != position.size())
         throw std::invalid_argument(fmt::format("{}: '{}' has {} velocities for {} positions", who,
                                                 s.group, velocity->size(), position.size()));
+    if (image != nullptr && image->size() != position.size())
+        throw std::invalid_argument(fmt::format("{}: '{}' has {} images for {} positions", who,
+                                                s.group, image->size(), position.size()));
+    if (s.has_particles && position.size() != s.n_particles)
+        throw std::invalid_argument(fmt::format("{}: '{}' has {} species and radii, got {} positions",
+                                                who, s.group, s.n_particles, position.size()));
+    const double length = s.nm_per_d_L();
+    const double clock = s.ps_per_t0();
     if (s.frames > 0) {
         if (position.size() != s.n_particles)
             throw std::invalid_argument(
@@ -107,38 +130,76 @@ void H5mdTrajectory::append(std::int64_t step, double time, const std::vector<Ve
             throw std::invalid_argument(fmt::format(
                 "{}: '{}' velocity must be given on every frame or on none (first frame: {})", who,
                 s.group, s.has_velocity ? "given" : "not given"));
+        if ((image != nullptr) != s.has_image)
+            throw std::invalid_argument(fmt::format(
+                "{}: '{}' image must be given on every frame or on none (first frame: {})", who,
+                s.group, s.has_image ? "given" : "not given"));
         if (step <= s.last_step)
             throw std::invalid_argument(fmt::format("{}: '{}' step must increase, got {} after {}",
                                                     who, s.group, step, s.last_step));
     }
     naming_file(s.file_name, [&] {
-        if (s.frames == 0) s.create(position.size(), velocity != nullptr);
+        if (s.frames == 0) s.create(position.size(), velocity != nullptr, image != nullptr);
 
         double edges[9];
         for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j) edges[3 * i + j] = box_edges(i, j);
+            for (int j = 0; j < 3; ++j) edges[3 * i + j] = box_edges(i, j) * length;
+        const double t_ps = time * clock;
         const hsize_t row = s.frames;
         const hsize_t n = s.n_particles;
+        const auto in_nm = [](const std::vector<Vec3>& xs, double factor) {
+            std::vector<double> out(3 * xs.size());
+            for (std::size_t i = 0; i < xs.size(); ++i)
+                for (int d = 0; d < 3; ++d) out[3 * i + static_cast<std::size_t>(d)] = xs[i][d] * factor;
+            return out;
+        };
         append_row(s.step.get(), row, H5T_NATIVE_INT64, {}, &step, "position/step");
-        append_row(s.time.get(), row, H5T_NATIVE_DOUBLE, {}, &time, "position/time");
+        append_row(s.time.get(), row, H5T_NATIVE_DOUBLE, {}, &t_ps, "position/time");
         append_row(s.edges.get(), row, H5T_NATIVE_DOUBLE, {3, 3}, edges, "box/edges/value");
-        append_row(s.position.get(), row, H5T_NATIVE_DOUBLE, {n, 3}, position.data()->data(),
+        append_row(s.position.get(), row, H5T_NATIVE_DOUBLE, {n, 3}, in_nm(position, length).data(),
                    "position/value");
         if (velocity != nullptr)
-            append_row(s.velocity.get(), row, H5T_NATIVE_DOUBLE, {n, 3}, velocity->data()->data(),
-                       "velocity/value");
+            append_row(s.velocity.get(), row, H5T_NATIVE_DOUBLE, {n, 3},
+                       in_nm(*velocity, length / clock).data(), "velocity/value");
+        if (image != nullptr) {
+            std::vector<int> counts(3 * n);
+            for (std::size_t i = 0; i < n; ++i)
+                for (int d = 0; d < 3; ++d) counts[3 * i + static_cast<std::size_t>(d)] = (*image)[i][d];
+            append_row(s.image.get(), row, H5T_NATIVE_INT, {n, 3}, counts.data(), "image/value");
+        }
     });
     ++s.frames;
     s.last_step = step;
 }
 
-void H5mdTrajectory::set_units(std::string length_unit, std::string time_unit,
-                               std::string velocity_unit) {
-    m_impl->require_open();
-    m_impl->length_unit = std::move(length_unit);
-    m_impl->time_unit = std::move(time_unit);
-    m_impl->velocity_unit = std::move(velocity_unit);
-    m_impl->write_units();
+void H5mdTrajectory::set_particles(const std::vector<int>& species, const std::vector<double>& radius) {
+    Impl& s = *m_impl;
+    s.require_open();
+    const char* who = "H5mdTrajectory";
+    if (s.has_particles)
+        throw std::invalid_argument(fmt::format("{}: '{}' species and radius are already written", who, s.group));
+    if (species.empty() || species.size() != radius.size())
+        throw std::invalid_argument(fmt::format("{}: '{}' needs as many species as radii (> 0), got {} and {}",
+                                                who, s.group, species.size(), radius.size()));
+    if (s.frames > 0 && species.size() != s.n_particles)
+        throw std::invalid_argument(fmt::format("{}: '{}' has N = {}, got {} species and radii", who, s.group,
+                                                s.n_particles, species.size()));
+    const double length = s.nm_per_d_L();
+    naming_file(s.file_name, [&] {
+        Handle group = open_path(s.file, s.group);
+        const hsize_t n = species.size();
+        Handle sp = create_dataset(group.get(), "species", s.group + "/species", H5T_STD_I32LE, {n}, nullptr);
+        check(H5Dwrite(sp.get(), H5T_NATIVE_INT, H5S_ALL, H5S_ALL, H5P_DEFAULT, species.data()),
+              fmt::format("writing '{}/species'", s.group));
+        std::vector<double> r(radius);
+        for (double& x : r) x *= length;
+        Handle ra = create_dataset(group.get(), "radius", s.group + "/radius", H5T_IEEE_F64LE, {n}, nullptr);
+        check(H5Dwrite(ra.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, r.data()),
+              fmt::format("writing '{}/radius'", s.group));
+        write_string_attribute(ra.get(), "unit", "nm");
+    });
+    s.n_particles = species.size();
+    s.has_particles = true;
 }
 
 std::size_t H5mdTrajectory::frames() const { return m_impl->frames; }

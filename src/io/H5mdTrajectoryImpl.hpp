@@ -18,15 +18,15 @@ struct H5mdTrajectory::Impl {
     hid_t file = H5I_INVALID_HID;  ///< not owned: the H5Output's file
     std::string group;             ///< "particles/<name>"
     std::filesystem::path file_name;  ///< the H5Output's final path, for error messages
-    std::string length_unit = "d_L";
-    std::string time_unit = "t0";
-    std::string velocity_unit = "d_L/t0";
+    const h5_io::ReducedScale* scale = nullptr;  ///< the H5Output's, set before the first frame
     std::size_t n_particles = 0;
     bool has_velocity = false;
+    bool has_image = false;
+    bool has_particles = false;  ///< species and radius written
     std::size_t frames = 0;
     std::int64_t last_step = 0;
     bool closed = false;
-    h5_io::Handle step, time, position, velocity, edges;
+    h5_io::Handle step, time, position, velocity, image, edges;
 
     void require_open() const {
         if (closed)
@@ -35,13 +35,15 @@ struct H5mdTrajectory::Impl {
     }
 
     /// Create the group's datasets for `n` particles (the first append()).
-    void create(std::size_t n, bool with_velocity);
+    void create(std::size_t n, bool with_velocity, bool with_image);
 
-    /// (Re)write the `unit` attributes, if the datasets exist.
-    void write_units();
+    /// Factors from d_L to nm and from t0 to ps; std::logic_error if the scale is not set.
+    double nm_per_d_L() const;
+    double ps_per_t0() const;
 
     void release() noexcept {
         velocity.reset();
+        image.reset();
         position.reset();
         edges.reset();
         time.reset();

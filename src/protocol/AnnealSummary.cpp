@@ -25,62 +25,67 @@ using SceneEnergyUnit = AnnealSummary::EnergyScale;
 
 /// The prepared packing, the series of every (replica, branch) in SI, and their end states.
 void write_anneal_h5(H5Output& h5, const AnnealResult& res, const Units& u, const SceneEnergyUnit& unit) {
+    h5.set_reduced_units(u.length, u.time(), u.stress);
     const auto& pk = res.packing;
     const std::size_t n = pk.particles.size();
     const Eigen::Matrix3d edges = pk.box.matrix().transpose();
+    const std::vector<int> species(pk.particles.species.begin(), pk.particles.species.end());
     {
-        std::vector<double> radii, species;
         std::vector<Vec3> xs;
+        std::vector<Eigen::Vector3i> images;
         for (std::size_t k = 0; k < n; ++k) {
-            radii.push_back(pk.particles.radius[k]);
-            species.push_back(pk.particles.species[k]);
             Vec3 x = pk.particles.x[k];
-            Eigen::Vector3i img = Eigen::Vector3i::Zero();
+            Eigen::Vector3i img = pk.particles.image[k];
             pk.box.wrap(x, img);
             xs.push_back(x);
+            images.push_back(img);
         }
-        h5.trajectory("anneal_prepared").append(0, 0.0, xs, nullptr, edges);
-        h5.write_series("particles/anneal_prepared", "radius", radii, "d_L");
-        h5.write_series("particles/anneal_prepared", "species", species, "1");
+        H5mdTrajectory& tr = h5.trajectory("anneal_prepared");
+        tr.append(0, 0.0, xs, nullptr, edges, &images);
+        tr.set_particles(species, pk.particles.radius);
     }
-    h5.write_attribute("observables/anneal", "energy_unit", unit.name);
-    h5.write_attribute("observables/anneal", "energy_unit_in_J", unit.in_J);
+    h5.write_attribute("parameters/anneal", "energy_unit", unit.name);
+    h5.write_attribute("parameters/anneal", "energy_unit_in_J", unit.in_J);
     h5.write_attribute(
-        "observables/anneal", "note",
-        "energies and temperatures in J (k_B = 1, T as an energy); divide by energy_unit_in_J for "
-        "the scene's unit; time and dt in s; particle order = the prepared packing's");
-    auto write_series = [&](const std::string& group, const std::vector<SamplerSample>& ss) {
-        // Column, SI unit, its factor from reduced units, and the member.
-        const double J = u.energy(), s = u.time();
-        const std::vector<std::tuple<const char*, const char*, double, double SamplerSample::*>> columns{
-            {"time", "s", s, &SamplerSample::time},          {"T_star", "J", J, &SamplerSample::T_star},
-            {"T_aux", "J", J, &SamplerSample::T_aux},        {"E", "J", J, &SamplerSample::E},
-            {"E_jammed", "J", J, &SamplerSample::E_jammed},  {"U", "J", J, &SamplerSample::U},
-            {"T_kin", "J", J, &SamplerSample::T_kin},        {"T_conf", "J", J, &SamplerSample::T_conf},
-            {"moving_fraction", "1", 1.0, &SamplerSample::moving_fraction},
-            {"Z", "1", 1.0, &SamplerSample::Z},              {"residual_force", "1", 1.0, &SamplerSample::residual},
-            {"dt", "s", s, &SamplerSample::dt}};
-        std::vector<double> step;
-        for (const auto& o : ss) step.push_back(double(o.step));
-        h5.write_series(group, "step", step, "1");
-        for (const auto& [name, col_unit, factor, member] : columns) {
+        "parameters/anneal", "note",
+        "observables anneal_r<replica>_<path>_<column>: energies and temperatures in J (k_B = 1, T as an "
+        "energy); divide by energy_unit_in_J for the scene's unit; time and dt in s; particle order = the "
+        "prepared packing's");
+    auto write_series = [&](const std::string& prefix, const std::vector<SamplerSample>& ss) {
+        // Column, its unit (reduced, converted to SI by the writer), and the member.
+        const std::vector<std::tuple<const char*, const char*, double SamplerSample::*>> columns{
+            {"T_star", "G d_L^3", &SamplerSample::T_star},  {"T_aux", "G d_L^3", &SamplerSample::T_aux},
+            {"E", "G d_L^3", &SamplerSample::E},            {"E_jammed", "G d_L^3", &SamplerSample::E_jammed},
+            {"U", "G d_L^3", &SamplerSample::U},            {"T_kin", "G d_L^3", &SamplerSample::T_kin},
+            {"T_conf", "G d_L^3", &SamplerSample::T_conf},  {"moving_fraction", "1", &SamplerSample::moving_fraction},
+            {"Z", "1", &SamplerSample::Z},                  {"residual_force", "1", &SamplerSample::residual},
+            {"dt", "t0", &SamplerSample::dt}};
+        std::vector<std::int64_t> step;
+        std::vector<double> time;
+        for (const auto& o : ss) {
+            step.push_back(o.step);
+            time.push_back(o.time);
+        }
+        for (const auto& [name, col_unit, member] : columns) {
             std::vector<double> v;
             v.reserve(ss.size());
-            for (const auto& o : ss) v.push_back(o.*member * factor);
-            h5.write_series(group, name, v, col_unit);
+            for (const auto& o : ss) v.push_back(o.*member);
+            h5.write_observable(prefix + name, step, time, v, col_unit);
         }
     };
     const long trunk_steps = res.schedule.trunk.total_steps();
     for (const auto& rr : res.replicas) {
-        const std::string base = fmt::format("observables/anneal/r{}", rr.replica);
-        write_series(base + "/trunk", rr.trunk);
+        const std::string base = fmt::format("anneal_r{}_", rr.replica);
+        write_series(base + "trunk_", rr.trunk);
         h5.trajectory(fmt::format("anneal_r{}_trunk_end", rr.replica))
             .append(trunk_steps, rr.trunk.empty() ? 0.0 : rr.trunk.back().time, rr.trunk_positions, nullptr, edges);
+        h5.trajectory(fmt::format("anneal_r{}_trunk_end", rr.replica)).set_particles(species, pk.particles.radius);
         for (const auto& b : rr.branches) {
-            write_series(base + "/" + b.name, b.series);
-            h5.trajectory(fmt::format("anneal_r{}_{}", rr.replica, b.name))
-                .append(trunk_steps + (b.series.empty() ? 0 : b.series.back().step),
-                        b.series.empty() ? 0.0 : b.series.back().time, b.positions, nullptr, edges);
+            write_series(base + b.name + "_", b.series);
+            H5mdTrajectory& tr = h5.trajectory(fmt::format("anneal_r{}_{}", rr.replica, b.name));
+            tr.append(trunk_steps + (b.series.empty() ? 0 : b.series.back().step),
+                      b.series.empty() ? 0.0 : b.series.back().time, b.positions, nullptr, edges);
+            tr.set_particles(species, pk.particles.radius);
         }
     }
 }

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include <fmt/format.h>
 
@@ -146,26 +147,33 @@ std::string PrepareSummary::table() const {
 
 void PrepareSummary::write_h5(H5Output& h5) const {
     const Units u(material);
+    h5.set_reduced_units(u.length, u.time(), u.stress);
     for (const Group& g : groups)
         for (const Replica& rep : g.replicas) {
             const PreparedPacking& pk = rep.packing;
             const PackingReport& r = pk.report;
-            // Positions (wrapped, file order = id order) for later stages and other codes.
-            const Configuration conf = to_configuration(pk, u);
-            std::vector<Vec3> xs;
-            for (const auto& x : conf.positions) xs.push_back(x / u.length);
-            h5.trajectory(rep.name).append(0, 0.0, xs, nullptr, pk.box.matrix().transpose());
-            std::vector<double> radii, species;
-            for (std::size_t k = 0; k < conf.radii.size(); ++k) {
-                radii.push_back(conf.radii[k] / u.length);
-                species.push_back(conf.types[k] - 1);
+            const Particles& p = pk.particles;
+            // Positions (wrapped, file order = id order) with their images, for later stages and other codes.
+            std::vector<Vec3> xs(p.size());
+            std::vector<Eigen::Vector3i> images(p.size());
+            std::vector<double> radii(p.size());
+            std::vector<int> species(p.size());
+            for (std::size_t k = 0; k < p.size(); ++k) {
+                const auto i = static_cast<std::size_t>(p.id[k]);
+                xs[i] = p.x[k];
+                images[i] = p.image[k];
+                pk.box.wrap(xs[i], images[i]);
+                radii[i] = p.radius[k];
+                species[i] = p.species[k];
             }
-            h5.write_series("particles/" + rep.name, "radius", radii, "d_L");
-            h5.write_series("particles/" + rep.name, "species", species, "1");
-            h5.write_series("observables/" + rep.name, "compression_phi", r.phi_history, "1");
-            std::vector<double> ph;
-            for (double x : r.pressure_history) ph.push_back(x * u.stress);
-            h5.write_series("observables/" + rep.name, "compression_pressure", ph, "Pa");
+            H5mdTrajectory& tr = h5.trajectory(rep.name);
+            tr.append(0, 0.0, xs, nullptr, pk.box.matrix().transpose(), &images);
+            tr.set_particles(species, radii);
+            // The compression, one entry per cycle (step = cycle; not a time series: no time).
+            std::vector<std::int64_t> cycle(r.phi_history.size());
+            for (std::size_t k = 0; k < cycle.size(); ++k) cycle[k] = static_cast<std::int64_t>(k);
+            h5.write_observable(rep.name + "_compression_phi", cycle, {}, r.phi_history, "1");
+            h5.write_observable(rep.name + "_compression_pressure", cycle, {}, r.pressure_history, "G");
         }
 }
 

@@ -136,11 +136,17 @@ nlohmann::json run_scene(const std::filesystem::path& scene_file, const RunOptio
     if (checkpointed) listening.emplace();
 
     H5Output h5(opt.out_dir / "run.h5");
+    {
+        Scene copy = scene;  // reading the material here must not add its keys to the summary's scene
+        const Units u(read_material(copy));
+        h5.set_reduced_units(u.length, u.time(), u.stress);
+    }
     RunContext ctx{opt.out_dir, h5, opt.quiet, checkpointed ? &ck : nullptr};
     const nlohmann::json results = run(ctx);
 
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     h5.write_attribute("/", "protocol", protocol);
+    h5.write_parameters(scene.resolved().dump());
     h5.close();
     nlohmann::json summary = {{"engine", engine_info()},
                               {"protocol", protocol},

@@ -108,14 +108,16 @@ void apply_tracer_forces(const ShearConfig& cfg, Particles& p, ShearRecord& rec)
     }
 }
 
-/// Species and masses by particle id; returns the number of species.
+/// Species, masses and radii by particle id; returns the number of species.
 int record_species(const Particles& p, ShearRecord& rec) {
     rec.species.resize(p.size());
     rec.mass.resize(p.size());
+    rec.radius.resize(p.size());
     int n_species = 0;
     for (std::size_t i = 0; i < p.size(); ++i) {
         rec.species[p.id[i]] = p.species[i];
         rec.mass[p.id[i]] = p.mass[i];
+        rec.radius[p.id[i]] = p.radius[i];
         n_species = std::max(n_species, p.species[i] + 1);
     }
     return n_species;

@@ -2,6 +2,7 @@
 #include "edwards/protocol/ShearSummary.hpp"
 
 #include <cmath>
+#include <cstdint>
 
 #include <fmt/format.h>
 
@@ -139,22 +140,31 @@ nlohmann::json ShearSummary::to_json() const {
 }
 
 void ShearSummary::write_h5(H5Output& h5) const {
+    const Units u(material);
+    h5.set_reduced_units(u.length, u.time(), u.stress);
     for (const Run& r : runs) {
         const ShearRecord& r0 = r.first_replica;
-        const std::string g = fmt::format("shear/{}_I{:g}", r.model, r.inertial_number);
+        const std::string name = fmt::format("{}_I{:g}", r.model, r.inertial_number);
+        const std::string g = "shear/" + name;
         // H5MD trajectory of the first replica, only when the scene asks (output.trajectory_every).
+        // No image: the Lees-Edwards wrap does not count the wraps of the offset, so an x image
+        // that unwraps correctly is not known (y and z unwrap from the sample series' z).
         if (!r0.frame_x.empty()) {
-            H5mdTrajectory& tr = h5.trajectory(fmt::format("{}_I{:g}", r.model, r.inertial_number));
+            H5mdTrajectory& tr = h5.trajectory(name);
             for (std::size_t f = 0; f < r0.frame_x.size(); ++f)
                 tr.append(r0.frame_step[f], r0.frame_step[f] * r0.dt, r0.frame_x[f], &r0.frame_v[f], r0.frame_box[f]);
+            tr.set_particles(r0.species, r0.radius);
         }
         h5.write_series(g, "energy_histogram_density", r.energy_histogram_density, "1/(G d_L^3)");
         h5.write_series(g, "energy_histogram_edges", r.energy_histogram_edges, "G d_L^3");
-        h5.write_series(g, "time", r0.t, "t0");
-        h5.write_series(g, "energy", r0.energy, "G d_L^3");
-        h5.write_series(g, "pressure", r0.pressure, "G");
-        h5.write_series(g, "shear_stress", r0.shear_stress, "G");
-        h5.write_series(g, "Z", r0.Z, "1");
+        // The sample series as H5MD observables: sample k at step k * dt_sample / dt of the measurement.
+        std::vector<std::int64_t> step;
+        for (double t : r0.t) step.push_back(std::llround(t / r0.dt));
+        const std::string o = "shear_" + name + "_";
+        h5.write_observable(o + "energy", step, r0.t, r0.energy, "G d_L^3");
+        h5.write_observable(o + "pressure", step, r0.t, r0.pressure, "G");
+        h5.write_observable(o + "shear_stress", step, r0.t, r0.shear_stress, "G");
+        h5.write_observable(o + "Z", step, r0.t, r0.Z, "1");
         if (!r0.quenched_energy.empty()) {  // the inherent structures of the first replica
             std::vector<double> at(r0.quenched_sample.begin(), r0.quenched_sample.end());
             h5.write_series(g, "inherent_structure_sample", at, "1");

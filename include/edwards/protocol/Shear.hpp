@@ -61,6 +61,7 @@ struct ShearRecord {
     std::vector<std::vector<double>> z;              ///< [id][sample] unwrapped z
     std::vector<int> species;                        ///< by id
     std::vector<double> mass;                        ///< by id
+    std::vector<double> radius;                      ///< by id [d_L]
     std::vector<int> tracer_set;                     ///< by id: index into cfg.tracers, -1 if none
     /// Trajectory frames (only when cfg.trajectory_every > 0), particles in id order, wrapped.
     std::vector<std::vector<Vec3>> frame_x, frame_v;  ///< [d_L], lab velocities [d_L/t0]

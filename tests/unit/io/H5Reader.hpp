@@ -111,6 +111,14 @@ public:
         return out;
     }
 
+    bool has_attribute(const std::string& object, const std::string& name) const {
+        return H5Aexists_by_name(m_file, object.c_str(), name.c_str(), H5P_DEFAULT) > 0;
+    }
+
+    std::vector<std::int32_t> int32s(const std::string& path) const {
+        return read<std::int32_t>(path, H5T_NATIVE_INT32);
+    }
+
     std::string string_attr(const std::string& object, const std::string& name) const {
         const auto values = string_attribute(object, name);
         REQUIRE(values.size() == 1);
