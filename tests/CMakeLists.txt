@@ -27,3 +27,10 @@ foreach(area ${unit_areas})
 endforeach()
 edwards_test_folder(physics ${CMAKE_CURRENT_SOURCE_DIR}/physics)
 edwards_test_folder(stability ${CMAKE_CURRENT_SOURCE_DIR}/stability)
+
+# run.h5 read back by the field's readers (Debian's python3-h5py and python3-mdanalysis through
+# /usr/bin/python3); the script exits 77, reported as skipped, if the modules are missing.
+add_test(NAME python:h5md_readers
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_h5md_readers.py
+                 $<TARGET_FILE:edwards_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/python_h5md)
+set_tests_properties(python:h5md_readers PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
