@@ -10,6 +10,14 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 option(EDWARDS_NATIVE "Tune for this machine's CPU (-march=native)" OFF)
+# AddressSanitizer and UndefinedBehaviorSanitizer on every target (tests/sanitize/run.sh builds with it).
+option(EDWARDS_SANITIZE "Build everything with -fsanitize=address,undefined" OFF)
+if(EDWARDS_SANITIZE)
+  set(EDWARDS_SANITIZE_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined
+    -fno-omit-frame-pointer)
+  add_compile_options(${EDWARDS_SANITIZE_FLAGS})
+  add_link_options(${EDWARDS_SANITIZE_FLAGS})
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(GSL REQUIRED)

@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Configure BUILD_DIR for AddressSanitizer and UndefinedBehaviorSanitizer; shared by tests/sanitize/run.sh
+# and tests/fuzz/run.sh so that CI compiles the sanitized library once for both.
+# usage: tests/sanitize/configure.sh BUILD_DIR [fuzz]
+# The compiler is clang when installed (SANITIZE_CXX=g++ to choose g++). With `fuzz` (clang only) the
+# build also gets the libFuzzer harnesses (EDWARDS_FUZZ=ON) and the coverage instrumentation they need;
+# the tests run in it too, but the instrumentation of every comparison makes long runs several times
+# slower, so only the reduced set (tests/sanitize/run.sh ci) is run in such a build.
+# -O1 keeps the build short and the reports exact; asserts stay on (no NDEBUG): the hot loops' own
+# checks run here and nowhere else. SANITIZE_CMAKE_ARGS adds cmake arguments (e.g.
+# -DCMAKE_CXX_COMPILER_LAUNCHER=ccache).
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+b=${1:?usage: tests/sanitize/configure.sh BUILD_DIR [fuzz]}
+cxx=${SANITIZE_CXX:-$(command -v clang++ >/dev/null 2>&1 && echo clang++ || echo g++)}
+case $cxx in
+  clang++*) cc=clang ;;
+  *) cc=gcc ;;
+esac
+extra=(-DEDWARDS_FUZZ=OFF -DCMAKE_CXX_FLAGS=)
+if [ "${2:-}" = fuzz ]; then
+  [ $cc = clang ] || { echo "tests/sanitize/configure.sh: fuzzing needs clang (apt-get install clang)" >&2; exit 2; }
+  extra=(-DEDWARDS_FUZZ=ON -DCMAKE_CXX_FLAGS=-fsanitize=fuzzer-no-link)
+fi
+mkdir -p "$b"
+# shellcheck disable=SC2086
+CC=$cc CXX=$cxx cmake -S . -B "$b" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
+  -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1" -DEDWARDS_SANITIZE=ON "${extra[@]}" ${SANITIZE_CMAKE_ARGS:-} \
+  > "$b/configure.log" || { cat "$b/configure.log"; exit 1; }
