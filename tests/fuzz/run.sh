@@ -2,15 +2,17 @@
 # Fuzz every reader of outside input with libFuzzer (Debian: clang, libfuzzer-14-dev, libclang-rt-14-dev).
 # usage: tests/fuzz/run.sh [SECONDS_PER_READER] [BUILD_DIR]      (default 60 s each, build-fuzz)
 # Seeds come from the shipped files (protocols/*.toml, tests' configurations) and from a short run of
-# this build (packings, a checkpoint payload). Crashes are written to BUILD_DIR/crashes/<reader>/.
+# this build (packings, a checkpoint payload). Crashes are written to BUILD_DIR/crashes/<reader>/; the
+# exit status is 1 if this run found one (a crash, a leak, a sanitizer report, an input slower than
+# 20 s). JOBS (default 2) is the build parallelism. The corpus in BUILD_DIR/corpus grows from run to run.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 secs=${1:-60}
 b=${2:-build-fuzz}
-san="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
-CC=clang CXX=clang++ cmake -S . -B "$b" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DEDWARDS_FUZZ=ON -DBUILD_TESTING=OFF \
-  -DCMAKE_CXX_FLAGS="$san -fsanitize=fuzzer-no-link" -DCMAKE_EXE_LINKER_FLAGS="$san" > "$b.cmake.log"
-cmake --build "$b" -j2 --target edwards_cli fuzz_scene fuzz_configuration fuzz_tracer_csv fuzz_checkpoint
+# ASan + UBSan with clang (CI runs SANITIZE_FUZZ=1 tests/sanitize/run.sh ci in the same directory first:
+# one sanitized build for both).
+SANITIZE_CXX=clang++ bash tests/sanitize/configure.sh "$b" fuzz
+cmake --build "$b" -j"${JOBS:-2}" --target edwards_cli fuzz_scene fuzz_configuration fuzz_tracer_csv fuzz_checkpoint
 corpus="$b/corpus"
 mkdir -p "$corpus"/{scene,configuration,tracer_csv,checkpoint}
 cp protocols/*.toml "$corpus/scene/"
@@ -53,10 +55,17 @@ fi
 status=0
 for r in scene configuration tracer_csv checkpoint; do
   mkdir -p "$b/crashes/$r"
+  touch "$b/crashes/$r/.started"  # findings of this run are the artifacts newer than this
   echo "== fuzz_$r: $secs s"
-  "$b/tests/fuzz/fuzz_$r" -max_total_time="$secs" -max_len=65536 -rss_limit_mb=4096 -artifact_prefix="$b/crashes/$r/" \
-    -print_final_stats=1 "$corpus/$r" 2>&1 | grep -E "^#|stat::number_of_executed_units|ERROR|SUMMARY|Done" | tail -5 \
-    || status=1
-  if ls "$b/crashes/$r"/* >/dev/null 2>&1; then echo "fuzz_$r: crashes in $b/crashes/$r"; status=1; fi
+  log="$b/crashes/$r/last.log"
+  if "$b/tests/fuzz/fuzz_$r" -max_total_time="$secs" -timeout=20 -max_len=65536 -rss_limit_mb=4096 \
+       -artifact_prefix="$b/crashes/$r/" -print_final_stats=1 "$corpus/$r" > "$log" 2>&1; then
+    grep -E "^#[0-9]+ *DONE|stat::number_of_executed_units" "$log" | tail -2 || true
+  else
+    status=1
+    tail -n 60 "$log"
+  fi
+  new=$(find "$b/crashes/$r" -type f -newer "$b/crashes/$r/.started" ! -name last.log)
+  if [ -n "$new" ]; then echo "fuzz_$r: finding(s), see $log:"; echo "$new"; status=1; fi
 done
 exit $status
