@@ -121,6 +121,24 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view conte
     temp.commit();  // fsync, rename, fsync the directory
 }
 
+void keep_previous_file(const std::filesystem::path& path, const std::filesystem::path& previous) {
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) return;
+    TempPath temp(previous);
+    std::filesystem::remove(temp.temp(), ec);  // a leftover of this process's failed attempt
+    if (::link(path.c_str(), temp.temp().c_str()) != 0) {
+        const int error = errno;
+        if (error != EPERM && error != EXDEV && error != EMLINK && error != ENOTSUP && error != EOPNOTSUPP)
+            throw_errno(error, fmt::format("keep_previous_file: cannot link '{}' to '{}'", path.string(),
+                                           temp.temp().string()));
+        std::filesystem::copy_file(path, temp.temp(), std::filesystem::copy_options::overwrite_existing, ec);
+        if (ec)
+            throw std::system_error(ec, fmt::format("keep_previous_file: cannot copy '{}' to '{}'",
+                                                    path.string(), temp.temp().string()));
+    }
+    temp.commit();  // fsync, rename over `previous`, fsync the directory
+}
+
 int remove_stale_temporaries(const std::filesystem::path& dir) {
     int removed = 0;
     std::error_code ec;

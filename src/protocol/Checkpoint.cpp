@@ -42,6 +42,37 @@ std::string differing_keys(const nlohmann::json& then, const nlohmann::json& now
 
 }  // namespace
 
+std::filesystem::path previous_checkpoint(const std::filesystem::path& ckpt) {
+    return ckpt.string() + ".prev";
+}
+
+std::string damaged_checkpoint_message(const std::filesystem::path& ckpt, const std::string& why,
+                                       const std::string& fingerprint) {
+    const std::filesystem::path prev = previous_checkpoint(ckpt);
+    std::string verdict;
+    if (!std::filesystem::exists(prev)) {
+        verdict = fmt::format("there is no previous checkpoint ('{}' is absent)", prev.filename().string());
+    } else {
+        try {
+            ArchiveReader a(prev, job_checkpoint_kind);
+            if (a.get_string() == fingerprint)
+                return fmt::format(
+                    "--resume: {}. The previous checkpoint of that job, '{}', passes its checksum and belongs "
+                    "to this run: to resume from it (the steps since it are recomputed; the results are "
+                    "unchanged), replace the damaged one with it, mv '{}' '{}', and resume again (nothing "
+                    "was written)",
+                    why, prev.string(), prev.string(), ckpt.string());
+            verdict = fmt::format("the previous checkpoint '{}' belongs to another scene or build",
+                                  prev.filename().string());
+        } catch (const InputError& e) {
+            verdict = fmt::format("the previous checkpoint is damaged too ({})", e.what());
+        }
+    }
+    return fmt::format("--resume: {}; {}; restore the file or start the run afresh with --overwrite (nothing "
+                       "was written)",
+                       why, verdict);
+}
+
 bool has_job_checkpoints(const std::filesystem::path& ck_dir) {
     if (!std::filesystem::is_directory(ck_dir)) return false;
     for (const auto& e : std::filesystem::recursive_directory_iterator(ck_dir))
@@ -69,8 +100,14 @@ void check_checkpoint_dir(const std::filesystem::path& ck_dir, const nlohmann::j
     const std::string expected = fingerprint.dump();
     for (const auto& e : std::filesystem::recursive_directory_iterator(ck_dir)) {
         if (e.path().extension() != ".ckpt") continue;
-        ArchiveReader a(e.path(), job_checkpoint_kind);
-        if (a.get_string() != expected)
+        std::string belongs_to;
+        try {
+            ArchiveReader a(e.path(), job_checkpoint_kind);
+            belongs_to = a.get_string();
+        } catch (const InputError& damaged) {
+            throw InputError(damaged_checkpoint_message(e.path(), damaged.what(), expected));
+        }
+        if (belongs_to != expected)
             throw InputError(fmt::format("--resume: checkpoint '{}' belongs to another scene or build than "
                                          "'{}' (nothing was written)",
                                          e.path().string(), started.string()));

@@ -11,6 +11,7 @@
 
 #include "edwards/core/Error.hpp"
 #include "edwards/io/Archive.hpp"
+#include "edwards/io/AtomicFile.hpp"
 #include "edwards/protocol/Checkpoint.hpp"
 #include "edwards/sampler/SamplerTypes.hpp"
 #include "edwards/sampler/Schedule.hpp"
@@ -32,16 +33,22 @@ public:
     template <class Sampler>
     bool load(Sampler& s, std::vector<SamplerSample>& series) const {
         if (!enabled() || !m_opt->resume || !std::filesystem::exists(m_path)) return false;
-        ArchiveReader a(m_path, job_checkpoint_kind);
-        if (a.get_string() != m_opt->fingerprint)
-            throw InputError(fmt::format(
-                "checkpoint '{}' was written by another scene (or other --set/--seed options); resume "
-                "with the scene and options that started the run",
-                m_path.string()));
-        s.load(a);
-        series = load_series(a);
-        if (!a.at_end())
-            throw InputError(fmt::format("checkpoint '{}': unexpected data after the series", m_path.string()));
+        try {
+            ArchiveReader a(m_path, job_checkpoint_kind);
+            if (a.get_string() != m_opt->fingerprint)
+                throw WrongScene(fmt::format(
+                    "checkpoint '{}' was written by another scene (or other --set/--seed options); resume "
+                    "with the scene and options that started the run",
+                    m_path.string()));
+            s.load(a);  // range-checked against the system: InputError names the record
+            series = load_series(a);
+            if (!a.at_end())
+                throw InputError(fmt::format("checkpoint '{}': unexpected data after the series", m_path.string()));
+        } catch (const WrongScene&) {
+            throw;
+        } catch (const InputError& damaged) {
+            throw InputError(damaged_checkpoint_message(m_path, damaged.what(), m_opt->fingerprint));
+        }
         return true;
     }
     template <class Sampler>
@@ -51,6 +58,7 @@ public:
         a.put(m_opt->fingerprint);
         s.save(a);
         save_series(a, series);
+        keep_previous_file(m_path, previous_checkpoint(m_path));  // a damaged NAME.ckpt has a fallback
         a.save(m_path);
     }
     RunControl control(const std::function<void()>& save_now) const {
@@ -100,6 +108,11 @@ public:
     }
 
 private:
+    /// A checkpoint of another scene: refused as such, not as damage (its previous one is no better).
+    struct WrongScene : InputError {
+        using InputError::InputError;
+    };
+
     const CheckpointOptions* m_opt;
     std::string m_name;
     std::filesystem::path m_path;

@@ -12,6 +12,16 @@ namespace edwards {
 /// Throws std::system_error if a step fails; the temporary is removed then.
 void write_file_atomic(const std::filesystem::path& path, std::string_view content);
 
+/// Keep the file at `path` as `previous` before `path` is replaced: `previous` becomes a hard link
+/// to it (a copy where the file system refuses links), through a temporary and a rename, so
+/// `previous` is whole or as it was and `path` is never absent. Nothing happens when `path` does
+/// not exist. Throws std::system_error naming the files.
+///
+/// Why a link: it costs no data blocks (a full disk stays a full disk), and since every write goes
+/// through a temporary and a rename, `path` gets a new inode on replacement and `previous` keeps
+/// the old one.
+void keep_previous_file(const std::filesystem::path& path, const std::filesystem::path& previous);
+
 /// A temporary sibling `final_path + ".tmp.<pid>"` that becomes `final_path`
 /// on commit(). If the object is destroyed before commit() (an exception, an
 /// early return), the temporary is removed and `final_path` is left as it was.

@@ -30,9 +30,20 @@ inline constexpr const char* job_checkpoint_kind = "anneal-job";
 /// so the same build).
 nlohmann::json checkpoint_fingerprint(const nlohmann::json& results_fingerprint);
 
+/// The previous checkpoint kept beside a job checkpoint: NAME.ckpt.prev (the archive NAME.ckpt held
+/// before its last save; see keep_previous_file).
+std::filesystem::path previous_checkpoint(const std::filesystem::path& ckpt);
+
+/// The refusal of the damaged job checkpoint `ckpt` (`why`: the reader's message, naming the file and
+/// the record). When previous_checkpoint(ckpt) passes its checksum and belongs to this run
+/// (`fingerprint`), the message names it and says how to resume from it; otherwise it says why not.
+std::string damaged_checkpoint_message(const std::filesystem::path& ckpt, const std::string& why,
+                                       const std::string& fingerprint);
+
 /// Before anything runs: DIR/checkpoint/scene.json (written when the run started) must equal
 /// `fingerprint`, and every *.ckpt below DIR/checkpoint must be a readable job checkpoint of it.
-/// InputError names the file and the differing keys.
+/// InputError names the file and the differing keys; for a damaged checkpoint, also the previous
+/// good one where it exists (damaged_checkpoint_message).
 void check_checkpoint_dir(const std::filesystem::path& ck_dir, const nlohmann::json& fingerprint);
 
 /// True if `ck_dir` holds at least one job checkpoint (*.ckpt, at any depth) or a verify evaluation cache.

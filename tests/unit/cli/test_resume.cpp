@@ -157,7 +157,8 @@ TEST_CASE("edwards run: SIGKILL then --resume, and SIGTERM then --resume, end bi
                         tmp.path / "t3.log") == 0);
         CHECK(results_without_clocks(out) == expected);
     }
-    SECTION("a checkpoint with one flipped bit is refused before any job runs; restored, it resumes bitwise") {
+    SECTION("a checkpoint with one flipped bit is refused before any job runs, naming the previous good one; "
+            "resumed from that, the run ends bitwise") {
         const fs::path out = tmp.path / "flipped";
         {
             Child c({EDWARDS_CLI, "run", sc, "--out", out.string(), "--quiet"}, (tmp.path / "f.log").string());
@@ -165,10 +166,12 @@ TEST_CASE("edwards run: SIGKILL then --resume, and SIGTERM then --resume, end bi
             c.signal(SIGTERM);
             CHECK(c.wait() == 128 + SIGTERM);
         }
+        // A job checkpointed before the stop has been saved twice: its previous archive sits beside it.
         fs::path victim;
         for (const auto& e : fs::directory_iterator(out / "checkpoint"))
-            if (e.path().extension() == ".ckpt") victim = e.path();
+            if (e.path().extension() == ".ckpt" && fs::exists(e.path().string() + ".prev")) victim = e.path();
         REQUIRE_FALSE(victim.empty());
+        const fs::path previous = victim.string() + ".prev";
         std::string bytes;
         {
             std::ifstream in(victim, std::ios::binary);
@@ -183,14 +186,17 @@ TEST_CASE("edwards run: SIGKILL then --resume, and SIGTERM then --resume, end bi
         const double refused_after = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         std::ifstream log(tmp.path / "f2.log");
         const std::string text((std::istreambuf_iterator<char>(log)), {});
-        CHECK_THAT(text, Catch::Contains(victim.filename().string()) && Catch::Contains("damaged"));
+        CHECK_THAT(text, Catch::Contains(victim.filename().string() + "': damaged") &&
+                             Catch::Contains(previous.filename().string() + "', passes its checksum") &&
+                             Catch::Contains("mv '" + previous.string() + "' '" + victim.string() + "'"));
         CHECK(refused_after < 5.0);  // refused while checking the directory, not after a preparation
         CHECK_FALSE(fs::exists(out / "summary.json"));
-        {  // the refused attempt changed nothing: the other checkpoints still resume the run bitwise
-            std::ofstream(victim, std::ios::binary | std::ios::trunc).write(bytes.data(), long(bytes.size()));
-        }
+        // As the message says: the previous checkpoint replaces the damaged one, and the run resumes
+        // from it (the other checkpoints are as the refused attempt found them) to the same results.
+        fs::rename(previous, victim);
         REQUIRE(run_cli({"run", sc, "--resume", out.string(), "--quiet"}, tmp.path / "f3.log") == 0);
         CHECK(results_without_clocks(out) == expected);
+        CHECK(resumed_steps(out) > 0);
     }
 }
 

@@ -132,3 +132,26 @@ TEST_CASE("Stale temporaries of dead processes are removed; a live process's and
     CHECK(entries(dir.path / "packings").empty());
     CHECK(edwards::remove_stale_temporaries(dir.path / "missing") == 0);
 }
+
+TEST_CASE("keep_previous_file keeps the replaced file beside it, whole, and leaves no temporary", "[io][atomic]") {
+    ScratchDir dir("keep_previous");
+    const fs::path target = dir.path / "job.ckpt", prev = dir.path / "job.ckpt.prev";
+    edwards::keep_previous_file(target, prev);  // nothing to keep yet
+    CHECK(entries(dir.path).empty());
+
+    write_file_atomic(target, "first");
+    edwards::keep_previous_file(target, prev);
+    write_file_atomic(target, "second");
+    CHECK(slurp(target) == "second");
+    CHECK(slurp(prev) == "first");  // the old inode, not a name for the new one
+
+    edwards::keep_previous_file(target, prev);  // an existing previous file is replaced
+    write_file_atomic(target, "third");
+    CHECK(slurp(target) == "third");
+    CHECK(slurp(prev) == "second");
+    CHECK(entries(dir.path) == std::set<std::string>{"job.ckpt", "job.ckpt.prev"});
+
+    // A previous file that cannot be written (its directory is gone) throws and leaves `path` alone.
+    CHECK_THROWS_AS(edwards::keep_previous_file(target, dir.path / "missing" / "job.ckpt.prev"), std::system_error);
+    CHECK(slurp(target) == "third");
+}
