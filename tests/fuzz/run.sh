@@ -4,7 +4,7 @@
 # Seeds come from the shipped files (protocols/*.toml, tests' configurations) and from a short run of
 # this build (packings, a checkpoint payload). Crashes are written to BUILD_DIR/crashes/<reader>/; the
 # exit status is 1 if this run found one (a crash, a leak, a sanitizer report, an input slower than
-# 20 s). JOBS (default 2) is the build parallelism. The corpus in BUILD_DIR/corpus grows from run to run.
+# 20 s, an allocation past 1 GB) or if an input of tests/fuzz/regressions/<reader>/ fails again. JOBS (default 2) is the build parallelism. The corpus in BUILD_DIR/corpus grows from run to run.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 secs=${1:-60}
@@ -56,10 +56,20 @@ status=0
 for r in scene configuration tracer_csv checkpoint; do
   mkdir -p "$b/crashes/$r"
   touch "$b/crashes/$r/.started"  # findings of this run are the artifacts newer than this
-  echo "== fuzz_$r: $secs s"
   log="$b/crashes/$r/last.log"
-  if "$b/tests/fuzz/fuzz_$r" -max_total_time="$secs" -timeout=20 -max_len=65536 -rss_limit_mb=4096 \
-       -artifact_prefix="$b/crashes/$r/" -print_final_stats=1 "$corpus/$r" > "$log" 2>&1; then
+  # Inputs that once crashed a reader or made it slow or huge (tests/fuzz/regressions/<reader>/) first.
+  if ls tests/fuzz/regressions/$r/* >/dev/null 2>&1; then
+    echo "== fuzz_$r: the regression inputs"
+    if ! "$b/tests/fuzz/fuzz_$r" -timeout=20 -rss_limit_mb=4096 -malloc_limit_mb=1024 \
+         -artifact_prefix="$b/crashes/$r/regression-" tests/fuzz/regressions/$r/* \
+         > "$log" 2>&1; then
+      status=1
+      tail -n 60 "$log"
+    fi
+  fi
+  echo "== fuzz_$r: $secs s"
+  if "$b/tests/fuzz/fuzz_$r" -max_total_time="$secs" -timeout=20 -max_len=65536 -rss_limit_mb=4096 -malloc_limit_mb=1024 \
+       -report_slow_units=20 -artifact_prefix="$b/crashes/$r/" -print_final_stats=1 "$corpus/$r" > "$log" 2>&1; then
     grep -E "^#[0-9]+ *DONE|stat::number_of_executed_units" "$log" | tail -2 || true
   else
     status=1
