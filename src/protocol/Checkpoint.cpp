@@ -6,6 +6,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <fstream>
 
 #include <fmt/format.h>
@@ -38,6 +40,35 @@ std::string differing_keys(const nlohmann::json& then, const nlohmann::json& now
     for (auto it = b.begin(); it != b.end(); ++it)
         if (!a.contains(it.key())) add(it.key());
     return keys;
+}
+
+/// verify's evaluation cache (DIR/checkpoint/evaluations.json, written atomically by VerifyProtocol):
+/// an array of {T_star > 0, E_end: finite numbers, steps >= 0, packing: object or null}. It carries no
+/// checksum, so a flipped digit goes unseen; what is checked is that a resume can read every entry.
+void check_evaluation_cache(const std::filesystem::path& file) {
+    std::ifstream in(file);
+    const nlohmann::json cache = nlohmann::json::parse(in, nullptr, false);
+    auto refuse = [&](const std::string& what) {
+        throw InputError(fmt::format("--resume: evaluation cache '{}': {}; restore it or start the run afresh "
+                                     "with --overwrite (nothing was written)",
+                                     file.string(), what));
+    };
+    if (cache.is_discarded()) refuse("not valid JSON");
+    if (!cache.is_array()) refuse("not a JSON array of evaluations");
+    for (std::size_t i = 0; i < cache.size(); ++i) {
+        const nlohmann::json& e = cache[i];
+        const auto number = [&](const nlohmann::json& v) { return v.is_number() && std::isfinite(v.get<double>()); };
+        if (!e.is_object()) refuse(fmt::format("evaluation {} is not an object", i));
+        if (!e.contains("T_star") || !number(e["T_star"]) || !(e["T_star"].get<double>() > 0))
+            refuse(fmt::format("evaluation {}: T_star must be a positive number", i));
+        if (!e.contains("E_end") || !e["E_end"].is_array() || e["E_end"].empty() ||
+            !std::all_of(e["E_end"].begin(), e["E_end"].end(), number))
+            refuse(fmt::format("evaluation {}: E_end must be a non-empty array of finite numbers", i));
+        if (!e.contains("steps") || !e["steps"].is_number_integer() || e["steps"].get<std::int64_t>() < 0)
+            refuse(fmt::format("evaluation {}: steps must be an integer >= 0", i));
+        if (e.contains("packing") && !e["packing"].is_object() && !e["packing"].is_null())
+            refuse(fmt::format("evaluation {}: packing must be an object or null", i));
+    }
 }
 
 }  // namespace
@@ -98,6 +129,7 @@ void check_checkpoint_dir(const std::filesystem::path& ck_dir, const nlohmann::j
             "resume with the same scene file, --set/--seed options and build (nothing was written)",
             started.string(), differing_keys(then, fingerprint)));
     const std::string expected = fingerprint.dump();
+    if (std::filesystem::exists(ck_dir / "evaluations.json")) check_evaluation_cache(ck_dir / "evaluations.json");
     for (const auto& e : std::filesystem::recursive_directory_iterator(ck_dir)) {
         if (e.path().extension() != ".ckpt") continue;
         std::string belongs_to;

@@ -43,7 +43,9 @@ std::string damaged_checkpoint_message(const std::filesystem::path& ckpt, const 
 /// Before anything runs: DIR/checkpoint/scene.json (written when the run started) must equal
 /// `fingerprint`, and every *.ckpt below DIR/checkpoint must be a readable job checkpoint of it.
 /// InputError names the file and the differing keys; for a damaged checkpoint, also the previous
-/// good one where it exists (damaged_checkpoint_message).
+/// good one where it exists (damaged_checkpoint_message). verify's evaluation cache
+/// (evaluations.json) must be an array of entries a resume can replay (T_star > 0, E_end finite
+/// numbers, steps >= 0); InputError names the entry and the key.
 void check_checkpoint_dir(const std::filesystem::path& ck_dir, const nlohmann::json& fingerprint);
 
 /// True if `ck_dir` holds at least one job checkpoint (*.ckpt, at any depth) or a verify evaluation cache.
