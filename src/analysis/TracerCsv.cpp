@@ -264,6 +264,11 @@ double median_step(const std::vector<std::vector<Row>>& rows) {
 std::vector<std::vector<std::size_t>> grid_points(const std::vector<std::vector<Row>>& rows, double dt,
                                                   bool frames, const CsvLayout& csv,
                                                   const TracerCsvData& data, const TracerCsvOptions& o) {
+    // The trajectories are stored on the grid, gaps included: past this many points in all, the gaps
+    // and not the data would fill the memory (800 MB); and a step this long would not fit an index
+    // (found by fuzz_tracer_csv: a time of 1e80 s, cast to size_t).
+    constexpr double max_grid_points = 1e8;
+    double grid_points_in_all = 0;
     std::vector<std::vector<std::size_t>> grid(rows.size());
     for (std::size_t i = 0; i < rows.size(); ++i) {
         const std::vector<Row>& r = rows[i];
@@ -281,8 +286,16 @@ std::vector<std::vector<std::size_t>> grid_points(const std::vector<std::vector<
                                 "are fine)",
                                 csv.source, r[j].line, r[j].t, data.ids[i], r[j - 1].line, r[j - 1].t, step,
                                 dt, data.dt_inferred ? " (the median step)" : "", o.grid_tolerance));
+            if (!(grid_points_in_all + static_cast<double>(k[j - 1]) + whole < max_grid_points))
+                throw InputError(fmt::format(
+                    "{}:{}: column '{}': the tracks span more than {:.0e} sampling intervals in all (particle "
+                    "'{}' reaches {:.4g} dt here, after line {}); the trajectories are stored with their gaps, "
+                    "so split the file or drop the outlying rows",
+                    csv.source, r[j].line, data.time_column, max_grid_points, data.ids[i],
+                    static_cast<double>(k[j - 1]) + whole, r[j - 1].line));
             k[j] = k[j - 1] + static_cast<std::size_t>(whole);
         }
+        grid_points_in_all += static_cast<double>(k.back()) + 1;
     }
     return grid;
 }

@@ -142,6 +142,14 @@ TEST_CASE("tracer CSV errors name the file, the line and the column") {
         CHECK_THAT(error_of(text, o),
                    Catch::Contains("data.csv:4: column 't'") && Catch::Contains("is 3.333 dt"));
     }
+    SECTION("a gap longer than the grid can hold (found by fuzz_tracer_csv: 1e80 s, cast to an index)") {
+        const std::string text = two_particles(20);
+        CHECK_THAT(error_of(text + "a,1e80,1\n"),
+                   Catch::Contains("data.csv:42: column 't': the tracks span more than 1e+08 sampling "
+                                   "intervals in all (particle 'a' reaches 1e+80 dt here, after line 40)"));
+        CHECK_THAT(error_of(text + "a,100000018,1\n"), Catch::Contains("span more than 1e+08"));
+        CHECK(error_of(text + "a,1000000,1\n").empty());  // a long gap within the limit is a gap
+    }
     SECTION("too-short trajectories and too few tracers") {
         std::string text = two_particles(20) + "c,0,0\nc,1,0\nc,2,0\n";
         CHECK_THAT(error_of(text),
