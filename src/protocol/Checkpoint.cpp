@@ -6,6 +6,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <fstream>
 
 #include <fmt/format.h>
@@ -40,7 +42,67 @@ std::string differing_keys(const nlohmann::json& then, const nlohmann::json& now
     return keys;
 }
 
+/// verify's evaluation cache (DIR/checkpoint/evaluations.json, written atomically by VerifyProtocol):
+/// an array of {T_star > 0, E_end: finite numbers, steps >= 0, packing: object or null}. It carries no
+/// checksum, so a flipped digit goes unseen; what is checked is that a resume can read every entry.
+void check_evaluation_cache(const std::filesystem::path& file) {
+    std::ifstream in(file);
+    const nlohmann::json cache = nlohmann::json::parse(in, nullptr, false);
+    auto refuse = [&](const std::string& what) {
+        throw InputError(fmt::format("--resume: evaluation cache '{}': {}; restore it or start the run afresh "
+                                     "with --overwrite (nothing was written)",
+                                     file.string(), what));
+    };
+    if (cache.is_discarded()) refuse("not valid JSON");
+    if (!cache.is_array()) refuse("not a JSON array of evaluations");
+    for (std::size_t i = 0; i < cache.size(); ++i) {
+        const nlohmann::json& e = cache[i];
+        const auto number = [&](const nlohmann::json& v) { return v.is_number() && std::isfinite(v.get<double>()); };
+        if (!e.is_object()) refuse(fmt::format("evaluation {} is not an object", i));
+        if (!e.contains("T_star") || !number(e["T_star"]) || !(e["T_star"].get<double>() > 0))
+            refuse(fmt::format("evaluation {}: T_star must be a positive number", i));
+        if (!e.contains("E_end") || !e["E_end"].is_array() || e["E_end"].empty() ||
+            !std::all_of(e["E_end"].begin(), e["E_end"].end(), number))
+            refuse(fmt::format("evaluation {}: E_end must be a non-empty array of finite numbers", i));
+        if (!e.contains("steps") || !e["steps"].is_number_integer() || e["steps"].get<std::int64_t>() < 0)
+            refuse(fmt::format("evaluation {}: steps must be an integer >= 0", i));
+        if (e.contains("packing") && !e["packing"].is_object() && !e["packing"].is_null())
+            refuse(fmt::format("evaluation {}: packing must be an object or null", i));
+    }
+}
+
 }  // namespace
+
+std::filesystem::path previous_checkpoint(const std::filesystem::path& ckpt) {
+    return ckpt.string() + ".prev";
+}
+
+std::string damaged_checkpoint_message(const std::filesystem::path& ckpt, const std::string& why,
+                                       const std::string& fingerprint) {
+    const std::filesystem::path prev = previous_checkpoint(ckpt);
+    std::string verdict;
+    if (!std::filesystem::exists(prev)) {
+        verdict = fmt::format("there is no previous checkpoint ('{}' is absent)", prev.filename().string());
+    } else {
+        try {
+            ArchiveReader a(prev, job_checkpoint_kind);
+            if (a.get_string() == fingerprint)
+                return fmt::format(
+                    "--resume: {}. The previous checkpoint of that job, '{}', passes its checksum and belongs "
+                    "to this run: to resume from it (the steps since it are recomputed; the results are "
+                    "unchanged), replace the damaged one with it, mv '{}' '{}', and resume again (nothing "
+                    "was written)",
+                    why, prev.string(), prev.string(), ckpt.string());
+            verdict = fmt::format("the previous checkpoint '{}' belongs to another scene or build",
+                                  prev.filename().string());
+        } catch (const InputError& e) {
+            verdict = fmt::format("the previous checkpoint is damaged too ({})", e.what());
+        }
+    }
+    return fmt::format("--resume: {}; {}; restore the file or start the run afresh with --overwrite (nothing "
+                       "was written)",
+                       why, verdict);
+}
 
 bool has_job_checkpoints(const std::filesystem::path& ck_dir) {
     if (!std::filesystem::is_directory(ck_dir)) return false;
@@ -67,10 +129,17 @@ void check_checkpoint_dir(const std::filesystem::path& ck_dir, const nlohmann::j
             "resume with the same scene file, --set/--seed options and build (nothing was written)",
             started.string(), differing_keys(then, fingerprint)));
     const std::string expected = fingerprint.dump();
+    if (std::filesystem::exists(ck_dir / "evaluations.json")) check_evaluation_cache(ck_dir / "evaluations.json");
     for (const auto& e : std::filesystem::recursive_directory_iterator(ck_dir)) {
         if (e.path().extension() != ".ckpt") continue;
-        ArchiveReader a(e.path(), job_checkpoint_kind);
-        if (a.get_string() != expected)
+        std::string belongs_to;
+        try {
+            ArchiveReader a(e.path(), job_checkpoint_kind);
+            belongs_to = a.get_string();
+        } catch (const InputError& damaged) {
+            throw InputError(damaged_checkpoint_message(e.path(), damaged.what(), expected));
+        }
+        if (belongs_to != expected)
             throw InputError(fmt::format("--resume: checkpoint '{}' belongs to another scene or build than "
                                          "'{}' (nothing was written)",
                                          e.path().string(), started.string()));
