@@ -1,4 +1,5 @@
 // Extended XYZ (the ASE/OVITO convention): one-frame reader and writer.
+#include <algorithm>
 #include <array>
 #include <optional>
 #include <string>
@@ -248,11 +249,14 @@ Configuration read_extxyz(const std::filesystem::path& path) {
 
     Configuration config;
     config.box = header.box;
-    config.positions.reserve(n);
-    config.radii.reserve(n);
-    config.types.reserve(n);
-    if (density) config.densities.reserve(n);
-    if (velo) config.velocities.reserve(n);
+    // N comes from the file: reserve no more than a bounded guess (the vectors grow if N is real; a
+    // false N ends at the first missing atom line, not in a huge allocation; found by fuzz_configuration).
+    const std::size_t guess = std::min<std::size_t>(n, std::size_t(1) << 16);
+    config.positions.reserve(guess);
+    config.radii.reserve(guess);
+    config.types.reserve(guess);
+    if (density) config.densities.reserve(guess);
+    if (velo) config.velocities.reserve(guess);
     std::unordered_map<std::string, int> species_types;
     static constexpr std::array<std::string_view, 3> pos_names{"pos x", "pos y", "pos z"};
     static constexpr std::array<std::string_view, 3> velo_names{"velo x", "velo y", "velo z"};

@@ -269,7 +269,8 @@ VelocityLine read_velocity_line(const LineReader& in, const std::vector<std::str
 DataSections read_sections(LineReader& in, std::vector<std::string_view>& tokens, const DataHeader& h,
                            const Vec3& origin) {
     DataSections s;
-    s.atoms.reserve(static_cast<std::size_t>(*h.n_atoms));
+    // The header's count is the file's word: a bounded reservation (see read_extxyz).
+    s.atoms.reserve(std::min<std::size_t>(static_cast<std::size_t>(*h.n_atoms), std::size_t(1) << 16));
     bool in_section = h.in_section;
     while (in_section) {
         const Section section = open_section(in, tokens, s);

@@ -5,6 +5,9 @@
 # this build (packings, a checkpoint payload). Crashes are written to BUILD_DIR/crashes/<reader>/; the
 # exit status is 1 if this run found one (a crash, a leak, a sanitizer report, an input slower than
 # 20 s, an allocation past 1 GB) or if an input of tests/fuzz/regressions/<reader>/ fails again. JOBS (default 2) is the build parallelism. The corpus in BUILD_DIR/corpus grows from run to run.
+# FUZZ_RUNS=K (CI): K inputs per reader from libFuzzer seed 1 instead of a time budget, so that a run on a
+# fresh clone tries the same inputs every time (CI cannot fail by chance on a bug found by luck; the
+# exploratory, time-budgeted runs are what finds new bugs, and each finding becomes a regression input).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 secs=${1:-60}
@@ -67,8 +70,9 @@ for r in scene configuration tracer_csv checkpoint; do
       tail -n 60 "$log"
     fi
   fi
-  echo "== fuzz_$r: $secs s"
-  if "$b/tests/fuzz/fuzz_$r" -max_total_time="$secs" -timeout=20 -max_len=65536 -rss_limit_mb=4096 -malloc_limit_mb=1024 \
+  if [ -n "${FUZZ_RUNS:-}" ]; then budget="-runs=$FUZZ_RUNS -seed=1"; echo "== fuzz_$r: $FUZZ_RUNS inputs from seed 1"
+  else budget="-max_total_time=$secs"; echo "== fuzz_$r: $secs s"; fi
+  if "$b/tests/fuzz/fuzz_$r" $budget -timeout=20 -max_len=65536 -rss_limit_mb=4096 -malloc_limit_mb=1024 \
        -report_slow_units=20 -artifact_prefix="$b/crashes/$r/" -print_final_stats=1 "$corpus/$r" > "$log" 2>&1; then
     grep -E "^#[0-9]+ *DONE|stat::number_of_executed_units" "$log" | tail -2 || true
   else

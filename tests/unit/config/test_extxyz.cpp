@@ -112,6 +112,9 @@ TEST_CASE("extended XYZ errors name the file and line and what was expected", "[
         REQUIRE_THAT(error("two\n" + head), Catch::Contains(where + "1: expected the atom count N"));
         REQUIRE_THAT(error("-1\n" + head), Catch::Contains(where + "1: expected the atom count N"));
         REQUIRE_THAT(error("1\n"), Catch::Contains(where + "2: expected the key=value line"));
+        // A huge N is refused at the first missing atom line, not by a failed allocation (fuzz_configuration).
+        REQUIRE_THAT(error("77777777777778\n" + head + "A 0 0 0 0.1\n"),
+                     Catch::Contains(where + "4: expected atom 2 of 77777777777778") && Catch::Contains("file ends"));
         REQUIRE_THAT(error(""), Catch::Contains("empty file"));
     }
     SECTION("non-finite and malformed numbers") {
