@@ -239,10 +239,6 @@ ExchangeAnalysis analyse_exchange(const ExchangeResult& r, const EnumerationResu
     const ExchangeLadder& ladder = r.params.ladder;
     a.has_reference = reference != nullptr;
     const Reference ref(r, reference);
-    const std::vector<std::ptrdiff_t>& to_ref = ref.to_ref;
-    const std::vector<double>& ref_E = ref.E;
-    const std::vector<double>& ref_lw_raw = ref.lw_raw;
-    const std::vector<double>& ref_lw_flat = ref.lw_flat;
     double mean_trips = 0;
     for (auto t : r.round_trips) mean_trips += double(t) / double(r.round_trips.size());
     for (std::size_t m = 0; m < ladder.columns(); ++m) {
@@ -263,7 +259,7 @@ ExchangeAnalysis analyse_exchange(const ExchangeResult& r, const EnumerationResu
     if (reference && !a.state_weights.empty()) {  // ln(48/|Aut|), normalised over the visited states
         double top = -std::numeric_limits<double>::infinity(), z = 0;
         for (auto& w : a.state_weights)
-            if (to_ref[w.state] >= 0) w.ln_g_exact = ref_lw_flat[std::size_t(to_ref[w.state])];
+            if (ref.to_ref[w.state] >= 0) w.ln_g_exact = ref.lw_flat[std::size_t(ref.to_ref[w.state])];
         for (const auto& w : a.state_weights)
             if (std::isfinite(w.ln_g_exact) && std::isfinite(w.ln_g)) top = std::max(top, w.ln_g_exact);
         for (const auto& w : a.state_weights)
@@ -272,8 +268,8 @@ ExchangeAnalysis analyse_exchange(const ExchangeResult& r, const EnumerationResu
     }
     if (reference)
         for (auto& p : a.curve) {
-            p.E_raw_exact = canonical_average(ref_E, ref_lw_raw, p.T_star);
-            p.E_flat_exact = canonical_average(ref_E, ref_lw_flat, p.T_star);
+            p.E_raw_exact = canonical_average(ref.E, ref.lw_raw, p.T_star);
+            p.E_flat_exact = canonical_average(ref.E, ref.lw_flat, p.T_star);
         }
     a.min_round_trips = r.round_trips.empty() ? 0 : *std::min_element(r.round_trips.begin(), r.round_trips.end());
     double sum = 0;

@@ -56,9 +56,11 @@ std::vector<double> target_potential(const BottomSamples& b, double T_star, doub
     return u;
 }
 
-/// ln g_s of every visited state (StateWeight), normalised over them, from one MBAR fit.
+/// ln g_s of every visited state (StateWeight), normalised over them, from one MBAR fit; E_state[s] is
+/// state s's energy.
 std::vector<double> state_log_weights(const Mbar& mbar, const BottomSamples& b, const std::vector<double>& grid,
-                                      double r0, std::size_t states, std::size_t modes) {
+                                      double r0, const std::vector<double>& E_state, std::size_t modes) {
+    const std::size_t states = E_state.size();
     std::vector<double> best_p(states, 0.0), ln_g(states, NAN);
     for (double ts : grid) {
         const MbarReweighting w = mbar.reweight(target_potential(b, ts, r0), b.lg_flat);
@@ -68,13 +70,7 @@ std::vector<double> state_log_weights(const Mbar& mbar, const BottomSamples& b, 
         for (std::size_t s = 0; s < states; ++s)
             if (p[s] > best_p[s]) {
                 best_p[s] = p[s];
-                double E_s = 0;
-                for (std::size_t n = 0; n < b.code.size(); ++n)
-                    if (b.code[n] == std::int32_t(s)) {
-                        E_s = b.Es[n];
-                        break;
-                    }
-                ln_g[s] = std::log(p[s]) + E_s / ts - w.free_energy - 0.5 * double(modes) * std::log(ts);
+                ln_g[s] = std::log(p[s]) + E_state[s] / ts - w.free_energy - 0.5 * double(modes) * std::log(ts);
             }
     }
     double top = -std::numeric_limits<double>::infinity();
@@ -137,13 +133,15 @@ std::vector<StateWeight> state_weights(const ExchangeResult& r, const std::vecto
     for (std::size_t i = 0; i < points; ++i)
         grid.push_back(l.T_star.front() * std::pow(l.T_star.back() / l.T_star.front(), double(i) / double(points - 1)));
     const std::size_t modes = 3 * r.states[0].x.size() - 3;
+    std::vector<double> E_state;
+    for (const auto& st : r.states) E_state.push_back(st.analysis.E);
     MbarBootstrapOptions bo;
     bo.block_lengths.clear();
     for (const auto& c : cols) bo.block_lengths.push_back(c.block);
     bo.bootstrap.n_replicates = prm.curve_bootstrap;
     bo.bootstrap.seed = prm.seed + 1;
     const BootstrapVectorResult res = mbar_bootstrap(
-        mbar, [&](const Mbar& m) { return state_log_weights(m, b, grid, l.ratio.front(), r.states.size(), modes); },
+        mbar, [&](const Mbar& m) { return state_log_weights(m, b, grid, l.ratio.front(), E_state, modes); },
         bo);
     std::vector<StateWeight> out;
     for (std::size_t s = 0; s < r.states.size(); ++s)

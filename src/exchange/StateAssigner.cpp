@@ -16,7 +16,6 @@ PolishedSample settle(const Particles& p_in, const PeriodicBox& box, const Hertz
     const QuenchResult q = move(p);
     PolishedSample s;
     s.converged = q.converged;
-    s.newton_iterations = q.newton_iterations;
     for (Vec3 x : p.x) {
         Eigen::Vector3i img = Eigen::Vector3i::Zero();
         box.wrap(x, img);

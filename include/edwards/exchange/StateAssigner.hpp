@@ -27,7 +27,6 @@ struct PolishedSample {
     StateAnalysis analysis;
     std::vector<Vec3> x;  ///< polished positions, wrapped [d_L]
     bool converged = false;
-    int newton_iterations = 0;
 };
 
 /// Newton on F from the sample (polish_to_balance), wrap, analyse_state.

@@ -96,11 +96,7 @@ public:
                 c.since_dt = 0;
             }
             ++c.since_dt;
-            const double w = m_w;
-            m_totals = m_thermo.step(m_p, m_dt, pt.T_aux, [&](Particles& q) {
-                m_energy.update(q, m_box);
-                return m_energy.compute(q, w);
-            });
+            baoab_step(m_dt, pt.T_aux);
             c.t_path += m_dt;
             m_time += m_dt;
             c.step = s + 1;
@@ -124,12 +120,8 @@ public:
     void run_at(const TemperaturePoint& pt, double dt, long n) {
         set_weight(pt.T_aux / pt.T_star);
         m_dt = dt;
-        const double w = m_w;
         for (long s = 0; s < n; ++s) {
-            m_totals = m_thermo.step(m_p, dt, pt.T_aux, [&](Particles& q) {
-                m_energy.update(q, m_box);
-                return m_energy.compute(q, w);
-            });
+            baoab_step(dt, pt.T_aux);
             m_time += dt;
         }
     }
@@ -268,6 +260,14 @@ public:
     HessianReport hessian(double zero_tol = 1e-9);
 
 private:
+    /// One BAOAB step of U = w E + E_jammed at the current weight (the step of advance() and run_at()).
+    void baoab_step(double dt, double T_aux) {
+        const double w = m_w;
+        m_totals = m_thermo.step(m_p, dt, T_aux, [&](Particles& q) {
+            m_energy.update(q, m_box);
+            return m_energy.compute(q, w);
+        });
+    }
     double residual_of(const JammedTotals& t) const {
         const double fbar = t.mean_contact_force();
         return fbar > 0 ? t.max_force / fbar : t.max_force;
