@@ -343,7 +343,6 @@ ExchangeResult run_exchange(const ExchangeParams& prm, const std::vector<Particl
     res.top_states = st.top_assigner.states();
     res.pairs = st.exchange.pairs();
     res.round_trips = st.exchange.round_trips();
-    res.row_visits = st.exchange.row_visits();
     res.wall_seconds = seconds_since(t_start);
     return std::move(st.res);
 }

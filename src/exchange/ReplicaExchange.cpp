@@ -39,7 +39,6 @@ ReplicaExchange::ReplicaExchange(ExchangeLadder ladder, std::uint64_t seed, int 
         if (!s.empty()) m_sets.push_back(std::move(s));
     m_trips.assign(R, 0);
     m_state.assign(R, 0);
-    m_row_visits.assign(R, std::vector<std::int64_t>(rows, 0));
     for (std::size_t r = 0; r < R; ++r) track(r);
 }
 
@@ -82,10 +81,7 @@ std::vector<Swap> ReplicaExchange::exchange(const std::vector<double>& E, const 
             done.push_back({x, y});
         }
     ++m_round;
-    for (std::size_t r = 0; r < R; ++r) {
-        track(r);
-        ++m_row_visits[r][m_ladder.row_of(m_rung_of[r])];
-    }
+    for (std::size_t r = 0; r < R; ++r) track(r);
     return done;
 }
 
@@ -102,9 +98,6 @@ void ReplicaExchange::save(ArchiveWriter& a) const {
     std::vector<std::int64_t> counts;
     for (const auto& p : m_pairs) counts.push_back(p.attempts), counts.push_back(p.accepted);
     a.put(counts);
-    std::vector<std::int64_t> visits;
-    for (const auto& v : m_row_visits) visits.insert(visits.end(), v.begin(), v.end());
-    a.put(visits);
 }
 
 void ReplicaExchange::load(ArchiveReader& a) {
@@ -121,10 +114,8 @@ void ReplicaExchange::load(ArchiveReader& a) {
     const auto st = a.get_vector<std::int64_t>();
     const auto trips = a.get_vector<std::int64_t>();
     const auto counts = a.get_vector<std::int64_t>();
-    const auto visits = a.get_vector<std::int64_t>();
     const std::size_t R = replicas();
-    if (m_round < 0 || rung.size() != R || st.size() != R || trips.size() != R || counts.size() != 2 * m_pairs.size() ||
-        visits.size() != R * m_ladder.rows())
+    if (m_round < 0 || rung.size() != R || st.size() != R || trips.size() != R || counts.size() != 2 * m_pairs.size())
         throw InputError(where + ": sizes do not match the ladder");
     std::vector<std::size_t> at(R, R);
     for (std::size_t r = 0; r < R; ++r) {
@@ -143,8 +134,6 @@ void ReplicaExchange::load(ArchiveReader& a) {
         m_pairs[q].attempts = counts[2 * q];
         m_pairs[q].accepted = counts[2 * q + 1];
     }
-    for (std::size_t r = 0; r < R; ++r)
-        for (std::size_t k = 0; k < m_ladder.rows(); ++k) m_row_visits[r][k] = visits[r * m_ladder.rows() + k];
 }
 
 }  // namespace edwards

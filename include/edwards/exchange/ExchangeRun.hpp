@@ -34,7 +34,6 @@ struct ExchangeResult {
     std::vector<EnumeratedState> top_states;
     std::vector<PairStatistics> pairs;
     std::vector<std::int64_t> round_trips;  ///< per replica
-    std::vector<std::vector<std::int64_t>> row_visits;  ///< per replica, rounds on each row
     long rounds_done = 0, rounds_resumed = 0;
     double md_seconds = 0, exchange_seconds = 0, assign_seconds = 0, wall_seconds = 0;  ///< thread-summed MD
     double atom_steps = 0;  ///< N x steps, all replicas

@@ -55,8 +55,6 @@ public:
     const std::vector<PairStatistics>& pairs() const { return m_pairs; }
     /// Completed round trips bottom -> top -> bottom of each replica.
     const std::vector<std::int64_t>& round_trips() const { return m_trips; }
-    /// Rounds replica r has spent on each row (the row histogram: flat for a well-tuned ladder).
-    const std::vector<std::vector<std::int64_t>>& row_visits() const { return m_row_visits; }
 
     void save(ArchiveWriter& a) const;
     /// Restores a state written by save() into an object built with the same ladder (checked).
@@ -74,7 +72,6 @@ private:
     std::vector<std::vector<std::size_t>> m_sets;  ///< indices into m_pairs, per pair set
     std::vector<std::int64_t> m_trips;
     std::vector<int> m_state;  ///< per replica: 0 not yet at the bottom, 1 bottom seen, 2 top seen after it
-    std::vector<std::vector<std::int64_t>> m_row_visits;
 };
 
 /// A uniform number in [0, 1) from (seed, a, b): splitmix64 of the combined key (53 bits).

@@ -9,19 +9,7 @@
 
 #include <fmt/format.h>
 
-#include "H5Reader.hpp"
-#include "support/ScratchDir.hpp"
-#include "edwards/io/H5Output.hpp"
-
-namespace fs = std::filesystem;
-using edwards::H5Output;
-using edwards::Mat3;
-using edwards::Vec3;
-
-using edwards::test::H5Reader;
-using edwards::test::ScratchDir;
-using edwards::test::entries;
-using Shape = std::vector<hsize_t>;
+#include "H5TestNames.hpp"
 
 TEST_CASE("H5Output round-trips series, matrices and attributes", "[io][h5]") {
     ScratchDir dir("h5_roundtrip");
