@@ -49,9 +49,8 @@ nlohmann::json column_json(const ColumnEstimate& c, const ExchangeResult& r, std
             {"E_jammed_over_T_aux_harmonic", 0.5 * double(3 * (r.states.empty() ? 0 : r.states[0].x.size()) - 3)}};
 }
 
-}  // namespace
-
-nlohmann::json exchange_json(const ExchangeResult& r, const ExchangeAnalysis& a, const EnumerationResult* reference) {
+/// Every neighbouring pair's acceptance, with the two rungs' set-points.
+nlohmann::json pairs_json(const ExchangeResult& r) {
     const ExchangeLadder& l = r.params.ladder;
     nlohmann::json pairs = nlohmann::json::array();
     for (const auto& p : r.pairs)
@@ -64,6 +63,11 @@ nlohmann::json exchange_json(const ExchangeResult& r, const ExchangeAnalysis& a,
                          {"T_aux_b", l.point(p.rung_b).T_aux},
                          {"attempts", p.attempts},
                          {"acceptance", p.acceptance()}});
+    return pairs;
+}
+
+/// Per column: its estimates, and (with a count) its exact-test entry.
+std::pair<nlohmann::json, nlohmann::json> columns_json(const ExchangeResult& r, const ExchangeAnalysis& a) {
     nlohmann::json columns = nlohmann::json::array(), exact = nlohmann::json::array();
     for (std::size_t m = 0; m < a.columns.size(); ++m) {
         const ColumnEstimate& c = a.columns[m];
@@ -86,6 +90,10 @@ nlohmann::json exchange_json(const ExchangeResult& r, const ExchangeAnalysis& a,
                              {"visits", c.reference_visits},
                              {"p_raw", c.reference_p_raw}});
     }
+    return {columns, exact};
+}
+
+nlohmann::json curve_json(const ExchangeAnalysis& a) {
     nlohmann::json curve = nlohmann::json::array();
     for (const auto& p : a.curve)
         curve.push_back({{"T_star", p.T_star},
@@ -96,6 +104,11 @@ nlohmann::json exchange_json(const ExchangeResult& r, const ExchangeAnalysis& a,
                          {"effective_samples", num(p.effective_samples)},
                          {"E_raw_exact", num(p.E_raw_exact)},
                          {"E_flat_exact", num(p.E_flat_exact)}});
+    return curve;
+}
+
+/// The visited rigid states with their flat weights.
+nlohmann::json states_json(const ExchangeResult& r, const ExchangeAnalysis& a) {
     nlohmann::json states = nlohmann::json::array();
     for (std::size_t k = 0; k < r.states.size(); ++k) {
         const auto& s = r.states[k];
@@ -110,6 +123,15 @@ nlohmann::json exchange_json(const ExchangeResult& r, const ExchangeAnalysis& a,
                           {"automorphisms", s.automorphisms},
                           {"visits", s.count}});
     }
+    return states;
+}
+
+}  // namespace
+
+nlohmann::json exchange_json(const ExchangeResult& r, const ExchangeAnalysis& a, const EnumerationResult* reference) {
+    const ExchangeLadder& l = r.params.ladder;
+    const nlohmann::json pairs = pairs_json(r), curve = curve_json(a), states = states_json(r, a);
+    const auto [columns, exact] = columns_json(r, a);
     nlohmann::json j = {
         {"n", r.states.empty() ? 0 : r.states[0].x.size()},
         {"box_length", r.L},
