@@ -231,6 +231,39 @@ void compare_with_count(const ExchangeResult& r, std::size_t m, const Reference&
     frequency_test(c, visit_inefficiency(r.visits[m], r.states.size()), prm.chi2_p_min);
 }
 
+/// Round-trip statistics, costs and the verdict; without a round trip every equilibrium number is withdrawn.
+void diagnose(const ExchangeResult& r, const ExchangeAnalysisParams& prm, ExchangeAnalysis& a) {
+    a.min_round_trips = r.round_trips.empty() ? 0 : *std::min_element(r.round_trips.begin(), r.round_trips.end());
+    double sum = 0;
+    for (auto t : r.round_trips) sum += double(t);
+    a.mean_round_trips = r.round_trips.empty() ? 0 : sum / double(r.round_trips.size());
+    a.any_round_trip = a.min_round_trips >= 1;
+    a.equilibrated = a.min_round_trips >= prm.min_round_trips;
+    a.exchange_overhead = r.md_seconds > 0 ? r.exchange_seconds / r.md_seconds : NAN;
+    a.assign_fraction = r.wall_seconds > 0 ? r.assign_seconds / r.wall_seconds : NAN;
+    a.atom_steps_per_second_per_rung =
+        r.md_seconds > 0 ? r.atom_steps / r.md_seconds / double(std::max<std::size_t>(1, r.params.ladder.rungs())) : NAN;
+    a.seconds_to_5_round_trips = a.min_round_trips > 0 ? r.wall_seconds * 5.0 / double(a.min_round_trips) : NAN;
+    if (!a.any_round_trip) {
+        for (auto& c : a.columns) c.E_raw = c.E_raw_err = c.E_flat = c.E_flat_err = NAN;
+        a.curve.clear();
+        a.state_weights.clear();
+        a.verdict = fmt::format("not equilibrated: a replica made no round trip bottom -> top -> bottom in {} rounds; "
+                                "no equilibrium number is given",
+                                r.rounds_done);
+        return;
+    }
+    a.exact_passed = a.has_reference;
+    for (const auto& c : a.columns) a.exact_passed = a.exact_passed && c.raw_ok && c.flat_ok && c.frequencies_ok;
+    a.verdict = a.equilibrated ? fmt::format("equilibrated: every replica made >= {} round trips (min {}, mean {:.1f})",
+                                             prm.min_round_trips, a.min_round_trips, a.mean_round_trips)
+                               : fmt::format("short: the fewest round trips of a replica is {} (< {}): the errors are "
+                                             "lower bounds",
+                                             a.min_round_trips, prm.min_round_trips);
+    if (a.has_reference)
+        a.verdict += a.exact_passed ? "; exact test passed" : "; exact test FAILED (see the columns)";
+}
+
 }  // namespace
 
 ExchangeAnalysis analyse_exchange(const ExchangeResult& r, const EnumerationResult* reference,
@@ -271,34 +304,7 @@ ExchangeAnalysis analyse_exchange(const ExchangeResult& r, const EnumerationResu
             p.E_raw_exact = canonical_average(ref.E, ref.lw_raw, p.T_star);
             p.E_flat_exact = canonical_average(ref.E, ref.lw_flat, p.T_star);
         }
-    a.min_round_trips = r.round_trips.empty() ? 0 : *std::min_element(r.round_trips.begin(), r.round_trips.end());
-    double sum = 0;
-    for (auto t : r.round_trips) sum += double(t);
-    a.mean_round_trips = r.round_trips.empty() ? 0 : sum / double(r.round_trips.size());
-    a.any_round_trip = a.min_round_trips >= 1;
-    a.equilibrated = a.min_round_trips >= prm.min_round_trips;
-    a.exchange_overhead = r.md_seconds > 0 ? r.exchange_seconds / r.md_seconds : NAN;
-    a.assign_fraction = r.wall_seconds > 0 ? r.assign_seconds / r.wall_seconds : NAN;
-    a.atom_steps_per_second_per_rung =
-        r.md_seconds > 0 ? r.atom_steps / r.md_seconds / double(std::max<std::size_t>(1, ladder.rungs())) : NAN;
-    a.seconds_to_5_round_trips = a.min_round_trips > 0 ? r.wall_seconds * 5.0 / double(a.min_round_trips) : NAN;
-    if (!a.any_round_trip) {
-        for (auto& c : a.columns) c.E_raw = c.E_raw_err = c.E_flat = c.E_flat_err = NAN;
-        a.curve.clear();
-        a.verdict = fmt::format("not equilibrated: a replica made no round trip bottom -> top -> bottom in {} rounds; "
-                                "no equilibrium number is given",
-                                r.rounds_done);
-        return a;
-    }
-    a.exact_passed = a.has_reference;
-    for (const auto& c : a.columns) a.exact_passed = a.exact_passed && c.raw_ok && c.flat_ok && c.frequencies_ok;
-    a.verdict = a.equilibrated ? fmt::format("equilibrated: every replica made >= {} round trips (min {}, mean {:.1f})",
-                                             prm.min_round_trips, a.min_round_trips, a.mean_round_trips)
-                               : fmt::format("short: the fewest round trips of a replica is {} (< {}): the errors are "
-                                             "lower bounds",
-                                             a.min_round_trips, prm.min_round_trips);
-    if (a.has_reference)
-        a.verdict += a.exact_passed ? "; exact test passed" : "; exact test FAILED (see the columns)";
+    diagnose(r, prm, a);
     return a;
 }
 
