@@ -8,16 +8,6 @@
 
 namespace edwards {
 
-namespace {
-
-/// The bottom rungs' samples as MBAR input: per sample E, E_jammed, the state's E, its visit code, and
-/// the log weights of the raw (0) and flat (ln|det' H|) targets (-inf for samples not in a rigid state).
-struct BottomSamples {
-    std::vector<std::size_t> n_k;
-    std::vector<double> E, Ej, Es, lg_raw, lg_flat;
-    std::vector<std::int32_t> code;
-};
-
 BottomSamples bottom_samples(const ExchangeResult& r) {
     const ExchangeLadder& l = r.params.ladder;
     BottomSamples b;
@@ -55,6 +45,18 @@ std::vector<double> target_potential(const BottomSamples& b, double T_star, doub
     for (std::size_t n = 0; n < u.size(); ++n) u[n] = b.E[n] / T_star + b.Ej[n] / (r0 * T_star);
     return u;
 }
+
+MbarBootstrapOptions bottom_bootstrap(const std::vector<ColumnEstimate>& cols, std::size_t replicates,
+                                      std::uint64_t seed) {
+    MbarBootstrapOptions bo;
+    bo.block_lengths.clear();
+    for (const auto& c : cols) bo.block_lengths.push_back(c.block);
+    bo.bootstrap.n_replicates = replicates;
+    bo.bootstrap.seed = seed;
+    return bo;
+}
+
+namespace {
 
 /// ln g_s of every visited state (StateWeight), normalised over them, from one MBAR fit; E_state[s] is
 /// state s's energy.
@@ -106,12 +108,8 @@ std::vector<CurvePoint> mbar_curve(const ExchangeResult& r, const std::vector<Co
     }
     for (std::size_t i = 0; i < prm.curve_points; ++i) targets.push_back({u_t[i], b.Es, b.lg_raw});
     for (std::size_t i = 0; i < prm.curve_points; ++i) targets.push_back({u_t[i], b.Es, b.lg_flat});
-    MbarBootstrapOptions bo;
-    for (const auto& c : cols) bo.block_lengths.push_back(c.block);
-    bo.block_lengths.erase(bo.block_lengths.begin());  // the default {1}
-    bo.bootstrap.n_replicates = prm.curve_bootstrap;
-    bo.bootstrap.seed = prm.seed;
-    const BootstrapVectorResult e = bootstrap_expectations(mbar, targets, bo);
+    const BootstrapVectorResult e =
+        bootstrap_expectations(mbar, targets, bottom_bootstrap(cols, prm.curve_bootstrap, prm.seed));
     for (std::size_t i = 0; i < prm.curve_points; ++i) {
         out[i].E_raw = e.estimate[i];
         out[i].E_raw_err = e.error[i];
@@ -135,14 +133,9 @@ std::vector<StateWeight> state_weights(const ExchangeResult& r, const std::vecto
     const std::size_t modes = 3 * r.states[0].x.size() - 3;
     std::vector<double> E_state;
     for (const auto& st : r.states) E_state.push_back(st.analysis.E);
-    MbarBootstrapOptions bo;
-    bo.block_lengths.clear();
-    for (const auto& c : cols) bo.block_lengths.push_back(c.block);
-    bo.bootstrap.n_replicates = prm.curve_bootstrap;
-    bo.bootstrap.seed = prm.seed + 1;
     const BootstrapVectorResult res = mbar_bootstrap(
         mbar, [&](const Mbar& m) { return state_log_weights(m, b, grid, l.ratio.front(), E_state, modes); },
-        bo);
+        bottom_bootstrap(cols, prm.curve_bootstrap, prm.seed + 1));
     std::vector<StateWeight> out;
     for (std::size_t s = 0; s < r.states.size(); ++s)
         out.push_back({s, r.states[s].analysis.E, res.estimate[s], res.error[s], NAN});

@@ -1,10 +1,33 @@
 // Internal to src/exchange: the MBAR views of an exchange run (continuous <E>(T*) and per-state flat weights).
 #pragma once
+#include <cstdint>
 #include <vector>
 
 #include "edwards/exchange/ExchangeAnalysis.hpp"
 
 namespace edwards {
+
+class Mbar;
+struct MbarBootstrapOptions;
+
+/// The bottom rungs' samples as MBAR input: per sample E, E_jammed, the state's E, its visit code, and
+/// the log weights of the raw (0) and flat (ln|det' H|) targets (-inf for samples not in a rigid state).
+struct BottomSamples {
+    std::vector<std::size_t> n_k;
+    std::vector<double> E, Ej, Es, lg_raw, lg_flat;
+    std::vector<std::int32_t> code;
+};
+
+/// Every column's bottom-rung samples, column by column in time order.
+BottomSamples bottom_samples(const ExchangeResult& r);
+/// MBAR over the bottom rungs: u_k = E / T*_k + E_jammed / T_aux_k of every sample.
+Mbar bottom_mbar(const ExchangeResult& r, const BottomSamples& b);
+/// The reduced potential of the bottom rung at T* (T_aux = r0 T*) for every sample.
+std::vector<double> target_potential(const BottomSamples& b, double T_star, double r0);
+
+/// Block-bootstrap options over the bottom rungs: each column's block length (ColumnEstimate::block).
+MbarBootstrapOptions bottom_bootstrap(const std::vector<ColumnEstimate>& cols, std::size_t replicates,
+                                      std::uint64_t seed);
 
 /// <E>(T*) raw and flat by MBAR over the bottom rungs (CurvePoint), errors by block bootstrap with the
 /// columns' block lengths.

@@ -53,6 +53,8 @@ ShearConfig read_shear_config(Scene& s, const std::string& prefix, ShearConfig c
     const auto min_samples = static_cast<std::int64_t>(ResponseOptions{}.min_samples());
     c.samples = static_cast<int>(s.get_int(prefix + "samples", c.samples, IntRange::between(min_samples, 10'000'000)));
     c.quench_every = static_cast<int>(s.get_int(prefix + "quench_every", c.quench_every, IntRange::non_negative()));
+    c.quench_unstrained = s.get_string(prefix + "quench_box", c.quench_unstrained ? "cubic" : "sheared",
+                                       {"sheared", "cubic"}) == "cubic";
     c.quench_force_tol = s.get_double(prefix + "quench_force_tol", c.quench_force_tol, Range::left_open(0, 1e-2));
     return c;
 }

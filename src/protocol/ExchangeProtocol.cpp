@@ -33,22 +33,22 @@ std::vector<Particles> balanced_starts(const EnumerationConfig& sys, std::size_t
 
 }  // namespace
 
-nlohmann::json run_exchange_protocol(const ExchangeScene& cfg, RunContext& ctx) {
+ExchangeOutcome run_exchange_stage(const ExchangeScene& cfg, RunContext& ctx) {
     const EnumerationConfig& sys = cfg.system;
     const double L = enumeration_box_length(sys.n, sys.radius_ratio, sys.phi);
     const PeriodicBox box(Vec3(L, L, L));
     const HertzNormal law{1.0 / (1.0 - sys.poisson_ratio)};
 
-    std::optional<EnumerationResult> reference;
+    ExchangeOutcome o;
     if (sys.quenches > 0) {
         Progress p("count", static_cast<long>(sys.quenches), !ctx.quiet);
-        reference = run_enumeration(sys, p.enabled() ? std::function<void(std::size_t)>([&](std::size_t done) {
+        o.reference = run_enumeration(sys, p.enabled() ? std::function<void(std::size_t)>([&](std::size_t done) {
             p.update(static_cast<long>(done), "quenches");
         })
-                                                     : nullptr);
+                                                       : nullptr);
         p.finish();
         TempPath xyz(ctx.out_dir / "states.xyz");
-        write_states_xyz(xyz.temp(), *reference, Units(cfg.material));
+        write_states_xyz(xyz.temp(), *o.reference, Units(cfg.material));
         xyz.commit();
     }
 
@@ -59,17 +59,26 @@ nlohmann::json run_exchange_protocol(const ExchangeScene& cfg, RunContext& ctx) 
     }
     const std::vector<Particles> starts = balanced_starts(sys, cfg.starts, box, law);
     Progress progress("exchange", cfg.exchange.equilibration_rounds + cfg.exchange.rounds, !ctx.quiet);
-    const ExchangeResult r = run_exchange(
+    o.run = run_exchange(
         cfg.exchange, starts, box, law,
         [&](long done, long total) { progress.update(done, fmt::format("of {} rounds", total)); }, ck ? &*ck : nullptr);
     progress.finish();
-    const ExchangeAnalysis a = analyse_exchange(r, reference ? &*reference : nullptr, cfg.analysis);
+    o.analysis = analyse_exchange(o.run, o.reference ? &*o.reference : nullptr, cfg.analysis);
+    write_exchange_h5(ctx.h5, o.run);
+    return o;
+}
 
-    write_exchange_h5(ctx.h5, r);
-    const std::string text = exchange_table(r, a);
+nlohmann::json exchange_stage_json(const ExchangeOutcome& o) {
+    nlohmann::json results = exchange_json(o.run, o.analysis, o.reference ? &*o.reference : nullptr);
+    if (o.reference) results["states_xyz"] = "states.xyz";
+    return results;
+}
+
+nlohmann::json run_exchange_protocol(const ExchangeScene& cfg, RunContext& ctx) {
+    const ExchangeOutcome o = run_exchange_stage(cfg, ctx);
+    const std::string text = exchange_table(o.run, o.analysis);
     std::fputs(text.c_str(), stdout);
-    nlohmann::json results = exchange_json(r, a, reference ? &*reference : nullptr);
-    if (reference) results["states_xyz"] = "states.xyz";
+    nlohmann::json results = exchange_stage_json(o);
     results["table"] = text;
     return results;
 }

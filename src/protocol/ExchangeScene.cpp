@@ -1,4 +1,7 @@
 // Exchange protocol: the scene's keys ([exchange], [material], seed) read into an ExchangeScene.
+#include <string>
+#include <vector>
+
 #include <fmt/format.h>
 
 #include "edwards/core/Error.hpp"
@@ -11,32 +14,78 @@ namespace edwards {
 
 namespace {
 
-void read_ladder(Scene& s, ExchangeScene& c) {
-    const auto T_star = s.get_double_list("exchange.T_star", std::nullopt, Range::positive(), 1);
+std::vector<double> read_T_star(Scene& s, const std::string& key) {
+    const auto T_star = s.get_double_list(key, std::nullopt, Range::positive(), 1);
     for (std::size_t m = 1; m < T_star.size(); ++m)
         if (!(T_star[m] > T_star[m - 1]))
-            throw InputError(fmt::format("scene file '{}': key 'exchange.T_star' must be strictly ascending, got {} "
-                                         "after {}",
-                                         s.source(), T_star[m], T_star[m - 1]));
-    const auto ends = s.get_double_list("exchange.T_aux_over_T_star", std::vector<double>{1e-5, 10.0},
+            throw InputError(fmt::format("scene file '{}': key '{}' must be strictly ascending, got {} after {}",
+                                         s.source(), key, T_star[m], T_star[m - 1]));
+    return T_star;
+}
+
+void read_ladder_rows(Scene& s, const std::string& prefix, ExchangeScene& c) {
+    const auto ends = s.get_double_list(prefix + "T_aux_over_T_star", std::vector<double>{1e-5, 10.0},
                                         Range::positive(), 2);
     if (ends.size() != 2 || !(ends[1] > ends[0]))
-        throw InputError(fmt::format("scene file '{}': key 'exchange.T_aux_over_T_star' must be [bottom, top] with "
+        throw InputError(fmt::format("scene file '{}': key '{}T_aux_over_T_star' must be [bottom, top] with "
                                      "0 < bottom < top, got {} values",
-                                     s.source(), ends.size()));
-    const auto rows = s.get_int("exchange.rows", 0, IntRange::between(0, 10000));
-    c.target_acceptance = s.get_double("exchange.target_acceptance", 0.4, Range::open(0, 1));
+                                     s.source(), prefix, ends.size()));
+    const auto rows = s.get_int(prefix + "rows", 0, IntRange::between(0, 10000));
+    c.target_acceptance = s.get_double(prefix + "target_acceptance", 0.4, Range::open(0, 1));
     const std::size_t modes = 3 * c.system.n - 3;
     const std::size_t k = rows > 0 ? static_cast<std::size_t>(rows)
                                    : rows_for_acceptance(ends[0], ends[1], c.target_acceptance, modes);
     if (k < 2)
-        throw InputError(fmt::format("scene file '{}': key 'exchange.rows' must be 0 (from target_acceptance) or "
+        throw InputError(fmt::format("scene file '{}': key '{}rows' must be 0 (from target_acceptance) or "
                                      "at least 2, got {}",
-                                     s.source(), k));
-    c.exchange.ladder = geometric_ladder(T_star, ends[0], ends[1], k);
+                                     s.source(), prefix, k));
+    c.T_aux_over_T_star = {ends[0], ends[1]};
+    c.rows = k;
 }
 
 }  // namespace
+
+ExchangeLadder ExchangeScene::ladder_for(std::vector<double> T_star) const {
+    return geometric_ladder(std::move(T_star), T_aux_over_T_star[0], T_aux_over_T_star[1], rows);
+}
+
+void read_exchange_keys(Scene& s, const std::string& prefix, ExchangeScene& c) {
+    EnumerationConfig& e = c.system;
+    const auto key = [&](const char* k) { return prefix + k; };
+    e.quenches = static_cast<std::size_t>(s.get_int(key("reference_quenches"), 0, IntRange::non_negative()));
+    e.threads = static_cast<int>(s.get_int(key("threads"), 0, IntRange::between(0, 1024)));
+    s.mark_execution_only(key("threads"));
+    c.starts = static_cast<std::size_t>(s.get_int(key("starts"), 4, IntRange::between(1, 100000)));
+    read_ladder_rows(s, prefix, c);
+    ExchangeParams& x = c.exchange;
+    x.seed = e.seed;
+    x.threads = e.threads;
+    x.c = s.get_double(key("c"), x.c, Range::positive());
+    x.friction = s.get_double(key("friction"), x.friction, Range::positive());
+    x.dt_safety = s.get_double(key("dt_safety"), x.dt_safety, Range::open(0, 1));
+    x.skin = s.get_double(key("skin"), x.skin, Range::left_open(0, 1));
+    x.steps_per_round = s.get_int(key("steps_per_round"), x.steps_per_round, IntRange::between(1, 1000000000));
+    x.equilibration_rounds =
+        s.get_int(key("equilibration_rounds"), x.equilibration_rounds, IntRange::between(0, 1000000000));
+    x.rounds = s.get_int(key("rounds"), x.rounds, IntRange::between(16, 1000000000));
+    x.sample_every = s.get_int(key("sample_every"), x.sample_every, IntRange::between(1, 1000000000));
+    if (x.rounds / x.sample_every < 16)
+        throw InputError(fmt::format("scene file '{}': keys '{}' ({}) / '{}' ({}) give fewer than 16 samples, too "
+                                     "few for an error",
+                                     s.source(), key("rounds"), x.rounds, key("sample_every"), x.sample_every));
+    x.swap_sweeps = static_cast<int>(s.get_int(key("swap_sweeps"), x.swap_sweeps, IntRange::between(1, 100000)));
+    x.polish.newton_max_iterations =
+        static_cast<int>(s.get_int(key("newton_max_iterations"), 15, IntRange::between(1, 1000)));
+    x.polish.force_tol = s.get_double(key("force_tol"), x.polish.force_tol, Range::left_open(0, 1e-6));
+    x.zero_tol = s.get_double(key("zero_tol"), x.zero_tol, Range::open(0, 1e-3));
+    e.quench.force_tol = x.polish.force_tol;
+    e.zero_tol = x.zero_tol;
+    ExchangeAnalysisParams& a = c.analysis;
+    a.n_bootstrap = static_cast<std::size_t>(s.get_int(key("bootstrap"), 200, IntRange::between(2, 100000)));
+    a.min_round_trips = s.get_int(key("min_round_trips"), 5, IntRange::between(1, 1000000));
+    c.checkpoint_seconds = s.get_double(key("checkpoint_seconds"), 300, Range::positive());
+    s.mark_execution_only(key("checkpoint_seconds"));
+}
 
 ExchangeScene read_exchange_scene(Scene& s) {
     ExchangeScene c;
@@ -52,38 +101,9 @@ ExchangeScene read_exchange_scene(Scene& s) {
                                      s.source(), enumeration_dense_limit, n));
     e.n = static_cast<std::size_t>(n);
     e.phi = s.get_double("exchange.phi", 0.8, Range::open(0, 1));
-    e.quenches = static_cast<std::size_t>(s.get_int("exchange.reference_quenches", 0, IntRange::non_negative()));
-    e.threads = static_cast<int>(s.get_int("exchange.threads", 0, IntRange::between(0, 1024)));
-    s.mark_execution_only("exchange.threads");
-    c.starts = static_cast<std::size_t>(s.get_int("exchange.starts", 4, IntRange::between(1, 100000)));
-    read_ladder(s, c);
-    ExchangeParams& x = c.exchange;
-    x.seed = e.seed;
-    x.threads = e.threads;
-    x.c = s.get_double("exchange.c", x.c, Range::positive());
-    x.friction = s.get_double("exchange.friction", x.friction, Range::positive());
-    x.dt_safety = s.get_double("exchange.dt_safety", x.dt_safety, Range::open(0, 1));
-    x.skin = s.get_double("exchange.skin", x.skin, Range::left_open(0, 1));
-    x.steps_per_round = s.get_int("exchange.steps_per_round", x.steps_per_round, IntRange::between(1, 1000000000));
-    x.equilibration_rounds =
-        s.get_int("exchange.equilibration_rounds", x.equilibration_rounds, IntRange::between(0, 1000000000));
-    x.rounds = s.get_int("exchange.rounds", x.rounds, IntRange::between(16, 1000000000));
-    x.sample_every = s.get_int("exchange.sample_every", x.sample_every, IntRange::between(1, 1000000000));
-    if (x.rounds / x.sample_every < 16)
-        throw InputError(fmt::format("scene file '{}': keys 'exchange.rounds' ({}) / 'exchange.sample_every' ({}) "
-                                     "give fewer than 16 samples, too few for an error",
-                                     s.source(), x.rounds, x.sample_every));
-    x.swap_sweeps = static_cast<int>(s.get_int("exchange.swap_sweeps", x.swap_sweeps, IntRange::between(1, 100000)));
-    x.polish.newton_max_iterations = static_cast<int>(s.get_int("exchange.newton_max_iterations", 15, IntRange::between(1, 1000)));
-    x.polish.force_tol = s.get_double("exchange.force_tol", x.polish.force_tol, Range::left_open(0, 1e-6));
-    x.zero_tol = s.get_double("exchange.zero_tol", x.zero_tol, Range::open(0, 1e-3));
-    e.quench.force_tol = x.polish.force_tol;
-    e.zero_tol = x.zero_tol;
-    ExchangeAnalysisParams& a = c.analysis;
-    a.n_bootstrap = static_cast<std::size_t>(s.get_int("exchange.bootstrap", 200, IntRange::between(2, 100000)));
-    a.min_round_trips = s.get_int("exchange.min_round_trips", 5, IntRange::between(1, 1000000));
-    c.checkpoint_seconds = s.get_double("exchange.checkpoint_seconds", 300, Range::positive());
-    s.mark_execution_only("exchange.checkpoint_seconds");
+    const std::vector<double> T_star = read_T_star(s, "exchange.T_star");
+    read_exchange_keys(s, "exchange.", c);
+    c.exchange.ladder = c.ladder_for(T_star);
     return c;
 }
 

@@ -57,6 +57,25 @@ std::vector<std::vector<std::int64_t>> assign_tracers(const ShearConfig& cfg, co
 
 namespace {
 
+/// Whether sample `index` is quenched: every quench_every-th sample in the sheared box; in the cubic
+/// box (quench_unstrained) the first sample after each passage of the offset through 0 (it wrapped
+/// below its previous value), where the affine unstraining is at most one sample's strain.
+bool quench_due(const ShearConfig& cfg, std::size_t index, double offset, double last_offset) {
+    if (cfg.quench_unstrained) return offset < last_offset;
+    return index % static_cast<std::size_t>(cfg.quench_every) == 0;
+}
+
+/// ShearConfig::quench_unstrained: the affine map x -= (s / Ly) y with s the offset in [-Lx/2, Lx/2)
+/// takes the sheared lattice's images onto the cubic one's; then the box has offset 0 and the
+/// positions are wrapped into it (their image counts follow).
+void unstrain_to_cubic(Particles& q, LeesEdwardsBox& b) {
+    const Vec3 L = b.lengths();
+    const double s = b.offset() - L.x() * std::round(b.offset() / L.x());
+    for (std::size_t i = 0; i < q.size(); ++i) q.x[i].x() -= (s / L.y()) * q.x[i].y();
+    b.set_strain(0.0);
+    for (std::size_t i = 0; i < q.size(); ++i) b.wrap(q.x[i], q.image[i]);
+}
+
 /// The inherent structure of the current sheared state: FIRE on the frictionless Hertz energy of a
 /// copy at the same box and strain, no tracer forces, no spins (ShearConfig::quench_every).
 void quench_copy(const ShearConfig& cfg, const Particles& p, const LeesEdwardsBox& box, ShearRecord& rec) {
@@ -66,6 +85,7 @@ void quench_copy(const ShearConfig& cfg, const Particles& p, const LeesEdwardsBo
     q.image = p.image;
     LeesEdwardsBox b = box;
     b.set_shear_rate(0.0);
+    if (cfg.quench_unstrained) unstrain_to_cubic(q, b);
     const ReducedElastic el(cfg.material.poisson_ratio);
     ForceField<FrictionlessContact, LeesEdwardsBox> ff(FrictionlessContact{HertzNormal{el.E_star}}, cfg.skin);
     const double P = cfg.pressure_Pa / cfg.material.shear_modulus;
@@ -244,12 +264,15 @@ ShearRecord shear(const ShearConfig& cfg, Particles& p, const PeriodicBox& box0,
     rec.z.assign(p.size(), {});
     rec.T_k.assign(n_species, {});
     const double strain0 = box.strain();
+    double last_offset = box.offset();
     for (long k = 1; k <= every * cfg.samples; ++k) {
         const bool sample = (k % every) == 0;
         ft = sllod_step(p, box, ff, dt, sample);
         if (!sample) continue;
         record_sample(p, box, ft, k * dt, box.strain() - strain0, n_species, rec);
-        if (cfg.quench_every > 0 && (rec.t.size() - 1) % cfg.quench_every == 0) quench_copy(cfg, p, box, rec);
+        if (cfg.quench_every > 0 && quench_due(cfg, rec.t.size() - 1, box.offset(), last_offset))
+            quench_copy(cfg, p, box, rec);
+        last_offset = box.offset();
         if (cfg.trajectory_every > 0 && (rec.t.size() - 1) % cfg.trajectory_every == 0)
             record_frame(p, box, k, rec);
     }

@@ -34,7 +34,7 @@ ShearScene read_shear_scene(Scene& s) {
     ShearConfig& b = c.base;
     b = read_shear_config(s, "shear.", b);
     c.n = static_cast<std::size_t>(
-        s.get_int("shear.n", static_cast<std::int64_t>(c.n), IntRange::between(8, 10'000'000)));
+        s.get_int("shear.n", static_cast<std::int64_t>(c.n), IntRange::between(6, 10'000'000)));
     b.pressure_Pa = 1e6 * s.get_double("shear.pressure_MPa", b.pressure_Pa / 1e6, Range::left_open(0, 1e4));
     if (s.get_bool("shear.frictionless", true)) c.models.push_back("frictionless");
     if (s.get_bool("shear.frictional", false)) c.models.push_back("frictional");

@@ -15,6 +15,7 @@
 #include "edwards/core/Error.hpp"
 #include "edwards/io/AtomicFile.hpp"
 #include "edwards/protocol/Run.hpp"
+#include "edwards/protocol/VerifyStates.hpp"
 
 namespace edwards {
 
@@ -146,18 +147,25 @@ VerifySummary::PathTest path_test(const std::vector<double>& end_energies, const
     return p;
 }
 
-VerifySummary::Comparison compare(const InverseSearchResult& s, double T_eff, double T_eff_err) {
+VerifySummary::Comparison no_estimate(const std::string& why) {
     VerifySummary::Comparison c;
-    if (!s.converged) {
-        c.verdict = "no X_E: the inverse search ended with '" + s.outcome + "'";
-        return c;
-    }
-    c.ratio = s.T_star / T_eff;
-    c.ratio_err = c.ratio * std::hypot(s.T_star_err / s.T_star, T_eff_err / T_eff);
-    c.sigma = std::abs(s.T_star - T_eff) / std::hypot(s.T_star_err, T_eff_err);
+    c.verdict = "no X_E: " + why;
+    return c;
+}
+
+VerifySummary::Comparison compare(double X, double X_err, double T_eff, double T_eff_err) {
+    VerifySummary::Comparison c;
+    c.ratio = X / T_eff;
+    c.ratio_err = c.ratio * std::hypot(X_err / X, T_eff_err / T_eff);
+    c.sigma = std::abs(X - T_eff) / std::hypot(X_err, T_eff_err);
     c.verdict = c.sigma <= 2 ? fmt::format("X_E and T_eff agree within 2 sigma ({:.2f} sigma)", c.sigma)
                              : fmt::format("X_E and T_eff differ by {:.1f} sigma", c.sigma);
     return c;
+}
+
+VerifySummary::Comparison compare(const InverseSearchResult& s, double T_eff, double T_eff_err) {
+    if (!s.converged) return no_estimate("the inverse search ended with '" + s.outcome + "'");
+    return compare(s.T_star, s.T_star_err, T_eff, T_eff_err);
 }
 
 }  // namespace
@@ -171,6 +179,18 @@ VerifySummary run_verify_protocol(const VerifyScene& cfg, RunContext& ctx) {
     const ShearSummary::Run& shear = out.shear.first();
     const double T_eff = shear.estimate.T_eff.value, T_eff_err = shear.estimate.T_eff.error;
     out.energy_target = energy_target(shear, out.quenched_target());
+    out.measure = cfg.measure;
+    if (cfg.measure != "anneal") {
+        verify_on_states(cfg, T_eff, ctx, out);
+        const CompactivityEstimate* m = out.main_estimate();
+        out.comparison = !out.diagnostics_pass ? no_estimate("the " + cfg.measure + "'s diagnostics fail: " + out.diagnostics)
+                         : !m                  ? no_estimate("no estimate for the target")
+                         : !m->found()         ? no_estimate(m->outcome)
+                                               : compare(m->X, m->X_err, T_eff, T_eff_err);
+        out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        std::fputs(out.table().c_str(), stdout);
+        return out;
+    }
 
     // 2. Inverse search for X_E (common random numbers: every evaluation anneals the same trunk).
     out.anneal_phi = cfg.anneal_at_shear_phi ? shear.phi_mean : 0.0;

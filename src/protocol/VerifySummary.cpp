@@ -20,6 +20,7 @@ void VerifySummary::write_h5(H5Output& h5) const {
 }
 
 std::string VerifySummary::table() const {
+    if (measure != "anneal") return states_table();
     const ShearSummary::Run& sh = shear.first();
     const ResponseEstimate& e = sh.estimate;
     const bool quenched = quenched_target();
@@ -52,6 +53,7 @@ std::string VerifySummary::table() const {
 }
 
 nlohmann::json VerifySummary::to_json() const {
+    if (measure != "anneal") return states_json();
     const ShearSummary::Run& sh = shear.first();
     const ResponseEstimate& e = sh.estimate;
     const auto& is = sh.inherent_structures;

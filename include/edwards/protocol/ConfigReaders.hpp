@@ -22,7 +22,7 @@ PrepareConfig read_prepare_config(Scene& scene, std::size_t n_max, PrepareConfig
 
 /// The shear stage keys under `prefix` ("shear." or "verify.shear."): restitution, dt_fraction, skin,
 /// preshear_strain, barostat_contact_times, equilibration_strain, measure_strain, samples,
-/// quench_every, quench_force_tol; and the top-level `seed` and [material]. Every default is the
+/// quench_every, quench_box ("sheared" or "cubic"), quench_force_tol; and the top-level `seed` and [material]. Every default is the
 /// value in `c` (by default ShearConfig's). The pressure, the rate, friction and the tracers are
 /// the protocol's own keys.
 ShearConfig read_shear_config(Scene& scene, const std::string& prefix, ShearConfig c = {});

@@ -1,7 +1,11 @@
 // The exchange protocol as a scene: replica exchange on an (T*, T_aux) ladder for a small Hertz system, the
 // raw and flat-corrected Edwards averages, diagnostics, and the exact test against an in-process count.
 #pragma once
+#include <array>
 #include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -9,6 +13,7 @@
 #include "edwards/enumerate/EnumerationConfig.hpp"
 #include "edwards/exchange/ExchangeAnalysis.hpp"
 #include "edwards/exchange/ExchangeParams.hpp"
+#include "edwards/exchange/ExchangeRun.hpp"
 #include "edwards/protocol/RunContext.hpp"
 
 namespace edwards {
@@ -27,10 +32,32 @@ struct ExchangeScene {
     double checkpoint_seconds = 300;
     /// The ladder's rows: explicit (rows > 0) or from a target harmonic acceptance.
     double target_acceptance = 0;
+    std::array<double, 2> T_aux_over_T_star{1e-5, 10.0};  ///< bottom and top
+    std::size_t rows = 0;
+
+    /// The geometric ladder of these rows over the T* columns (ascending) [G d_L^3].
+    ExchangeLadder ladder_for(std::vector<double> T_star) const;
 };
 
 /// Declare and read every key of [exchange] (and [material], seed).
 ExchangeScene read_exchange_scene(Scene& scene);
+/// The keys of an exchange stage under `prefix` ("exchange." or "verify.exchange."): everything but
+/// n, phi and the T* columns, which `c.system` and the caller hold (c.system.n and seed must be set).
+/// The ladder's rows are read; the caller builds it with c.ladder_for(T_star).
+void read_exchange_keys(Scene& scene, const std::string& prefix, ExchangeScene& c);
+
+/// What an exchange stage produced: the reference count (if one was asked), the run and its analysis.
+struct ExchangeOutcome {
+    std::optional<EnumerationResult> reference;
+    ExchangeResult run;
+    ExchangeAnalysis analysis;
+};
+
+/// The count (if cfg.system.quenches > 0; DIR/states.xyz), the balanced starts, the exchange (with
+/// ctx's checkpoints) and its analysis; the series into run.h5 under exchange/.
+ExchangeOutcome run_exchange_stage(const ExchangeScene& cfg, RunContext& ctx);
+/// The JSON of an exchange stage (results of the exchange protocol, without the table).
+nlohmann::json exchange_stage_json(const ExchangeOutcome& o);
 
 /// Run it: the count (if asked), the exchange, the analysis; DIR/states.xyz (the reference) and the
 /// series in run.h5; returns the "results" part of summary.json.

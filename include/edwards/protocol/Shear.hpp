@@ -44,6 +44,14 @@ struct ShearConfig {
     /// frictionless Hertz energy at its box and strain, without tracer forces: its "inherent
     /// structure", the force-balanced state the flat sampler's T_aux -> 0 descent compares with.
     int quench_every = 0;
+    /// The box the copies are quenched in: false, the sheared box at its strain; true, the cubic box
+    /// of the enumeration and the exchange sampler: the copy is first unstrained affinely by the offset
+    /// brought into [-Lx/2, Lx/2) (x -= (offset / Ly) y; the images of the sheared lattice map onto
+    /// those of the unsheared one), then quenched at offset 0. The copies are then taken once per
+    /// strain unit, at the first sample after the offset passes through 0 (quench_every > 0 only
+    /// switches them on), so that the affine step is at most one sample's strain. At small N the two
+    /// boxes have different states; at large N the offset's effect vanishes.
+    bool quench_unstrained = false;
     double quench_force_tol = 1e-8;  ///< FIRE stops at max |F_i| < this * mean contact force
     std::uint64_t seed = 1;
 };

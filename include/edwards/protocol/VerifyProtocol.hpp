@@ -1,8 +1,10 @@
 // The verification protocol: shear (T_eff, <E>), inverse search (X_E), the seed's path test, verdict.
 #pragma once
 #include <string>
+#include <vector>
 
 #include "edwards/protocol/Anneal.hpp"
+#include "edwards/protocol/ExchangeProtocol.hpp"
 #include "edwards/protocol/RunContext.hpp"
 #include "edwards/protocol/ShearProtocol.hpp"
 #include "edwards/protocol/VerifySummary.hpp"
@@ -19,6 +21,12 @@ ShearScene verify_shear_defaults();
 /// The annealing path of the verification, stated relative to the measured T_eff (PHYSICS.md
 /// section 4: the seed's path is T*/T_eff = 1214 at A, 12.1 at B, T_aux/T* = 8.8e-7 at both).
 struct VerifyScene {
+    /// Where X_E comes from: "anneal" (the seed's annealing paths and an NLopt search), "count" (the
+    /// canonical <E>_X over every counted mechanically stable state of the shear's system in the
+    /// cubic box, exact up to unfound states) or "exchange" (the replica-exchange sampler's MBAR curve,
+    /// optionally checked against a count). With "count" and "exchange" the shear runs at
+    /// verify.shear.phi and its copies are quenched in the cubic box (ShearConfig::quench_unstrained).
+    std::string measure = "anneal";
     ShearScene shear = verify_shear_defaults();  ///< one model (frictionless), one rate
     AnnealConfig anneal;            ///< prepare, sampler, descent; schedule built per evaluation
     double A_over_T_eff = 1214, B_over_T_eff = 12.1, T_aux_over_T_star = 8.8e-7;
@@ -35,6 +43,11 @@ struct VerifyScene {
     /// at constant volume after a pressure-controlled pre-shear) instead of the packing prepared at
     /// the pressure: Edwards' ensemble is at fixed volume.
     bool anneal_at_shear_phi = true;
+    /// measure = "count" or "exchange": the system (states.system: n, phi, material, seed; for
+    /// "count" its quenches) and the exchange settings (ladder rows, rounds, ...; for "exchange").
+    ExchangeScene states;
+    std::size_t count_bootstrap = 200;       ///< measure = "count": resamples of the quenches
+    std::vector<double> T_star_over_T_eff;   ///< measure = "exchange": the T* columns / T_eff
 };
 
 /// Every key of [verify] (and [material], seed); the shear stage through read_shear_config under

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "edwards/match/CompactivityEstimate.hpp"
 #include "edwards/match/InverseSearch.hpp"
 #include "edwards/protocol/ShearSummary.hpp"
 
@@ -29,6 +30,7 @@ struct VerifySummary {
         std::string verdict;
     };
 
+    std::string measure = "anneal";       ///< VerifyScene::measure
     ShearSummary shear;                   ///< T_eff and the sheared (and quenched) energies
     std::string target;                   ///< "sheared" or "quenched" (VerifyScene::target)
     EnergyTarget energy_target;
@@ -41,6 +43,18 @@ struct VerifySummary {
     long annealing_steps = 0;
     double wall_seconds = 0;
 
+    /// measure = "count" or "exchange": X_E for each target ("quenched", "sheared") on each measure
+    /// (count: flat, raw, basin; exchange: flat, raw), the X_E of the reference count when the
+    /// exchange has one, the stage's own results (the enumerate or exchange protocol's JSON), and
+    /// whether its diagnostics pass (count: at most 2% of the states unfound by Chao1; exchange:
+    /// every replica made min_round_trips round trips), with the reason.
+    std::vector<CompactivityEstimate> estimates, reference_estimates;
+    nlohmann::json states_results;
+    bool diagnostics_pass = false;
+    std::string diagnostics;
+    /// The estimate X_E is: the scene's target on the flat measure (null if absent).
+    const CompactivityEstimate* main_estimate() const;
+
     bool quenched_target() const { return target == "quenched"; }
     /// results of summary.json (the shear's own under stages.shear).
     nlohmann::json to_json() const;
@@ -48,6 +62,9 @@ struct VerifySummary {
     void write_h5(H5Output& h5) const;
     /// The printed table of the verification.
     std::string table() const;
+    /// to_json() and table() for measure = "count" or "exchange".
+    nlohmann::json states_json() const;
+    std::string states_table() const;
 };
 
 }  // namespace edwards

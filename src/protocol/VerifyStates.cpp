@@ -1,0 +1,86 @@
+// The verification's X_E from counted or sampled states (measure "count" or "exchange") of the sheared system.
+#include "edwards/protocol/VerifyStates.hpp"
+
+#include <fmt/format.h>
+
+#include "edwards/core/Progress.hpp"
+#include "edwards/enumerate/CountInverse.hpp"
+#include "edwards/enumerate/EnumerateSummary.hpp"
+#include "edwards/enumerate/StatesXyz.hpp"
+#include "edwards/exchange/ExchangeInverse.hpp"
+#include "edwards/io/AtomicFile.hpp"
+
+namespace edwards {
+
+namespace {
+
+constexpr std::uint64_t count_bootstrap_seed = 23;
+
+/// Diagnostics of a count: it passes when Chao1 leaves at most 2% of the states unfound (each
+/// counts once in the flat measure, however small its basin).
+std::pair<bool, std::string> count_diagnostics(const RichnessEstimate& r) {
+    const double missing = r.chao1 > 0 ? (r.chao1 - double(r.observed)) / r.chao1 : 1.0;
+    const bool pass = missing <= 0.02;
+    return {pass, fmt::format("count {}: {} states found, Chao1 {:.1f} [{:.1f}, {:.1f}] ({:.1f}% unfound; at most 2% "
+                              "passes), coverage 1 - n1/K = {:.6f}",
+                              pass ? "complete" : "incomplete", r.observed, r.chao1, r.chao1_lo, r.chao1_hi,
+                              100 * missing, r.coverage)};
+}
+
+void write_states(const EnumerationResult& r, const Material& material, RunContext& ctx) {
+    TempPath xyz(ctx.out_dir / "states.xyz");
+    write_states_xyz(xyz.temp(), r, Units(material));
+    xyz.commit();
+}
+
+void on_count(const VerifyScene& cfg, double T_eff, const std::vector<EnergyTarget>& targets, RunContext& ctx,
+              VerifySummary& out) {
+    const EnumerationConfig& sys = cfg.states.system;
+    Progress p("count", static_cast<long>(sys.quenches), !ctx.quiet);
+    EnumerationResult r = run_enumeration(sys, p.enabled() ? std::function<void(std::size_t)>([&](std::size_t done) {
+        p.update(static_cast<long>(done), "quenches");
+    })
+                                                           : nullptr);
+    p.finish();
+    write_states(r, cfg.states.material, ctx);
+    EnsembleParams ep;
+    ep.n_bootstrap = cfg.count_bootstrap;
+    const EnumerateSummary s = summarise_enumeration(std::move(r), ep);
+    out.estimates = invert_count(s.result, targets, cfg.search_min_over_T_eff * T_eff,
+                                 cfg.search_max_over_T_eff * T_eff, cfg.count_bootstrap, count_bootstrap_seed);
+    std::tie(out.diagnostics_pass, out.diagnostics) = count_diagnostics(s.richness);
+    out.states_results = s.json();
+    out.states_results["states_xyz"] = "states.xyz";
+}
+
+void on_exchange(const VerifyScene& cfg, double T_eff, const std::vector<EnergyTarget>& targets, RunContext& ctx,
+                 VerifySummary& out) {
+    ExchangeScene x = cfg.states;
+    std::vector<double> T_star;
+    for (double f : cfg.T_star_over_T_eff) T_star.push_back(f * T_eff);
+    x.exchange.ladder = x.ladder_for(T_star);
+    const ExchangeOutcome o = run_exchange_stage(x, ctx);
+    out.estimates = invert_exchange(o.run, o.analysis, x.analysis, targets);
+    if (o.reference)
+        out.reference_estimates = invert_count(*o.reference, targets, T_star.front(), T_star.back(),
+                                               cfg.count_bootstrap, count_bootstrap_seed);
+    out.diagnostics_pass = o.analysis.equilibrated;
+    out.diagnostics = o.analysis.verdict;
+    out.states_results = exchange_stage_json(o);
+}
+
+}  // namespace
+
+void verify_on_states(const VerifyScene& cfg, double T_eff, RunContext& ctx, VerifySummary& out) {
+    const ShearSummary::Run& sh = out.shear.first();
+    std::vector<EnergyTarget> targets;
+    if (const auto& is = sh.inherent_structures)
+        targets.push_back({"quenched", is->energy.mean, is->energy.standard_error});
+    targets.push_back({"sheared", sh.energy.mean, sh.energy.standard_error});
+    if (cfg.measure == "count")
+        on_count(cfg, T_eff, targets, ctx, out);
+    else
+        on_exchange(cfg, T_eff, targets, ctx, out);
+}
+
+}  // namespace edwards

@@ -1,0 +1,119 @@
+// The verification on counted or sampled states (measure "count" or "exchange"): summary.json and the table.
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "edwards/protocol/VerifySummary.hpp"
+
+namespace edwards {
+
+namespace {
+
+struct Ratio {
+    double value = NAN, error = NAN;
+};
+
+Ratio ratio_to(const CompactivityEstimate& e, double T_eff, double T_eff_err) {
+    if (!e.found()) return {};
+    const double r = e.X / T_eff;
+    return {r, r * std::hypot(e.X_err / e.X, T_eff_err / T_eff)};
+}
+
+nlohmann::json estimate_json(const CompactivityEstimate& e, double T_eff, double T_eff_err) {
+    const Ratio r = ratio_to(e, T_eff, T_eff_err);
+    return {{"target", e.target}, {"measure", e.measure}, {"E_target", e.E_target}, {"E_target_err", e.E_target_err},
+            {"X_E", e.X}, {"X_E_err", e.X_err}, {"X_E_err_method", e.X_err_method},
+            {"X_E_err_target", e.X_err_target}, {"ratio", r.value}, {"ratio_err", r.error}, {"dE_dX", e.slope},
+            {"X_min", e.X_min}, {"X_max", e.X_max}, {"E_at_min", e.E_at_min}, {"E_at_max", e.E_at_max},
+            {"replicates", e.replicates}, {"failed_replicates", e.failed_replicates}, {"outcome", e.outcome}};
+}
+
+std::string estimate_line(const CompactivityEstimate& e, double T_eff, double T_eff_err) {
+    const Ratio r = ratio_to(e, T_eff, T_eff_err);
+    if (!e.found()) return fmt::format("  {:<9} {:<6} {:>11} {:>9}  {:>9} {:>8}  {}\n", e.target, e.measure, "nan", "",
+                                       "nan", "", e.outcome);
+    return fmt::format("  {:<9} {:<6} {:>11.4g} {:>9.2g}  {:>9.4g} {:>8.2g}  (method {:.2g}, target {:.2g}){}\n",
+                       e.target, e.measure, e.X, e.X_err, r.value, r.error, e.X_err_method, e.X_err_target,
+                       e.failed_replicates ? fmt::format("; {} of {} replicates without a root", e.failed_replicates,
+                                                         e.replicates)
+                                           : std::string());
+}
+
+}  // namespace
+
+const CompactivityEstimate* VerifySummary::main_estimate() const {
+    for (const auto& e : estimates)
+        if (e.target == target && e.measure == "flat") return &e;
+    return nullptr;
+}
+
+nlohmann::json VerifySummary::states_json() const {
+    const ShearSummary::Run& sh = shear.first();
+    const ResponseEstimate& r = sh.estimate;
+    const auto& is = sh.inherent_structures;
+    const nlohmann::json null = nullptr;
+    const CompactivityEstimate* m = main_estimate();
+    const bool given = diagnostics_pass && m && m->found();
+    nlohmann::json est = nlohmann::json::array(), ref = nlohmann::json::array();
+    for (const auto& e : estimates) est.push_back(estimate_json(e, r.T_eff.value, r.T_eff.error));
+    for (const auto& e : reference_estimates) ref.push_back(estimate_json(e, r.T_eff.value, r.T_eff.error));
+    return {{"measure", measure}, {"target", target},
+            {"T_eff", r.T_eff.value}, {"T_eff_err", r.T_eff.error}, {"T_eff_parametric", r.T_eff_parametric.value},
+            {"T_eff_parametric_err", r.T_eff_parametric.error},
+            {"X_E", given ? m->X : NAN}, {"X_E_err", given ? m->X_err : NAN},
+            {"ratio", comparison.ratio}, {"ratio_err", comparison.ratio_err}, {"sigma_difference", comparison.sigma},
+            {"verdict", comparison.verdict}, {"diagnostics_pass", diagnostics_pass}, {"diagnostics", diagnostics},
+            {"E_target", energy_target.mean}, {"E_target_err", energy_target.error},
+            {"E_target_std", energy_target.std}, {"quench_box", "cubic"},
+            {"E_sheared", sh.energy.mean}, {"E_sheared_err", sh.energy.standard_error},
+            {"E_sheared_std", std::sqrt(sh.energy.variance)},
+            {"E_quenched", is ? nlohmann::json(is->energy.mean) : null},
+            {"E_quenched_err", is ? nlohmann::json(is->energy.standard_error) : null},
+            {"estimates", est}, {"reference_estimates", ref}, {measure, states_results},
+            {"wall_seconds", wall_seconds},
+            {"units", {{"T_eff", "G d_L^3"}, {"X_E", "G d_L^3"}, {"E_target", "G d_L^3"}, {"ratio", "1"}}},
+            {"stages", {{"shear", shear.to_json()}}},
+            {"table", states_table()}};
+}
+
+std::string VerifySummary::states_table() const {
+    const ShearSummary::Run& sh = shear.first();
+    const ResponseEstimate& e = sh.estimate;
+    const bool quenched = quenched_target();
+    const CompactivityEstimate* m = main_estimate();
+    const bool given = diagnostics_pass && m && m->found();
+    const char* source = measure == "count" ? "the count" : "the exchange sampler";
+    std::string t;
+    t += fmt::format("{:<34} {:>12} {:>12}  {}\n", "quantity", "value", "error", "unit / meaning");
+    t += fmt::format("{:<34} {:>12.4g} {:>12.2g}  G d^3 (D/chi, sheared, vorticity direction)\n", "T_eff",
+                     e.T_eff.value, e.T_eff.error);
+    t += fmt::format("{:<34} {:>12.4g} {:>12.2g}  G d^3 (slope of <dz^2> vs <dz>/F over 2)\n", "T_eff parametric",
+                     e.T_eff_parametric.value, e.T_eff_parametric.error);
+    t += fmt::format("{:<34} {:>12.6g} {:>12.2g}  G d^3 (sheared mean elastic energy; std {:.3g})\n",
+                     quenched ? "<E> sheared" : "<E> sheared (E_target)", sh.energy.mean, sh.energy.standard_error,
+                     std::sqrt(sh.energy.variance));
+    if (const auto& is = sh.inherent_structures)
+        t += fmt::format("{:<34} {:>12.6g} {:>12.2g}  G d^3 (sheared states quenched in the cubic box, once per "
+                         "strain unit; std {:.3g}, {} quenches)\n",
+                         quenched ? "<E> quenched (E_target)" : "<E> quenched", is->energy.mean,
+                         is->energy.standard_error, std::sqrt(is->energy.variance), static_cast<int>(is->count));
+    t += fmt::format("{:<34} {:>12.4g} {:>12.2g}  G d^3 (flat measure, <E>_flat(X_E) = E_target, from {})\n", "X_E",
+                     given ? m->X : NAN, given ? m->X_err : NAN, source);
+    t += fmt::format("{:<34} {:>12.4g} {:>12.2g}  -\n", "X_E / T_eff", comparison.ratio, comparison.ratio_err);
+    t += fmt::format("verdict: {}\n", comparison.verdict);
+    t += fmt::format("X_E by target and measure, from {} (flat: every state once; raw: 1/|det' H|; basin: quench "
+                     "frequency):\n",
+                     source);
+    t += fmt::format("  {:<9} {:<6} {:>11} {:>9}  {:>9} {:>8}\n", "target", "measure", "X_E", "error", "X_E/T_eff",
+                     "error");
+    for (const auto& x : estimates) t += estimate_line(x, e.T_eff.value, e.T_eff.error);
+    if (!reference_estimates.empty()) {
+        t += "the same from the reference count (exact up to unfound states):\n";
+        for (const auto& x : reference_estimates) t += estimate_line(x, e.T_eff.value, e.T_eff.error);
+    }
+    t += fmt::format("diagnostics: {}\n", diagnostics);
+    t += fmt::format("{:.0f} s\n", wall_seconds);
+    return t;
+}
+
+}  // namespace edwards
