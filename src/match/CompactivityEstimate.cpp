@@ -50,6 +50,7 @@ void finish_estimate(CompactivityEstimate& e, const std::function<double(double)
     e.E_at_min = curve(e.X_min);
     e.E_at_max = curve(e.X_max);
     e.X = X;
+    e.slope = e.X_err = e.X_err_method = e.X_err_target = NAN;
     if (!std::isfinite(X)) {
         const bool increasing = e.E_at_max > e.E_at_min;
         const bool below = increasing ? e.E_target < e.E_at_min : e.E_target > e.E_at_min;

@@ -163,6 +163,16 @@ VerifySummary::Comparison compare(double X, double X_err, double T_eff, double T
     return c;
 }
 
+/// compare() with the ratio in the verdict; an X_E without an error is stated as such.
+VerifySummary::Comparison compare_estimate(const CompactivityEstimate& e, double T_eff, double T_eff_err) {
+    if (!std::isfinite(e.X_err))
+        return no_estimate(fmt::format("X_E = {:.4g} G d^3 has no error ({} of {} bootstrap replicates without a root)",
+                                       e.X, e.failed_replicates, e.replicates));
+    VerifySummary::Comparison c = compare(e.X, e.X_err, T_eff, T_eff_err);
+    c.verdict += fmt::format(": X_E / T_eff = {:.3g} +- {:.2g}", c.ratio, c.ratio_err);
+    return c;
+}
+
 VerifySummary::Comparison compare(const InverseSearchResult& s, double T_eff, double T_eff_err) {
     if (!s.converged) return no_estimate("the inverse search ended with '" + s.outcome + "'");
     return compare(s.T_star, s.T_star_err, T_eff, T_eff_err);
@@ -186,7 +196,7 @@ VerifySummary run_verify_protocol(const VerifyScene& cfg, RunContext& ctx) {
         out.comparison = !out.diagnostics_pass ? no_estimate("the " + cfg.measure + "'s diagnostics fail: " + out.diagnostics)
                          : !m                  ? no_estimate("no estimate for the target")
                          : !m->found()         ? no_estimate(m->outcome)
-                                               : compare(m->X, m->X_err, T_eff, T_eff_err);
+                                               : compare_estimate(*m, T_eff, T_eff_err);
         out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         std::fputs(out.table().c_str(), stdout);
         return out;

@@ -106,6 +106,10 @@ void read_verify_states(Scene& s, VerifyScene& c) {
         throw InputError(fmt::format("scene file '{}': verify.measure = \"{}\" needs key 'verify.shear.phi' (the "
                                      "states are counted in the cubic box at the shear's volume fraction)",
                                      s.source(), c.measure));
+    if (!sh.base.quench_unstrained)
+        throw InputError(fmt::format("scene file '{}': key 'verify.shear.quench_box' must be \"cubic\" with "
+                                     "verify.measure = \"{}\" (the states are counted in the cubic box)",
+                                     s.source(), c.measure));
     if (sh.n > enumeration_dense_limit)
         throw InputError(fmt::format("scene file '{}': key 'verify.n' must be in [6, {}] with verify.measure = "
                                      "\"{}\" (the dense-Hessian limit of the state analysis), got {}",

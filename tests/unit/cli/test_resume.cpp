@@ -204,7 +204,7 @@ TEST_CASE("edwards run: SIGKILL then --resume, and SIGTERM then --resume, end bi
 
 TEST_CASE("edwards run verify: SIGTERM during the search, then --resume, ends as an uninterrupted run") {
     edwards::test::ScratchDir tmp("resume_verify");
-    const std::string scene = std::string(EDWARDS_SOURCE_DIR) + "/protocols/verify_quick.toml";
+    const std::string scene = std::string(EDWARDS_SOURCE_DIR) + "/protocols/verify_anneal_quick.toml";
     // A few seconds: shear of 32 grains, then evaluations of about a second each after the shared trunk.
     const std::vector<std::string> shrink{"--set", "verify.n=32",
                                           "--set", "verify.shear.measure_strain=2",

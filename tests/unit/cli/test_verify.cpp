@@ -1,6 +1,8 @@
-// The verification pipeline end to end (a shrunk verify_quick.toml) writes every key of its summary.
+// The verification pipeline end to end (a shrunk verify_anneal_quick.toml) writes every key of its summary.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -12,11 +14,11 @@
 
 namespace fs = std::filesystem;
 
-TEST_CASE("verify_quick.toml, shrunk, runs end to end and writes all summary keys") {
+TEST_CASE("verify_anneal_quick.toml, shrunk, runs end to end and writes all summary keys") {
     edwards::test::ScratchDir tmp("verify");  // per process: parallel suites on one machine do not collide
     const fs::path out = tmp.path / "out";
     const std::string cmd = std::string(EDWARDS_CLI) + " run " + EDWARDS_SOURCE_DIR +
-                            "/protocols/verify_quick.toml --out " + out.string() +
+                            "/protocols/verify_anneal_quick.toml --out " + out.string() +
                             " --quiet --set verify.n=32 --set verify.shear.measure_strain=2 --set verify.shear.samples=500"
                             " --set verify.shear.replicas=2 --set verify.anneal.steps_scale=2e-5"
                             " --set verify.anneal.replicas=2 --set verify.search.max_evaluations=4 > " +
@@ -58,4 +60,58 @@ TEST_CASE("verify_quick.toml, shrunk, runs end to end and writes all summary key
     CHECK(pk.at("residual_force").get<double>() <= 1e-9 * 1.0001);  // prepare's force_tol
     CHECK(fs::exists(out / "run.h5"));
     fs::remove_all(out);
+}
+
+namespace {
+// <E>_X over the counted states of a summary with the flat weights 48 / |Aut s|.
+double flat_average(const nlohmann::json& states, double X) {
+    double E0 = 1e300;
+    for (const auto& s : states) E0 = std::min(E0, s.at("E").get<double>());
+    double num = 0, den = 0;
+    for (const auto& s : states) {
+        const double E = s.at("E").get<double>(), w = s.at("flat_weight").get<double>() * std::exp(-(E - E0) / X);
+        num += w * E;
+        den += w;
+    }
+    return num / den;
+}
+}  // namespace
+
+TEST_CASE("verify_quick.toml (the count), shrunk to N = 6: X_E solves the flat average of the counted states") {
+    edwards::test::ScratchDir tmp("verify_count");
+    const fs::path out = tmp.path / "out";
+    const std::string cmd = std::string(EDWARDS_CLI) + " run " + EDWARDS_SOURCE_DIR + "/protocols/verify_quick.toml --out " +
+                            out.string() +
+                            " --quiet --set verify.n=6 --set verify.shear.measure_strain=4 --set verify.shear.samples=800"
+                            " --set verify.shear.replicas=8 --set verify.count.quenches=4000 --set verify.count.bootstrap=50 > " +
+                            (out.string() + ".log") + " 2>&1";
+    REQUIRE(std::system(cmd.c_str()) == 0);
+    std::ifstream in(out / "summary.json");
+    REQUIRE(in.good());
+    const nlohmann::json r = nlohmann::json::parse(in).at("results");
+    const nlohmann::json& states = r.at("count").at("states");
+    REQUIRE(states.size() >= 2);
+    // The sheared copies are quenched in the counted (cubic) box: each quenched energy is one of the
+    // counted states' (to the quench's force tolerance, ~1e-9 relative). In the sheared box at its
+    // offset they are other states altogether (at N = 6, E_min 6.6e-3 against 1.86e-2 for the count).
+    const nlohmann::json& is = r.at("stages").at("shear").at("inherent_structures");
+    for (const char* key : {"E_min", "E_max"}) {
+        const double E = is.at(key).get<double>();
+        double nearest = 1e300;
+        for (const auto& s : states) nearest = std::min(nearest, std::abs(s.at("E").get<double>() - E) / E);
+        INFO(key << " = " << E);
+        CHECK(nearest < 1e-7);
+    }
+    // The count is complete at N = 6 (13 states): X_E is given, and it solves <E>_flat(X_E) = E_target.
+    REQUIRE(r.at("diagnostics_pass") == true);
+    REQUIRE(r.at("X_E").is_number());
+    const double X = r.at("X_E").get<double>(), T = r.at("T_eff").get<double>();
+    CHECK(flat_average(states, X) == Approx(r.at("E_target").get<double>()).epsilon(1e-9));
+    CHECK(r.at("ratio").get<double>() == Approx(X / T).epsilon(1e-12));
+    CHECK(r.at("X_E_err").get<double>() > 0);
+    CHECK(r.at("ratio_err").get<double>() > 0);
+    // Every target x measure is reported; the flat quenched one is X_E.
+    CHECK(r.at("estimates").size() == 6);
+    CHECK(r.at("estimates").at(0).at("X_E").get<double>() == X);
+    CHECK(fs::exists(out / "states.xyz"));
 }

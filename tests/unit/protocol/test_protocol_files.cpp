@@ -29,8 +29,15 @@ TEST_CASE("Every scene in protocols/ reads and validates") {
             again.get_string("protocol", std::nullopt);
             again.get_string("description", "");
             const VerifyScene v = read_verify_scene(again);
-            CHECK(v.shear.common_phi);  // the shipped verifications compare at one volume
-            CHECK(v.anneal_at_shear_phi);
+            // The shipped verifications compare at one volume: the anneal at the shear's common phi,
+            // the count and the sampler at the shear's fixed phi, in the box they count in.
+            if (v.measure == "anneal") {
+                CHECK(v.shear.common_phi);
+                CHECK(v.anneal_at_shear_phi);
+            } else {
+                CHECK(v.shear.base.phi == v.states.system.phi);
+                CHECK(v.shear.base.quench_unstrained);
+            }
         }
     }
     CHECK(files >= 6);
