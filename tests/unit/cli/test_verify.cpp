@@ -115,3 +115,28 @@ TEST_CASE("verify_quick.toml (the count), shrunk to N = 6: X_E solves the flat a
     CHECK(r.at("estimates").at(0).at("X_E").get<double>() == X);
     CHECK(fs::exists(out / "states.xyz"));
 }
+
+TEST_CASE("verify_exchange.toml, shrunk below equilibration: no X_E, the reason, and the count beside it") {
+    edwards::test::ScratchDir tmp("verify_exchange");
+    const fs::path out = tmp.path / "out";
+    const std::string cmd = std::string(EDWARDS_CLI) + " run " + EDWARDS_SOURCE_DIR +
+                            "/protocols/verify_exchange.toml --out " + out.string() +
+                            " --quiet --set verify.shear.measure_strain=3 --set verify.shear.samples=600"
+                            " --set verify.shear.replicas=4 --set verify.exchange.rounds=400"
+                            " --set verify.exchange.equilibration_rounds=50 --set verify.exchange.reference_quenches=3000"
+                            " --set verify.exchange.T_aux_over_T_star=[1e-5,1e-3] --set verify.exchange.rows=6 > " +
+                            (out.string() + ".log") + " 2>&1";
+    REQUIRE(std::system(cmd.c_str()) == 0);
+    std::ifstream in(out / "summary.json");
+    REQUIRE(in.good());
+    const nlohmann::json r = nlohmann::json::parse(in).at("results");
+    // 400 rounds on a ladder that stops at T_aux / T* = 1e-3: no replica gets round trips enough.
+    CHECK(r.at("diagnostics_pass") == false);
+    CHECK(r.at("X_E").is_null());  // NaN is written as null
+    CHECK(r.at("verdict").get<std::string>().rfind("no X_E: the exchange's diagnostics fail", 0) == 0);
+    // Both measures for both targets from the sampler, and the three of the reference count.
+    CHECK(r.at("estimates").size() == 4);
+    CHECK(r.at("reference_estimates").size() == 6);
+    CHECK(r.at("exchange").contains("diagnostics"));
+    CHECK(fs::exists(out / "states.xyz"));
+}
