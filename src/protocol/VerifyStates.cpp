@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "edwards/core/Progress.hpp"
+#include "edwards/enumerate/CanonicalAverage.hpp"
 #include "edwards/enumerate/CountInverse.hpp"
 #include "edwards/enumerate/EnumerateSummary.hpp"
 #include "edwards/enumerate/StatesXyz.hpp"
@@ -33,6 +34,19 @@ void write_states(const EnumerationResult& r, const Material& material, RunConte
     xyz.commit();
 }
 
+/// The chi-squared test of the quenched copies' state frequencies at each measure's quenched X_E.
+void canonical_fits(const EnumerationResult& r, VerifySummary& out, const std::vector<CompactivityEstimate>& est) {
+    const auto& is = out.shear.first().inherent_structures;
+    if (!is) return;
+    for (const CompactivityEstimate& e : est) {
+        if (e.target != "quenched" || !e.found()) continue;
+        const std::vector<double> lw = e.measure == "flat"  ? flat_log_weights(r)
+                                       : e.measure == "raw" ? det_h_log_weights(r)
+                                                            : basin_log_weights(r);
+        out.canonical_fits.push_back({e.measure, e.X, canonical_fit_test(r, lw, e.X, is->energies)});
+    }
+}
+
 void on_count(const VerifyScene& cfg, double T_eff, const std::vector<EnergyTarget>& targets, RunContext& ctx,
               VerifySummary& out) {
     const EnumerationConfig& sys = cfg.states.system;
@@ -48,6 +62,7 @@ void on_count(const VerifyScene& cfg, double T_eff, const std::vector<EnergyTarg
     const EnumerateSummary s = summarise_enumeration(std::move(r), ep);
     out.estimates = invert_count(s.result, targets, cfg.search_min_over_T_eff * T_eff,
                                  cfg.search_max_over_T_eff * T_eff, cfg.count_bootstrap, count_bootstrap_seed);
+    canonical_fits(s.result, out, out.estimates);
     std::tie(out.diagnostics_pass, out.diagnostics) = count_diagnostics(s.richness);
     out.states_results = s.json();
     out.states_results["states_xyz"] = "states.xyz";
@@ -61,9 +76,11 @@ void on_exchange(const VerifyScene& cfg, double T_eff, const std::vector<EnergyT
     x.exchange.ladder = x.ladder_for(T_star);
     const ExchangeOutcome o = run_exchange_stage(x, ctx);
     out.estimates = invert_exchange(o.run, o.analysis, x.analysis, targets);
-    if (o.reference)
+    if (o.reference) {
         out.reference_estimates = invert_count(*o.reference, targets, T_star.front(), T_star.back(),
                                                cfg.count_bootstrap, count_bootstrap_seed);
+        canonical_fits(*o.reference, out, out.reference_estimates);
+    }
     out.diagnostics_pass = o.analysis.equilibrated;
     out.diagnostics = o.analysis.verdict;
     out.states_results = exchange_stage_json(o);

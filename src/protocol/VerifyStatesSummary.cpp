@@ -39,6 +39,18 @@ std::string estimate_line(const CompactivityEstimate& e, double T_eff, double T_
                                            : std::string());
 }
 
+nlohmann::json fit_json(const VerifySummary::CanonicalFit& f) {
+    return {{"measure", f.measure}, {"X_E", f.X}, {"chi2", f.test.chi2}, {"dof", f.test.dof},
+            {"p_value", f.test.p_value}, {"bins", f.test.bins}, {"matched", f.test.matched},
+            {"unmatched", f.test.unmatched}, {"observed", f.test.observed}, {"expected", f.test.expected}};
+}
+
+std::string fit_line(const VerifySummary::CanonicalFit& f) {
+    return fmt::format("  {:<6} at X_E = {:.4g}: chi2 = {:.4g} for {} dof, p = {:.3g} ({} quenches in {} bins{})\n",
+                       f.measure, f.X, f.test.chi2, f.test.dof, f.test.p_value, f.test.matched, f.test.bins,
+                       f.test.unmatched ? fmt::format(", {} not a counted state", f.test.unmatched) : std::string());
+}
+
 }  // namespace
 
 const CompactivityEstimate* VerifySummary::main_estimate() const {
@@ -57,6 +69,8 @@ nlohmann::json VerifySummary::states_json() const {
     nlohmann::json est = nlohmann::json::array(), ref = nlohmann::json::array();
     for (const auto& e : estimates) est.push_back(estimate_json(e, r.T_eff.value, r.T_eff.error));
     for (const auto& e : reference_estimates) ref.push_back(estimate_json(e, r.T_eff.value, r.T_eff.error));
+    nlohmann::json fits = nlohmann::json::array();
+    for (const auto& f : canonical_fits) fits.push_back(fit_json(f));
     return {{"measure", measure}, {"target", target},
             {"T_eff", r.T_eff.value}, {"T_eff_err", r.T_eff.error}, {"T_eff_parametric", r.T_eff_parametric.value},
             {"T_eff_parametric_err", r.T_eff_parametric.error},
@@ -69,7 +83,7 @@ nlohmann::json VerifySummary::states_json() const {
             {"E_sheared_std", std::sqrt(sh.energy.variance)},
             {"E_quenched", is ? nlohmann::json(is->energy.mean) : null},
             {"E_quenched_err", is ? nlohmann::json(is->energy.standard_error) : null},
-            {"estimates", est}, {"reference_estimates", ref}, {measure, states_results},
+            {"estimates", est}, {"reference_estimates", ref}, {"canonical_fits", fits}, {measure, states_results},
             {"wall_seconds", wall_seconds},
             {"units", {{"T_eff", "G d_L^3"}, {"X_E", "G d_L^3"}, {"E_target", "G d_L^3"}, {"ratio", "1"}}},
             {"stages", {{"shear", shear.to_json()}}},
@@ -110,6 +124,11 @@ std::string VerifySummary::states_table() const {
     if (!reference_estimates.empty()) {
         t += "the same from the reference count (exact up to unfound states):\n";
         for (const auto& x : reference_estimates) t += estimate_line(x, e.T_eff.value, e.T_eff.error);
+    }
+    if (!canonical_fits.empty()) {
+        t += "are the quenched sheared states canonical? their frequencies over the counted states against "
+             "w_s e^{-E_s/X_E}:\n";
+        for (const auto& f : canonical_fits) t += fit_line(f);
     }
     t += fmt::format("diagnostics: {}\n", diagnostics);
     t += fmt::format("{:.0f} s\n", wall_seconds);

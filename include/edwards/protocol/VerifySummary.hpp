@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "edwards/enumerate/CanonicalFit.hpp"
 #include "edwards/match/CompactivityEstimate.hpp"
 #include "edwards/match/InverseSearch.hpp"
 #include "edwards/protocol/ShearSummary.hpp"
@@ -49,6 +50,15 @@ struct VerifySummary {
     /// whether its diagnostics pass (count: at most 2% of the states unfound by Chao1; exchange:
     /// every replica made min_round_trips round trips), with the reason.
     std::vector<CompactivityEstimate> estimates, reference_estimates;
+    /// Whether the quenched sheared states are canonically distributed over the counted states:
+    /// per measure, the chi-squared test of their frequencies at that measure's X_E for the quenched
+    /// target (the maximum-likelihood canonical fit); with a count only.
+    struct CanonicalFit {
+        std::string measure;
+        double X = NAN;
+        CanonicalFitTest test;
+    };
+    std::vector<CanonicalFit> canonical_fits;
     nlohmann::json states_results;
     bool diagnostics_pass = false;
     std::string diagnostics;
