@@ -2,6 +2,7 @@
 #include "edwards/protocol/ProtocolRegistry.hpp"
 
 #include "edwards/protocol/AnnealProtocol.hpp"
+#include "edwards/protocol/EntropyProtocol.hpp"
 #include "edwards/protocol/EnumerateProtocol.hpp"
 #include "edwards/protocol/ExchangeProtocol.hpp"
 #include "edwards/protocol/PrepareProtocol.hpp"
@@ -18,6 +19,7 @@ const std::vector<ProtocolEntry>& protocols() {
         make_protocol("verify", true, read_verify_scene, run_verify_protocol),
         make_protocol("enumerate", false, read_enumerate_scene, run_enumerate_protocol),
         make_protocol("exchange", true, read_exchange_scene, run_exchange_protocol),
+        make_protocol("entropy", true, read_entropy_scene, run_entropy_protocol),
     };
     return table;
 }

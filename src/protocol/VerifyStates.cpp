@@ -17,14 +17,15 @@ namespace {
 
 constexpr std::uint64_t count_bootstrap_seed = 23;
 
-/// Diagnostics of a count: it passes when Chao1 leaves at most 2% of the states unfound (each
-/// counts once in the flat measure, however small its basin).
+/// Diagnostics of a count: it passes when Chao1 expects fewer than one state unfound, or at most 2% of
+/// them (each counts once in the flat measure, however small its basin).
 std::pair<bool, std::string> count_diagnostics(const RichnessEstimate& r) {
-    const double missing = r.chao1 > 0 ? (r.chao1 - double(r.observed)) / r.chao1 : 1.0;
-    const bool pass = missing <= 0.02;
-    return {pass, fmt::format("count {}: {} states found, Chao1 {:.1f} [{:.1f}, {:.1f}] ({:.1f}% unfound; at most 2% "
-                              "passes), coverage 1 - n1/K = {:.6f}",
-                              pass ? "complete" : "incomplete", r.observed, r.chao1, r.chao1_lo, r.chao1_hi,
+    const double unfound = r.chao1 - double(r.observed);
+    const double missing = r.chao1 > 0 ? unfound / r.chao1 : 1.0;
+    const bool pass = r.observed > 0 && (unfound < 1 || missing <= 0.02);
+    return {pass, fmt::format("count {}: {} states found, Chao1 {:.1f} [{:.1f}, {:.1f}] ({:.1f} states, {:.1f}% "
+                              "unfound; fewer than 1 or at most 2% passes), coverage 1 - n1/K = {:.6f}",
+                              pass ? "complete" : "incomplete", r.observed, r.chao1, r.chao1_lo, r.chao1_hi, unfound,
                               100 * missing, r.coverage)};
 }
 

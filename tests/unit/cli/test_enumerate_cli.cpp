@@ -116,3 +116,26 @@ TEST_CASE("enumerate refuses bad keys, naming the key and the range") {
         CHECK(!fs::exists(dir.path / "out" / "summary.json"));
     }
 }
+
+TEST_CASE("entropy_quick.toml, shrunk: per N the binned Sigma adds up to the count's weighted states") {
+    edwards::test::ScratchDir tmp("entropy_cli");
+    const std::filesystem::path out = tmp.path / "out";
+    const std::string cmd = std::string(EDWARDS_CLI) + " run " + EDWARDS_SOURCE_DIR +
+                            "/protocols/entropy_quick.toml --out " + out.string() +
+                            " --quiet --set entropy.n=[6,8] --set entropy.quenches=3000 --set entropy.bootstrap=20 > " +
+                            (out.string() + ".log") + " 2>&1";
+    REQUIRE(std::system(cmd.c_str()) == 0);
+    std::ifstream in(out / "summary.json");
+    REQUIRE(in.good());
+    const nlohmann::json r = nlohmann::json::parse(in).at("results");
+    REQUIRE(r.at("counts").size() == 2);
+    for (const auto& c : r.at("counts")) {
+        double sigma = 0;
+        std::size_t states = 0;
+        for (double x : c.at("binned").at("Sigma").get<std::vector<double>>()) sigma += x;
+        for (std::size_t k : c.at("binned").at("states").get<std::vector<std::size_t>>()) states += k;
+        CHECK(sigma == Approx(c.at("weighted_states").get<double>()).epsilon(1e-12));
+        CHECK(states == c.at("n_states").get<std::size_t>());
+    }
+    CHECK_FALSE(r.contains("sampler"));
+}
