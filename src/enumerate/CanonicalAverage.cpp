@@ -41,6 +41,12 @@ std::vector<double> det_h_log_weights(const EnumerationResult& r) {
     return w;
 }
 
+void resampled_state_counts(const EnumerationResult& r, const Resample& resample, std::vector<double>& count) {
+    count.assign(r.states.size(), 0.0);
+    for (std::size_t q = 0; q < resample.counts.size(); ++q)
+        if (r.outcome[q] >= 0) count[static_cast<std::size_t>(r.outcome[q])] += double(resample.counts[q]);
+}
+
 namespace {
 double stdev(const std::vector<double>& x) {
     std::size_t n = 0;
@@ -78,10 +84,7 @@ std::vector<CanonicalPoint> canonical_table(const EnumerationResult& r, const st
     std::vector<double> mf(r.states.size()), mb(r.states.size()), md(r.states.size());
     const double minus_inf = -std::numeric_limits<double>::infinity();
     for (std::size_t b = 0; b < n_bootstrap; ++b) {
-        const Resample& s = rs.next();
-        std::fill(count.begin(), count.end(), 0.0);
-        for (std::size_t q = 0; q < s.counts.size(); ++q)
-            if (r.outcome[q] >= 0) count[static_cast<std::size_t>(r.outcome[q])] += double(s.counts[q]);
+        resampled_state_counts(r, rs.next(), count);
         for (std::size_t i = 0; i < count.size(); ++i) {
             const bool present = count[i] > 0;
             mf[i] = present ? lf[i] : minus_inf;

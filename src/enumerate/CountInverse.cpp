@@ -39,10 +39,7 @@ std::vector<CompactivityEstimate> invert_count(const EnumerationResult& r, const
     std::vector<double> count(r.states.size());
     std::vector<std::vector<double>> lw_b(3, std::vector<double>(r.states.size()));
     for (std::size_t b = 0; b < n_bootstrap && !r.states.empty(); ++b) {
-        const Resample& s = rs.next();
-        std::fill(count.begin(), count.end(), 0.0);
-        for (std::size_t q = 0; q < s.counts.size(); ++q)
-            if (r.outcome[q] >= 0) count[static_cast<std::size_t>(r.outcome[q])] += double(s.counts[q]);
+        resampled_state_counts(r, rs.next(), count);
         for (std::size_t i = 0; i < count.size(); ++i) {
             const bool present = count[i] > 0;
             lw_b[0][i] = present ? log_w[0][i] : minus_inf;

@@ -15,6 +15,15 @@ std::uint64_t read_seed(Scene& s, std::uint64_t def) {
 }
 }  // namespace
 
+std::vector<double> read_ascending_list(Scene& s, const std::string& key, std::size_t min_size) {
+    const auto v = s.get_double_list(key, std::nullopt, Range::positive(), min_size);
+    for (std::size_t m = 1; m < v.size(); ++m)
+        if (!(v[m] > v[m - 1]))
+            throw InputError(fmt::format("scene file '{}': key '{}' must be strictly ascending, got {} after {}",
+                                         s.source(), key, v[m], v[m - 1]));
+    return v;
+}
+
 Material read_material(Scene& s) {
     Material m;
     m.shear_modulus = s.get_double("material.shear_modulus", m.shear_modulus, Range::positive());

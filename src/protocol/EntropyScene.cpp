@@ -36,12 +36,7 @@ ExchangeScene read_sampler(Scene& s, const EntropyScene& c) {
                                      "'entropy.n', got {}",
                                      s.source(), n));
     x.system.n = static_cast<std::size_t>(n);
-    const auto T_star = s.get_double_list("entropy.exchange.T_star", std::nullopt, Range::positive(), 2);
-    for (std::size_t m = 1; m < T_star.size(); ++m)
-        if (!(T_star[m] > T_star[m - 1]))
-            throw InputError(fmt::format("scene file '{}': key 'entropy.exchange.T_star' must be strictly ascending, "
-                                         "got {} after {}",
-                                         s.source(), T_star[m], T_star[m - 1]));
+    const std::vector<double> T_star = read_ascending_list(s, "entropy.exchange.T_star", 2);
     read_exchange_keys(s, "entropy.exchange.", x);
     x.system.quenches = 0;  // the count at this N is the protocol's own
     x.exchange.ladder = x.ladder_for(T_star);

@@ -14,15 +14,6 @@ namespace edwards {
 
 namespace {
 
-std::vector<double> read_T_star(Scene& s, const std::string& key) {
-    const auto T_star = s.get_double_list(key, std::nullopt, Range::positive(), 1);
-    for (std::size_t m = 1; m < T_star.size(); ++m)
-        if (!(T_star[m] > T_star[m - 1]))
-            throw InputError(fmt::format("scene file '{}': key '{}' must be strictly ascending, got {} after {}",
-                                         s.source(), key, T_star[m], T_star[m - 1]));
-    return T_star;
-}
-
 void read_ladder_rows(Scene& s, const std::string& prefix, ExchangeScene& c) {
     const auto ends = s.get_double_list(prefix + "T_aux_over_T_star", std::vector<double>{1e-5, 10.0},
                                         Range::positive(), 2);
@@ -101,7 +92,7 @@ ExchangeScene read_exchange_scene(Scene& s) {
                                      s.source(), enumeration_dense_limit, n));
     e.n = static_cast<std::size_t>(n);
     e.phi = s.get_double("exchange.phi", 0.8, Range::open(0, 1));
-    const std::vector<double> T_star = read_T_star(s, "exchange.T_star");
+    const std::vector<double> T_star = read_ascending_list(s, "exchange.T_star", 1);
     read_exchange_keys(s, "exchange.", c);
     c.exchange.ladder = c.ladder_for(T_star);
     return c;

@@ -131,12 +131,7 @@ void read_verify_states(Scene& s, VerifyScene& c) {
         read_search_range(s, c);
         return;
     }
-    c.T_star_over_T_eff = s.get_double_list("verify.exchange.T_star_over_T_eff", std::nullopt, Range::positive(), 2);
-    for (std::size_t m = 1; m < c.T_star_over_T_eff.size(); ++m)
-        if (!(c.T_star_over_T_eff[m] > c.T_star_over_T_eff[m - 1]))
-            throw InputError(fmt::format("scene file '{}': key 'verify.exchange.T_star_over_T_eff' must be strictly "
-                                         "ascending, got {} after {}",
-                                         s.source(), c.T_star_over_T_eff[m], c.T_star_over_T_eff[m - 1]));
+    c.T_star_over_T_eff = read_ascending_list(s, "verify.exchange.T_star_over_T_eff", 2);
     read_exchange_keys(s, "verify.exchange.", x);
 }
 

@@ -27,6 +27,11 @@ struct CanonicalPoint {
 std::vector<CanonicalPoint> canonical_table(const EnumerationResult& r, const std::vector<double>& X,
                                             std::size_t n_bootstrap, std::uint64_t seed);
 
+struct Resample;
+/// How often each state of r occurs in one resample of its quenches (`resample.counts` per quench),
+/// into `count` (one entry per state, overwritten).
+void resampled_state_counts(const EnumerationResult& r, const Resample& resample, std::vector<double>& count);
+
 /// log weights of the three measures, one per state of r (flat, basin, detH).
 std::vector<double> flat_log_weights(const EnumerationResult& r);
 std::vector<double> basin_log_weights(const EnumerationResult& r);

@@ -2,6 +2,7 @@
 #pragma once
 #include <cstddef>
 #include <string>
+#include <vector>
 
 #include "edwards/core/Material.hpp"
 #include "edwards/protocol/Prepare.hpp"
@@ -13,6 +14,10 @@ class Scene;
 
 /// The [material] block of a scene (SI), defaults as in Material.
 Material read_material(Scene& scene);
+
+/// A required list of positive, strictly ascending numbers (at least `min_size` of them) under `key`
+/// (T* columns, say); InputError naming the file, the key and the offending pair otherwise.
+std::vector<double> read_ascending_list(Scene& scene, const std::string& key, std::size_t min_size);
 
 /// The packing keys that prepare and anneal share, under [prepare]: n (in [2, n_max]; n_max is the
 /// protocol's largest system), small_fraction, phi_start, pressure_tol, force_tol, skin; and the
