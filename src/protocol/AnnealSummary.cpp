@@ -11,6 +11,7 @@
 #include "edwards/io/H5Output.hpp"
 #include "edwards/io/Summary.hpp"
 #include "edwards/protocol/Run.hpp"
+#include "edwards/sampler/FlatCorrection.hpp"
 
 namespace edwards {
 
@@ -135,6 +136,20 @@ nlohmann::json rigid_energy(const std::vector<double>& E, const std::string& uni
     return j;
 }
 
+/// The rigid, rattler-free end states on the flat measure (flat_corrected_mean).
+nlohmann::json flat_corrected_energy(const std::vector<double>& E, const std::vector<double>& ln_det,
+                                     const std::string& unit) {
+    if (E.empty()) return nullptr;
+    const WeightedMean w = flat_corrected_mean(E, ln_det);
+    nlohmann::json j = value_with_error(w.mean, w.error, unit);
+    j["replicas"] = E.size();
+    j["effective_replicas"] = w.effective;
+    j["definition"] =
+        "mean end energy of the rigid end states without rattlers, each weighed by |det' H| (the flat "
+        "measure; the raw T_aux -> 0 measure weighs them by 1/|det' H|, E_final_rigid by 1)";
+    return j;
+}
+
 double end_energy(const AnnealBranchResult& br) { return br.descended ? br.descent.E : br.E_annealed; }
 
 /// The paths' table: header line, then one row per path (path_row).
@@ -149,7 +164,7 @@ std::string path_table_header(const std::string& uname) {
 nlohmann::json path_json(const AnnealSummary& cfg, const AnnealResult& res, std::size_t b, const Units& u,
                          const SceneEnergyUnit& unit, std::string& row) {
     const AnnealConfig& a = cfg.config;
-    std::vector<double> Ef, Ea, Etail, Ef_rigid;
+    std::vector<double> Ef, Ea, Etail, Ef_rigid, Ef_flat, ln_det;
     nlohmann::json reps = nlohmann::json::array();
     std::vector<int> negatives;
     int quenched = 0, unjammed = 0, rigid = 0;
@@ -166,6 +181,10 @@ nlohmann::json path_json(const AnnealSummary& cfg, const AnnealResult& res, std:
         if (br.hessian.rigid()) {
             ++rigid;
             Ef_rigid.push_back(unit(E_end));
+            if (br.hessian.rattlers == 0) {
+                Ef_flat.push_back(unit(E_end));
+                ln_det.push_back(double(br.hessian.nonzero) * br.hessian.mean_log_lambda);
+            }
         }
         reps.push_back({{"replica", rr.replica},
                         {"noise_seed", rr.noise_seed},
@@ -235,6 +254,7 @@ nlohmann::json path_json(const AnnealSummary& cfg, const AnnealResult& res, std:
              "mechanically stable end states: a backbone exists and its Hessian has no negative mode and no "
              "zero mode besides the 3 translations"},
             {"E_final_rigid", rigid_energy(Ef_rigid, unit.name)},
+            {"E_final_flat", flat_corrected_energy(Ef_flat, ln_det, unit.name)},
             {"vs_shear", vs},
             {"replicas", reps}};
 }

@@ -1,0 +1,19 @@
+// End states of the T_aux -> 0 sampler on the flat measure: each weighed by |det' H| (the sampler's own
+// limit weighs it by 1/|det' H|), as a weighted mean with its error and Kish effective count.
+#pragma once
+#include <cmath>
+#include <cstddef>
+#include <vector>
+
+namespace edwards {
+
+struct WeightedMean {
+    double mean = NAN, error = NAN;  ///< error NaN for one state
+    double effective = NAN;          ///< Kish count (sum w)^2 / sum w^2, 1 .. n
+};
+
+/// sum_r w_r E_r / sum_r w_r with w_r = exp(ln_det[r] - max ln_det) (overflow-free); error by the delta
+/// method of the ratio estimator, sqrt(sum w^2 (E - m)^2) / sum w. Empty input: all NaN.
+WeightedMean flat_corrected_mean(const std::vector<double>& E, const std::vector<double>& ln_det);
+
+}  // namespace edwards
