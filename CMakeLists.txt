@@ -1,6 +1,7 @@
 # edwards: statistical mechanics of jammed granular matter.
 cmake_minimum_required(VERSION 3.20)
 project(edwards VERSION 0.1.0 LANGUAGES C CXX)
+include(GNUInstallDirs)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -8,8 +9,10 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
-set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
-option(EDWARDS_NATIVE "Tune for this machine's CPU (-march=native)" OFF)
+# CMAKE_CXX_FLAGS_RELEASE is the user's (GCC's and clang's default is -O3 -DNDEBUG).
+# -march=native changes Eigen's vectorisation and alignment, which code that includes the headers must
+# share, so with this option it is part of the installed target's interface (README "Installing").
+option(EDWARDS_NATIVE "Tune for this machine's CPU (-march=native, also for programs linking edwards::edwards)" OFF)
 # AddressSanitizer and UndefinedBehaviorSanitizer on every target (tests/sanitize/run.sh builds with it).
 option(EDWARDS_SANITIZE "Build everything with -fsanitize=address,undefined" OFF)
 if(EDWARDS_SANITIZE)
@@ -45,15 +48,21 @@ file(GLOB_RECURSE EDWARDS_LIB_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 list(FILTER EDWARDS_LIB_SOURCES EXCLUDE REGEX "/src/cli/")
 add_library(edwards STATIC ${EDWARDS_LIB_SOURCES})
 add_library(edwards::edwards ALIAS edwards)
+target_compile_features(edwards PUBLIC cxx_std_20)  # the headers are C++20, for consumers too
 target_include_directories(edwards PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>)
-target_include_directories(edwards SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# HDF5 by path, as FindHDF5 reports it; the installed package links the same paths through
+# edwards::hdf5 (cmake/edwardsConfig.cmake.in says why not FindHDF5).
+target_include_directories(edwards SYSTEM PUBLIC "$<BUILD_INTERFACE:${HDF5_INCLUDE_DIRS}>")
 target_link_libraries(edwards PUBLIC Eigen3::Eigen GSL::gsl NLopt::nlopt
-  ${HDF5_C_LIBRARIES} tomlplusplus::tomlplusplus fmt::fmt
+  "$<BUILD_INTERFACE:${HDF5_C_LIBRARIES}>" $<INSTALL_INTERFACE:edwards::hdf5> tomlplusplus::tomlplusplus fmt::fmt
   nlohmann_json::nlohmann_json Threads::Threads ZLIB::ZLIB)
-# -fno-math-errno lets sqrt compile to one instruction (the engine never reads errno).
-target_compile_options(edwards PUBLIC -Wall -Wextra -fno-math-errno)
+# The project's own flags: every target of this build (library, CLI, tests) is compiled with them,
+# a program linking the installed edwards::edwards is not. -fno-math-errno lets sqrt compile to one
+# instruction (the engine never reads errno).
+target_compile_options(edwards PUBLIC "$<BUILD_INTERFACE:-Wall;-Wextra;-fno-math-errno>")
 if(EDWARDS_NATIVE)
   target_compile_options(edwards PUBLIC -march=native)
 endif()
@@ -62,6 +71,9 @@ file(GLOB EDWARDS_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(edwards_cli ${EDWARDS_CLI_SOURCES})
 set_target_properties(edwards_cli PROPERTIES OUTPUT_NAME edwards)
 target_link_libraries(edwards_cli PRIVATE edwards::edwards CLI11::CLI11)
+
+# cmake --install: the executable, the headers and the CMake package (find_package(edwards)).
+include(cmake/EdwardsInstall.cmake)
 
 include(CTest)
 if(BUILD_TESTING)

@@ -34,3 +34,12 @@ add_test(NAME python:h5md_readers
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_h5md_readers.py
                  $<TARGET_FILE:edwards_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/python_h5md)
 set_tests_properties(python:h5md_readers PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+
+# cmake --install into a fresh prefix and a small project built against it with find_package(edwards);
+# in a sanitized build the consumer gets the same instrumentation, which the static library needs.
+string(REPLACE ";" " " consumer_flags "${CMAKE_CXX_FLAGS};${EDWARDS_SANITIZE_FLAGS}")
+add_test(NAME install:find_package
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install_test -DCXX=${CMAKE_CXX_COMPILER}
+                 -DGENERATOR=${CMAKE_GENERATOR} "-DCXX_FLAGS=${consumer_flags}" -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.cmake)
+set_tests_properties(install:find_package PROPERTIES TIMEOUT 300)
