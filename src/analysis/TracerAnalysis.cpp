@@ -47,9 +47,11 @@ void validate(const TracerAnalysisOptions& o) {
     }
     if (o.min_samples < 2)
         throw InputError(fmt::format("--min-samples must be an integer >= 2, got {}", o.min_samples));
-    if (o.bootstrap_replicates < 100)
+    // The replicates are kept in memory (about 150 MB per 1e5 at 15 lags): past 1e6 a typo, not a
+    // wish for precision, and an out-of-memory abort instead of a message.
+    if (o.bootstrap_replicates < 100 || o.bootstrap_replicates > 1'000'000)
         throw InputError(
-            fmt::format("--bootstrap must be an integer >= 100, got {}", o.bootstrap_replicates));
+            fmt::format("--bootstrap must be an integer in [100, 1000000], got {}", o.bootstrap_replicates));
 }
 
 std::string sci(double x, int digits = 3) {

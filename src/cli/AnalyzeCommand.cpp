@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <iostream>
 #include <memory>
+#include <new>
 #include <string>
 #include <system_error>
 #include <vector>
@@ -119,8 +120,18 @@ void add_analyze_command(CLI::App& app, std::ostream& out, std::ostream& err) {
         } catch (const InputError& e) {
             err << "edwards analyze tracers: " << edwards::printable(e.what()) << "\n";
             throw CLI::RuntimeError(2);
+        } catch (const edwards::PhysicsError& e) {
+            err << "edwards analyze tracers: " << edwards::printable(e.what()) << "\n";
+            throw CLI::RuntimeError(3);
         } catch (const std::system_error& e) {
             err << "edwards analyze tracers: cannot write the summary: " << edwards::printable(e.what()) << "\n";
+            throw CLI::RuntimeError(1);
+        } catch (const std::bad_alloc&) {
+            err << "edwards analyze tracers: out of memory (too many rows, lags or --bootstrap replicates for "
+                   "this machine?)\n";
+            throw CLI::RuntimeError(1);
+        } catch (const std::exception& e) {  // as run and eval: a message and exit 1, never an abort
+            err << "edwards analyze tracers: internal error: " << edwards::printable(e.what()) << "\n";
             throw CLI::RuntimeError(1);
         }
     });

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <iostream>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -84,6 +85,9 @@ void add_run_command(CLI::App& app, edwards::RunOptions& opt, std::string& scene
         } catch (const edwards::PhysicsError& e) {
             std::fprintf(stderr, "edwards run: simulation stopped: %s\n", edwards::printable(e.what()).c_str());
             throw CLI::RuntimeError(3);
+        } catch (const std::bad_alloc&) {
+            std::fprintf(stderr, "edwards run: out of memory (a size in the scene too large for this machine?)\n");
+            throw CLI::RuntimeError(1);
         } catch (const std::exception& e) {
             std::fprintf(stderr, "edwards run: %s\n", edwards::printable(e.what()).c_str());
             throw CLI::RuntimeError(1);
@@ -95,7 +99,8 @@ void add_run_command(CLI::App& app, edwards::RunOptions& opt, std::string& scene
 
 int main(int argc, char** argv) {
     CLI::App app{"edwards: statistical mechanics of jammed granular matter"};
-    app.set_version_flag("--version", std::string(edwards::version) + " (" + edwards::git_hash + ")");
+    app.set_version_flag("--version",
+                         std::string("edwards ") + edwards::version + " (git " + edwards::git_hash + ")");
     app.require_subcommand(1);
     edwards::RunOptions run_options;
     std::string scene;
@@ -113,6 +118,9 @@ int main(int argc, char** argv) {
     } catch (const CLI::ParseError& e) {
         const int code = app.exit(e);  // prints help, version or the usage error
         return code == 0 ? 0 : 2;      // bad command line: an input error
+    } catch (const std::exception& e) {  // anything a command did not catch: never an abort
+        std::fprintf(stderr, "edwards: internal error: %s\n", edwards::printable(e.what()).c_str());
+        return 1;
     }
     return 0;
 }

@@ -76,7 +76,7 @@ EnumerationResult run_enumeration(const EnumerationConfig& cfg, const std::funct
     const PeriodicBox box(res.L);
     const HertzNormal law{1.0 / (1.0 - cfg.poisson_ratio)};
     StateCatalogue catalogue(cfg.energy_tol, cfg.spectrum_tol);
-    res.outcome.reserve(cfg.quenches);
+    res.outcome.reserve(std::min<std::size_t>(cfg.quenches, std::size_t{1} << 20));  // grows past that
     double fire_sum = 0, newton_sum = 0;
 
     std::vector<QuenchRecord> batch;

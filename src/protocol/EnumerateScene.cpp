@@ -23,7 +23,9 @@ EnumerateScene read_enumerate_scene(Scene& s) {
                                      s.source(), enumeration_dense_limit, n));
     e.n = static_cast<std::size_t>(n);
     e.phi = s.get_double("enumerate.phi", 0.7, Range::open(0, 1));
-    e.quenches = static_cast<std::size_t>(s.get_int("enumerate.quenches", 1000, IntRange::positive()));
+    // 1e9 quenches is years of CPU time at N = 8 (4e5 take about 200 s).
+    e.quenches = static_cast<std::size_t>(
+        s.get_int("enumerate.quenches", 1000, IntRange::between(1, 1'000'000'000)));
     e.threads = static_cast<int>(s.get_int("enumerate.threads", 0, IntRange::between(0, 1024)));
     s.mark_execution_only("enumerate.threads");
     QuenchParams& q = e.quench;

@@ -35,7 +35,7 @@ struct TracerAnalysisOptions {
         max_lag;  ///< [--max-lag] largest lag > 0 [s] (default: a tenth of the median track)
     std::optional<std::pair<double, double>>
         fit_window;                           ///< [--fit-window] T1 T2 [s], 0 < T1 < T2 (default: automatic)
-    std::size_t bootstrap_replicates = 1000;  ///< [--bootstrap] >= 100
+    std::size_t bootstrap_replicates = 1000;  ///< [--bootstrap] in [100, 1e6]
     std::uint64_t seed = BootstrapOptions{}.seed;  ///< [--seed] of the bootstrap
     bool overwrite = false;                        ///< [--overwrite] replace an existing DIR/summary.json
 };

@@ -205,7 +205,9 @@ TEST_CASE("analyze tracers: bad flags exit 2 with the flag named, before anythin
         {with("--frame-interval", "0"), "--frame-interval must be a finite number > 0 s"},
         {with("--min-samples", "1"), "--min-samples must be an integer >= 2"},
         {with("--min-samples", "-3"), "--min-samples must be a non-negative integer, got '-3'"},
-        {with("--bootstrap", "10"), "--bootstrap must be an integer >= 100"},
+        {with("--bootstrap", "10"), "--bootstrap must be an integer in [100, 1000000], got 10"},
+        // Aborted with std::bad_alloc (exit 134) before the bound.
+        {with("--bootstrap", "99999999999999"), "--bootstrap must be an integer in [100, 1000000], got 99999999999999"},
         {with("--max-lag", "30"), "--max-lag 30 s is 3 frames"},
         {with("--seed", "x"), "--seed must be a non-negative integer"},
         {no_out, "--out DIR is required"},

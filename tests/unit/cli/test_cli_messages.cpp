@@ -8,6 +8,7 @@
 
 #include "support/Process.hpp"
 #include "support/ScratchDir.hpp"
+#include "edwards/core/Version.hpp"
 
 namespace fs = std::filesystem;
 
@@ -80,4 +81,25 @@ TEST_CASE("edwards analyze tracers: an output directory that cannot be made is r
     CHECK_THAT(r.text, Catch::Contains("--out: cannot write to the output directory") && Catch::Contains("a_file") &&
                            Catch::Contains("nothing was computed"));
     CHECK(r.text.find("missing.csv") == std::string::npos);
+}
+
+TEST_CASE("edwards --version names the program, its version and its commit") {
+    edwards::test::ScratchDir tmp("cli_version");
+    const auto v = run_cli({"--version"}, tmp.path / "version.log");
+    CHECK(v.code == 0);
+    CHECK_THAT(v.text, Catch::StartsWith(std::string("edwards ") + edwards::version + " (git ") &&
+                           Catch::EndsWith(")\n"));
+}
+
+TEST_CASE("edwards: inputs that once ended in an abort (exit 134) or an unexplained std::bad_alloc are refused") {
+    edwards::test::ScratchDir tmp("cli_former_aborts");
+    // enumerate.quenches = 1e12 reserved its outcome array up front: "edwards run: std::bad_alloc", exit 1.
+    const std::string scene = std::string(EDWARDS_SOURCE_DIR) + "/protocols/enumerate_quick.toml";
+    const auto q = run_cli({"run", scene, "--out", (tmp.path / "o").string(), "--set",
+                            "enumerate.quenches=1000000000000"},
+                           tmp.path / "quenches.log");
+    CHECK(q.code == 2);
+    CHECK_THAT(q.text, Catch::Contains("enumerate.quenches") && Catch::Contains("1000000000"));
+    CHECK_FALSE(fs::exists(tmp.path / "o"));
+    // analyze --bootstrap 99999999999999 aborted with std::bad_alloc (exit 134): tests/unit/analysis.
 }
