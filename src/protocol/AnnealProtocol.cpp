@@ -31,6 +31,7 @@ AnnealSummary run_anneal_protocol(const AnnealScene& cfg, RunContext& ctx) {
     const AnnealResult& res = out.result;
     out.unit = {to_string(a.energy_unit), res.energy_unit, res.energy_unit * u.energy()};
     out.write_h5(ctx.h5);
+    out.write_end_states(ctx.out_dir);
 
     std::fputs(out.table().c_str(), stdout);
     std::fputs(

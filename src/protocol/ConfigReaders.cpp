@@ -5,7 +5,11 @@
 
 #include <cstdint>
 
+#include <fmt/format.h>
+
+#include "edwards/core/Error.hpp"
 #include "edwards/io/Scene.hpp"
+#include "edwards/protocol/PackingFile.hpp"
 
 namespace edwards {
 
@@ -35,6 +39,10 @@ PrepareConfig read_prepare_config(Scene& s, std::size_t n_max, PrepareConfig c) 
     c.pressure_tol = s.get_double("prepare.pressure_tol", c.pressure_tol, Range::left_open(0, 1e-3));
     c.force_tol = s.get_double("prepare.force_tol", c.force_tol, Range::left_open(0, 1e-2));
     c.skin = s.get_double("prepare.skin", c.skin, Range::left_open(0, 1));
+    if (s.has("prepare.from")) {
+        c.from = s.get_string("prepare.from", std::nullopt);
+        read_packing_file(c.from, c.material, c.n, "prepare.n");  // every problem now, before any work
+    }
     return c;
 }
 
@@ -54,6 +62,14 @@ ShearConfig read_shear_config(Scene& s, const std::string& prefix, ShearConfig c
     c.samples = static_cast<int>(s.get_int(prefix + "samples", c.samples, IntRange::between(min_samples, 10'000'000)));
     c.quench_every = static_cast<int>(s.get_int(prefix + "quench_every", c.quench_every, IntRange::non_negative()));
     c.quench_force_tol = s.get_double(prefix + "quench_force_tol", c.quench_force_tol, Range::left_open(0, 1e-2));
+    if (s.has("prepare.from")) {
+        // verify anneals a packing of its own (VerifyScene builds its AnnealConfig): a file would start
+        // only the shear stage, so it is refused there until verify passes it on to the anneal too.
+        if (prefix != "shear.")
+            throw InputError(fmt::format("scene file '{}': key 'prepare.from' is read by the prepare, shear and "
+                                         "anneal protocols, not yet by {}", s.source(), prefix.substr(0, prefix.find('.'))));
+        c.from = s.get_string("prepare.from", std::nullopt);  // checked by read_shear_scene, which knows N
+    }
     return c;
 }
 

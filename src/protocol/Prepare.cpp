@@ -10,6 +10,7 @@
 #include "edwards/core/Packing.hpp"
 #include "edwards/integrate/Compression.hpp"
 #include "edwards/integrate/TimeStep.hpp"
+#include "edwards/protocol/PackingFile.hpp"
 
 namespace edwards {
 
@@ -95,7 +96,14 @@ std::vector<PreparedPacking> run_prepare(const PrepareConfig& cfg) {
 
     std::vector<PreparedPacking> out;
     Particles p;
-    PeriodicBox box = make_random_packing(spec, p);
+    PeriodicBox box{1.0};
+    if (cfg.from.empty()) {
+        box = make_random_packing(spec, p);
+    } else {
+        PackingFile file = read_packing_file(cfg.from, cfg.material, cfg.n, "PrepareConfig::n");
+        p = std::move(file.particles);
+        box = file.box;
+    }
     const Particles start = p;
     const PeriodicBox start_box = box;
     if (cfg.frictional) {

@@ -30,6 +30,10 @@ PrepareScene read_prepare_scene(Scene& s) {
     c.base.restitution = s.get_double("prepare.restitution", c.base.restitution, Range::left_open(0, 1));
     c.base.route = s.get_string("prepare.route", c.base.route, {"sequential", "independent"});
     c.replicas = static_cast<int>(s.get_int("prepare.replicas", c.replicas, IntRange::between(1, 1000)));
+    if (!c.base.from.empty() && c.replicas > 1)
+        throw InputError(fmt::format("scene file '{}': key 'prepare.replicas' must be 1 with prepare.from (one "
+                                     "packing: the replicas would be copies of one run), got {}",
+                                     s.source(), c.replicas));
     c.threads = static_cast<int>(s.get_int("prepare.threads", c.threads, IntRange::between(0, 1024)));
     s.mark_execution_only("prepare.threads");
     c.write_packings = s.get_bool("output.packings", c.write_packings);

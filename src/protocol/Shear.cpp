@@ -147,9 +147,10 @@ void record_sample(const Particles& p, const LeesEdwardsBox& box, const ForceTot
     for (int s = 0; s < n_species; ++s) rec.T_k[s].push_back(cnt[s] ? ek[s] / cnt[s] : 0.0);
 }
 
-/// A trajectory frame: wrapped positions and lab velocities by id, the sheared box edges.
-void record_frame(const Particles& p, const LeesEdwardsBox& box, long step, ShearRecord& rec) {
-    std::vector<Vec3> xs(p.size()), vs(p.size());
+/// Wrapped positions and lab velocities by id.
+void lab_state(const Particles& p, const LeesEdwardsBox& box, std::vector<Vec3>& xs, std::vector<Vec3>& vs) {
+    xs.resize(p.size());
+    vs.resize(p.size());
     for (std::size_t i = 0; i < p.size(); ++i) {
         Vec3 x = p.x[i];
         Eigen::Vector3i img = Eigen::Vector3i::Zero();
@@ -157,6 +158,12 @@ void record_frame(const Particles& p, const LeesEdwardsBox& box, long step, Shea
         xs[p.id[i]] = x;
         vs[p.id[i]] = p.v[i] + Vec3(box.shear_rate() * x.y(), 0, 0);
     }
+}
+
+/// A trajectory frame: wrapped positions and lab velocities by id, the sheared box edges.
+void record_frame(const Particles& p, const LeesEdwardsBox& box, long step, ShearRecord& rec) {
+    std::vector<Vec3> xs, vs;
+    lab_state(p, box, xs, vs);
     rec.frame_x.push_back(std::move(xs));
     rec.frame_v.push_back(std::move(vs));
     rec.frame_box.push_back(box.matrix().transpose());
@@ -253,6 +260,8 @@ ShearRecord shear(const ShearConfig& cfg, Particles& p, const PeriodicBox& box0,
         if (cfg.trajectory_every > 0 && (rec.t.size() - 1) % cfg.trajectory_every == 0)
             record_frame(p, box, k, rec);
     }
+    lab_state(p, box, rec.end_x, rec.end_v);
+    rec.end_box = box.matrix();
     rec.steps = n_pre + n_eq + every * cfg.samples;
     rec.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     return rec;

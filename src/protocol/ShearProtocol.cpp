@@ -69,6 +69,7 @@ PreparedPacking prepare_packing(const ShearScene& cfg, const std::string& model,
     pc.restitution = cfg.base.restitution;
     pc.skin = cfg.base.skin;
     pc.seed = cfg.base.seed + static_cast<std::uint64_t>(replica);
+    pc.from = cfg.base.from;
     return run_prepare(pc)[0];
 }
 
@@ -285,6 +286,7 @@ ShearSummary measure_shear(const ShearScene& cfg, bool quiet) {
 ShearSummary run_shear_protocol(const ShearScene& cfg, RunContext& ctx) {
     ShearSummary s = measure_shear(cfg, ctx.quiet);
     s.write_h5(ctx.h5);
+    s.write_end_states(ctx.out_dir);
     std::fputs(s.table().c_str(), stdout);
     return s;
 }

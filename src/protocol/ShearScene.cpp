@@ -7,6 +7,7 @@
 #include "edwards/core/Error.hpp"
 #include "edwards/io/Scene.hpp"
 #include "edwards/protocol/ConfigReaders.hpp"
+#include "edwards/protocol/PackingFile.hpp"
 #include "edwards/protocol/ShearProtocol.hpp"
 
 namespace edwards {
@@ -45,6 +46,13 @@ ShearScene read_shear_scene(Scene& s) {
     c.inertial_numbers = s.get_double_list("shear.inertial_numbers", c.inertial_numbers, Range::left_open(0, 1));
     c.quasi_static_max_I = s.get_double("shear.quasi_static_max_I", c.quasi_static_max_I, Range::left_open(0, 1));
     c.replicas = static_cast<int>(s.get_int("shear.replicas", c.replicas, IntRange::between(1, 1000)));
+    if (!b.from.empty()) {
+        read_packing_file(b.from, b.material, c.n, "shear.n");  // every problem now, before any work
+        if (c.replicas > 1)
+            throw InputError(fmt::format("scene file '{}': key 'shear.replicas' must be 1 with prepare.from (one "
+                                         "packing: the replicas would be copies of one run), got {}",
+                                         s.source(), c.replicas));
+    }
     read_volume_keys(s, "shear.", c);
     c.threads = static_cast<int>(s.get_int("shear.threads", c.threads, IntRange::between(0, 1024)));
     s.mark_execution_only("shear.threads");

@@ -8,6 +8,7 @@
 
 #include "edwards/io/H5Output.hpp"
 #include "edwards/io/Summary.hpp"
+#include "edwards/protocol/PackingExport.hpp"
 
 namespace edwards {
 
@@ -174,6 +175,15 @@ void ShearSummary::write_h5(H5Output& h5) const {
         h5.write_series(g, "lag_time", r.estimate.curves.t, "t0");
         h5.write_series(g, "mean_dz", r.estimate.curves.mean, "d_L");
         h5.write_series(g, "mean_dz_err", r.estimate.curves.mean_err, "d_L");
+    }
+}
+
+void ShearSummary::write_end_states(const std::filesystem::path& dir) const {
+    const Units u(material);
+    for (const Run& r : runs) {
+        const ShearRecord& r0 = r.first_replica;
+        write_packing_files(dir / "end_states", fmt::format("shear_{}_I{:g}", r.model, r.inertial_number),
+                            si_configuration(r0.end_x, r0.radius, r0.species, &r0.end_v, r0.end_box, u));
     }
 }
 

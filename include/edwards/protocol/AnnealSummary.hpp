@@ -1,5 +1,6 @@
 // The anneal protocol's result, typed: the run's end states per path, in the scene's energy unit.
 #pragma once
+#include <filesystem>
 #include <optional>
 #include <string>
 
@@ -32,6 +33,9 @@ struct AnnealSummary {
     nlohmann::json to_json() const;
     /// run.h5: the prepared packing, every (replica, branch) series in SI and their end states.
     void write_h5(H5Output& h5) const;
+    /// dir/end_states/anneal_prepared and anneal_r<replica>_<path> (.xyz and .data, SI): the packing
+    /// annealed and every path's end state, particles in the packing's order.
+    void write_end_states(const std::filesystem::path& dir) const;
     /// The printed table: one row per path, then the legend.
     std::string table() const;
 };

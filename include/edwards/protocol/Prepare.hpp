@@ -1,6 +1,7 @@
 // The prepare protocol: bidisperse Hertz(-Mindlin) packings compressed to target pressures.
 #pragma once
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,9 @@ struct PrepareConfig {
     double force_tol = 1e-9;         ///< max |F_i| / mean contact force
     double skin = 0.1;               ///< Verlet skin [d_L]
     std::uint64_t seed = 1;
+    /// Not empty: the compression starts from this file's packing (read_packing_file, N = n) instead
+    /// of a random one (scene key prepare.from); seed, small_fraction and phi_start are then unused.
+    std::filesystem::path from;
 };
 
 /// Everything reported for one packing (reduced units unless the name says SI).

@@ -1,6 +1,7 @@
 // The shear stage: constant-volume Lees-Edwards shear of a prepared packing, with tracers under a force.
 #pragma once
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,9 @@ struct ShearConfig {
     int quench_every = 0;
     double quench_force_tol = 1e-8;  ///< FIRE stops at max |F_i| < this * mean contact force
     std::uint64_t seed = 1;
+    /// Not empty: the packing is compressed to pressure_Pa from this file (PrepareConfig::from, scene
+    /// key prepare.from) instead of from a random start. Read by the protocols, not by run_shear.
+    std::filesystem::path from;
 };
 
 /// Raw record of a shear run, reduced units; sample k at time t[k] since the measurement began.
@@ -67,6 +71,10 @@ struct ShearRecord {
     std::vector<std::vector<Vec3>> frame_x, frame_v;  ///< [d_L], lab velocities [d_L/t0]
     std::vector<Mat3> frame_box;                      ///< box vectors as rows [d_L]
     std::vector<long> frame_step;
+    /// The state at the end of the measurement, particles in id order: wrapped positions [d_L], lab
+    /// velocities [d_L/t0], box vectors as columns [d_L] (b = (offset, Ly, 0)). Empty for run_preshear.
+    std::vector<Vec3> end_x, end_v;
+    Mat3 end_box = Mat3::Zero();
     /// Inherent structures (cfg.quench_every): Hertz energy [G d^3], pressure and shear stress
     /// [G] of the quenched copies, the sample index they were taken at, and whether FIRE converged.
     std::vector<double> quenched_energy, quenched_pressure, quenched_shear_stress;

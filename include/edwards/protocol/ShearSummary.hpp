@@ -3,6 +3,7 @@
 #include <array>
 #include <cstddef>
 #include <optional>
+#include <filesystem>
 #include <string>
 #include <utility>
 #include <vector>
@@ -75,6 +76,9 @@ struct ShearSummary {
     nlohmann::json run_json(const Run& r) const;
     /// run.h5: shear/<model>_I<I> series, inherent structures and trajectories of the first replicas.
     void write_h5(H5Output& h5) const;
+    /// dir/end_states/shear_<model>_I<I>.xyz and .data: the first replica's state at the end of the
+    /// measurement (SI, its sheared box tilted by the Lees-Edwards offset, lab velocities).
+    void write_end_states(const std::filesystem::path& dir) const;
     /// The printed table: one line per run.
     std::string table() const;
 };
