@@ -170,6 +170,15 @@ void record_frame(const Particles& p, const LeesEdwardsBox& box, long step, Shea
     rec.frame_step.push_back(step);
 }
 
+/// An extended XYZ frame: as record_frame, into the xyz_ arrays.
+void record_xyz_frame(const Particles& p, const LeesEdwardsBox& box, long step, ShearRecord& rec) {
+    rec.xyz_x.emplace_back();
+    rec.xyz_v.emplace_back();
+    lab_state(p, box, rec.xyz_x.back(), rec.xyz_v.back());
+    rec.xyz_box.push_back(box.matrix());
+    rec.xyz_step.push_back(step);
+}
+
 /// Pressure-controlled pre-shear (Berendsen-type isotropic rescaling of box and positions): brings
 /// the packing to P_t in its sheared steady state before the constant-volume measurement. Returns
 /// the smoothed pressure at the end.
@@ -259,6 +268,7 @@ ShearRecord shear(const ShearConfig& cfg, Particles& p, const PeriodicBox& box0,
         if (cfg.quench_every > 0 && (rec.t.size() - 1) % cfg.quench_every == 0) quench_copy(cfg, p, box, rec);
         if (cfg.trajectory_every > 0 && (rec.t.size() - 1) % cfg.trajectory_every == 0)
             record_frame(p, box, k, rec);
+        if (cfg.xyz_every > 0 && (rec.t.size() - 1) % cfg.xyz_every == 0) record_xyz_frame(p, box, k, rec);
     }
     lab_state(p, box, rec.end_x, rec.end_v);
     rec.end_box = box.matrix();

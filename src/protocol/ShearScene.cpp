@@ -59,6 +59,8 @@ ShearScene read_shear_scene(Scene& s) {
     c.energy_bins = static_cast<int>(s.get_int("shear.energy_bins", c.energy_bins, IntRange::between(2, 100000)));
     b.trajectory_every =
         static_cast<int>(s.get_int("output.trajectory_every", b.trajectory_every, IntRange::non_negative()));
+    if (s.has("output.xyz_every"))  // read only when given: scenes without it resolve as before
+        b.xyz_every = static_cast<int>(s.get_int("output.xyz_every", std::nullopt, IntRange::non_negative()));
     for (const std::string& name : s.table_keys("shear.tracers")) {
         const std::string k = "shear.tracers." + name;
         TracerSet t;

@@ -7,7 +7,9 @@
 #include <fmt/format.h>
 
 #include "edwards/io/H5Output.hpp"
+#include "edwards/io/AtomicFile.hpp"
 #include "edwards/io/Summary.hpp"
+#include "edwards/io/XyzTrajectory.hpp"
 #include "edwards/protocol/PackingExport.hpp"
 
 namespace edwards {
@@ -184,6 +186,23 @@ void ShearSummary::write_end_states(const std::filesystem::path& dir) const {
         const ShearRecord& r0 = r.first_replica;
         write_packing_files(dir / "end_states", fmt::format("shear_{}_I{:g}", r.model, r.inertial_number),
                             si_configuration(r0.end_x, r0.radius, r0.species, &r0.end_v, r0.end_box, u));
+    }
+}
+
+void ShearSummary::write_xyz_trajectories(const std::filesystem::path& dir) const {
+    const Units u(material);
+    for (const Run& r : runs) {
+        const ShearRecord& r0 = r.first_replica;
+        if (r0.xyz_x.empty()) continue;
+        std::vector<XyzFrame> frames;
+        for (std::size_t f = 0; f < r0.xyz_x.size(); ++f)
+            frames.push_back({si_configuration(r0.xyz_x[f], r0.radius, r0.species, &r0.xyz_v[f],
+                                               r0.xyz_box[f], u),
+                              r0.xyz_step[f], r0.xyz_step[f] * r0.dt * u.time()});
+        std::filesystem::create_directories(dir / "trajectories");
+        TempPath out(dir / "trajectories" / fmt::format("shear_{}_I{:g}.xyz", r.model, r.inertial_number));
+        write_xyz_trajectory(out.temp(), frames);
+        out.commit();
     }
 }
 

@@ -41,6 +41,7 @@ struct ShearConfig {
     int samples = 2000;              ///< samples over the measurement
     std::vector<TracerSet> tracers;
     int trajectory_every = 0;        ///< keep positions/velocities every this many samples (0: none)
+    int xyz_every = 0;               ///< keep frames for the extended XYZ trajectory every this many samples (0: none)
     /// Every this many samples (0: never), a copy of the sheared state is quenched by FIRE on the
     /// frictionless Hertz energy at its box and strain, without tracer forces: its "inherent
     /// structure", the force-balanced state the flat sampler's T_aux -> 0 descent compares with.
@@ -71,6 +72,11 @@ struct ShearRecord {
     std::vector<std::vector<Vec3>> frame_x, frame_v;  ///< [d_L], lab velocities [d_L/t0]
     std::vector<Mat3> frame_box;                      ///< box vectors as rows [d_L]
     std::vector<long> frame_step;
+    /// Extended XYZ trajectory frames (only when cfg.xyz_every > 0), as frame_x, frame_v and
+    /// frame_step are for the H5MD trajectory; xyz_box holds the box vectors as columns [d_L].
+    std::vector<std::vector<Vec3>> xyz_x, xyz_v;
+    std::vector<Mat3> xyz_box;
+    std::vector<long> xyz_step;
     /// The state at the end of the measurement, particles in id order: wrapped positions [d_L], lab
     /// velocities [d_L/t0], box vectors as columns [d_L] (b = (offset, Ly, 0)). Empty for run_preshear.
     std::vector<Vec3> end_x, end_v;

@@ -79,6 +79,9 @@ struct ShearSummary {
     /// dir/end_states/shear_<model>_I<I>.xyz and .data: the first replica's state at the end of the
     /// measurement (SI, its sheared box tilted by the Lees-Edwards offset, lab velocities).
     void write_end_states(const std::filesystem::path& dir) const;
+    /// dir/trajectories/shear_<model>_I<I>.xyz: the first replica's extended XYZ trajectory (SI, one
+    /// frame every output.xyz_every samples, the sheared cell as Lattice), when it has frames.
+    void write_xyz_trajectories(const std::filesystem::path& dir) const;
     /// The printed table: one line per run.
     std::string table() const;
 };

@@ -40,6 +40,7 @@ TEST_CASE("edwards run: a shear starts from a packing exported by prepare (prepa
     const double phi_prepared = ps["results"]["packings"][0]["packings"][0]["phi"].get<double>();
     CHECK(ss["results"]["phi_before_preshear"].get<double>() == Approx(phi_prepared).epsilon(1e-12));
     CHECK(ss["scene"]["prepare"]["from"] == packing.string());
+    CHECK_FALSE(fs::exists(work / "s" / "trajectories"));  // no output.xyz_every: no extended XYZ trajectory
 
     // The end state, in both formats, with the sheared box: its xy tilt is the Lees-Edwards offset, in [0, Lx).
     for (const char* ext : {".xyz", ".data"}) {
