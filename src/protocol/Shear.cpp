@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "edwards/box/AffineScaling.hpp"
+#include "edwards/box/LeesEdwardsImages.hpp"
 #include "edwards/contact/ForceField.hpp"
 #include "edwards/contact/WithContactModel.hpp"
 #include "edwards/core/Error.hpp"
@@ -160,10 +161,12 @@ void lab_state(const Particles& p, const LeesEdwardsBox& box, std::vector<Vec3>&
     }
 }
 
-/// A trajectory frame: wrapped positions and lab velocities by id, the sheared box edges.
-void record_frame(const Particles& p, const LeesEdwardsBox& box, long step, ShearRecord& rec) {
+/// A trajectory frame: wrapped positions, lab velocities and images by id, the sheared box edges.
+void record_frame(const Particles& p, const LeesEdwardsBox& box, const LeesEdwardsImages& images, long step,
+                  ShearRecord& rec) {
     std::vector<Vec3> xs, vs;
     lab_state(p, box, xs, vs);
+    rec.frame_image.push_back(images.images(p, box));
     rec.frame_x.push_back(std::move(xs));
     rec.frame_v.push_back(std::move(vs));
     rec.frame_box.push_back(box.matrix().transpose());
@@ -260,14 +263,17 @@ ShearRecord shear(const ShearConfig& cfg, Particles& p, const PeriodicBox& box0,
     rec.z.assign(p.size(), {});
     rec.T_k.assign(n_species, {});
     const double strain0 = box.strain();
+    LeesEdwardsImages images;  // only for the H5MD trajectory's image
+    if (cfg.trajectory_every > 0) images.start(p, box, ff.list().builds());
     for (long k = 1; k <= every * cfg.samples; ++k) {
         const bool sample = (k % every) == 0;
         ft = sllod_step(p, box, ff, dt, sample);
+        if (cfg.trajectory_every > 0) images.after_step(p, box, ff.list().builds());
         if (!sample) continue;
         record_sample(p, box, ft, k * dt, box.strain() - strain0, n_species, rec);
         if (cfg.quench_every > 0 && (rec.t.size() - 1) % cfg.quench_every == 0) quench_copy(cfg, p, box, rec);
         if (cfg.trajectory_every > 0 && (rec.t.size() - 1) % cfg.trajectory_every == 0)
-            record_frame(p, box, k, rec);
+            record_frame(p, box, images, k, rec);
         if (cfg.xyz_every > 0 && (rec.t.size() - 1) % cfg.xyz_every == 0) record_xyz_frame(p, box, k, rec);
     }
     lab_state(p, box, rec.end_x, rec.end_v);

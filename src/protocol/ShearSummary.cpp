@@ -149,13 +149,13 @@ void ShearSummary::write_h5(H5Output& h5) const {
         const ShearRecord& r0 = r.first_replica;
         const std::string name = fmt::format("{}_I{:g}", r.model, r.inertial_number);
         const std::string g = "shear/" + name;
-        // H5MD trajectory of the first replica, only when the scene asks (output.trajectory_every).
-        // No image: the Lees-Edwards wrap does not count the wraps of the offset, so an x image
-        // that unwraps correctly is not known (y and z unwrap from the sample series' z).
+        // H5MD trajectory of the first replica, only when the scene asks (output.trajectory_every),
+        // with the images that unwrap it continuously through the sheared lattice (LeesEdwardsImages).
         if (!r0.frame_x.empty()) {
             H5mdTrajectory& tr = h5.trajectory(name);
             for (std::size_t f = 0; f < r0.frame_x.size(); ++f)
-                tr.append(r0.frame_step[f], r0.frame_step[f] * r0.dt, r0.frame_x[f], &r0.frame_v[f], r0.frame_box[f]);
+                tr.append(r0.frame_step[f], r0.frame_step[f] * r0.dt, r0.frame_x[f], &r0.frame_v[f], r0.frame_box[f],
+                          &r0.frame_image[f]);
             tr.set_particles(r0.species, r0.radius);
         }
         h5.write_series(g, "energy_histogram_density", r.energy_histogram_density, "1/(G d_L^3)");

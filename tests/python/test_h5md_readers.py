@@ -95,6 +95,8 @@ with h5py.File(shear_h5, "r") as f:
     t_ps = g["position/time"][()]
     steps = g["position/step"][()]
     v_nm_ps = g["velocity/value"][()]
+    image = g["image/value"][()]
+    check(image.dtype.kind == "i" and image.shape == (10, n, 3), f"shear: integer image {image.shape}")
     check(x_nm.shape == (10, n, 3), f"shear: position shape {x_nm.shape}")
     check(np.all(np.diff(steps) > 0), "shear: steps increase")
     energy = f[f"observables/shear_{groups[0]}_energy"]
@@ -121,6 +123,23 @@ miss = (tilt - tilt[0] - advance + Lx / 2) % Lx - Lx / 2
 check(np.max(np.abs(miss)) < 1e-10 * Lx, f"shear: tilt = Lees-Edwards offset, worst miss {np.max(np.abs(miss)) / Lx:.2e} Lx")
 check(advance[-1] > 0.4 * Ly, "shear: the frames span a strain of about 0.5")
 check(np.any(np.diff(tilt) < 0), "shear: the offset wraps modulo Lx between two frames")
+
+# The image unwraps the trajectory (H5MD: position + image . edges): between two frames (a strain of
+# 0.05) a particle moves with the affine flow, dx = d_gamma y, plus a non-affine part (measured: median
+# 0.09 d_L, largest 0.44 d_L over the 9 x 200 steps). A wrong x image (e.g. one that ignored the
+# offset's wrap above) is off by Lx = 5 d_L, a missing one by Lx, Ly, Lz or the offset; 0.2 Lx (one
+# diameter) separates the two.
+unwrapped = x_nm + np.einsum("fij,fjk->fik", image.astype(float), edges_nm)
+d_gamma = rate * np.diff(t_ps) * 1e-12
+y_mid = 0.5 * (unwrapped[1:, :, 1] + unwrapped[:-1, :, 1])
+step_u = np.diff(unwrapped, axis=0)
+step_u[:, :, 0] -= d_gamma[:, None] * y_mid
+worst = np.max(np.linalg.norm(step_u, axis=2))
+check(worst < 0.2 * Lx, f"shear: unwrapped displacements continuous, worst non-affine step {worst / Lx:.3f} Lx")
+raw_step = np.diff(x_nm, axis=0)
+raw_step[:, :, 0] -= d_gamma[:, None] * 0.5 * (x_nm[1:, :, 1] + x_nm[:-1, :, 1])
+check(np.max(np.linalg.norm(raw_step, axis=2)) > 0.2 * Lx, "shear: the wrapped positions do jump (the check can fail)")
+check(np.any(image[:, :, 1] != 0), "shear: some particle crossed a y face (its x image depends on the offset)")
 
 u = load(shear_h5, n)
 check(u.trajectory.n_frames == 10, f"MDAnalysis: shear frame count {u.trajectory.n_frames}")

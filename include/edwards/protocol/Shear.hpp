@@ -72,6 +72,8 @@ struct ShearRecord {
     std::vector<std::vector<Vec3>> frame_x, frame_v;  ///< [d_L], lab velocities [d_L/t0]
     std::vector<Mat3> frame_box;                      ///< box vectors as rows [d_L]
     std::vector<long> frame_step;
+    /// Per frame, by id: the H5MD image, unwrapped = x + image . box rows (LeesEdwardsImages).
+    std::vector<std::vector<Eigen::Vector3i>> frame_image;
     /// Extended XYZ trajectory frames (only when cfg.xyz_every > 0), as frame_x, frame_v and
     /// frame_step are for the H5MD trajectory; xyz_box holds the box vectors as columns [d_L].
     std::vector<std::vector<Vec3>> xyz_x, xyz_v;
