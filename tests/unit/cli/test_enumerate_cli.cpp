@@ -101,7 +101,7 @@ TEST_CASE("enumerate refuses bad keys, naming the key and the range") {
         const char* key;
         const char* range;
     };
-    for (const Case& c : {Case{"enumerate.quenches=0", "key 'enumerate.quenches'", "must be in [1, inf), got 0"},
+    for (const Case& c : {Case{"enumerate.quenches=0", "key 'enumerate.quenches'", "must be in [1, 1000000000], got 0"},
                           Case{"enumerate.phi=1.2", "key 'enumerate.phi'", "must be in (0, 1), got 1.2"},
                           Case{"enumerate.phi=0", "key 'enumerate.phi'", "must be in (0, 1), got 0"},
                           Case{"enumerate.n=300", "key 'enumerate.n'", "must be in [2, 256] (the dense-Hessian limit"}}) {
