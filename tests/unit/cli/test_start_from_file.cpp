@@ -63,3 +63,37 @@ TEST_CASE("edwards run: a shear starts from a packing exported by prepare (prepa
     CHECK_THAT(a.err, Catch::Contains("prepare.from = '") && Catch::Contains("the box is tilted"));
     CHECK_FALSE(fs::exists(work / "a"));
 }
+
+TEST_CASE("edwards run: an anneal starts from an exported packing and its end states start a shear") {
+    TempDir work("start_from_anneal");
+    SceneParts prep;
+    prep.prepare = "n = 32\nreplicas = 1\npressures_MPa = [10]\nfrictional = false\n";
+    write_text(work / "prepare.toml", prep.text());
+    REQUIRE(run_cli({"run", (work / "prepare.toml").string(), "--out", (work / "p").string(), "--quiet"}, work).status == 0);
+    const std::string anneal_scene = std::string(EDWARDS_SOURCE_DIR) + "/protocols/anneal_seed.toml";
+    const CliResult a = run_cli({"run", anneal_scene, "--out", (work / "a").string(), "--quiet", "--set", "prepare.n=32",
+                                 "--set", "prepare.from=" + (work / "p" / "packings" / "frictionless_10MPa_r0.xyz").string(),
+                                 "--set", "anneal.steps_scale=0.0002"},
+                                work);
+    INFO(a.err);
+    REQUIRE(a.status == 0);
+    // The anneal's packing is the file's, and every (replica, path) end state is exported.
+    const edwards::Configuration prepared = edwards::read_configuration(work / "a" / "end_states" / "anneal_prepared.data");
+    const edwards::Configuration original = edwards::read_configuration(work / "p" / "packings" / "frictionless_10MPa_r0.data");
+    REQUIRE(prepared.positions.size() == 32);
+    CHECK(prepared.box(0, 0) == Approx(original.box(0, 0)).epsilon(1e-12));
+    for (const char* path : {"path1", "path2", "path3"})
+        for (int r = 0; r < 2; ++r)
+            CHECK(fs::exists(work / "a" / "end_states" / ("anneal_r" + std::to_string(r) + "_" + path + ".data")));
+
+    const std::string shear =
+        "protocol = \"shear\"\nseed = 1\n[material]\nshear_modulus = 29e9\npoisson_ratio = 0.2\n"
+        "[prepare]\nfrom = \"" + (work / "a" / "end_states" / "anneal_r0_path1.data").string() + "\"\n"
+        "[shear]\nn = 32\npressure_MPa = 10\ninertial_numbers = [1e-2]\npreshear_strain = 0.1\n"
+        "equilibration_strain = 0.1\nmeasure_strain = 0.5\nsamples = 100\n"
+        "[shear.tracers.all]\nfraction = 0.5\n";
+    write_text(work / "shear.toml", shear);
+    const CliResult s = run_cli({"run", (work / "shear.toml").string(), "--out", (work / "s").string(), "--quiet"}, work);
+    INFO(s.err);
+    CHECK(s.status == 0);
+}
