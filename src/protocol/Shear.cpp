@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "edwards/box/AffineScaling.hpp"
+#include "edwards/box/LeesEdwardsImages.hpp"
 #include "edwards/contact/ForceField.hpp"
 #include "edwards/contact/WithContactModel.hpp"
 #include "edwards/core/Error.hpp"
@@ -167,9 +168,10 @@ void record_sample(const Particles& p, const LeesEdwardsBox& box, const ForceTot
     for (int s = 0; s < n_species; ++s) rec.T_k[s].push_back(cnt[s] ? ek[s] / cnt[s] : 0.0);
 }
 
-/// A trajectory frame: wrapped positions and lab velocities by id, the sheared box edges.
-void record_frame(const Particles& p, const LeesEdwardsBox& box, long step, ShearRecord& rec) {
-    std::vector<Vec3> xs(p.size()), vs(p.size());
+/// Wrapped positions and lab velocities by id.
+void lab_state(const Particles& p, const LeesEdwardsBox& box, std::vector<Vec3>& xs, std::vector<Vec3>& vs) {
+    xs.resize(p.size());
+    vs.resize(p.size());
     for (std::size_t i = 0; i < p.size(); ++i) {
         Vec3 x = p.x[i];
         Eigen::Vector3i img = Eigen::Vector3i::Zero();
@@ -177,10 +179,27 @@ void record_frame(const Particles& p, const LeesEdwardsBox& box, long step, Shea
         xs[p.id[i]] = x;
         vs[p.id[i]] = p.v[i] + Vec3(box.shear_rate() * x.y(), 0, 0);
     }
+}
+
+/// A trajectory frame: wrapped positions, lab velocities and images by id, the sheared box edges.
+void record_frame(const Particles& p, const LeesEdwardsBox& box, const LeesEdwardsImages& images, long step,
+                  ShearRecord& rec) {
+    std::vector<Vec3> xs, vs;
+    lab_state(p, box, xs, vs);
+    rec.frame_image.push_back(images.images(p, box));
     rec.frame_x.push_back(std::move(xs));
     rec.frame_v.push_back(std::move(vs));
     rec.frame_box.push_back(box.matrix().transpose());
     rec.frame_step.push_back(step);
+}
+
+/// An extended XYZ frame: as record_frame, into the xyz_ arrays.
+void record_xyz_frame(const Particles& p, const LeesEdwardsBox& box, long step, ShearRecord& rec) {
+    rec.xyz_x.emplace_back();
+    rec.xyz_v.emplace_back();
+    lab_state(p, box, rec.xyz_x.back(), rec.xyz_v.back());
+    rec.xyz_box.push_back(box.matrix());
+    rec.xyz_step.push_back(step);
 }
 
 /// Pressure-controlled pre-shear (Berendsen-type isotropic rescaling of box and positions): brings
@@ -265,17 +284,23 @@ ShearRecord shear(const ShearConfig& cfg, Particles& p, const PeriodicBox& box0,
     rec.T_k.assign(n_species, {});
     const double strain0 = box.strain();
     double last_offset = box.offset();
+    LeesEdwardsImages images;  // only for the H5MD trajectory's image
+    if (cfg.trajectory_every > 0) images.start(p, box, ff.list().builds());
     for (long k = 1; k <= every * cfg.samples; ++k) {
         const bool sample = (k % every) == 0;
         ft = sllod_step(p, box, ff, dt, sample);
+        if (cfg.trajectory_every > 0) images.after_step(p, box, ff.list().builds());
         if (!sample) continue;
         record_sample(p, box, ft, k * dt, box.strain() - strain0, n_species, rec);
         if (cfg.quench_every > 0 && quench_due(cfg, rec.t.size() - 1, box.offset(), last_offset))
             quench_copy(cfg, p, box, rec);
         last_offset = box.offset();
         if (cfg.trajectory_every > 0 && (rec.t.size() - 1) % cfg.trajectory_every == 0)
-            record_frame(p, box, k, rec);
+            record_frame(p, box, images, k, rec);
+        if (cfg.xyz_every > 0 && (rec.t.size() - 1) % cfg.xyz_every == 0) record_xyz_frame(p, box, k, rec);
     }
+    lab_state(p, box, rec.end_x, rec.end_v);
+    rec.end_box = box.matrix();
     rec.steps = n_pre + n_eq + every * cfg.samples;
     rec.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     return rec;

@@ -7,7 +7,10 @@
 #include <fmt/format.h>
 
 #include "edwards/io/H5Output.hpp"
+#include "edwards/io/AtomicFile.hpp"
 #include "edwards/io/Summary.hpp"
+#include "edwards/io/XyzTrajectory.hpp"
+#include "edwards/protocol/PackingExport.hpp"
 
 namespace edwards {
 
@@ -146,13 +149,13 @@ void ShearSummary::write_h5(H5Output& h5) const {
         const ShearRecord& r0 = r.first_replica;
         const std::string name = fmt::format("{}_I{:g}", r.model, r.inertial_number);
         const std::string g = "shear/" + name;
-        // H5MD trajectory of the first replica, only when the scene asks (output.trajectory_every).
-        // No image: the Lees-Edwards wrap does not count the wraps of the offset, so an x image
-        // that unwraps correctly is not known (y and z unwrap from the sample series' z).
+        // H5MD trajectory of the first replica, only when the scene asks (output.trajectory_every),
+        // with the images that unwrap it continuously through the sheared lattice (LeesEdwardsImages).
         if (!r0.frame_x.empty()) {
             H5mdTrajectory& tr = h5.trajectory(name);
             for (std::size_t f = 0; f < r0.frame_x.size(); ++f)
-                tr.append(r0.frame_step[f], r0.frame_step[f] * r0.dt, r0.frame_x[f], &r0.frame_v[f], r0.frame_box[f]);
+                tr.append(r0.frame_step[f], r0.frame_step[f] * r0.dt, r0.frame_x[f], &r0.frame_v[f], r0.frame_box[f],
+                          &r0.frame_image[f]);
             tr.set_particles(r0.species, r0.radius);
         }
         h5.write_series(g, "energy_histogram_density", r.energy_histogram_density, "1/(G d_L^3)");
@@ -174,6 +177,32 @@ void ShearSummary::write_h5(H5Output& h5) const {
         h5.write_series(g, "lag_time", r.estimate.curves.t, "t0");
         h5.write_series(g, "mean_dz", r.estimate.curves.mean, "d_L");
         h5.write_series(g, "mean_dz_err", r.estimate.curves.mean_err, "d_L");
+    }
+}
+
+void ShearSummary::write_end_states(const std::filesystem::path& dir) const {
+    const Units u(material);
+    for (const Run& r : runs) {
+        const ShearRecord& r0 = r.first_replica;
+        write_packing_files(dir / "end_states", fmt::format("shear_{}_I{:g}", r.model, r.inertial_number),
+                            si_configuration(r0.end_x, r0.radius, r0.species, &r0.end_v, r0.end_box, u));
+    }
+}
+
+void ShearSummary::write_xyz_trajectories(const std::filesystem::path& dir) const {
+    const Units u(material);
+    for (const Run& r : runs) {
+        const ShearRecord& r0 = r.first_replica;
+        if (r0.xyz_x.empty()) continue;
+        std::vector<XyzFrame> frames;
+        for (std::size_t f = 0; f < r0.xyz_x.size(); ++f)
+            frames.push_back({si_configuration(r0.xyz_x[f], r0.radius, r0.species, &r0.xyz_v[f],
+                                               r0.xyz_box[f], u),
+                              r0.xyz_step[f], r0.xyz_step[f] * r0.dt * u.time()});
+        std::filesystem::create_directories(dir / "trajectories");
+        TempPath out(dir / "trajectories" / fmt::format("shear_{}_I{:g}.xyz", r.model, r.inertial_number));
+        write_xyz_trajectory(out.temp(), frames);
+        out.commit();
     }
 }
 

@@ -1,6 +1,7 @@
 // The shear stage: constant-volume Lees-Edwards shear of a prepared packing, with tracers under a force.
 #pragma once
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,7 @@ struct ShearConfig {
     int samples = 2000;              ///< samples over the measurement
     std::vector<TracerSet> tracers;
     int trajectory_every = 0;        ///< keep positions/velocities every this many samples (0: none)
+    int xyz_every = 0;               ///< keep frames for the extended XYZ trajectory every this many samples (0: none)
     /// Every this many samples (0: never), a copy of the sheared state is quenched by FIRE on the
     /// frictionless Hertz energy at its box and strain, without tracer forces: its "inherent
     /// structure", the force-balanced state the flat sampler's T_aux -> 0 descent compares with.
@@ -54,6 +56,9 @@ struct ShearConfig {
     bool quench_unstrained = false;
     double quench_force_tol = 1e-8;  ///< FIRE stops at max |F_i| < this * mean contact force
     std::uint64_t seed = 1;
+    /// Not empty: the packing is compressed to pressure_Pa from this file (PrepareConfig::from, scene
+    /// key prepare.from) instead of from a random start. Read by the protocols, not by run_shear.
+    std::filesystem::path from;
 };
 
 /// Raw record of a shear run, reduced units; sample k at time t[k] since the measurement began.
@@ -75,6 +80,17 @@ struct ShearRecord {
     std::vector<std::vector<Vec3>> frame_x, frame_v;  ///< [d_L], lab velocities [d_L/t0]
     std::vector<Mat3> frame_box;                      ///< box vectors as rows [d_L]
     std::vector<long> frame_step;
+    /// Per frame, by id: the H5MD image, unwrapped = x + image . box rows (LeesEdwardsImages).
+    std::vector<std::vector<Eigen::Vector3i>> frame_image;
+    /// Extended XYZ trajectory frames (only when cfg.xyz_every > 0), as frame_x, frame_v and
+    /// frame_step are for the H5MD trajectory; xyz_box holds the box vectors as columns [d_L].
+    std::vector<std::vector<Vec3>> xyz_x, xyz_v;
+    std::vector<Mat3> xyz_box;
+    std::vector<long> xyz_step;
+    /// The state at the end of the measurement, particles in id order: wrapped positions [d_L], lab
+    /// velocities [d_L/t0], box vectors as columns [d_L] (b = (offset, Ly, 0)). Empty for run_preshear.
+    std::vector<Vec3> end_x, end_v;
+    Mat3 end_box = Mat3::Zero();
     /// Inherent structures (cfg.quench_every): Hertz energy [G d^3], pressure and shear stress
     /// [G] of the quenched copies, the sample index they were taken at, and whether FIRE converged.
     std::vector<double> quenched_energy, quenched_pressure, quenched_shear_stress;
