@@ -170,7 +170,8 @@ SiUnit to_si(const std::string& unit, const ReducedScale& scale, const std::stri
         int d_L, t0, G;  // exponents of the reduced scale in the factor
     };
     static const Entry table[] = {
-        {"1", "", 0, 0, 0},           {"d_L", "m", 1, 0, 0},      {"t0", "s", 0, 1, 0},
+        {"1", "", 0, 0, 0},           {"d_L", "m", 1, 0, 0},      {"d_L^2", "m2", 2, 0, 0},
+        {"t0", "s", 0, 1, 0},
         {"1/t0", "s-1", 0, -1, 0},    {"d_L/t0", "m s-1", 1, -1, 0}, {"G", "Pa", 0, 0, 1},
         {"G d_L", "N m-1", 1, 0, 1},  {"G d_L^3", "J", 3, 0, 1},  {"1/(G d_L^3)", "J-1", -3, 0, -1},
         {"m", "m", 0, 0, 0},          {"s", "s", 0, 0, 0},        {"Pa", "Pa", 0, 0, 0},

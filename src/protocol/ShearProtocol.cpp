@@ -216,6 +216,7 @@ std::optional<ShearSummary::InherentStructures> inherent_structures(const std::v
     is.shear_stress = blocking_analysis(tau);
     is.E_min = *std::min_element(E.begin(), E.end());
     is.E_max = *std::max_element(E.begin(), E.end());
+    is.energies = std::move(E);
     return is;
 }
 

@@ -171,9 +171,16 @@ void ShearSummary::write_h5(H5Output& h5) const {
             h5.write_series(g, "inherent_structure_energy", r0.quenched_energy, "G d_L^3");
             h5.write_series(g, "inherent_structure_pressure", r0.quenched_pressure, "G");
         }
-        h5.write_series(g, "lag_time", r.estimate.curves.t, "t0");
-        h5.write_series(g, "mean_dz", r.estimate.curves.mean, "d_L");
-        h5.write_series(g, "mean_dz_err", r.estimate.curves.mean_err, "d_L");
+        if (r.inherent_structures)  // every replica's, pooled: the quenched distribution of summary.json
+            h5.write_series(g, "inherent_structure_energy_all_replicas", r.inherent_structures->energies, "G d_L^3");
+        const auto& c = r.estimate.curves;
+        h5.write_series(g, "lag_time", c.t, "t0");
+        h5.write_series(g, "mean_dz", c.mean, "d_L");
+        h5.write_series(g, "mean_dz_err", c.mean_err, "d_L");
+        h5.write_series(g, "msd_dz", c.msd, "d_L^2");
+        h5.write_series(g, "msd_dz_err", c.msd_err, "d_L^2");
+        h5.write_series(g, "msd_connected_dz", c.msd_connected, "d_L^2");
+        h5.write_series(g, "msd_connected_dz_err", c.msd_connected_err, "d_L^2");
     }
 }
 
