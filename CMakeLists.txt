@@ -62,6 +62,11 @@ file(GLOB EDWARDS_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(edwards_cli ${EDWARDS_CLI_SOURCES})
 set_target_properties(edwards_cli PROPERTIES OUTPUT_NAME edwards)
 target_link_libraries(edwards_cli PRIVATE edwards::edwards CLI11::CLI11)
+# `edwards plot` runs scripts/edwards_plot.py: from <prefix>/share/edwards when installed, else from here.
+target_compile_definitions(edwards_cli PRIVATE
+  EDWARDS_PLOT_SCRIPT_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}/scripts/edwards_plot.py")
+install(PROGRAMS scripts/edwards_plot.py DESTINATION share/edwards)
+install(DIRECTORY scripts/edwards_figures DESTINATION share/edwards PATTERN "__pycache__" EXCLUDE)
 
 include(CTest)
 if(BUILD_TESTING)

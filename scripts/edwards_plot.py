@@ -29,6 +29,7 @@ import os
 import sys
 import traceback
 
+sys.dont_write_bytecode = True  # no __pycache__ in the source or install tree
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # edwards_figures/ beside this file
 
 
@@ -68,7 +69,7 @@ def main(argv):
         print(f"edwards plot: cannot create {out}: {e.strerror}", file=sys.stderr)
         return 1
     matplotlib.rcParams.update({"font.size": 8, "savefig.dpi": 110, "axes.grid": True, "grid.alpha": 0.3})
-    report = {"run": os.path.abspath(args.dir), "protocol": run.protocol, "written": [], "skipped": {}, "failed": {}}
+    report = {"run": os.path.abspath(args.dir), "script": os.path.abspath(__file__), "protocol": run.protocol, "written": [], "skipped": {}, "failed": {}}
     for name, draw in plan:
         try:
             fig = draw()

@@ -10,6 +10,7 @@
 
 #include "AnalyzeCommand.hpp"
 #include "EvalCommand.hpp"
+#include "PlotCommand.hpp"
 #include "edwards/core/Error.hpp"
 #include "edwards/core/Printable.hpp"
 #include "edwards/core/Stop.hpp"
@@ -102,7 +103,8 @@ int main(int argc, char** argv) {
     add_run_command(app, run_options, scene);
     add_eval_command(app);
     add_analyze_command(app);
-    if (const std::string problem = command_problem(argc, argv, {"run", "eval", "analyze"}); !problem.empty()) {
+    add_plot_command(app);
+    if (const std::string problem = command_problem(argc, argv, {"run", "eval", "analyze", "plot"}); !problem.empty()) {
         std::fprintf(stderr, "%s\n", problem.c_str());
         return 2;
     }
