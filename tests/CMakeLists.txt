@@ -34,3 +34,10 @@ add_test(NAME python:h5md_readers
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_h5md_readers.py
                  $<TARGET_FILE:edwards_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/python_h5md)
 set_tests_properties(python:h5md_readers PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+
+# `edwards plot` on small runs of every protocol, headless (Debian's python3-matplotlib and python3-h5py
+# through /usr/bin/python3): each figure written or reported skipped; exits 77 (skipped) without them.
+add_test(NAME python:plot
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_plot.py
+                 $<TARGET_FILE:edwards_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/python_plot)
+set_tests_properties(python:plot PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

@@ -39,8 +39,10 @@ def curve(run, ex):
     if tests:
         T = _column(tests, "T_star")
         for k, key in enumerate(["E_raw", "E_flat"]):
-            ax.errorbar(T, _column(tests, key), yerr=_column(tests, key + "_err"), fmt="o", ms=4, capsize=3,
-                        color=f"C{k}", mfc="white", label="exact-test column" if k == 0 else None)
+            E, Ee = _column(tests, key), _column(tests, key + "_err")
+            ok = np.isfinite(E)  # null: the run gave no equilibrium number there
+            ax.errorbar(T[ok], E[ok], yerr=np.nan_to_num(Ee[ok]), fmt="o", ms=4, capsize=3, color=f"C{k}",
+                        mfc="white", label="exact-test column" if k == 0 and ok.any() else None)
             exact = _column(tests, key + "_exact")
             if np.isfinite(exact).any():
                 ax.plot(T, exact, "x", color="k", ms=6, label="exact value" if k == 0 else None)
@@ -48,6 +50,10 @@ def curve(run, ex):
         span = np.nanmax(_column(rows or tests, "T_star")) / np.nanmin(_column(rows or tests, "T_star"))
         if span > 10:
             ax.set_xscale("log")
+    sampled = [_column(rows, "E_flat"), _column(tests, "E_flat")]
+    if not any(np.isfinite(v).any() for v in sampled if len(v)):
+        ax.text(0.5, 0.5, "no sampled values: " + str(ex.get("verdict", "")).split(";")[0][:90], fontsize=7,
+                transform=ax.transAxes, ha="center", wrap=True)
     passed = ex.get("exact_passed")
     if passed is not None:
         ax.text(0.02, 0.97, f"exact test {'passed' if passed else 'FAILED'}", transform=ax.transAxes,
