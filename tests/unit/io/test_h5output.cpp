@@ -146,11 +146,12 @@ TEST_CASE("H5Output writes SI: reduced units converted, unit strings in the H5MD
         out.set_reduced_units(0.5, 0.25, 4.0);  // d_L = 0.5 m, t0 = 0.25 s, G = 4 Pa: exact factors
         out.set_reduced_units(0.5, 0.25, 4.0);  // the same scale again is fine
         CHECK_THROWS_AS(out.set_reduced_units(0.5, 0.25, 8.0), std::logic_error);
-        CHECK_THROWS_AS(out.write_series("r", "bad", {1.0}, "d_L^2"), std::invalid_argument);
+        CHECK_THROWS_AS(out.write_series("r", "bad", {1.0}, "d_L^4"), std::invalid_argument);
         CHECK_THROWS_AS(out.write_series("r", "giga", {1.0}, "GPa"), std::invalid_argument);
         out.write_series("r", "energy", {1.0}, "G d_L^3");          // 4 * 0.125 J
         out.write_series("r", "density", {1.0}, "1/(G d_L^3)");     // 2 J-1
         out.write_series("r", "stiffness", {1.0}, "G d_L");         // 2 N m-1
+        out.write_series("r", "area", {1.0}, "d_L^2");              // 0.25 m2
         out.write_series("r", "time", {1.0}, "t0");                 // 0.25 s
         out.write_series("r", "rate", {1.0}, "1/t0");               // 4 s-1
         out.write_series("r", "speed", {1.0}, "d_L/t0");            // 2 m s-1
@@ -166,6 +167,7 @@ TEST_CASE("H5Output writes SI: reduced units converted, unit strings in the H5MD
     CHECK(value_unit("energy") == std::make_pair(0.5, std::string("J")));
     CHECK(value_unit("density") == std::make_pair(2.0, std::string("J-1")));
     CHECK(value_unit("stiffness") == std::make_pair(2.0, std::string("N m-1")));
+    CHECK(value_unit("area") == std::make_pair(0.25, std::string("m2")));
     CHECK(value_unit("time") == std::make_pair(0.25, std::string("s")));
     CHECK(value_unit("rate") == std::make_pair(4.0, std::string("s-1")));
     CHECK(value_unit("speed") == std::make_pair(2.0, std::string("m s-1")));
