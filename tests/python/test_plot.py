@@ -165,6 +165,18 @@ exchange_dir, _ = run("exchange", "exchange_quick.toml", "exchange.rounds=6000",
                       "exchange.reference_quenches=2000", "exchange.T_aux_over_T_star=[1e-3,1.0]")
 plot(exchange_dir, ["exchange_curve"], [])
 
+# verify with results.exchange (the exchange protocol's layout, as verify will write it): its curve is drawn.
+combined = os.path.join(scratch, "verify_with_exchange")
+shutil.rmtree(combined, ignore_errors=True)
+shutil.copytree(verify_dir, combined)
+with open(os.path.join(exchange_dir, "summary.json")) as f:
+    verify["results"]["exchange"] = json.load(f)["results"]
+with open(os.path.join(combined, "summary.json"), "w") as f:
+    json.dump(verify, f)
+report = plot(combined, shear_names("verify_shear", stage["runs"]) + ["verify_search", "verify_exchange_curve"] +
+              [n for n, h in optional.items() if h and n != "verify_exchange_curve"],
+              [n for n, h in optional.items() if not h and n != "verify_exchange_curve"])
+
 prepare_dir, _ = run("prepare", "prepare.toml", "prepare.n=60", "prepare.pressures_MPa=[10.0]", "prepare.replicas=1")
 plot(prepare_dir, ["prepare_compression"], [])
 
