@@ -8,8 +8,9 @@ DIR is a directory written by `edwards run` (summary.json, run.h5). The figures 
              shear_parametric_<run>    <dz^2>_c against <dz>/F, with the line of slope 2 T_eff
              shear_energy_histogram_<run>  the sheared and the quenched E
              shear_teff_rate           T_eff against the shear rate (one point per rate run), error bars
-  verify     verify_shear_* (the same, of its shear stage), verify_search (<E> against T* with the target
-             band), verify_anneal_paths and verify_exchange_curve (when the run wrote their data)
+  verify     verify_shear_* (the same, of its shear stage), verify_search (<E> of the counted states, of
+             the sampler or of the anneals against X or T*, with the target bands and X_E), and the route's
+             own: verify_count_entropy, verify_count_canonical, verify_exchange_curve, verify_anneal_paths
   anneal     anneal_paths              (T*, T_aux) paths on log axes, E along them, final E against the
                                        sheared distribution
   enumerate  enumerate_entropy (S(E) and X_E = 1/S'), enumerate_canonical (<E>_X of the three measures)

@@ -11,8 +11,10 @@ __all__ = ["InputProblem", "RunData", "Skip", "figures_for", "PROTOCOLS"]
 def _verify(run):
     yield from shear.figures(run, get(run.results, "stages", "shear") or {}, prefix="verify_shear")
     yield from search.figures(run)
+    # Each route's own figures, skipped for the others: verify.measure = "anneal" (run.h5's anneal series),
+    # "count" (results.count, the enumerate layout), "exchange" (results.exchange, the exchange layout).
     yield from anneal.figures(run, name="verify_anneal_paths")
-    # The flat sampler's curve, once verify runs the exchange (results.exchange, the exchange layout).
+    yield from states.figures(run, run.results.get("count"), prefix="verify_count")
     yield from exchange.figures(run, run.results.get("exchange"), name="verify_exchange_curve")
 
 
@@ -21,7 +23,7 @@ PROTOCOLS = {
     "shear": lambda run: shear.figures(run, run.results),
     "anneal": anneal.figures,
     "verify": _verify,
-    "enumerate": states.figures,
+    "enumerate": lambda run: states.figures(run, run.results),
     "exchange": lambda run: exchange.figures(run, run.results),
 }
 

@@ -1,12 +1,18 @@
-"""The verify protocol's inverse search: the annealed end energy <E> against T*, with the target band
-(E_target +- its error, and +- the spread of the target distribution), T_eff and X_E when found.
+"""The verify protocol's inverse search for X_E, against the target band (E_target +- its error, and
++- the spread of the target distribution), with T_eff and X_E.
 
-Evaluations: summary.json results.search_history (every replica's end energy at each T* the run
-annealed to, the path test at T* = T_eff included); the search's own points with their errors from
-run.h5 verify/search when present. Reduced units (G d_L^3)."""
+verify.measure = "anneal": the annealed end energy against T* (summary.json results.search_history, every
+replica's end energy at each T* annealed to, the path test at T* = T_eff included; the search's points
+with their errors from run.h5 verify/search when present). "count" and "exchange": the canonical
+<E>_X of the counted states (results.count.canonical) or the sampler's <E>(T*) (results.exchange.curve)
+on the flat, raw (1/|det' H|) and basin measures, both targets (quenched, sheared), and every X_E of
+results.estimates (and of reference_estimates, the exchange's reference count). Reduced units (G d_L^3)."""
 import numpy as np
 
-from .common import E_REDUCED, E_UNIT, Skip, array, figure, finish, num
+from .common import E_REDUCED, E_UNIT, Skip, array, figure, finish, get, num
+
+MEASURES = {"flat": ("C0", "flat"), "raw": ("C1", r"raw ($1/|\det' H|$)"), "basin": ("C2", "basin")}
+TARGETS = {"quenched": ("C3", "o"), "sheared": ("C4", "s")}
 
 
 def figures(run):
@@ -14,6 +20,73 @@ def figures(run):
 
 
 def inverse_search(run):
+    measure = run.results.get("measure", "anneal")
+    if measure in ("count", "exchange"):
+        return states_search(run, measure)
+    return anneal_search(run)
+
+
+def states_search(run, measure):
+    res = run.results
+    sub = res.get(measure)
+    if measure == "count":
+        rows, x_key, keys = get(sub, "canonical") or [], "X", {"flat": "E_flat", "raw": "E_detH", "basin": "E_basin"}
+    else:
+        rows, x_key, keys = get(sub, "curve") or [], "T_star", {"flat": "E_flat", "raw": "E_raw"}
+    rows = sorted((r for r in rows if isinstance(r, dict) and r.get(x_key) is not None), key=lambda r: num(r[x_key]))
+    if not rows:
+        why = get(sub, "verdict") or get(res, "diagnostics") or ""
+        raise Skip(f"no <E> curve to invert (results.{measure}.{'canonical' if measure == 'count' else 'curve'} is "
+                   f"empty{': ' + str(why)[:120] if why else ''})")
+    fig, ax = figure()
+    X = array([r[x_key] for r in rows])
+    for m, key in keys.items():
+        color, label = MEASURES[m]
+        E, Ee = array([r.get(key) for r in rows]), array([r.get(key + "_err") for r in rows])
+        ax.plot(X, E, "-", color=color, lw=1.2, label=f"{label} " + (r"$\langle E\rangle_X$" if measure == "count"
+                                                                       else r"$\langle E\rangle(T^*)$"))
+        ax.fill_between(X, E - Ee, E + Ee, color=color, alpha=0.2)
+    main = res.get("target", "quenched")
+    for t, (color, _) in TARGETS.items():
+        E_t, E_te = num(res.get(f"E_{t}")), num(res.get(f"E_{t}_err"))
+        if not np.isfinite(E_t):
+            continue
+        if t == main and np.isfinite(num(res.get("E_target_std"))):
+            std = num(res["E_target_std"])
+            ax.axhspan(E_t - std, E_t + std, color=color, alpha=0.08, label=rf"{t} target $\pm$ std (main)")
+        ax.axhspan(E_t - E_te, E_t + E_te, color=color, alpha=0.35 if t == main else 0.2)
+        ax.axhline(E_t, color=color, lw=1, ls="-" if t == main else "--", label=rf"{t} target $\pm$ error")
+    for est, marker_edge in ((res.get("estimates") or [], None), (res.get("reference_estimates") or [], "k")):
+        for e in est:
+            x = num(e.get("X_E"))
+            if not np.isfinite(x):
+                continue
+            color = MEASURES.get(e.get("measure"), ("k", ""))[0]
+            ax.errorbar([x], [num(e.get("E_target"))], xerr=[num(e.get("X_E_err"))], capsize=3,
+                        fmt=TARGETS.get(e.get("target"), ("k", "o"))[1], color=color, ms=6,
+                        mec=marker_edge or color, mfc="white" if marker_edge else color)
+    ax.plot([], [], "o", color="0.4", label=r"$X_E$ (o quenched, s sheared target; filled: " +
+            ("count" if measure == "count" else "sampler") +
+            ("; open: reference count)" if res.get("reference_estimates") else ")"))
+    _t_eff(ax, res)
+    ax.set_xscale("log")
+    ax.set_xlabel((r"compactivity $X$ " if measure == "count" else r"$T^*$ ") + E_UNIT)
+    ax.set_ylabel(r"$\langle E\rangle$ " + E_UNIT)
+    ax.legend(fontsize=6, loc="best")
+    verdict = str(res.get("verdict", ""))
+    ax.text(0.99, 0.02, verdict[:80], transform=ax.transAxes, fontsize=6.5, ha="right")
+    source = "the counted states" if measure == "count" else "the exchange sampler"
+    return finish(fig, run, rf"$X_E$: $\langle E\rangle$ of {source} against the target")
+
+
+def _t_eff(ax, res):
+    T_eff, T_eff_e = num(res.get("T_eff")), num(res.get("T_eff_err"))
+    if np.isfinite(T_eff):
+        ax.axvspan(T_eff - T_eff_e, T_eff + T_eff_e, color="C5", alpha=0.25)
+        ax.axvline(T_eff, color="C5", lw=1, label=r"$T_{eff}$ (shear)")
+
+
+def anneal_search(run):
     res = run.results
     history = [h for h in res.get("search_history") or [] if isinstance(h, dict) and h.get("T_star")]
     if not history:

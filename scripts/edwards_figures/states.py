@@ -10,9 +10,10 @@ from .common import E_REDUCED, E_UNIT, Skip, array, figure, finish, get, num
 MIN_STATES = 3  # EntropyCurveParams::min_states_per_bin: bins with fewer states are too sparse to fit
 
 
-def figures(run):
-    yield "enumerate_entropy", lambda: entropy(run)
-    yield "enumerate_canonical", lambda: canonical(run)
+def figures(run, count, prefix="enumerate"):
+    """`count`: an object with the enumerate protocol's `results` layout (its own, or verify's results.count)."""
+    yield prefix + "_entropy", lambda: entropy(run, count)
+    yield prefix + "_canonical", lambda: canonical(run, count)
 
 
 def entropy_fit(ent):
@@ -37,8 +38,10 @@ def entropy_fit(ent):
     return E, S, 1.0 / dS
 
 
-def entropy(run):
-    ent = run.results.get("entropy")
+def entropy(run, count):
+    if not isinstance(count, dict):
+        raise Skip("no state count in summary.json")
+    ent = count.get("entropy")
     if not isinstance(ent, dict) or not ent.get("bin_edges"):
         raise Skip("no binned state count (results.entropy)")
     edges, S, n = array(ent["bin_edges"]), array(ent.get("S", [])), array(ent.get("states_per_bin", []))
@@ -53,7 +56,7 @@ def entropy(run):
     fit = entropy_fit(ent)
     if fit is not None:
         a_S.plot(fit[0], fit[1], "-", color="C1", lw=1.2, label=f"fit (degree {ent.get('fit_degree')})")
-    E_states = array([s.get("E") for s in run.results.get("states") or [] if isinstance(s, dict)])
+    E_states = array([s.get("E") for s in count.get("states") or [] if isinstance(s, dict)])
     if len(E_states):
         a_S.plot(E_states, np.full(len(E_states), 0.02), "|", color="0.3", ms=8,
                  transform=a_S.get_xaxis_transform(), label=f"the {len(E_states)} states")
@@ -77,12 +80,14 @@ def entropy(run):
         a_X.text(0.5, 0.5, "no X_E: too few usable bins", transform=a_X.transAxes, ha="center", fontsize=8)
     a_X.set_xlabel(E_REDUCED)
     a_X.set_ylabel(r"$X_E$ " + E_UNIT)
-    title = f"State count: N = {run.results.get('n', '?')}, {run.results.get('n_states', '?')} states"
+    title = f"State count: N = {count.get('n', '?')}, {count.get('n_states', '?')} states"
     return finish(fig, run, title)
 
 
-def canonical(run):
-    rows = [c for c in run.results.get("canonical") or [] if isinstance(c, dict) and c.get("X") is not None]
+def canonical(run, count):
+    if not isinstance(count, dict):
+        raise Skip("no state count in summary.json")
+    rows = [c for c in count.get("canonical") or [] if isinstance(c, dict) and c.get("X") is not None]
     if not rows:
         raise Skip("no canonical averages (results.canonical)")
     rows.sort(key=lambda c: num(c["X"]))
@@ -97,6 +102,6 @@ def canonical(run):
     ax.set_xlabel(r"compactivity $X$ " + E_UNIT)
     ax.set_ylabel(r"$\langle E\rangle_X$ " + E_UNIT)
     ax.legend(fontsize=7)
-    cov = get(run.results, "coverage")
+    cov = get(count, "coverage")
     return finish(fig, run, "Canonical averages over the counted states" +
                   (f" (coverage {num(cov):.4f})" if cov is not None else ""))

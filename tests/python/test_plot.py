@@ -135,18 +135,35 @@ names = shear_names("shear", shear["results"]["runs"])
 report = plot(bare, [n for n in names if "energy_histogram" not in n], [n for n in names if "energy_histogram" in n])
 check(all("run.h5" in why for why in report["skipped"].values()), f"shear without run.h5: reasons {report['skipped']}")
 
-# Verify: its shear stage and the search; anneal paths and the exchange curve only if it wrote them.
-verify_dir, verify = run("verify", "verify_quick.toml", "verify.n=100", "verify.shear.measure_strain=1",
-                         "verify.shear.samples=400", "verify.shear.quench_every=20", "verify.anneal.steps_scale=1e-5",
-                         "verify.anneal.replicas=2", "verify.search.max_evaluations=3")
-stage = verify["results"]["stages"]["shear"]
-with h5py.File(os.path.join(verify_dir, "run.h5"), "r") as f:
-    has_paths = any(k.startswith("anneal_r") for k in f.get("observables", {}))
-optional = {"verify_anneal_paths": has_paths, "verify_exchange_curve": "exchange" in verify["results"]}
-plot(verify_dir, shear_names("verify_shear", stage["runs"]) + ["verify_search"] + [n for n, h in optional.items() if h],
-     [n for n, h in optional.items() if not h])
-check_parametric_slope(stage, "verify")
-check_shear_h5(verify_dir, stage, verify["units"]["length"]["value"])
+# Verify, on each route: its shear stage and the search; each route's own figures (anneal paths, the
+# count's S(E) and <E>_X, the exchange curve) drawn when the run wrote their data, else reported skipped.
+def check_verify(name, scene, *sets):
+    directory, summary = run(name, scene, *sets)
+    res = summary["results"]
+    with h5py.File(os.path.join(directory, "run.h5"), "r") as f:
+        has_paths = any(k.startswith("anneal_r") for k in f.get("observables", {}))
+    present = {"verify_anneal_paths": has_paths, "verify_count_entropy": "count" in res,
+               "verify_count_canonical": "count" in res, "verify_exchange_curve": "exchange" in res}
+    stage = res["stages"]["shear"]
+    plot(directory, shear_names("verify_shear", stage["runs"]) + ["verify_search"] + [n for n, h in present.items() if h],
+         [n for n, h in present.items() if not h])
+    check_parametric_slope(stage, name)
+    check_shear_h5(directory, stage, summary["units"]["length"]["value"])
+    return res
+
+
+res = check_verify("verify_anneal", "verify_anneal_quick.toml", "verify.n=100", "verify.shear.measure_strain=1",
+                   "verify.shear.samples=400", "verify.shear.quench_every=20", "verify.anneal.steps_scale=1e-5",
+                   "verify.anneal.replicas=2", "verify.search.max_evaluations=3")
+check(len(res.get("search_history", [])) >= 2, "verify_anneal_quick: the search evaluations")
+res = check_verify("verify_count", "verify_quick.toml", "verify.shear.replicas=4", "verify.shear.measure_strain=3",
+                   "verify.shear.samples=600", "verify.count.quenches=2000")
+check("count" in res, "verify_quick: results.count")
+res = check_verify("verify_exchange", "verify_exchange.toml", "verify.shear.replicas=4", "verify.shear.measure_strain=3",
+                   "verify.shear.samples=600", "verify.exchange.rounds=6000", "verify.exchange.equilibration_rounds=300",
+                   "verify.exchange.reference_quenches=1000", "verify.exchange.T_aux_over_T_star=[1e-3,1.0]",
+                   "verify.exchange.T_star_over_T_eff=[0.05,0.3]")
+check(len(res.get("exchange", {}).get("curve", [])) > 1, "verify_exchange: results.exchange.curve")
 
 anneal_dir, _ = run("anneal", "anneal_seed.toml", "anneal.steps_scale=0.0002", "prepare.n=60")
 plot(anneal_dir, ["anneal_paths"], [])
@@ -164,18 +181,6 @@ if fit is not None:
 exchange_dir, _ = run("exchange", "exchange_quick.toml", "exchange.rounds=6000", "exchange.equilibration_rounds=300",
                       "exchange.reference_quenches=2000", "exchange.T_aux_over_T_star=[1e-3,1.0]")
 plot(exchange_dir, ["exchange_curve"], [])
-
-# verify with results.exchange (the exchange protocol's layout, as verify will write it): its curve is drawn.
-combined = os.path.join(scratch, "verify_with_exchange")
-shutil.rmtree(combined, ignore_errors=True)
-shutil.copytree(verify_dir, combined)
-with open(os.path.join(exchange_dir, "summary.json")) as f:
-    verify["results"]["exchange"] = json.load(f)["results"]
-with open(os.path.join(combined, "summary.json"), "w") as f:
-    json.dump(verify, f)
-report = plot(combined, shear_names("verify_shear", stage["runs"]) + ["verify_search", "verify_exchange_curve"] +
-              [n for n, h in optional.items() if h and n != "verify_exchange_curve"],
-              [n for n, h in optional.items() if not h and n != "verify_exchange_curve"])
 
 prepare_dir, _ = run("prepare", "prepare.toml", "prepare.n=60", "prepare.pressures_MPa=[10.0]", "prepare.replicas=1")
 plot(prepare_dir, ["prepare_compression"], [])
