@@ -66,7 +66,9 @@ def entropy(run, count):
     E, X = array(ent.get("E", [])), array(ent.get("X_E", []))
     if len(E) and np.isfinite(X).any():
         lo, hi = array(ent.get("X_E_lo", [])), array(ent.get("X_E_hi", []))
-        a_X.plot(E, X, "-", color="C1", label=r"$X_E = 1/S'(E)$")
+        # X_E passes through infinity at the maximum of S: the line is broken where it changes sign.
+        a_X.plot(E, np.where(X > 0, X, np.nan), "-", color="C1", label=r"$X_E = 1/S'(E)$")
+        a_X.plot(E, np.where(X < 0, X, np.nan), "-", color="C1")
         if len(lo) == len(E):
             a_X.fill_between(E, lo, hi, color="C1", alpha=0.25, label="bootstrap band (16-84%)")
             unbounded = ~np.isfinite(lo) | ~np.isfinite(hi)
