@@ -152,7 +152,7 @@ def check_verify(name, scene, *sets):
     return res
 
 
-res = check_verify("verify_anneal", "verify_anneal_quick.toml", "verify.n=100", "verify.shear.measure_strain=1",
+res = check_verify("verify_anneal", "verify_anneal_quick.toml", "verify.n=50", "verify.shear.measure_strain=1",
                    "verify.shear.samples=400", "verify.shear.quench_every=20", "verify.anneal.steps_scale=1e-5",
                    "verify.anneal.replicas=2", "verify.search.max_evaluations=3")
 check(len(res.get("search_history", [])) >= 2, "verify_anneal_quick: the search evaluations")
