@@ -43,3 +43,10 @@ add_test(NAME install:find_package
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install_test -DCXX=${CMAKE_CXX_COMPILER}
                  -DGENERATOR=${CMAKE_GENERATOR} "-DCXX_FLAGS=${consumer_flags}" -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.cmake)
 set_tests_properties(install:find_package PROPERTIES TIMEOUT 300)
+
+# `edwards plot` on small runs of every protocol, headless (Debian's python3-matplotlib and python3-h5py
+# through /usr/bin/python3): each figure written or reported skipped; exits 77 (skipped) without them.
+add_test(NAME python:plot
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_plot.py
+                 $<TARGET_FILE:edwards_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/python_plot)
+set_tests_properties(python:plot PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
