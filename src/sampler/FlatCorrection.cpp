@@ -16,7 +16,7 @@ WeightedMean flat_corrected_mean(const std::vector<double>& E, const std::vector
     }
     out.mean = swe / sw;
     out.effective = sw * sw / sw2;
-    if (E.size() > 1) {
+    if (out.effective >= 2) {  // carried by fewer than two replicas: no error from them
         double var = 0;
         for (std::size_t r = 0; r < E.size(); ++r) var += std::pow(std::exp(ln_det[r] - top) * (E[r] - out.mean), 2);
         out.error = std::sqrt(var) / sw;
