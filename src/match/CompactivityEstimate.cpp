@@ -25,9 +25,10 @@ double bracketed_root(const std::function<double(double)>& curve, double E, doub
     RootProblem problem{&curve, E};
     const double a = std::log(lo), b = std::log(hi);
     const double fa = residual(a, &problem), fb = residual(b, &problem);
-    if (!std::isfinite(fa) || !std::isfinite(fb) || (fa > 0) == (fb > 0)) return NAN;
+    if (!std::isfinite(fa) || !std::isfinite(fb)) return NAN;
     if (fa == 0) return lo;
     if (fb == 0) return hi;
+    if ((fa > 0) == (fb > 0)) return NAN;
     gsl_function f{&residual, &problem};
     gsl_error_handler_t* old = gsl_set_error_handler_off();
     gsl_root_fsolver* s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);

@@ -276,6 +276,7 @@ ShearSummary measure_shear(const ShearScene& cfg, bool quiet) {
             estimate(cfg, P, js, run);
             state_averages(cfg.energy_bins, js, run);
             run.inherent_structures = inherent_structures(js);
+            if (run.inherent_structures) run.inherent_structures->cubic = cfg.base.quench_unstrained;
             volumes(js, common_phi, run);
             run.first_replica = js.front()->rec;  // its series go to run.h5
             out.runs.push_back(std::move(run));

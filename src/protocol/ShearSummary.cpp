@@ -52,8 +52,12 @@ nlohmann::json inherent_structures_json(const std::optional<ShearSummary::Inhere
              {{"E_mean", "G d_L^3"}, {"E_std", "G d_L^3"}, {"E_min", "G d_L^3"}, {"E_max", "G d_L^3"},
               {"pressure", "Pa"}, {"shear_stress", "Pa"}}},
             {"definition",
-             "copies of sheared states quenched by FIRE on the frictionless Hertz energy at their box and "
-             "strain, without tracer forces: the force-balanced states next to the sheared ones"}};
+             is->cubic ? "copies of sheared states taken once per strain unit, at the first sample after the "
+                         "Lees-Edwards offset passes through 0, unstrained affinely by the residual offset and "
+                         "quenched by FIRE on the frictionless Hertz energy in the cubic box, without tracer "
+                         "forces: states of the box the count and the exchange sampler use"
+                       : "copies of sheared states quenched by FIRE on the frictionless Hertz energy at their box and "
+                         "strain, without tracer forces: the force-balanced states next to the sheared ones"}};
 }
 
 nlohmann::json species_json(const ShearSummary::Species& s) {

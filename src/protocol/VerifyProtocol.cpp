@@ -197,6 +197,12 @@ VerifySummary run_verify_protocol(const VerifyScene& cfg, RunContext& ctx) {
                          : !m                  ? no_estimate("no estimate for the target")
                          : !m->found()         ? no_estimate(m->outcome)
                                                : compare_estimate(*m, T_eff, T_eff_err);
+        if (m && m->found() && m->failed_replicates * 20 > m->replicates)
+            out.caveats.push_back(fmt::format("{} of {} bootstrap replicates had no root in range, so the error is "
+                                              "understated",
+                                              m->failed_replicates, m->replicates));
+        if (std::isfinite(out.comparison.ratio))  // an X_E was given
+            for (const std::string& c : out.caveats) out.comparison.verdict += "; " + c;
         out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         std::fputs(out.table().c_str(), stdout);
         return out;

@@ -110,6 +110,12 @@ void read_verify_states(Scene& s, VerifyScene& c) {
         throw InputError(fmt::format("scene file '{}': key 'verify.shear.quench_box' must be \"cubic\" with "
                                      "verify.measure = \"{}\" (the states are counted in the cubic box)",
                                      s.source(), c.measure));
+    const double passages = double(sh.replicas) * std::floor(sh.base.measure_strain);
+    if (c.target == "quenched" && passages < 8)
+        throw InputError(fmt::format("scene file '{}': verify.shear.replicas x floor(verify.shear.measure_strain) "
+                                     "= {:g} must be at least 8: the copies are quenched once per strain unit and "
+                                     "the target's blocking error needs 8 of them",
+                                     s.source(), passages));
     if (sh.n > enumeration_dense_limit)
         throw InputError(fmt::format("scene file '{}': key 'verify.n' must be in [6, {}] with verify.measure = "
                                      "\"{}\" (the dense-Hessian limit of the state analysis), got {}",

@@ -84,6 +84,9 @@ void on_exchange(const VerifyScene& cfg, double T_eff, const std::vector<EnergyT
     }
     out.diagnostics_pass = o.analysis.equilibrated;
     out.diagnostics = o.analysis.verdict;
+    if (o.reference && !o.analysis.exact_passed)
+        out.caveats.push_back("the sampler's own exact test against the reference count failed in some column "
+                              "(exchange.exact_test)");
     out.states_results = exchange_stage_json(o);
 }
 

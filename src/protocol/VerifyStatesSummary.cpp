@@ -115,8 +115,8 @@ std::string VerifySummary::states_table() const {
                      given ? m->X : NAN, given ? m->X_err : NAN, source);
     t += fmt::format("{:<34} {:>12.4g} {:>12.2g}  -\n", "X_E / T_eff", comparison.ratio, comparison.ratio_err);
     t += fmt::format("verdict: {}\n", comparison.verdict);
-    t += fmt::format("X_E by target and measure, from {} (flat: every state once; raw: 1/|det' H|; basin: quench "
-                     "frequency):\n",
+    t += fmt::format("X_E by target and measure, from {} (flat: each state by its symmetry weight 48/|Aut|; raw: "
+                     "that / |det' H|; basin: quench frequency):\n",
                      source);
     t += fmt::format("  {:<9} {:<6} {:>11} {:>9}  {:>9} {:>8}\n", "target", "measure", "X_E", "error", "X_E/T_eff",
                      "error");

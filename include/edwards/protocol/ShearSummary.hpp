@@ -28,6 +28,7 @@ struct ShearSummary {
         BlockingResult energy, pressure, shear_stress;  ///< [G d^3], [G], [G]
         double E_min = 0, E_max = 0;                    ///< [G d^3]
         std::vector<double> energies;                   ///< every quench's E, replica by replica [G d^3]
+        bool cubic = false;                             ///< quenched in the cubic box (ShearConfig::quench_unstrained)
     };
     /// One tracer species (large, small) among the tracers forced like the first set.
     struct Species {

@@ -62,6 +62,9 @@ struct VerifySummary {
     nlohmann::json states_results;
     bool diagnostics_pass = false;
     std::string diagnostics;
+    /// What the X_E verdict must also say (a failed exact test of the sampler, bootstrap replicates
+    /// without a root).
+    std::vector<std::string> caveats;
     /// The estimate X_E is: the scene's target on the flat measure (null if absent).
     const CompactivityEstimate* main_estimate() const;
 

@@ -110,6 +110,9 @@ TEST_CASE("verify_quick.toml (the count), shrunk to N = 6: X_E solves the flat a
     CHECK(r.at("ratio").get<double>() == Approx(X / T).epsilon(1e-12));
     CHECK(r.at("X_E_err").get<double>() > 0);
     CHECK(r.at("ratio_err").get<double>() > 0);
+    // Not only the extremes: the canonical test matched every quenched energy to a counted state.
+    REQUIRE_FALSE(r.at("canonical_fits").empty());
+    for (const auto& f : r.at("canonical_fits")) CHECK(f.at("unmatched").get<int>() == 0);
     // Every target x measure is reported; the flat quenched one is X_E.
     CHECK(r.at("estimates").size() == 6);
     CHECK(r.at("estimates").at(0).at("X_E").get<double>() == X);

@@ -8,6 +8,7 @@
 #include "edwards/core/Random.hpp"
 #include "edwards/enumerate/CanonicalAverage.hpp"
 #include "edwards/enumerate/CanonicalFit.hpp"
+#include "edwards/match/CompactivityEstimate.hpp"
 
 using namespace edwards;
 
@@ -44,17 +45,28 @@ std::vector<double> draws(const EnumerationResult& r, double X, std::size_t n, s
 TEST_CASE("canonical_fit_test: draws from the prediction pass, draws from another X fail") {
     const EnumerationResult r = ladder_of_states();
     const std::vector<double> lw = flat_log_weights(r);
-    // Under the null hypothesis p is uniform; over 40 seeds about 4 fall below 0.1. Allow 10 (the
-    // binomial(40, 0.1) tail beyond 10 is 0.2%), and require the calibration to be non-trivial (>= 1
-    // is not required: with 40 draws, P(none below 0.1) = 1.5%).
-    int low = 0;
-    for (std::uint64_t seed = 1; seed <= 40; ++seed) {
-        const CanonicalFitTest t = canonical_fit_test(r, lw, 3e-3, draws(r, 3e-3, 400, seed));
+    std::vector<double> E_s;
+    for (const auto& st : r.states) E_s.push_back(st.analysis.E);
+    // As the verification uses it: X fitted to each sample (the root of <E>_X = the sample mean, the
+    // maximum-likelihood canonical X), then tested. Under the null hypothesis P(p < 0.1) = 0.1: of 200
+    // seeds 20 +- 4.2 fall below it (19 here); [8, 34] is +-3.3 sigma of the binomial.
+    int low = 0, tested = 0;
+    for (std::uint64_t seed = 1; seed <= 200; ++seed) {
+        const std::vector<double> E = draws(r, 3e-3, 400, seed);
+        double mean = 0;
+        for (double e : E) mean += e / double(E.size());
+        const double X = bracketed_root([&](double x) { return canonical_average(E_s, lw, x); }, mean, 1e-5, 1.0);
+        REQUIRE(std::isfinite(X));
+        const CanonicalFitTest t = canonical_fit_test(r, lw, X, E);
         REQUIRE(t.matched == 400);
         REQUIRE(t.dof >= 1);
+        ++tested;
         if (t.p_value < 0.1) ++low;
     }
-    CHECK(low <= 10);
+    INFO("seeds with p < 0.1: " << low);
+    CHECK(tested == 200);
+    CHECK(low >= 8);
+    CHECK(low <= 34);
     // 400 draws at X = 1e-2 tested against X = 3e-3: the upper states are 2.6x more frequent.
     const CanonicalFitTest bad = canonical_fit_test(r, lw, 3e-3, draws(r, 1e-2, 400, 99));
     CHECK(bad.p_value < 1e-6);
