@@ -93,7 +93,7 @@ nlohmann::json sampler_beside(const EntropyScene& cfg, const CountAtN& count, Ru
 
 nlohmann::json run_entropy_protocol(const EntropyScene& cfg, RunContext& ctx) {
     nlohmann::json counts = nlohmann::json::array();
-    std::string text = fmt::format("entropy: counts at N = {} (phi = {}, {} random starts each); s = ln(Sigma / (N de)) / N "
+    std::string text = fmt::format("entropy: counts at N = {} (phi = {}, {} random starts each); s = ln(Sigma / de) / N "
                                    "at e = E / N\n",
                                    fmt::join(cfg.n, ", "), cfg.count.phi, cfg.count.quenches);
     std::vector<CountAtN> all;

@@ -1,4 +1,4 @@
-// S(E) as a density of states per particle, s(e) = ln(Sigma / (N de)) / N at e = E/N, so that counts at
+// S(E) as a density of states per particle, s(e) = ln(Sigma / de) / N at e = E/N (de the bin width in e), so that counts at
 // different N can be laid side by side; and the sampler's S(E) on a count's bins, aligned by a constant.
 #pragma once
 #include <cstddef>
