@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "edwards/analysis/Bootstrap.hpp"
+#include "edwards/core/Error.hpp"
 
 namespace edwards {
 
@@ -39,6 +40,13 @@ std::vector<double> det_h_log_weights(const EnumerationResult& r) {
     std::vector<double> w;
     for (const auto& s : r.states) w.push_back(std::log(s.flat_weight()) - s.analysis.ln_det_H);
     return w;
+}
+
+std::vector<double> measure_log_weights(const EnumerationResult& r, const std::string& measure) {
+    if (measure == "flat") return flat_log_weights(r);
+    if (measure == "raw") return det_h_log_weights(r);
+    if (measure == "basin") return basin_log_weights(r);
+    throw InputError("measure_log_weights: unknown measure '" + measure + "' (flat, raw or basin)");
 }
 
 void resampled_state_counts(const EnumerationResult& r, const Resample& resample, std::vector<double>& count) {

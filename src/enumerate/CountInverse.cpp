@@ -14,8 +14,9 @@ std::vector<CompactivityEstimate> invert_count(const EnumerationResult& r, const
                                                std::uint64_t seed) {
     std::vector<double> E;
     for (const auto& s : r.states) E.push_back(s.analysis.E);
-    const std::vector<std::vector<double>> log_w = {flat_log_weights(r), det_h_log_weights(r), basin_log_weights(r)};
     const char* names[] = {"flat", "raw", "basin"};
+    const std::vector<std::vector<double>> log_w = {measure_log_weights(r, names[0]), measure_log_weights(r, names[1]),
+                                                    measure_log_weights(r, names[2])};
     std::vector<CompactivityEstimate> out;
     for (const EnergyTarget& t : targets)
         for (const char* m : names) {

@@ -8,7 +8,7 @@
 
 #include <fmt/format.h>
 
-#include "edwards/core/Progress.hpp"
+#include "edwards/protocol/CountStage.hpp"
 #include "edwards/enumerate/EntropyDensity.hpp"
 
 namespace edwards {
@@ -44,13 +44,7 @@ struct CountAtN {
 CountAtN count_at(const EntropyScene& cfg, std::size_t n, bool quiet) {
     EnumerationConfig c = cfg.count;
     c.n = n;
-    Progress p(fmt::format("count N={}", n), static_cast<long>(c.quenches), !quiet);
-    EnumerationResult r = run_enumeration(c, p.enabled() ? std::function<void(std::size_t)>([&](std::size_t done) {
-        p.update(static_cast<long>(done), "quenches");
-    })
-                                                         : nullptr);
-    p.finish();
-    CountAtN out{summarise_enumeration(std::move(r), cfg.ensemble), {}};
+    CountAtN out{summarise_enumeration(count_states(c, fmt::format("count N={}", n), quiet), cfg.ensemble), {}};
     std::vector<double> E, w;
     for (const auto& s : out.summary.result.states) E.push_back(s.analysis.E), w.push_back(1.0 / s.automorphisms);
     if (!E.empty()) out.binned = binned_entropy(E, w, equal_edges(E, cfg.bins), n);

@@ -9,9 +9,8 @@
 #include "edwards/core/Progress.hpp"
 #include "edwards/enumerate/Quench.hpp"
 #include "edwards/enumerate/RandomStart.hpp"
-#include "edwards/enumerate/StatesXyz.hpp"
 #include "edwards/exchange/ExchangeReport.hpp"
-#include "edwards/io/AtomicFile.hpp"
+#include "edwards/protocol/CountStage.hpp"
 
 namespace edwards {
 
@@ -41,15 +40,8 @@ ExchangeOutcome run_exchange_stage(const ExchangeScene& cfg, RunContext& ctx) {
 
     ExchangeOutcome o;
     if (sys.quenches > 0) {
-        Progress p("count", static_cast<long>(sys.quenches), !ctx.quiet);
-        o.reference = run_enumeration(sys, p.enabled() ? std::function<void(std::size_t)>([&](std::size_t done) {
-            p.update(static_cast<long>(done), "quenches");
-        })
-                                                       : nullptr);
-        p.finish();
-        TempPath xyz(ctx.out_dir / "states.xyz");
-        write_states_xyz(xyz.temp(), *o.reference, Units(cfg.material));
-        xyz.commit();
+        o.reference = count_states(sys, "count", ctx.quiet);
+        write_counted_states(ctx.out_dir / "states.xyz", *o.reference, cfg.material);
     }
 
     std::optional<CheckpointOptions> ck;

@@ -3,13 +3,11 @@
 
 #include <fmt/format.h>
 
-#include "edwards/core/Progress.hpp"
 #include "edwards/enumerate/CanonicalAverage.hpp"
 #include "edwards/enumerate/CountInverse.hpp"
 #include "edwards/enumerate/EnumerateSummary.hpp"
-#include "edwards/enumerate/StatesXyz.hpp"
 #include "edwards/exchange/ExchangeInverse.hpp"
-#include "edwards/io/AtomicFile.hpp"
+#include "edwards/protocol/CountStage.hpp"
 
 namespace edwards {
 
@@ -29,21 +27,13 @@ std::pair<bool, std::string> count_diagnostics(const RichnessEstimate& r) {
                               100 * missing, r.coverage)};
 }
 
-void write_states(const EnumerationResult& r, const Material& material, RunContext& ctx) {
-    TempPath xyz(ctx.out_dir / "states.xyz");
-    write_states_xyz(xyz.temp(), r, Units(material));
-    xyz.commit();
-}
-
 /// The chi-squared test of the quenched copies' state frequencies at each measure's quenched X_E.
 void canonical_fits(const EnumerationResult& r, VerifySummary& out, const std::vector<CompactivityEstimate>& est) {
     const auto& is = out.shear.first().inherent_structures;
     if (!is) return;
     for (const CompactivityEstimate& e : est) {
         if (e.target != "quenched" || !e.found()) continue;
-        const std::vector<double> lw = e.measure == "flat"  ? flat_log_weights(r)
-                                       : e.measure == "raw" ? det_h_log_weights(r)
-                                                            : basin_log_weights(r);
+        const std::vector<double> lw = measure_log_weights(r, e.measure);
         out.canonical_fits.push_back({e.measure, e.X, canonical_fit_test(r, lw, e.X, is->energies)});
     }
 }
@@ -51,13 +41,8 @@ void canonical_fits(const EnumerationResult& r, VerifySummary& out, const std::v
 void on_count(const VerifyScene& cfg, double T_eff, const std::vector<EnergyTarget>& targets, RunContext& ctx,
               VerifySummary& out) {
     const EnumerationConfig& sys = cfg.states.system;
-    Progress p("count", static_cast<long>(sys.quenches), !ctx.quiet);
-    EnumerationResult r = run_enumeration(sys, p.enabled() ? std::function<void(std::size_t)>([&](std::size_t done) {
-        p.update(static_cast<long>(done), "quenches");
-    })
-                                                           : nullptr);
-    p.finish();
-    write_states(r, cfg.states.material, ctx);
+    EnumerationResult r = count_states(sys, "count", ctx.quiet);
+    write_counted_states(ctx.out_dir / "states.xyz", r, cfg.states.material);
     EnsembleParams ep;
     ep.n_bootstrap = cfg.count_bootstrap;
     const EnumerateSummary s = summarise_enumeration(std::move(r), ep);

@@ -2,6 +2,7 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "edwards/enumerate/EnumerationResult.hpp"
@@ -36,5 +37,7 @@ void resampled_state_counts(const EnumerationResult& r, const Resample& resample
 std::vector<double> flat_log_weights(const EnumerationResult& r);
 std::vector<double> basin_log_weights(const EnumerationResult& r);
 std::vector<double> det_h_log_weights(const EnumerationResult& r);
+/// The log weights of a measure by name: "flat", "raw" (det_h) or "basin"; InputError otherwise.
+std::vector<double> measure_log_weights(const EnumerationResult& r, const std::string& measure);
 
 }  // namespace edwards
