@@ -3,10 +3,7 @@
 Usage: test_h5md_readers.py EDWARDS_BINARY SOURCE_DIR SCRATCH_DIR
 Exits 77 (ctest: skipped) if h5py, numpy or MDAnalysis cannot be imported.
 """
-import json
 import os
-import shutil
-import subprocess
 import sys
 import warnings
 
@@ -22,25 +19,16 @@ except ImportError as e:
     sys.exit(77)
 
 binary, source, scratch = sys.argv[1:4]
-os.makedirs(scratch, exist_ok=True)
-failures = []
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from scene_runs import SceneRuns  # noqa: E402
 
-
-def check(condition, what):
-    if not condition:
-        failures.append(what)
-        print("FAILED:", what)
+runs = SceneRuns(binary, source, scratch)
+failures, check = runs.failures, runs.check
 
 
 def run(name, scene, *sets):
-    out = os.path.join(scratch, name)
-    shutil.rmtree(out, ignore_errors=True)
-    cmd = [binary, "run", os.path.join(source, "protocols", scene), "--out", out, "--quiet"]
-    for s in sets:
-        cmd += ["--set", s]
-    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
-    with open(os.path.join(out, "summary.json")) as f:
-        return os.path.join(out, "run.h5"), json.load(f)
+    out, summary = runs.run(name, scene, *sets)
+    return os.path.join(out, "run.h5"), summary
 
 
 def load(path, n_atoms):

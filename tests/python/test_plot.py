@@ -26,25 +26,11 @@ sys.path.insert(0, os.path.join(source, "scripts"))
 sys.dont_write_bytecode = True
 from edwards_figures import states  # noqa: E402  (the module the figures use)
 
-os.makedirs(scratch, exist_ok=True)
-failures = []
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from scene_runs import SceneRuns  # noqa: E402
 
-
-def check(condition, what):
-    if not condition:
-        failures.append(what)
-        print("FAILED:", what)
-
-
-def run(name, scene, *sets):
-    out = os.path.join(scratch, name)
-    shutil.rmtree(out, ignore_errors=True)
-    cmd = [binary, "run", os.path.join(source, "protocols", scene), "--out", out, "--quiet"]
-    for s in sets:
-        cmd += ["--set", s]
-    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
-    with open(os.path.join(out, "summary.json")) as f:
-        return out, json.load(f)
+runs = SceneRuns(binary, source, scratch)
+failures, check, run = runs.failures, runs.check, runs.run
 
 
 def plot(directory, expected_written, expected_skipped):
