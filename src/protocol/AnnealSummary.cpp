@@ -152,6 +152,47 @@ nlohmann::json flat_corrected_energy(const std::vector<double>& E, const std::ve
 
 double end_energy(const AnnealBranchResult& br) { return br.descended ? br.descent.E : br.E_annealed; }
 
+/// One replica's end state on path `br` (path_json's "replicas" entries).
+nlohmann::json replica_json(const AnnealReplicaResult& rr, const AnnealBranchResult& br, const AnnealResult& res,
+                            const Units& u, const SceneEnergyUnit& unit) {
+    const double E_end = end_energy(br);
+    return {{"replica", rr.replica},
+            {"noise_seed", rr.noise_seed},
+            {"E_final", value_with_unit(unit(E_end), unit.name)},
+            {"E_final_J", value_with_unit(E_end * u.energy(), "J")},
+            {"E_annealed", value_with_unit(unit(br.E_annealed), unit.name)},
+            {"E_tail", value_with_error(unit(br.E_tail.mean), unit(br.E_tail.error), unit.name)},
+            {"descent", descent_json(br, u)},
+            {"hessian", hessian_json(br.hessian, res.prepared_hessian, u)},
+            {"rigid", br.hessian.rigid()},
+            {"residual_annealed", br.series.empty() ? NAN : br.series.back().residual},
+            {"wall_seconds", br.wall_seconds}};
+}
+
+/// The path's mean final energy ef against the sheared distribution (null without one); `verdict` is
+/// the table's "vs shear" column.
+nlohmann::json vs_shear_json(const AnnealSummary& cfg, double ef, const SceneEnergyUnit& unit, std::string& verdict) {
+    nlohmann::json vs = nullptr;
+    verdict = "-";
+    if (cfg.sheared_mean_energy) {
+        const double m = *cfg.sheared_mean_energy;
+        vs = {{"sheared_mean_energy", value_with_unit(m, unit.name)}, {"relative_difference", (ef - m) / m}};
+        if (cfg.sheared_energy_std) {
+            const double z = (ef - m) / *cfg.sheared_energy_std;
+            vs["z_score"] = z;
+            vs["inside_sheared_distribution"] = std::abs(z) <= 2.0;
+            verdict = std::abs(z) <= 2.0 ? "inside" : "outside";
+        } else {
+            vs["inside_sheared_distribution"] = nullptr;
+            vs["note"] =
+                "the width of the sheared E distribution is not given (anneal.sheared_energy_std, "
+                "from the shear module); only the relative difference is reported";
+            verdict = fmt::format("{:+.1f}%", 100 * (ef - m) / m);
+        }
+    }
+    return vs;
+}
+
 /// The paths' table: header line, then one row per path (path_row).
 std::string path_table_header(const std::string& uname) {
     return fmt::format("{:<10} {:>12} {:>9} {:>24} {:>10} {:>24} {:>14} {:>10} {:>10} {:>10} {:>9}\n", "path",
@@ -186,40 +227,14 @@ nlohmann::json path_json(const AnnealSummary& cfg, const AnnealResult& res, std:
                 ln_det.push_back(double(br.hessian.nonzero) * br.hessian.mean_log_lambda);
             }
         }
-        reps.push_back({{"replica", rr.replica},
-                        {"noise_seed", rr.noise_seed},
-                        {"E_final", value_with_unit(unit(E_end), unit.name)},
-                        {"E_final_J", value_with_unit(E_end * u.energy(), "J")},
-                        {"E_annealed", value_with_unit(unit(br.E_annealed), unit.name)},
-                        {"E_tail", value_with_error(unit(br.E_tail.mean), unit(br.E_tail.error), unit.name)},
-                        {"descent", descent_json(br, u)},
-                        {"hessian", hessian_json(br.hessian, res.prepared_hessian, u)},
-                        {"rigid", br.hessian.rigid()},
-                        {"residual_annealed", br.series.empty() ? NAN : br.series.back().residual},
-                        {"wall_seconds", br.wall_seconds}});
+        reps.push_back(replica_json(rr, br, res, u, unit));
     }
     const auto [ef, efe] = mean_and_error(Ef);
     const auto [ea, eae] = mean_and_error(Ea);
     const auto [et, ete] = mean_and_error(Etail);
     const TemperaturePoint end = res.schedule.branches[b].path.end();
-    nlohmann::json vs = nullptr;
-    std::string verdict = "-";
-    if (cfg.sheared_mean_energy) {
-        const double m = *cfg.sheared_mean_energy;
-        vs = {{"sheared_mean_energy", value_with_unit(m, unit.name)}, {"relative_difference", (ef - m) / m}};
-        if (cfg.sheared_energy_std) {
-            const double z = (ef - m) / *cfg.sheared_energy_std;
-            vs["z_score"] = z;
-            vs["inside_sheared_distribution"] = std::abs(z) <= 2.0;
-            verdict = std::abs(z) <= 2.0 ? "inside" : "outside";
-        } else {
-            vs["inside_sheared_distribution"] = nullptr;
-            vs["note"] =
-                "the width of the sheared E distribution is not given (anneal.sheared_energy_std, "
-                "from the shear module); only the relative difference is reported";
-            verdict = fmt::format("{:+.1f}%", 100 * (ef - m) / m);
-        }
-    }
+    std::string verdict;
+    const nlohmann::json vs = vs_shear_json(cfg, ef, unit, verdict);
     std::string neg;
     for (int x : negatives) neg += (neg.empty() ? "" : ",") + std::to_string(x);
     const std::size_t R = res.replicas.size();

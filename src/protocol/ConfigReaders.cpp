@@ -19,6 +19,14 @@ std::uint64_t read_seed(Scene& s, std::uint64_t def) {
 }
 }  // namespace
 
+EnumerationConfig read_small_system(Scene& s, const Material& material) {
+    EnumerationConfig e;
+    e.radius_ratio = material.radius_ratio;
+    e.poisson_ratio = material.poisson_ratio;
+    e.seed = static_cast<std::uint64_t>(s.get_int("seed", 1, IntRange::non_negative()));
+    return e;
+}
+
 std::vector<double> read_ascending_list(Scene& s, const std::string& key, std::size_t min_size) {
     const auto v = s.get_double_list(key, std::nullopt, Range::positive(), min_size);
     for (std::size_t m = 1; m < v.size(); ++m)

@@ -48,10 +48,8 @@ ExchangeScene read_sampler(Scene& s, const EntropyScene& c) {
 EntropyScene read_entropy_scene(Scene& s) {
     EntropyScene c;
     c.material = read_material(s);
+    c.count = read_small_system(s, c.material);
     EnumerationConfig& e = c.count;
-    e.radius_ratio = c.material.radius_ratio;
-    e.poisson_ratio = c.material.poisson_ratio;
-    e.seed = static_cast<std::uint64_t>(s.get_int("seed", 1, IntRange::non_negative()));
     c.n = read_sizes(s);
     e.phi = s.get_double("entropy.phi", 0.8, Range::open(0, 1));
     e.quenches = static_cast<std::size_t>(s.get_int("entropy.quenches", 20000, IntRange::positive()));

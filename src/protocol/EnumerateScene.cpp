@@ -11,11 +11,9 @@ namespace edwards {
 
 EnumerateScene read_enumerate_scene(Scene& s) {
     EnumerateScene c;
-    EnumerationConfig& e = c.config;
     c.material = read_material(s);
-    e.radius_ratio = c.material.radius_ratio;
-    e.poisson_ratio = c.material.poisson_ratio;
-    e.seed = static_cast<std::uint64_t>(s.get_int("seed", 1, IntRange::non_negative()));
+    c.config = read_small_system(s, c.material);
+    EnumerationConfig& e = c.config;
     const auto n = s.get_int("enumerate.n", 8, IntRange::at_least(2));
     if (n > static_cast<std::int64_t>(enumeration_dense_limit))
         throw InputError(fmt::format("scene file '{}': key 'enumerate.n' must be in [2, {}] (the dense-Hessian "

@@ -81,10 +81,8 @@ void read_exchange_keys(Scene& s, const std::string& prefix, ExchangeScene& c) {
 ExchangeScene read_exchange_scene(Scene& s) {
     ExchangeScene c;
     c.material = read_material(s);
+    c.system = read_small_system(s, c.material);
     EnumerationConfig& e = c.system;
-    e.radius_ratio = c.material.radius_ratio;
-    e.poisson_ratio = c.material.poisson_ratio;
-    e.seed = static_cast<std::uint64_t>(s.get_int("seed", 1, IntRange::non_negative()));
     const auto n = s.get_int("exchange.n", 6, IntRange::at_least(2));
     if (n > static_cast<std::int64_t>(enumeration_dense_limit))
         throw InputError(fmt::format("scene file '{}': key 'exchange.n' must be in [2, {}] (the dense-Hessian limit "

@@ -153,29 +153,19 @@ VerifySummary::Comparison no_estimate(const std::string& why) {
     return c;
 }
 
-VerifySummary::Comparison compare(double X, double X_err, double T_eff, double T_eff_err) {
-    VerifySummary::Comparison c;
-    c.ratio = X / T_eff;
-    c.ratio_err = c.ratio * std::hypot(X_err / X, T_eff_err / T_eff);
-    c.sigma = std::abs(X - T_eff) / std::hypot(X_err, T_eff_err);
-    c.verdict = c.sigma <= 2 ? fmt::format("X_E and T_eff agree within 2 sigma ({:.2f} sigma)", c.sigma)
-                             : fmt::format("X_E and T_eff differ by {:.1f} sigma", c.sigma);
-    return c;
-}
-
 /// compare() with the ratio in the verdict; an X_E without an error is stated as such.
 VerifySummary::Comparison compare_estimate(const CompactivityEstimate& e, double T_eff, double T_eff_err) {
     if (!std::isfinite(e.X_err))
         return no_estimate(fmt::format("X_E = {:.4g} G d^3 has no error ({} of {} bootstrap replicates without a root)",
                                        e.X, e.failed_replicates, e.replicates));
-    VerifySummary::Comparison c = compare(e.X, e.X_err, T_eff, T_eff_err);
+    VerifySummary::Comparison c = VerifySummary::compare(e.X, e.X_err, T_eff, T_eff_err);
     c.verdict += fmt::format(": X_E / T_eff = {:.3g} +- {:.2g}", c.ratio, c.ratio_err);
     return c;
 }
 
 VerifySummary::Comparison compare(const InverseSearchResult& s, double T_eff, double T_eff_err) {
     if (!s.converged) return no_estimate("the inverse search ended with '" + s.outcome + "'");
-    return compare(s.T_star, s.T_star_err, T_eff, T_eff_err);
+    return VerifySummary::compare(s.T_star, s.T_star_err, T_eff, T_eff_err);
 }
 
 }  // namespace

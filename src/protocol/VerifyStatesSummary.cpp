@@ -9,31 +9,26 @@ namespace edwards {
 
 namespace {
 
-struct Ratio {
-    double value = NAN, error = NAN;
-};
-
-Ratio ratio_to(const CompactivityEstimate& e, double T_eff, double T_eff_err) {
-    if (!e.found()) return {};
-    const double r = e.X / T_eff;
-    return {r, r * std::hypot(e.X_err / e.X, T_eff_err / T_eff)};
+/// X / T_eff and its error; NaN for an estimate without X.
+VerifySummary::Comparison ratio_to(const CompactivityEstimate& e, double T_eff, double T_eff_err) {
+    return e.found() ? VerifySummary::compare(e.X, e.X_err, T_eff, T_eff_err) : VerifySummary::Comparison{};
 }
 
 nlohmann::json estimate_json(const CompactivityEstimate& e, double T_eff, double T_eff_err) {
-    const Ratio r = ratio_to(e, T_eff, T_eff_err);
+    const VerifySummary::Comparison r = ratio_to(e, T_eff, T_eff_err);
     return {{"target", e.target}, {"measure", e.measure}, {"E_target", e.E_target}, {"E_target_err", e.E_target_err},
             {"X_E", e.X}, {"X_E_err", e.X_err}, {"X_E_err_method", e.X_err_method},
-            {"X_E_err_target", e.X_err_target}, {"ratio", r.value}, {"ratio_err", r.error}, {"dE_dX", e.slope},
+            {"X_E_err_target", e.X_err_target}, {"ratio", r.ratio}, {"ratio_err", r.ratio_err}, {"dE_dX", e.slope},
             {"X_min", e.X_min}, {"X_max", e.X_max}, {"E_at_min", e.E_at_min}, {"E_at_max", e.E_at_max},
             {"replicates", e.replicates}, {"failed_replicates", e.failed_replicates}, {"outcome", e.outcome}};
 }
 
 std::string estimate_line(const CompactivityEstimate& e, double T_eff, double T_eff_err) {
-    const Ratio r = ratio_to(e, T_eff, T_eff_err);
+    const VerifySummary::Comparison r = ratio_to(e, T_eff, T_eff_err);
     if (!e.found()) return fmt::format("  {:<9} {:<6} {:>11} {:>9}  {:>9} {:>8}  {}\n", e.target, e.measure, "nan", "",
                                        "nan", "", e.outcome);
     return fmt::format("  {:<9} {:<6} {:>11.4g} {:>9.2g}  {:>9.4g} {:>8.2g}  (method {:.2g}, target {:.2g}){}\n",
-                       e.target, e.measure, e.X, e.X_err, r.value, r.error, e.X_err_method, e.X_err_target,
+                       e.target, e.measure, e.X, e.X_err, r.ratio, r.ratio_err, e.X_err_method, e.X_err_target,
                        e.failed_replicates ? fmt::format("; {} of {} replicates without a root", e.failed_replicates,
                                                          e.replicates)
                                            : std::string());

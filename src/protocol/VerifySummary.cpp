@@ -3,9 +3,21 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "edwards/io/H5Output.hpp"
 
 namespace edwards {
+
+VerifySummary::Comparison VerifySummary::compare(double X, double X_err, double T_eff, double T_eff_err) {
+    VerifySummary::Comparison c;
+    c.ratio = X / T_eff;
+    c.ratio_err = c.ratio * std::hypot(X_err / X, T_eff_err / T_eff);
+    c.sigma = std::abs(X - T_eff) / std::hypot(X_err, T_eff_err);
+    c.verdict = c.sigma <= 2 ? fmt::format("X_E and T_eff agree within 2 sigma ({:.2f} sigma)", c.sigma)
+                             : fmt::format("X_E and T_eff differ by {:.1f} sigma", c.sigma);
+    return c;
+}
 
 void VerifySummary::write_h5(H5Output& h5) const {
     std::vector<double> hT, hE, hEe;

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "edwards/core/Material.hpp"
+#include "edwards/enumerate/EnumerationConfig.hpp"
 #include "edwards/protocol/Prepare.hpp"
 #include "edwards/protocol/Shear.hpp"
 
@@ -14,6 +15,11 @@ class Scene;
 
 /// The [material] block of a scene (SI), defaults as in Material.
 Material read_material(Scene& scene);
+
+/// The small system's fields that come from [material] and the top-level `seed` (radius ratio,
+/// Poisson ratio, seed), the rest default: the common start of the enumerate, exchange and entropy
+/// scenes.
+EnumerationConfig read_small_system(Scene& scene, const Material& material);
 
 /// A required list of positive, strictly ascending numbers (at least `min_size` of them) under `key`
 /// (T* columns, say); InputError naming the file, the key and the offending pair otherwise.

@@ -30,6 +30,8 @@ struct VerifySummary {
         double ratio = NAN, ratio_err = NAN, sigma = NAN;
         std::string verdict;
     };
+    /// X_E / T_eff with its error (independent errors in quadrature), the sigmas apart and the verdict.
+    static Comparison compare(double X, double X_err, double T_eff, double T_eff_err);
 
     std::string measure = "anneal";       ///< VerifyScene::measure
     ShearSummary shear;                   ///< T_eff and the sheared (and quenched) energies
