@@ -4,6 +4,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
+#include <type_traits>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -17,8 +20,16 @@
 #include "edwards/integrate/Fire.hpp"
 #include "edwards/integrate/Sllod.hpp"
 #include "edwards/integrate/TimeStep.hpp"
+#include "ShearSamples.hpp"
 
 namespace edwards {
+
+/// The state a ShearRun keeps between blocks (ShearState, one for each contact model).
+struct ShearRun::Impl {
+    virtual ~Impl() = default;
+    virtual void extend(long samples) = 0;
+    ShearRecord rec;
+};
 
 std::vector<std::vector<std::int64_t>> assign_tracers(const ShearConfig& cfg, const Particles& p) {
     Random rng(cfg.seed ^ 0x7472616365727321ULL);
@@ -57,6 +68,8 @@ std::vector<std::vector<std::int64_t>> assign_tracers(const ShearConfig& cfg, co
 }
 
 namespace {
+
+using namespace shear_samples;
 
 /// Whether sample `index` is quenched: every quench_every-th sample in the sheared box; in the cubic
 /// box (quench_unstrained) the first sample after each passage of the offset through 0 (it wrapped
@@ -100,12 +113,6 @@ void quench_copy(const ShearConfig& cfg, const Particles& p, const LeesEdwardsBo
     rec.quenched_converged.push_back(fr.converged ? 1 : 0);
 }
 
-Mat3 kinetic_tensor(const Particles& p) {
-    Mat3 k = Mat3::Zero();
-    for (std::size_t i = 0; i < p.size(); ++i) k.noalias() += p.mass[i] * p.v[i] * p.v[i].transpose();
-    return k;
-}
-
 /// External forces on the tracers along z; the others carry the compensating force (total zero).
 /// Fills rec.tracer_set (by particle id).
 void apply_tracer_forces(const ShearConfig& cfg, Particles& p, ShearRecord& rec) {
@@ -127,79 +134,6 @@ void apply_tracer_forces(const ShearConfig& cfg, Particles& p, ShearRecord& rec)
         const int s = rec.tracer_set[p.id[i]];
         p.f_ext[i].z() = s >= 0 ? cfg.tracers[s].force : comp;
     }
-}
-
-/// Species, masses and radii by particle id; returns the number of species.
-int record_species(const Particles& p, ShearRecord& rec) {
-    rec.species.resize(p.size());
-    rec.mass.resize(p.size());
-    rec.radius.resize(p.size());
-    int n_species = 0;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        rec.species[p.id[i]] = p.species[i];
-        rec.mass[p.id[i]] = p.mass[i];
-        rec.radius[p.id[i]] = p.radius[i];
-        n_species = std::max(n_species, p.species[i] + 1);
-    }
-    return n_species;
-}
-
-/// One measurement sample: time, strain, energy, stress, Z, unwrapped z by id, T_k per species.
-void record_sample(const Particles& p, const LeesEdwardsBox& box, const ForceTotals& ft, double t, double strain,
-                   int n_species, ShearRecord& rec) {
-    const Mat3 sigma = (ft.virial + kinetic_tensor(p)) / box.volume();
-    rec.t.push_back(t);
-    rec.strain.push_back(strain);
-    rec.energy.push_back(ft.energy);
-    rec.stress.push_back(sigma);
-    rec.pressure.push_back(sigma.trace() / 3.0);
-    rec.pressure_static.push_back(ft.virial.trace() / (3.0 * box.volume()));
-    // Shear stress: -sigma_xy (the flow pulls the top layer along +x).
-    rec.shear_stress.push_back(-sigma(0, 1));
-    rec.Z.push_back(2.0 * ft.contacts / p.size());
-    const double Lz = box.lengths().z();
-    std::vector<double> ek(n_species, 0.0);
-    std::vector<int> cnt(n_species, 0);
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        rec.z[p.id[i]].push_back(p.x[i].z() + p.image[i].z() * Lz);
-        ek[p.species[i]] += p.mass[i] * p.v[i].squaredNorm() / 3.0;
-        ++cnt[p.species[i]];
-    }
-    for (int s = 0; s < n_species; ++s) rec.T_k[s].push_back(cnt[s] ? ek[s] / cnt[s] : 0.0);
-}
-
-/// Wrapped positions and lab velocities by id.
-void lab_state(const Particles& p, const LeesEdwardsBox& box, std::vector<Vec3>& xs, std::vector<Vec3>& vs) {
-    xs.resize(p.size());
-    vs.resize(p.size());
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        Vec3 x = p.x[i];
-        Eigen::Vector3i img = Eigen::Vector3i::Zero();
-        box.wrap(x, img);
-        xs[p.id[i]] = x;
-        vs[p.id[i]] = p.v[i] + Vec3(box.shear_rate() * x.y(), 0, 0);
-    }
-}
-
-/// A trajectory frame: wrapped positions, lab velocities and images by id, the sheared box edges.
-void record_frame(const Particles& p, const LeesEdwardsBox& box, const LeesEdwardsImages& images, long step,
-                  ShearRecord& rec) {
-    std::vector<Vec3> xs, vs;
-    lab_state(p, box, xs, vs);
-    rec.frame_image.push_back(images.images(p, box));
-    rec.frame_x.push_back(std::move(xs));
-    rec.frame_v.push_back(std::move(vs));
-    rec.frame_box.push_back(box.matrix().transpose());
-    rec.frame_step.push_back(step);
-}
-
-/// An extended XYZ frame: as record_frame, into the xyz_ arrays.
-void record_xyz_frame(const Particles& p, const LeesEdwardsBox& box, long step, ShearRecord& rec) {
-    rec.xyz_x.emplace_back();
-    rec.xyz_v.emplace_back();
-    lab_state(p, box, rec.xyz_x.back(), rec.xyz_v.back());
-    rec.xyz_box.push_back(box.matrix());
-    rec.xyz_step.push_back(step);
 }
 
 /// Pressure-controlled pre-shear (Berendsen-type isotropic rescaling of box and positions): brings
@@ -233,80 +167,120 @@ void ramp_volume(Particles& p, LeesEdwardsBox& box, double V_target, long remain
     scale_affinely(p, box, std::pow(V_target / box.volume(), 1.0 / (3.0 * static_cast<double>(remaining))));
 }
 
+/// One shear run's state between its measurement blocks: the stages of run_shear, then the
+/// measurement continued sample by sample (ShearRun::extend), bitwise as if it had been one loop.
 template <class Model>
-ShearRecord shear(const ShearConfig& cfg, Particles& p, const PeriodicBox& box0, const Model& model,
-                  Stages stages) {
-    const auto wall0 = std::chrono::steady_clock::now();
-    const Units u(cfg.material);
-    const ReducedElastic el(cfg.material.poisson_ratio);
-    const double P_t = cfg.pressure_Pa / u.stress;
-    const double tc = hertz_contact_time(P_t, 0.5, sphere_volume(0.5), el.E_star);
-    const double dt = cfg.dt_fraction * tc;
-    LeesEdwardsBox box(box0.lengths(), cfg.shear_rate);
-    ForceField<Model, LeesEdwardsBox> ff(model, cfg.skin);
-    for (auto& v : p.v) v.setZero();  // start on the affine profile (peculiar velocity zero)
-    for (auto& w : p.omega) w.setZero();
+class ShearState final : public ShearRun::Impl {
+public:
+    ShearState(const ShearConfig& cfg, Particles p, const PeriodicBox& box0, const Model& model)
+        : m_cfg(cfg), m_p(std::move(p)), m_box(box0.lengths(), cfg.shear_rate), m_ff(model, cfg.skin) {}
 
-    ShearRecord rec;
-    rec.dt = dt;
-    rec.shear_rate = cfg.shear_rate;
-    rec.preshear_phi_start = solid_volume(p) / box.volume();
-    apply_tracer_forces(cfg, p, rec);
-    const int n_species = record_species(p, rec);
+    /// The pre-shear, and unless preshear_only the transient and the first cfg.samples samples.
+    void begin(Stages stages) {
+        const auto wall0 = std::chrono::steady_clock::now();
+        const ShearConfig& cfg = m_cfg;
+        Particles& p = m_p;
+        const Units u(cfg.material);
+        const ReducedElastic el(cfg.material.poisson_ratio);
+        const double P_t = cfg.pressure_Pa / u.stress;
+        const double tc = hertz_contact_time(P_t, 0.5, sphere_volume(0.5), el.E_star);
+        m_dt = cfg.dt_fraction * tc;
+        for (auto& v : p.v) v.setZero();  // start on the affine profile (peculiar velocity zero)
+        for (auto& w : p.omega) w.setZero();
+        rec.dt = m_dt;
+        rec.shear_rate = cfg.shear_rate;
+        rec.preshear_phi_start = solid_volume(p) / m_box.volume();
+        apply_tracer_forces(cfg, p, rec);
+        m_species = record_species(p, rec);
 
-    ff.update(p, box);
-    ForceTotals ft = ff.compute(p, box, 0.0);
-    auto steps_for = [&](double strain) { return static_cast<long>(std::ceil(strain / (cfg.shear_rate * dt))); };
+        m_ff.update(p, m_box);
+        m_ft = m_ff.compute(p, m_box, 0.0);
+        auto steps_for = [&](double strain) { return static_cast<long>(std::ceil(strain / (cfg.shear_rate * m_dt))); };
 
-    // 1. Pre-shear at the target pressure, 2. constant-volume transient, 3. measurement.
-    const long n_pre = cfg.preshear_strain > 0 ? steps_for(cfg.preshear_strain) : 0;
-    rec.preshear_pressure_end = preshear(cfg, p, box, ff, ft, n_pre, dt, tc, P_t);
-    if (stages == Stages::preshear_only) {
-        rec.phi = solid_volume(p) / box.volume();
-        rec.volume = box.volume();
-        rec.steps = n_pre;
-        rec.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-        return rec;
+        // 1. Pre-shear at the target pressure, 2. constant-volume transient, 3. measurement.
+        const long n_pre = cfg.preshear_strain > 0 ? steps_for(cfg.preshear_strain) : 0;
+        rec.preshear_pressure_end = preshear(cfg, p, m_box, m_ff, m_ft, n_pre, m_dt, tc, P_t);
+        if (stages == Stages::preshear_only) {
+            rec.phi = solid_volume(p) / m_box.volume();
+            rec.volume = m_box.volume();
+            rec.steps = n_pre;
+            rec.wall_seconds = seconds_since(wall0);
+            return;
+        }
+        const long n_eq = steps_for(cfg.equilibration_strain);  // >= 1 when cfg.phi > 0 (run_stages)
+        const long n_ramp = cfg.phi > 0 ? std::max<long>(1, n_eq / 2) : 0;  // to cfg.phi, then constant volume
+        const double V_target = cfg.phi > 0 ? solid_volume(p) / cfg.phi : 0.0;
+        for (long k = 0; k < n_eq; ++k) {
+            if (k < n_ramp) ramp_volume(p, m_box, V_target, n_ramp - k);
+            m_ft = sllod_step(p, m_box, m_ff, m_dt, false);
+        }
+        const long n_meas = std::max<long>(cfg.samples, steps_for(cfg.measure_strain));
+        m_every = std::max<long>(1, n_meas / cfg.samples);
+        rec.dt_sample = m_every * m_dt;
+        rec.phi = solid_volume(p) / m_box.volume();
+        rec.volume = m_box.volume();
+        rec.z.assign(p.size(), {});
+        rec.T_k.assign(m_species, {});
+        m_strain0 = m_box.strain();
+        m_last_offset = m_box.offset();
+        if (cfg.trajectory_every > 0) m_images.start(p, m_box, m_ff.list().builds());
+        m_steps_before = n_pre + n_eq;
+        measure(cfg.samples);
+        rec.wall_seconds = seconds_since(wall0);
     }
-    const long n_eq = steps_for(cfg.equilibration_strain);  // >= 1 when cfg.phi > 0 (run_stages)
-    const long n_ramp = cfg.phi > 0 ? std::max<long>(1, n_eq / 2) : 0;  // to cfg.phi, then constant volume
-    const double V_target = cfg.phi > 0 ? solid_volume(p) / cfg.phi : 0.0;
-    for (long k = 0; k < n_eq; ++k) {
-        if (k < n_ramp) ramp_volume(p, box, V_target, n_ramp - k);
-        ft = sllod_step(p, box, ff, dt, false);
-    }
-    const long n_meas = std::max<long>(cfg.samples, steps_for(cfg.measure_strain));
-    const long every = std::max<long>(1, n_meas / cfg.samples);
-    rec.dt_sample = every * dt;
-    rec.phi = solid_volume(p) / box.volume();
-    rec.volume = box.volume();
-    rec.z.assign(p.size(), {});
-    rec.T_k.assign(n_species, {});
-    const double strain0 = box.strain();
-    double last_offset = box.offset();
-    LeesEdwardsImages images;  // only for the H5MD trajectory's image
-    if (cfg.trajectory_every > 0) images.start(p, box, ff.list().builds());
-    for (long k = 1; k <= every * cfg.samples; ++k) {
-        const bool sample = (k % every) == 0;
-        ft = sllod_step(p, box, ff, dt, sample);
-        if (cfg.trajectory_every > 0) images.after_step(p, box, ff.list().builds());
-        if (!sample) continue;
-        record_sample(p, box, ft, k * dt, box.strain() - strain0, n_species, rec);
-        if (cfg.quench_every > 0 && quench_due(cfg, rec.t.size() - 1, box.offset(), last_offset))
-            quench_copy(cfg, p, box, rec);
-        last_offset = box.offset();
-        if (cfg.trajectory_every > 0 && (rec.t.size() - 1) % cfg.trajectory_every == 0)
-            record_frame(p, box, images, k, rec);
-        if (cfg.xyz_every > 0 && (rec.t.size() - 1) % cfg.xyz_every == 0) record_xyz_frame(p, box, k, rec);
-    }
-    lab_state(p, box, rec.end_x, rec.end_v);
-    rec.end_box = box.matrix();
-    rec.steps = n_pre + n_eq + every * cfg.samples;
-    rec.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    return rec;
-}
 
-ShearRecord run_stages(const ShearConfig& cfg, Particles& p, const PeriodicBox& box, Stages stages) {
+    void extend(long samples) override {
+        const auto wall0 = std::chrono::steady_clock::now();
+        measure(samples);
+        rec.wall_seconds += seconds_since(wall0);
+    }
+
+private:
+    static double seconds_since(std::chrono::steady_clock::time_point t0) {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+
+    /// `samples` more samples, m_every steps apart, continuing the step count k of the measurement;
+    /// then the end state and the step count of the record.
+    void measure(long samples) {
+        const ShearConfig& cfg = m_cfg;
+        Particles& p = m_p;
+        const long k_end = m_k + m_every * samples;
+        for (long k = m_k + 1; k <= k_end; ++k) {
+            const bool sample = (k % m_every) == 0;
+            m_ft = sllod_step(p, m_box, m_ff, m_dt, sample);
+            if (cfg.trajectory_every > 0) m_images.after_step(p, m_box, m_ff.list().builds());
+            if (!sample) continue;
+            record_sample(p, m_box, m_ft, k * m_dt, m_box.strain() - m_strain0, m_species, rec);
+            if (cfg.quench_every > 0 && quench_due(cfg, rec.t.size() - 1, m_box.offset(), m_last_offset))
+                quench_copy(cfg, p, m_box, rec);
+            m_last_offset = m_box.offset();
+            if (cfg.trajectory_every > 0 && (rec.t.size() - 1) % cfg.trajectory_every == 0)
+                record_frame(p, m_box, m_images, k, rec);
+            if (cfg.xyz_every > 0 && (rec.t.size() - 1) % cfg.xyz_every == 0) record_xyz_frame(p, m_box, k, rec);
+        }
+        m_k = k_end;
+        lab_state(p, m_box, rec.end_x, rec.end_v);
+        rec.end_box = m_box.matrix();
+        rec.steps = m_steps_before + m_k;
+    }
+
+    const ShearConfig m_cfg;
+    Particles m_p;
+    LeesEdwardsBox m_box;
+    ForceField<Model, LeesEdwardsBox> m_ff;
+    ForceTotals m_ft;
+    double m_dt = 0;
+    int m_species = 0;
+    long m_every = 1;       ///< steps per sample
+    long m_k = 0;           ///< steps of the measurement so far
+    long m_steps_before = 0;  ///< of the pre-shear and the transient
+    double m_strain0 = 0, m_last_offset = 0;
+    LeesEdwardsImages m_images;  ///< only for the H5MD trajectory's image
+};
+
+std::unique_ptr<ShearRun::Impl> start_stages(const ShearConfig& cfg, Particles p, const PeriodicBox& box,
+                                            Stages stages) {
     cfg.material.validate();
     if (!(cfg.phi >= 0 && cfg.phi < 1))
         throw InputError(fmt::format("run_shear: phi must be 0 (none) or in (0, 1), got {}", cfg.phi));
@@ -321,17 +295,36 @@ ShearRecord run_stages(const ShearConfig& cfg, Particles& p, const PeriodicBox& 
     model.mu = cfg.mu;
     if (cfg.frictional && !p.rotational()) p.enable_rotation();
     return with_contact_model(cfg.frictional ? "frictional" : "damped", model,
-                              [&](const auto& m) { return shear(cfg, p, box, m, stages); });
+                              [&](const auto& m) -> std::unique_ptr<ShearRun::Impl> {
+                                  using M = std::decay_t<decltype(m)>;
+                                  auto s = std::make_unique<ShearState<M>>(cfg, std::move(p), box, m);
+                                  s->begin(stages);
+                                  return s;
+                              });
 }
 
 }  // namespace
 
+ShearRun::ShearRun(const ShearConfig& cfg, Particles p, const PeriodicBox& box)
+    : m(start_stages(cfg, std::move(p), box, Stages::all)) {}
+
+ShearRun::~ShearRun() = default;
+
+void ShearRun::extend(long samples) {
+    if (samples < 1) throw InputError(fmt::format("ShearRun::extend: samples must be >= 1, got {}", samples));
+    m->extend(samples);
+}
+
+const ShearRecord& ShearRun::record() const { return m->rec; }
+
+ShearRecord ShearRun::take_record() { return std::move(m->rec); }
+
 ShearRecord run_shear(const ShearConfig& cfg, Particles p, const PeriodicBox& box) {
-    return run_stages(cfg, p, box, Stages::all);
+    return ShearRun(cfg, std::move(p), box).take_record();
 }
 
 ShearRecord run_preshear(const ShearConfig& cfg, Particles p, const PeriodicBox& box) {
-    return run_stages(cfg, p, box, Stages::preshear_only);
+    return std::move(start_stages(cfg, std::move(p), box, Stages::preshear_only)->rec);
 }
 
 }  // namespace edwards

@@ -3,10 +3,12 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <functional>
 #include <map>
 #include <mutex>
+#include <memory>
 #include <optional>
 
 #include <fmt/format.h>
@@ -27,8 +29,10 @@ struct Job {
     std::string model;
     double I = 0;
     int replica = 0;
-    ShearRecord rec;
+    ShearRecord rec;          ///< once its measurement is over
     double preshear_phi = 0;  ///< the volume fraction its pre-shear reached (common_phi)
+    std::unique_ptr<ShearRun> run;  ///< while it may still be extended (ShearScene::target)
+    const ShearRecord& record() const { return run ? run->record() : rec; }
 };
 
 /// Pool the z trajectories of the selected particles over the replicas of one (model, rate).
@@ -36,13 +40,13 @@ struct Job {
 /// replica (ts.unit), cut into `time_blocks` stretches of time (response_options()).
 TrajectorySet pool(const std::vector<const Job*>& jobs, const std::function<bool(const ShearRecord&, std::size_t)>& pick) {
     TrajectorySet ts;
-    ts.dt = jobs.front()->rec.dt_sample;
+    ts.dt = jobs.front()->record().dt_sample;
     std::size_t unit = 0;
     for (const Job* j : jobs) {
         bool any = false;
-        for (std::size_t id = 0; id < j->rec.z.size(); ++id)
-            if (pick(j->rec, id)) {
-                ts.z.push_back(j->rec.z[id]);
+        for (std::size_t id = 0; id < j->record().z.size(); ++id)
+            if (pick(j->record(), id)) {
+                ts.z.push_back(j->record().z[id]);
                 ts.unit.push_back(unit);
                 any = true;
             }
@@ -92,7 +96,7 @@ std::vector<Job> run_jobs(const ShearScene& cfg, bool common_phi, bool quiet) {
     std::vector<Job> jobs;
     for (const auto& m : cfg.models)
         for (double I : cfg.inertial_numbers)
-            for (int r = 0; r < cfg.replicas; ++r) jobs.push_back({m, I, r, {}});
+            for (int r = 0; r < cfg.replicas; ++r) jobs.push_back({m, I, r, {}, 0.0, nullptr});
 
     // Packings: one per (model, replica), shared by the rates (prepared once, on the worker threads).
     std::map<std::pair<std::string, int>, PreparedPacking> packings;
@@ -128,7 +132,10 @@ std::vector<Job> run_jobs(const ShearScene& cfg, bool common_phi, bool quiet) {
             const PreparedPacking pk = packing(j);
             ShearConfig sc = job_config(cfg, j, P);
             if (common_phi) sc.phi = group_phi.at({j.model, j.I});
-            j.rec = run_shear(sc, pk.particles, pk.box);
+            if (cfg.target.active())
+                j.run = std::make_unique<ShearRun>(sc, pk.particles, pk.box);  // kept for its extensions
+            else
+                j.rec = run_shear(sc, pk.particles, pk.box);
             ++done;
         },
         progress.enabled() ? std::function<void()>([&] { progress.update(done.load(), "shear runs"); })
@@ -147,12 +154,28 @@ std::vector<const Job*> group(const std::vector<Job>& jobs, const std::string& m
 
 /// The response estimates of one (model, rate): every tracer forced like the first set (the overall
 /// estimate), each tracer set, and each species among the first kind; the species' T_k.
+/// Whether tracer `id` of `r` is forced like the first set (those make the overall estimate).
+bool is_forced_like_first(const ShearScene& cfg, double P, const ShearRecord& r, std::size_t id) {
+    return r.tracer_set[id] >= 0 && cfg.tracer_force_over_Pd2[r.tracer_set[id]] * P == cfg.tracer_force_over_Pd2.front() * P;
+}
+
+/// The overall response estimate of one (model, rate): its T_eff and T_eff_err.
+ResponseEstimate overall_estimate(const ShearScene& cfg, double P, const std::vector<const Job*>& js) {
+    auto pick = [&](const ShearRecord& r, std::size_t id) { return is_forced_like_first(cfg, P, r, id); };
+    return estimate_response(pool(js, pick), cfg.tracer_force_over_Pd2.front() * P, response_options());
+}
+
+/// One series of every replica, pooled in replica order.
+std::vector<double> pooled(const std::vector<const Job*>& js, std::vector<double> ShearRecord::*series) {
+    std::vector<double> v;
+    for (const Job* j : js) v.insert(v.end(), (j->record().*series).begin(), (j->record().*series).end());
+    return v;
+}
+
 void estimate(const ShearScene& cfg, double P, const std::vector<const Job*>& js, ShearSummary::Run& run) {
     const double F0 = cfg.tracer_force_over_Pd2.front() * P;
-    auto forced_like_first = [&](const ShearRecord& r, std::size_t id) {
-        return r.tracer_set[id] >= 0 && cfg.tracer_force_over_Pd2[r.tracer_set[id]] * P == F0;
-    };
-    run.estimate = estimate_response(pool(js, forced_like_first), F0, response_options());
+    auto forced_like_first = [&](const ShearRecord& r, std::size_t id) { return is_forced_like_first(cfg, P, r, id); };
+    run.estimate = overall_estimate(cfg, P, js);
     for (std::size_t t = 0; t < cfg.base.tracers.size(); ++t) {
         const double F = cfg.tracer_force_over_Pd2[t] * P;
         run.tracer_sets.emplace_back(
@@ -164,29 +187,23 @@ void estimate(const ShearScene& cfg, double P, const std::vector<const Job*>& js
         auto pick = [&](const ShearRecord& r, std::size_t id) { return forced_like_first(r, id) && r.species[id] == sp; };
         std::size_t count = 0;
         for (const Job* j : js)
-            for (std::size_t id = 0; id < j->rec.z.size(); ++id) count += pick(j->rec, id);
+            for (std::size_t id = 0; id < j->record().z.size(); ++id) count += pick(j->record(), id);
         ShearSummary::Species& s = run.species[sp];
         if (count >= 2) s.estimate = estimate_response(pool(js, pick), F0, response_options());
         std::vector<double> tk;
         for (const Job* j : js)
-            if (sp < static_cast<int>(j->rec.T_k.size())) tk.insert(tk.end(), j->rec.T_k[sp].begin(), j->rec.T_k[sp].end());
+            if (sp < static_cast<int>(j->record().T_k.size())) tk.insert(tk.end(), j->record().T_k[sp].begin(), j->record().T_k[sp].end());
         if (!tk.empty()) s.T_k = blocking_analysis(tk);
     }
 }
 
 /// Energy, pressure, stress, Z: blocking over time within each replica, pooled; the energy histogram.
 void state_averages(int energy_bins, const std::vector<const Job*>& js, ShearSummary::Run& run) {
-    std::vector<double> E, Pt, tau, Z;
-    for (const Job* j : js) {
-        E.insert(E.end(), j->rec.energy.begin(), j->rec.energy.end());
-        Pt.insert(Pt.end(), j->rec.pressure.begin(), j->rec.pressure.end());
-        tau.insert(tau.end(), j->rec.shear_stress.begin(), j->rec.shear_stress.end());
-        Z.insert(Z.end(), j->rec.Z.begin(), j->rec.Z.end());
-    }
+    const std::vector<double> E = pooled(js, &ShearRecord::energy);
     run.energy = blocking_analysis(E);
-    run.pressure = blocking_analysis(Pt);
-    run.shear_stress = blocking_analysis(tau);
-    run.Z = blocking_analysis(Z);
+    run.pressure = blocking_analysis(pooled(js, &ShearRecord::pressure));
+    run.shear_stress = blocking_analysis(pooled(js, &ShearRecord::shear_stress));
+    run.Z = blocking_analysis(pooled(js, &ShearRecord::Z));
     const auto [Emin, Emax] = std::minmax_element(E.begin(), E.end());
     std::vector<double> hist(energy_bins, 0.0), edges(energy_bins + 1);
     const double w = (*Emax - *Emin) / energy_bins;
@@ -203,10 +220,10 @@ std::optional<ShearSummary::InherentStructures> inherent_structures(const std::v
     std::vector<double> E, P, tau;
     int converged = 0;
     for (const auto* j : js) {
-        E.insert(E.end(), j->rec.quenched_energy.begin(), j->rec.quenched_energy.end());
-        P.insert(P.end(), j->rec.quenched_pressure.begin(), j->rec.quenched_pressure.end());
-        tau.insert(tau.end(), j->rec.quenched_shear_stress.begin(), j->rec.quenched_shear_stress.end());
-        for (int c : j->rec.quenched_converged) converged += c;
+        E.insert(E.end(), j->record().quenched_energy.begin(), j->record().quenched_energy.end());
+        P.insert(P.end(), j->record().quenched_pressure.begin(), j->record().quenched_pressure.end());
+        tau.insert(tau.end(), j->record().quenched_shear_stress.begin(), j->record().quenched_shear_stress.end());
+        for (int c : j->record().quenched_converged) converged += c;
     }
     if (E.size() < 2) return std::nullopt;
     ShearSummary::InherentStructures is;
@@ -224,16 +241,103 @@ std::optional<ShearSummary::InherentStructures> inherent_structures(const std::v
 /// The volumes of one (model, rate): each replica's phi, their mean, and with common_phi the volumes
 /// their pre-shears reached before the ramp to the mean; the first replica's state.
 void volumes(const std::vector<const Job*>& js, bool common_phi, ShearSummary::Run& run) {
-    for (const Job* j : js) run.phi_replicas.push_back(j->rec.phi), run.phi_after_preshear.push_back(j->preshear_phi);
+    for (const Job* j : js) run.phi_replicas.push_back(j->record().phi), run.phi_after_preshear.push_back(j->preshear_phi);
     run.phi_mean = mean_and_error(run.phi_replicas).first;
     run.common_phi = common_phi;
     if (!common_phi) run.phi_after_preshear.clear();
-    const ShearRecord& r0 = js.front()->rec;
+    const ShearRecord& r0 = js.front()->record();
     run.phi = r0.phi;
     run.phi_before_preshear = r0.preshear_phi_start;
     run.strain = r0.strain.empty() ? 0.0 : r0.strain.back();
     run.replicas = js.size();
-    for (const Job* j : js) run.wall_seconds_cpu += j->rec.wall_seconds;
+    for (const Job* j : js) run.wall_seconds_cpu += j->record().wall_seconds;
+}
+
+/// The achieved-to-target ratios of the errors a (model, rate) has targets for (ShearScene::target),
+/// from the estimators its summary reports (overall_estimate, blocking_analysis).
+std::vector<double> target_ratios(const ShearScene& cfg, double P, const std::vector<const Job*>& js) {
+    std::vector<double> ratios;
+    if (cfg.target.rel_error_T_eff > 0) {
+        const BootstrapValue T = overall_estimate(cfg, P, js).T_eff;
+        ratios.push_back(relative_error(T.value, T.error) / cfg.target.rel_error_T_eff);
+    }
+    if (cfg.target.rel_error_E > 0) {
+        const BlockingResult E = blocking_analysis(pooled(js, &ShearRecord::energy));
+        ratios.push_back(relative_error(E.mean, E.standard_error) / cfg.target.rel_error_E);
+    }
+    return ratios;
+}
+
+/// One (model, rate) measured to its target: its jobs, its outcome so far, the seconds of its looks.
+struct TargetGroup {
+    std::vector<const Job*> js;
+    std::vector<std::size_t> index;  ///< into the jobs
+    ShearTargetOutcome out;
+    double look_seconds = 0;
+};
+
+/// next_block_samples for `g`, timing its look at the errors.
+long next_samples(const ShearScene& cfg, double P, TargetGroup& g) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::vector<double> ratios = target_ratios(cfg, P, g.js);
+    g.look_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const ShearRecord& r0 = g.js.front()->record();
+    double seconds = g.look_seconds;
+    for (const Job* j : g.js) seconds += j->record().wall_seconds;
+    return next_block_samples(cfg.target, cfg.base.measure_strain, ratios, r0.shear_rate * r0.dt_sample,
+                              static_cast<long>(r0.t.size()), seconds, g.out.stopped_by);
+}
+
+/// ShearScene::target: every (model, rate) extended block by block (all open groups' replicas in
+/// parallel) until its targets are met or its budget runs out; then each job's record is moved out of
+/// its run. The outcomes (cost, strain, blocks, why it stopped) by (model, rate); their errors are
+/// filled from the summary's estimates.
+std::map<std::pair<std::string, double>, ShearTargetOutcome> extend_to_target(const ShearScene& cfg, double P,
+                                                                             std::vector<Job>& jobs, bool quiet) {
+    std::vector<TargetGroup> groups;
+    for (const auto& model : cfg.models)
+        for (double I : cfg.inertial_numbers) {
+            TargetGroup g;
+            g.js = group(jobs, model, I);
+            for (const Job* j : g.js) g.index.push_back(static_cast<std::size_t>(j - jobs.data()));
+            groups.push_back(std::move(g));
+        }
+    std::vector<TargetGroup*> open;
+    for (TargetGroup& g : groups) open.push_back(&g);
+    while (!open.empty()) {
+        std::vector<std::pair<std::size_t, long>> block;  // (job, samples)
+        std::vector<TargetGroup*> still;
+        for (TargetGroup* g : open) {
+            const long n = next_samples(cfg, P, *g);
+            if (n == 0) continue;
+            for (std::size_t k : g->index) block.emplace_back(k, n);
+            ++g->out.blocks;
+            still.push_back(g);
+            if (!quiet)
+                std::fprintf(stderr, "shear: %s I = %g: extending the measurement by %ld samples (block %d)\n",
+                             g->js.front()->model.c_str(), g->js.front()->I, n, g->out.blocks);
+        }
+        run_parallel(block.size(), cfg.threads, [&](std::size_t b) { jobs[block[b].first].run->extend(block[b].second); });
+        open = std::move(still);
+    }
+    std::map<std::pair<std::string, double>, ShearTargetOutcome> outcomes;
+    for (TargetGroup& g : groups) {
+        ShearTargetOutcome& o = g.out;
+        o.cost.wall_seconds = g.look_seconds;
+        for (const Job* j : g.js) {
+            o.cost.steps += j->record().steps;
+            o.cost.atom_steps += j->record().steps * static_cast<long>(cfg.n);
+            o.cost.wall_seconds += j->record().wall_seconds;
+        }
+        const ShearRecord& r0 = g.js.front()->record();
+        o.measure_strain = r0.strain.empty() ? 0.0 : r0.strain.back();
+        outcomes[{g.js.front()->model, g.js.front()->I}] = o;
+    }
+    for (Job& j : jobs) {
+        j.rec = j.run->take_record();
+        j.run.reset();
+    }
+    return outcomes;
 }
 
 /// Rate independence of T_eff per model (chi-square consistency over the rates), for models with
@@ -265,7 +369,9 @@ ShearSummary measure_shear(const ShearScene& cfg, bool quiet) {
             std::fprintf(stderr, "edwards run: warning: inertial number %g is above the quasi-static range the "
                          "scene declares (shear.quasi_static_max_I = %g)\n", I, cfg.quasi_static_max_I);
     const bool common_phi = cfg.common_phi && cfg.replicas > 1;  // one replica keeps its own volume
-    const std::vector<Job> jobs = run_jobs(cfg, common_phi, quiet);
+    std::vector<Job> jobs = run_jobs(cfg, common_phi, quiet);
+    std::map<std::pair<std::string, double>, ShearTargetOutcome> outcomes;
+    if (cfg.target.active()) outcomes = extend_to_target(cfg, P, jobs, quiet);
     for (const auto& model : cfg.models)
         for (double I : cfg.inertial_numbers) {
             const std::vector<const Job*> js = group(jobs, model, I);
@@ -278,7 +384,10 @@ ShearSummary measure_shear(const ShearScene& cfg, bool quiet) {
             run.inherent_structures = inherent_structures(js);
             if (run.inherent_structures) run.inherent_structures->cubic = cfg.base.quench_unstrained;
             volumes(js, common_phi, run);
-            run.first_replica = js.front()->rec;  // its series go to run.h5
+            if (cfg.target.active()) run.target = with_errors(cfg.target, outcomes.at({model, I}), run.estimate.T_eff.value,
+                                                                run.estimate.T_eff.error, run.energy.mean,
+                                                                run.energy.standard_error);
+            run.first_replica = js.front()->record();  // its series go to run.h5
             out.runs.push_back(std::move(run));
         }
     out.rate_sweep = rate_sweep(cfg.models, out.runs);

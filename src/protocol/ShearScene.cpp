@@ -30,6 +30,27 @@ void read_volume_keys(Scene& s, const std::string& prefix, ShearScene& c) {
                                      s.source(), phi_key, common_key, prefix));
 }
 
+void read_target_keys(Scene& s, ShearScene& c) {
+    ShearTarget& t = c.target;
+    if (s.has("shear.target_rel_error"))
+        t.rel_error_T_eff = s.get_double("shear.target_rel_error", std::nullopt, Range::open(0, 1));
+    if (s.has("shear.target_rel_error_E"))
+        t.rel_error_E = s.get_double("shear.target_rel_error_E", std::nullopt, Range::open(0, 1));
+    if (!t.active()) {
+        for (const char* k : {"shear.max_measure_strain", "shear.max_wall_seconds"})
+            if (s.has(k))
+                throw InputError(fmt::format("scene file '{}': key '{}' is the budget of a target error; it needs "
+                                             "'shear.target_rel_error' or 'shear.target_rel_error_E' in (0, 1)",
+                                             s.source(), k));
+        return;
+    }
+    // Default budget: ten times the first measurement (the error can fall by about sqrt(10)).
+    t.max_measure_strain = s.get_double("shear.max_measure_strain", 10 * c.base.measure_strain,
+                                        Range::at_least(c.base.measure_strain));
+    if (s.has("shear.max_wall_seconds"))
+        t.max_wall_seconds = s.get_double("shear.max_wall_seconds", std::nullopt, Range::positive());
+}
+
 ShearScene read_shear_scene(Scene& s) {
     ShearScene c;
     ShearConfig& b = c.base;
@@ -54,6 +75,7 @@ ShearScene read_shear_scene(Scene& s) {
                                          s.source(), c.replicas));
     }
     read_volume_keys(s, "shear.", c);
+    read_target_keys(s, c);
     c.threads = static_cast<int>(s.get_int("shear.threads", c.threads, IntRange::between(0, 1024)));
     s.mark_execution_only("shear.threads");
     c.energy_bins = static_cast<int>(s.get_int("shear.energy_bins", c.energy_bins, IntRange::between(2, 100000)));

@@ -75,6 +75,43 @@ nlohmann::json species_json(const ShearSummary::Species& s) {
 /// Kept so that the outputs stay bitwise the same; the typed summary holds the double.
 double as_written(double T_k) { return static_cast<float>(T_k); }
 
+/// A result's target beside its value and error: the target, the relative error reached, whether it met it.
+nlohmann::json target_json(const std::optional<TargetResult>& t) {
+    if (!t) return nullptr;
+    return {{"target_rel_error", t->target_rel_error}, {"rel_error", t->rel_error}, {"target_met", t->met()}};
+}
+
+/// ShearTargetOutcome into the run's keys: target_met and cost beside T_eff and T_eff_err, and what
+/// the measurement did to get there.
+void add_target(const ShearTargetOutcome& o, nlohmann::json& run) {
+    run["target_met"] = o.met();
+    run["cost"] = {{"steps", o.cost.steps}, {"atom_steps", o.cost.atom_steps}, {"wall_seconds", o.cost.wall_seconds}};
+    run["target"] = {{"T_eff", target_json(o.T_eff)},
+                     {"E_mean", target_json(o.E_mean)},
+                     {"measure_strain", o.measure_strain},
+                     {"blocks", o.blocks},
+                     {"stopped_by", o.stopped_by},
+                     {"cost_definition", "steps: MD steps of the shear stages (pre-shear, transient, measurement) "
+                                         "summed over replicas, preparation not counted; atom_steps: steps x N; "
+                                         "wall_seconds: those stages' seconds summed over replicas, plus the "
+                                         "stopping rule's estimates"}};
+}
+
+/// The table's line for a run with a target.
+std::string target_line(const ShearTargetOutcome& o) {
+    std::string what;
+    auto result = [&](const char* name, const std::optional<TargetResult>& t) {
+        if (t) what += fmt::format("{} rel. error {:.3g} {} {:.3g}; ", name, t->rel_error, t->met() ? "<=" : ">",
+                                   t->target_rel_error);
+    };
+    result("T_eff", o.T_eff);
+    result("<E>", o.E_mean);
+    return fmt::format("  target {}: {}strain {:.4g} per replica after {} block(s), stopped by {}; cost {} steps, "
+                       "{:.3g} atom-steps, {:.3g} s\n",
+                       o.met() ? "met" : "NOT met", what, o.measure_strain, o.blocks, o.stopped_by, o.cost.steps,
+                       static_cast<double>(o.cost.atom_steps), o.cost.wall_seconds);
+}
+
 }  // namespace
 
 double ShearSummary::Run::T_k_large() const { return species[0].T_k ? species[0].T_k->mean : NAN; }
@@ -124,6 +161,7 @@ nlohmann::json ShearSummary::run_json(const Run& r) const {
                                           "s/kg")},
                  {"E_mean", value_with_error(r.energy.mean * u.energy(), r.energy.standard_error * u.energy(), "J")}};
     run["wall_seconds_cpu"] = r.wall_seconds_cpu;
+    if (r.target) add_target(*r.target, run);
     return run;
 }
 
@@ -229,6 +267,7 @@ std::string ShearSummary::table() const {
                              r.model, r.inertial_number, r.shear_rate, all.T_eff.value, all.T_eff.error,
                              all.T_eff_parametric.value, all.T_eff_parametric.error, r.energy.mean,
                              r.energy.standard_error, as_written(r.T_k_large()), r.pressure.mean * u.stress / 1e6, r.phi);
+        if (r.target) table += target_line(*r.target);
     }
     return table;
 }

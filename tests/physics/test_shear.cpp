@@ -162,3 +162,51 @@ TEST_CASE("Shear at a given phi: the pre-shear alone is the full run's, and the 
     c.equilibration_strain = 0;  // no transient to ramp the volume in
     CHECK_THROWS_AS(run_shear(c, pk.particles, pk.box), InputError);
 }
+
+TEST_CASE("ShearRun::extend continues the measurement bitwise as one longer run (frictional, with frames and "
+          "quenches)") {
+    const PreparedPacking pk = packing(64, 5);
+    // measure_strain far below one sample's strain: one step per sample, so `samples` alone sets the
+    // measurement and 100 + 100 samples must equal 200 in one loop.
+    ShearConfig c = shear_at_I_1e2(1e-9, 200);
+    c.frictional = true;
+    c.preshear_strain = 0.05;
+    c.equilibration_strain = 0.05;
+    c.trajectory_every = 30;
+    c.quench_every = 70;
+    TracerSet t;
+    t.name = "half";
+    t.fraction = 0.5;
+    t.force = 0.05 * 10e6 / c.material.shear_modulus;
+    c.tracers = {t};
+    const ShearRecord whole = run_shear(c, pk.particles, pk.box);
+    c.samples = 100;
+    ShearRun run(c, pk.particles, pk.box);
+    CHECK(run.record().t.size() == 100);
+    const long steps_before = run.record().steps;
+    run.extend(60);
+    run.extend(40);
+    CHECK(run.record().steps == steps_before + 100);  // one step per sample
+    const ShearRecord parts = run.take_record();
+    REQUIRE(parts.t.size() == whole.t.size());
+    CHECK(parts.steps == whole.steps);
+    // Bitwise: every series, frame, quench and the end state.
+    CHECK(parts.t == whole.t);
+    CHECK(parts.energy == whole.energy);
+    CHECK(parts.pressure == whole.pressure);
+    CHECK(parts.shear_stress == whole.shear_stress);
+    CHECK(parts.strain == whole.strain);
+    CHECK(parts.z == whole.z);
+    CHECK(parts.T_k == whole.T_k);
+    CHECK(parts.frame_step == whole.frame_step);
+    CHECK(parts.frame_x == whole.frame_x);
+    CHECK(parts.frame_image == whole.frame_image);
+    CHECK(parts.quenched_energy == whole.quenched_energy);
+    CHECK(parts.quenched_sample == whole.quenched_sample);
+    CHECK(parts.end_x == whole.end_x);
+    CHECK(parts.end_v == whole.end_v);
+    CHECK(parts.end_box == whole.end_box);
+    CHECK(whole.frame_x.size() == 7);      // samples 0, 30, ..., 180: the frames cross the block boundaries
+    CHECK(whole.quenched_energy.size() == 3);  // samples 0, 70, 140
+    CHECK_THROWS_AS(ShearRun(c, pk.particles, pk.box).extend(0), InputError);
+}

@@ -2,6 +2,7 @@
 #pragma once
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -97,6 +98,30 @@ struct ShearRecord {
     std::vector<long> quenched_sample;
     std::vector<int> quenched_converged;
     double wall_seconds = 0;
+};
+
+/// A shear run that can measure longer: built, it runs run_shear's stages (pre-shear, transient and
+/// cfg.samples samples over cfg.measure_strain) into record(); extend() then continues the
+/// measurement at the same sample spacing, bitwise as one longer loop would have. Used by the
+/// shear protocol's stop at a target error (ShearTarget); run_shear is ShearRun(...).take_record().
+class ShearRun {
+public:
+    ShearRun(const ShearConfig& cfg, Particles p, const PeriodicBox& box);
+    ~ShearRun();
+    ShearRun(const ShearRun&) = delete;
+    ShearRun& operator=(const ShearRun&) = delete;
+
+    /// `samples` (>= 1) more samples appended to record(): its series, frames, quenches, end state,
+    /// steps and wall_seconds follow.
+    void extend(long samples);
+    const ShearRecord& record() const;
+    /// The record, moved out: the run is spent.
+    ShearRecord take_record();
+
+    struct Impl;  ///< the state between blocks, typed by contact model (Shear.cpp)
+
+private:
+    std::unique_ptr<Impl> m;
 };
 
 /// Shear a prepared packing (positions, radii, masses; spins allocated if frictional).

@@ -5,6 +5,7 @@
 
 #include "edwards/protocol/RunContext.hpp"
 #include "edwards/protocol/Shear.hpp"
+#include "edwards/protocol/ShearTarget.hpp"
 #include "edwards/protocol/ShearSummary.hpp"
 
 namespace edwards {
@@ -25,6 +26,8 @@ struct ShearScene {
     bool common_phi = false;
     int threads = 0;
     int energy_bins = 50;
+    /// Measure each (model, rate) until T_eff (and/or <E>) reaches a relative error, within a budget.
+    ShearTarget target;
 };
 
 /// Every key of [shear] (and [material], seed, output.trajectory_every); defaults: ShearScene's and
@@ -34,6 +37,9 @@ ShearScene read_shear_scene(Scene& scene);
 /// c.common_phi) or `phi` (then common_phi is off; both set true is refused), either needing
 /// `equilibration_strain` > 0, which must already be in c.base.
 void read_volume_keys(Scene& scene, const std::string& prefix, ShearScene& c);
+/// The target keys (shear.target_rel_error, shear.target_rel_error_E, shear.max_measure_strain,
+/// shear.max_wall_seconds), read only when given; c.base.measure_strain must already be read.
+void read_target_keys(Scene& scene, ShearScene& c);
 /// The sweep's runs and estimates (nothing written; progress on stderr unless quiet).
 ShearSummary measure_shear(const ShearScene& cfg, bool quiet);
 /// The protocol: measure_shear, its series into run.h5 and its table on stdout.

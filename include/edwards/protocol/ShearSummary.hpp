@@ -14,6 +14,7 @@
 #include "edwards/analysis/Response.hpp"
 #include "edwards/core/Material.hpp"
 #include "edwards/protocol/Shear.hpp"
+#include "edwards/protocol/ShearTarget.hpp"
 
 namespace edwards {
 
@@ -54,6 +55,7 @@ struct ShearSummary {
         double strain = 0;                     ///< the first replica's total
         std::size_t replicas = 0;
         double wall_seconds_cpu = 0;
+        std::optional<ShearTargetOutcome> target;  ///< only with ShearScene::target
         std::vector<double> energy_histogram_density, energy_histogram_edges;  ///< [1/(G d^3)], [G d^3]
         ShearRecord first_replica;             ///< its series and frames go to run.h5
         /// The large species' T_k and its error (NaN without one).

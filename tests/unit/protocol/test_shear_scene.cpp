@@ -32,3 +32,45 @@ TEST_CASE("Shear scene: shear.phi sets the constant-volume phi, common_phi the r
     CHECK_THROWS_WITH(read("common_phi = true\nequilibration_strain = 0.0\n"),
                       Contains("shear.common_phi") && Contains("shear.equilibration_strain"));
 }
+
+TEST_CASE("Shear scene: the target error keys are read only when given, and bad values are refused naming the "
+          "file, the key and the range") {
+    const ShearScene none = read("");
+    CHECK_FALSE(none.target.active());
+    CHECK(none.target.max_measure_strain == 0);  // not read without a target: scenes resolve as before
+
+    const ShearScene t = read("measure_strain = 4.0\ntarget_rel_error = 0.05\n");
+    CHECK(t.target.rel_error_T_eff == 0.05);
+    CHECK(t.target.rel_error_E == 0);
+    CHECK(t.target.max_measure_strain == 40.0);  // default budget: ten first measurements
+    CHECK(t.target.max_wall_seconds == 0);
+    const ShearScene e = read("measure_strain = 4.0\ntarget_rel_error_E = 0.01\nmax_measure_strain = 4.0\n"
+                              "max_wall_seconds = 60\n");
+    CHECK(e.target.active());
+    CHECK(e.target.rel_error_E == 0.01);
+    CHECK(e.target.max_measure_strain == 4.0);  // the budget may equal measure_strain: no extension
+    CHECK(e.target.max_wall_seconds == 60.0);
+
+    // The file ("volume_keys", read()'s source name), the key, the range and the value in each refusal.
+    for (const char* bad : {"0.0", "-0.1", "1.0", "1.5", "nan", "inf"}) {
+        INFO(bad);
+        CHECK_THROWS_WITH(read(std::string("target_rel_error = ") + bad + "\n"),
+                          Contains("volume_keys") && Contains("shear.target_rel_error") && Contains("(0, 1)"));
+        CHECK_THROWS_WITH(read(std::string("target_rel_error_E = ") + bad + "\n"),
+                          Contains("volume_keys") && Contains("shear.target_rel_error_E") && Contains("(0, 1)"));
+    }
+    CHECK_THROWS_AS(read("target_rel_error = 0.05\nmax_measure_strain = 3.9\nmeasure_strain = 4.0\n"), InputError);
+    CHECK_THROWS_WITH(read("target_rel_error = 0.05\nmax_measure_strain = 3.9\nmeasure_strain = 4.0\n"),
+                      Contains("volume_keys") && Contains("shear.max_measure_strain") && Contains("[4, inf)") &&
+                          Contains("3.9"));
+    for (const char* bad : {"0.0", "-5", "nan"}) {
+        INFO(bad);
+        CHECK_THROWS_WITH(read(std::string("target_rel_error = 0.05\nmax_wall_seconds = ") + bad + "\n"),
+                          Contains("volume_keys") && Contains("shear.max_wall_seconds") && Contains("(0, inf)"));
+    }
+    // A budget without a target is a mistake, not a no-op.
+    CHECK_THROWS_WITH(read("max_measure_strain = 40\n"),
+                      Contains("volume_keys") && Contains("shear.max_measure_strain") &&
+                          Contains("shear.target_rel_error"));
+    CHECK_THROWS_WITH(read("max_wall_seconds = 40\n"), Contains("shear.max_wall_seconds"));
+}
