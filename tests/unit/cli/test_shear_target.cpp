@@ -15,13 +15,17 @@ using namespace edwards::test;
 
 namespace {
 
-/// shear_200.toml shrunk to 64 grains, 2 replicas and a strain-2 first measurement (a few seconds).
+/// shear_200.toml shrunk to 64 grains, 2 replicas and a strain-2 first measurement (about 2 s). The
+/// tracer force is 4 times the scene's (F = 0.2 P d^2): at N = 64 and F = 0.05 T_eff's relative error
+/// is above 100% at strain 20, at 0.2 it is about 10% at strain 2 (measured), which is what a fast test
+/// of the stopping rule needs; whether F = 0.2 is still linear response is not this test's question.
 std::vector<std::string> small_shear(const fs::path& out, const std::vector<std::string>& sets) {
     std::vector<std::string> args{"run",   std::string(EDWARDS_SOURCE_DIR) + "/protocols/shear_200.toml",
                                   "--out", out.string(),
                                   "--quiet"};
     for (const char* s : {"shear.n=64", "shear.replicas=2", "shear.preshear_strain=0.2",
-                          "shear.equilibration_strain=0.2", "shear.measure_strain=2", "shear.samples=200"})
+                          "shear.equilibration_strain=0.2", "shear.measure_strain=2", "shear.samples=200",
+                          "shear.tracers.large.force_over_Pd2=0.2", "shear.tracers.small.force_over_Pd2=0.2"})
         args.insert(args.end(), {"--set", s});
     for (const auto& s : sets) args.insert(args.end(), {"--set", s});
     return args;
