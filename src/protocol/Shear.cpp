@@ -111,6 +111,7 @@ void quench_copy(const ShearConfig& cfg, const Particles& p, const LeesEdwardsBo
     rec.quenched_shear_stress.push_back(-sigma(0, 1));
     rec.quenched_sample.push_back(static_cast<long>(rec.t.size()) - 1);
     rec.quenched_converged.push_back(fr.converged ? 1 : 0);
+    rec.quench_iterations += fr.iterations;
 }
 
 /// External forces on the tracers along z; the others carry the compensating force (total zero).

@@ -55,10 +55,12 @@ TrajectorySet pool(const std::vector<const Job*>& jobs, const std::function<bool
     return ts;
 }
 
-/// Bootstrap units: each replica's run cut into 10 stretches of time.
-ResponseOptions response_options() {
+/// Bootstrap units: each replica's run cut into 10 stretches of time. `max_lag` [samples]: the
+/// largest lag of the fit (0: a tenth of the run, ResponseOptions' default).
+ResponseOptions response_options(std::size_t max_lag = 0) {
     ResponseOptions o;
     o.time_blocks = 10;
+    o.max_lag = max_lag;
     return o;
 }
 
@@ -160,9 +162,10 @@ bool is_forced_like_first(const ShearScene& cfg, double P, const ShearRecord& r,
 }
 
 /// The overall response estimate of one (model, rate): its T_eff and T_eff_err.
-ResponseEstimate overall_estimate(const ShearScene& cfg, double P, const std::vector<const Job*>& js) {
+ResponseEstimate overall_estimate(const ShearScene& cfg, double P, const std::vector<const Job*>& js,
+                                  std::size_t max_lag) {
     auto pick = [&](const ShearRecord& r, std::size_t id) { return is_forced_like_first(cfg, P, r, id); };
-    return estimate_response(pool(js, pick), cfg.tracer_force_over_Pd2.front() * P, response_options());
+    return estimate_response(pool(js, pick), cfg.tracer_force_over_Pd2.front() * P, response_options(max_lag));
 }
 
 /// One series of every replica, pooled in replica order.
@@ -172,16 +175,17 @@ std::vector<double> pooled(const std::vector<const Job*>& js, std::vector<double
     return v;
 }
 
-void estimate(const ShearScene& cfg, double P, const std::vector<const Job*>& js, ShearSummary::Run& run) {
+void estimate(const ShearScene& cfg, double P, const std::vector<const Job*>& js, std::size_t max_lag,
+              ShearSummary::Run& run) {
     const double F0 = cfg.tracer_force_over_Pd2.front() * P;
     auto forced_like_first = [&](const ShearRecord& r, std::size_t id) { return is_forced_like_first(cfg, P, r, id); };
-    run.estimate = overall_estimate(cfg, P, js);
+    run.estimate = overall_estimate(cfg, P, js, max_lag);
     for (std::size_t t = 0; t < cfg.base.tracers.size(); ++t) {
         const double F = cfg.tracer_force_over_Pd2[t] * P;
         run.tracer_sets.emplace_back(
             cfg.base.tracers[t].name,
             estimate_response(pool(js, [&](const ShearRecord& r, std::size_t id) { return r.tracer_set[id] == int(t); }),
-                              F, response_options()));
+                              F, response_options(max_lag)));
     }
     for (int sp = 0; sp < 2; ++sp) {
         auto pick = [&](const ShearRecord& r, std::size_t id) { return forced_like_first(r, id) && r.species[id] == sp; };
@@ -189,7 +193,7 @@ void estimate(const ShearScene& cfg, double P, const std::vector<const Job*>& js
         for (const Job* j : js)
             for (std::size_t id = 0; id < j->record().z.size(); ++id) count += pick(j->record(), id);
         ShearSummary::Species& s = run.species[sp];
-        if (count >= 2) s.estimate = estimate_response(pool(js, pick), F0, response_options());
+        if (count >= 2) s.estimate = estimate_response(pool(js, pick), F0, response_options(max_lag));
         std::vector<double> tk;
         for (const Job* j : js)
             if (sp < static_cast<int>(j->record().T_k.size())) tk.insert(tk.end(), j->record().T_k[sp].begin(), j->record().T_k[sp].end());
@@ -254,11 +258,15 @@ void volumes(const std::vector<const Job*>& js, bool common_phi, ShearSummary::R
 }
 
 /// The achieved-to-target ratios of the errors a (model, rate) has targets for (ShearScene::target),
-/// from the estimators its summary reports (overall_estimate, blocking_analysis).
-std::vector<double> target_ratios(const ShearScene& cfg, double P, const std::vector<const Job*>& js) {
+/// from the estimators its summary reports (overall_estimate, blocking_analysis). `max_lag` 0 (the
+/// first look) is set to the largest lag the estimator chose.
+std::vector<double> target_ratios(const ShearScene& cfg, double P, const std::vector<const Job*>& js,
+                                  std::size_t& max_lag) {
     std::vector<double> ratios;
     if (cfg.target.rel_error_T_eff > 0) {
-        const BootstrapValue T = overall_estimate(cfg, P, js).T_eff;
+        const ResponseEstimate est = overall_estimate(cfg, P, js, max_lag);
+        if (max_lag == 0) max_lag = est.window.last_lag;
+        const BootstrapValue T = est.T_eff;
         ratios.push_back(relative_error(T.value, T.error) / cfg.target.rel_error_T_eff);
     }
     if (cfg.target.rel_error_E > 0) {
@@ -279,7 +287,7 @@ struct TargetGroup {
 /// next_block_samples for `g`, timing its look at the errors.
 long next_samples(const ShearScene& cfg, double P, TargetGroup& g) {
     const auto t0 = std::chrono::steady_clock::now();
-    const std::vector<double> ratios = target_ratios(cfg, P, g.js);
+    const std::vector<double> ratios = target_ratios(cfg, P, g.js, g.out.max_lag);
     g.look_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const ShearRecord& r0 = g.js.front()->record();
     double seconds = g.look_seconds;
@@ -379,7 +387,7 @@ ShearSummary measure_shear(const ShearScene& cfg, bool quiet) {
             run.model = model;
             run.inertial_number = I;
             run.shear_rate = I * std::sqrt(P);
-            estimate(cfg, P, js, run);
+            estimate(cfg, P, js, cfg.target.active() ? outcomes.at({model, I}).max_lag : 0, run);
             state_averages(cfg.energy_bins, js, run);
             run.inherent_structures = inherent_structures(js);
             if (run.inherent_structures) run.inherent_structures->cubic = cfg.base.quench_unstrained;

@@ -90,6 +90,7 @@ void add_target(const ShearTargetOutcome& o, nlohmann::json& run) {
                      {"E_mean", target_json(o.E_mean)},
                      {"measure_strain", o.measure_strain},
                      {"blocks", o.blocks},
+                     {"fit_max_lag_samples", o.max_lag},
                      {"stopped_by", o.stopped_by},
                      {"cost_definition", "steps: MD steps of the shear stages (pre-shear, transient, measurement) "
                                          "summed over replicas, preparation not counted; atom_steps: steps x N; "

@@ -4,7 +4,12 @@
 #include <cmath>
 
 #include "edwards/analysis/Response.hpp"
+#include "edwards/box/LeesEdwardsBox.hpp"
+#include "edwards/contact/Contact.hpp"
+#include "edwards/contact/ForceField.hpp"
 #include "edwards/core/Error.hpp"
+#include "edwards/core/Material.hpp"
+#include "edwards/integrate/Sllod.hpp"
 #include "edwards/protocol/Prepare.hpp"
 #include "edwards/protocol/Shear.hpp"
 
@@ -209,4 +214,47 @@ TEST_CASE("ShearRun::extend continues the measurement bitwise as one longer run 
     CHECK(whole.frame_x.size() == 7);      // samples 0, 30, ..., 180: the frames cross the block boundaries
     CHECK(whole.quenched_energy.size() == 3);  // samples 0, 70, 140
     CHECK_THROWS_AS(ShearRun(c, pk.particles, pk.box).extend(0), InputError);
+}
+
+TEST_CASE("A shear pays only for what it asks: no quench_every, no FIRE; no output keys, no frames; no sample, "
+          "no virial") {
+    const PreparedPacking pk = packing(64, 5);
+    ShearConfig c = shear_at_I_1e2(0.2, 100);
+    c.preshear_strain = 0.05;
+    c.equilibration_strain = 0.05;
+    TracerSet t;
+    t.name = "half";
+    t.fraction = 0.5;
+    t.force = 0.05 * 10e6 / c.material.shear_modulus;
+    c.tracers = {t};
+    const ShearRecord plain = run_shear(c, pk.particles, pk.box);
+    CHECK(plain.quench_iterations == 0);  // FIRE runs only in quench_copy, which counts its iterations
+    CHECK(plain.quenched_energy.empty());
+    CHECK(plain.frame_x.empty());  // trajectory_every = 0 and xyz_every = 0: no frames kept
+    CHECK(plain.frame_image.empty());
+    CHECK(plain.xyz_x.empty());
+    c.quench_every = 50;
+    c.trajectory_every = 50;
+    const ShearRecord asked = run_shear(c, pk.particles, pk.box);
+    CHECK(asked.quenched_energy.size() == 2);  // samples 0 and 50
+    CHECK(asked.quench_iterations > 0);        // the counter sees FIRE when it runs
+    CHECK(asked.frame_x.size() == 2);
+    // The quenches and frames are copies: the sheared series are bitwise those of the plain run.
+    CHECK(asked.energy == plain.energy);
+    CHECK(asked.z == plain.z);
+
+    // The virial (9 products per contact) only on steps that record a sample (sllod_step's observe).
+    Particles p = pk.particles;
+    LeesEdwardsBox box(pk.box.lengths(), c.shear_rate);
+    ForceField<DampedContact, LeesEdwardsBox> ff(DampedContact{HertzNormal{ReducedElastic(0.2).E_star},
+                                                               ViscousDamping{0.2, 0.0}},
+                                                 0.1);
+    ff.update(p, box);
+    const ForceTotals off = sllod_step(p, box, ff, plain.dt, false);
+    CHECK(off.contacts > 0);
+    CHECK(off.energy > 0);
+    CHECK(off.virial.isZero(0.0));  // not computed: exactly zero
+    const ForceTotals on = sllod_step(p, box, ff, plain.dt, true);
+    CHECK(on.virial.trace() > 0);
+    CHECK(ff.history().empty());  // a frictionless model keeps no tangential history
 }

@@ -97,6 +97,7 @@ struct ShearRecord {
     std::vector<double> quenched_energy, quenched_pressure, quenched_shear_stress;
     std::vector<long> quenched_sample;
     std::vector<int> quenched_converged;
+    long quench_iterations = 0;  ///< FIRE iterations of all the quenches (0: no FIRE ran)
     double wall_seconds = 0;
 };
 

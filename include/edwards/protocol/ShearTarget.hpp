@@ -1,5 +1,6 @@
 // A shear that measures until a target relative error: the scene's target and budget, the block rule, the outcome.
 #pragma once
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>
@@ -39,6 +40,11 @@ struct ShearTargetOutcome {
     RunCost cost;
     double measure_strain = 0;  ///< reached by each replica
     int blocks = 0;             ///< extensions after the first measure_strain
+    /// The largest lag of T_eff's fit [samples], pinned at the estimator's choice for the first
+    /// measurement (a tenth of it) so that the estimate keeps one definition as the run grows: with a
+    /// largest lag that grows with the run (the default), the error of D does not fall with strain
+    /// (about 10 independent windows per tracer at any length), and the estimate moves with the window.
+    std::size_t max_lag = 0;
     /// "target" (met), "max_measure_strain" or "max_wall_seconds" (the budget that ran out).
     std::string stopped_by;
     /// Every target met.

@@ -91,6 +91,10 @@ TEST_CASE("edwards run: shear.target_rel_error extends the measurement until T_e
         CHECK(res.at("cost").at("atom_steps").get<long>() == 64 * res.at("cost").at("steps").get<long>());
         CHECK(res.at("target").at("measure_strain").get<double>() == Approx(res.at("strain").get<double>()));
         CHECK(res.at("target").at("measure_strain").get<double>() > 2.0);
+        // The fit's largest lag stays the first measurement's (one estimator definition as the run grows).
+        const long pinned = res.at("target").at("fit_max_lag_samples").get<long>();
+        CHECK(pinned == rb.at("estimate").at("fit_window").at("lag_last").get<long>());
+        CHECK(res.at("estimate").at("fit_window").at("lag_last").get<long>() == pinned);
         CHECK_THAT(r.out, Catch::Contains("target met") && Catch::Contains("T_eff rel. error"));
     }
     SECTION("a budget-limited run extends to its budget and says target_met = false") {
