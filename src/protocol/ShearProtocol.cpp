@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -20,20 +19,13 @@
 #include "edwards/protocol/Prepare.hpp"
 #include "edwards/protocol/Run.hpp"
 #include "edwards/protocol/RunContext.hpp"
+#include "ShearJobs.hpp"
 
 namespace edwards {
 
 namespace {
 
-struct Job {
-    std::string model;
-    double I = 0;
-    int replica = 0;
-    ShearRecord rec;          ///< once its measurement is over
-    double preshear_phi = 0;  ///< the volume fraction its pre-shear reached (common_phi)
-    std::unique_ptr<ShearRun> run;  ///< while it may still be extended (ShearScene::target)
-    const ShearRecord& record() const { return run ? run->record() : rec; }
-};
+using namespace shear_jobs;
 
 /// Pool the z trajectories of the selected particles over the replicas of one (model, rate).
 /// The tracers of one box are not independent of each other, so the bootstrap unit is the
@@ -146,6 +138,10 @@ std::vector<Job> run_jobs(const ShearScene& cfg, bool common_phi, bool quiet) {
     return jobs;
 }
 
+}  // namespace
+
+namespace shear_jobs {
+
 /// The jobs of one (model, rate).
 std::vector<const Job*> group(const std::vector<Job>& jobs, const std::string& model, double I) {
     std::vector<const Job*> js;
@@ -154,8 +150,6 @@ std::vector<const Job*> group(const std::vector<Job>& jobs, const std::string& m
     return js;
 }
 
-/// The response estimates of one (model, rate): every tracer forced like the first set (the overall
-/// estimate), each tracer set, and each species among the first kind; the species' T_k.
 /// Whether tracer `id` of `r` is forced like the first set (those make the overall estimate).
 bool is_forced_like_first(const ShearScene& cfg, double P, const ShearRecord& r, std::size_t id) {
     return r.tracer_set[id] >= 0 && cfg.tracer_force_over_Pd2[r.tracer_set[id]] * P == cfg.tracer_force_over_Pd2.front() * P;
@@ -175,6 +169,14 @@ std::vector<double> pooled(const std::vector<const Job*>& js, std::vector<double
     return v;
 }
 
+}  // namespace shear_jobs
+
+namespace {
+
+using namespace shear_jobs;
+
+/// The response estimates of one (model, rate): every tracer forced like the first set (the overall
+/// estimate), each tracer set, and each species among the first kind; the species' T_k.
 void estimate(const ShearScene& cfg, double P, const std::vector<const Job*>& js, std::size_t max_lag,
               ShearSummary::Run& run) {
     const double F0 = cfg.tracer_force_over_Pd2.front() * P;
@@ -255,97 +257,6 @@ void volumes(const std::vector<const Job*>& js, bool common_phi, ShearSummary::R
     run.strain = r0.strain.empty() ? 0.0 : r0.strain.back();
     run.replicas = js.size();
     for (const Job* j : js) run.wall_seconds_cpu += j->record().wall_seconds;
-}
-
-/// The achieved-to-target ratios of the errors a (model, rate) has targets for (ShearScene::target),
-/// from the estimators its summary reports (overall_estimate, blocking_analysis). `max_lag` 0 (the
-/// first look) is set to the largest lag the estimator chose.
-std::vector<double> target_ratios(const ShearScene& cfg, double P, const std::vector<const Job*>& js,
-                                  std::size_t& max_lag) {
-    std::vector<double> ratios;
-    if (cfg.target.rel_error_T_eff > 0) {
-        const ResponseEstimate est = overall_estimate(cfg, P, js, max_lag);
-        if (max_lag == 0) max_lag = est.window.last_lag;
-        const BootstrapValue T = est.T_eff;
-        ratios.push_back(relative_error(T.value, T.error) / cfg.target.rel_error_T_eff);
-    }
-    if (cfg.target.rel_error_E > 0) {
-        const BlockingResult E = blocking_analysis(pooled(js, &ShearRecord::energy));
-        ratios.push_back(relative_error(E.mean, E.standard_error) / cfg.target.rel_error_E);
-    }
-    return ratios;
-}
-
-/// One (model, rate) measured to its target: its jobs, its outcome so far, the seconds of its looks.
-struct TargetGroup {
-    std::vector<const Job*> js;
-    std::vector<std::size_t> index;  ///< into the jobs
-    ShearTargetOutcome out;
-    double look_seconds = 0;
-};
-
-/// next_block_samples for `g`, timing its look at the errors.
-long next_samples(const ShearScene& cfg, double P, TargetGroup& g) {
-    const auto t0 = std::chrono::steady_clock::now();
-    const std::vector<double> ratios = target_ratios(cfg, P, g.js, g.out.max_lag);
-    g.look_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const ShearRecord& r0 = g.js.front()->record();
-    double seconds = g.look_seconds;
-    for (const Job* j : g.js) seconds += j->record().wall_seconds;
-    return next_block_samples(cfg.target, cfg.base.measure_strain, ratios, r0.shear_rate * r0.dt_sample,
-                              static_cast<long>(r0.t.size()), seconds, g.out.stopped_by);
-}
-
-/// ShearScene::target: every (model, rate) extended block by block (all open groups' replicas in
-/// parallel) until its targets are met or its budget runs out; then each job's record is moved out of
-/// its run. The outcomes (cost, strain, blocks, why it stopped) by (model, rate); their errors are
-/// filled from the summary's estimates.
-std::map<std::pair<std::string, double>, ShearTargetOutcome> extend_to_target(const ShearScene& cfg, double P,
-                                                                             std::vector<Job>& jobs, bool quiet) {
-    std::vector<TargetGroup> groups;
-    for (const auto& model : cfg.models)
-        for (double I : cfg.inertial_numbers) {
-            TargetGroup g;
-            g.js = group(jobs, model, I);
-            for (const Job* j : g.js) g.index.push_back(static_cast<std::size_t>(j - jobs.data()));
-            groups.push_back(std::move(g));
-        }
-    std::vector<TargetGroup*> open;
-    for (TargetGroup& g : groups) open.push_back(&g);
-    while (!open.empty()) {
-        std::vector<std::pair<std::size_t, long>> block;  // (job, samples)
-        std::vector<TargetGroup*> still;
-        for (TargetGroup* g : open) {
-            const long n = next_samples(cfg, P, *g);
-            if (n == 0) continue;
-            for (std::size_t k : g->index) block.emplace_back(k, n);
-            ++g->out.blocks;
-            still.push_back(g);
-            if (!quiet)
-                std::fprintf(stderr, "shear: %s I = %g: extending the measurement by %ld samples (block %d)\n",
-                             g->js.front()->model.c_str(), g->js.front()->I, n, g->out.blocks);
-        }
-        run_parallel(block.size(), cfg.threads, [&](std::size_t b) { jobs[block[b].first].run->extend(block[b].second); });
-        open = std::move(still);
-    }
-    std::map<std::pair<std::string, double>, ShearTargetOutcome> outcomes;
-    for (TargetGroup& g : groups) {
-        ShearTargetOutcome& o = g.out;
-        o.cost.wall_seconds = g.look_seconds;
-        for (const Job* j : g.js) {
-            o.cost.steps += j->record().steps;
-            o.cost.atom_steps += j->record().steps * static_cast<long>(cfg.n);
-            o.cost.wall_seconds += j->record().wall_seconds;
-        }
-        const ShearRecord& r0 = g.js.front()->record();
-        o.measure_strain = r0.strain.empty() ? 0.0 : r0.strain.back();
-        outcomes[{g.js.front()->model, g.js.front()->I}] = o;
-    }
-    for (Job& j : jobs) {
-        j.rec = j.run->take_record();
-        j.run.reset();
-    }
-    return outcomes;
 }
 
 /// Rate independence of T_eff per model (chi-square consistency over the rates), for models with
