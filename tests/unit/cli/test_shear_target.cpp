@@ -33,6 +33,14 @@ std::vector<std::string> small_shear(const fs::path& out, const std::vector<std:
 
 nlohmann::json results(const fs::path& dir) { return nlohmann::json::parse(read_text(dir / "summary.json")).at("results"); }
 
+/// The results without their clock entries (seconds, the table that ends with them).
+nlohmann::json without_clocks(const nlohmann::json& results) {
+    nlohmann::json flat = results.flatten();
+    for (auto it = flat.begin(); it != flat.end();)
+        it = it.key().find("seconds") != std::string::npos || it.key() == "/table" ? flat.erase(it) : std::next(it);
+    return flat;
+}
+
 /// The step of the first replica's last sample, counted from the start of its measurement (run.h5).
 long last_sample_step(const fs::path& dir) {
     const H5Reader h5(dir / "run.h5");
@@ -96,6 +104,14 @@ TEST_CASE("edwards run: shear.target_rel_error extends the measurement until T_e
         CHECK(pinned == rb.at("estimate").at("fit_window").at("lag_last").get<long>());
         CHECK(res.at("estimate").at("fit_window").at("lag_last").get<long>() == pinned);
         CHECK_THAT(r.out, Catch::Contains("target met") && Catch::Contains("T_eff rel. error"));
+        // The shear has no checkpoints: an interrupted run starts again, and the run to a target is
+        // deterministic, on any thread count, so it ends with the same summary (clocks aside).
+        const fs::path again = work / "again";
+        const CliResult r2 = run_cli(small_shear(again, {"shear.target_rel_error=" + std::to_string(target),
+                                                         "shear.max_measure_strain=20", "shear.threads=1"}),
+                                     work);
+        REQUIRE(r2.status == 0);
+        CHECK(without_clocks(results(again)) == without_clocks(res));
     }
     SECTION("a budget-limited run extends to its budget and says target_met = false") {
         const fs::path out = work / "budget";
