@@ -62,15 +62,21 @@ public:
         dr.z() -= m_L.z() * std::round(dr.z() / m_L.z());
         return dr;
     }
+    /// Map x into the box, counting crossings in `image`; returns the y crossings. Each y crossing
+    /// moves x by the offset, including the one of a y within round-off below the lower face, which
+    /// the shift puts on the upper face (moving it to 0 is one more crossing, and x moves back).
     int wrap(Vec3& x, Eigen::Vector3i& image) const {
-        const int ny = static_cast<int>(std::floor(x.y() / m_L.y()));
+        int ny = static_cast<int>(std::floor(x.y() / m_L.y()));
+        if (ny != 0) x.y() -= ny * m_L.y();
+        if (x.y() >= m_L.y()) {  // round-off onto the upper face
+            x.y() -= m_L.y();
+            ++ny;
+        }
+        if (x.y() < 0) x.y() = 0;
         if (ny != 0) {
-            x.y() -= ny * m_L.y();
             x.x() -= ny * m_offset;
             image.y() += ny;
         }
-        if (x.y() >= m_L.y()) x.y() -= m_L.y();
-        if (x.y() < 0) x.y() = 0;
         wrap_axis(x, image, 0);
         wrap_axis(x, image, 2);
         return ny;

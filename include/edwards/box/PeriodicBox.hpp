@@ -47,14 +47,18 @@ public:
 
 protected:
     /// Wrap coordinate d into [0, L_d); returns the number of crossings.
+    /// A coordinate within round-off below a face (x = -1e-17) lands on the upper face x = L after the
+    /// shift; it is then moved to 0, which is one more crossing (the image count keeps the unwrapped
+    /// position). A result within round-off below 0 is clamped to 0 (a move of less than an ulp of L).
     int wrap_axis(Vec3& x, Eigen::Vector3i& image, int d) const {
-        const int n = static_cast<int>(std::floor(x[d] / m_L[d]));
-        if (n != 0) {
-            x[d] -= n * m_L[d];
-            image[d] += n;
+        int n = static_cast<int>(std::floor(x[d] / m_L[d]));
+        if (n != 0) x[d] -= n * m_L[d];
+        if (x[d] >= m_L[d]) {  // round-off onto the upper face
+            x[d] -= m_L[d];
+            ++n;
         }
-        if (x[d] >= m_L[d]) x[d] -= m_L[d];  // round-off just below the upper face
         if (x[d] < 0) x[d] = 0;
+        image[d] += n;
         return n;
     }
 
