@@ -43,8 +43,8 @@ inline FireParams fire_params_for_pressure(double pressure, double E_star, doubl
 
 struct FireResult {
     bool converged = false;
-    long iterations = 0;
-    double residual = 0;  ///< max |F_i| / mean contact force at the end
+    long iterations = 0;  ///< steps taken (max_iterations when the budget ran out)
+    double residual = 0;  ///< max |F_i| / mean contact force at the end (of the returned state)
     ForceTotals totals;
 };
 
@@ -120,6 +120,10 @@ FireResult fire_minimize(Particles& p, Box& box, FF& ff, const FireParams& prm,
         for (std::size_t i = 0; i < n; ++i) p.x[i] += (cap * dt) * p.v[i];
         ff.update(p, box);
         res.totals = ff.compute(p, box, cap * dt);
+    }
+    if (!res.converged) {  // the budget ran out: all of it was used, and the residual is the end state's
+        res.iterations = prm.max_iterations;
+        res.residual = relative_residual(p, res.totals);
     }
     for (auto& v : p.v) v.setZero();
     for (auto& w : p.omega) w.setZero();
