@@ -1,6 +1,8 @@
 // Random sequential insertion of bidisperse spheres on a cell grid.
 #include "edwards/core/Packing.hpp"
 
+#include <algorithm>
+
 #include <cmath>
 #include <vector>
 
@@ -29,7 +31,10 @@ PeriodicBox make_random_packing(const RandomPackingSpec& spec, Particles& p) {
     const double w = L / nc;
     std::vector<std::vector<std::uint32_t>> grid(static_cast<std::size_t>(nc) * nc * nc);
     auto cell_of = [&](const Vec3& x, int d) { return std::min(nc - 1, static_cast<int>(x[d] / w)); };
-    const int reach = static_cast<int>(std::ceil(2 * RL * spec.min_gap / w));
+    // Centres at least min_gap (R_i + R_j) apart, and outside each other's sphere (overlap at most the
+    // smaller radius): at size ratios below 1/9 the first alone would let a small sphere start deeper
+    // than two of its radii inside a large one, beyond what the compression accepts.
+    const int reach = static_cast<int>(std::ceil(std::max(2 * RL * spec.min_gap, RL) / w));
 
     for (std::size_t k = 0; k < spec.n; ++k) {
         const bool small = k >= n_large;
@@ -47,7 +52,7 @@ PeriodicBox make_random_packing(const RandomPackingSpec& spec, Particles& p) {
                              (cz + c + nc) % nc);
                         for (std::uint32_t j : grid[idx]) {
                             const Vec3 dr = box.minimum_image(x - p.x[j]);
-                            const double s = spec.min_gap * (R + p.radius[j]);
+                            const double s = std::max(spec.min_gap * (R + p.radius[j]), std::max(R, p.radius[j]));
                             if (dr.squaredNorm() < s * s) { ok = false; break; }
                         }
                     }

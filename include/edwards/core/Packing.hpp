@@ -13,12 +13,13 @@ struct RandomPackingSpec {
     double small_fraction = 0.5;    ///< number fraction of small spheres
     double radius_ratio = 0.818;    ///< R_S / R_L
     double phi = 0.3;               ///< initial volume fraction
-    double min_gap = 0.8;           ///< centres at least min_gap (R_i + R_j) apart
+    double min_gap = 0.8;           ///< centres at least min_gap (R_i + R_j) apart (and max(R_i, R_j))
     std::uint64_t seed = 1;
 };
 
 /// Random positions in a cubic box at volume fraction phi (random sequential
-/// insertion with centres at least min_gap * (R_i + R_j) apart). Radii in d_L
+/// insertion with centres at least min_gap * (R_i + R_j) apart, and no centre inside another
+/// sphere, which binds only at size ratios below 0.25 for min_gap = 0.8). Radii in d_L
 /// (large R = 0.5), density 1 (masses rho d^3 = 1), species 0 large, 1 small,
 /// small spheres first in index order after the large ones. Returns the box.
 PeriodicBox make_random_packing(const RandomPackingSpec& spec, Particles& p);

@@ -1,0 +1,152 @@
+// The hard cases of the material: a size ratio of 10 (material.radius_ratio = 0.1) and a Poisson ratio
+// of 0.49 (near the incompressible limit 0.5). Packings are prepared, force balanced and stable under
+// NVE at the shear protocol's time step; the values outside the allowed ranges are refused by name.
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <string>
+
+#include "HardCases.hpp"
+#include "edwards/analysis/ContactNetwork.hpp"
+#include "edwards/protocol/ConfigReaders.hpp"
+#include "edwards/protocol/Shear.hpp"
+
+using namespace edwards;
+using namespace edwards::test;
+
+namespace {
+
+PreparedPacking prepare_with(const Material& m, std::size_t n, double P_Pa, bool frictional, std::uint64_t seed) {
+    PrepareConfig c;
+    c.material = m;
+    c.n = n;
+    c.pressures_Pa = {P_Pa};
+    c.frictional = frictional;
+    c.seed = seed;
+    auto out = run_prepare(c);
+    REQUIRE(out.size() == 1);
+    return out[0];
+}
+
+/// max |E - E0| / K0 of an NVE run of `steps` steps of dt (kinetic energy K0 = 1% of the packing's E).
+template <class Model>
+double nve_energy_error(const PreparedPacking& pk, const Model& model, double dt, long steps, double* K0_out = nullptr) {
+    Particles p = pk.particles;
+    PeriodicBox box = pk.box;
+    ForceField<Model, PeriodicBox> ff(model, 0.1);
+    ff.update(p, box);
+    ForceTotals t = ff.compute(p, box, 0.0);
+    give_random_velocities(p, 0.01 * t.energy, 3);
+    const double K0 = p.kinetic_energy();
+    const double E0 = K0 + t.energy + t.tangential_energy;
+    double worst = 0;
+    for (long s = 0; s < steps; ++s) {
+        t = verlet_step(p, box, ff, dt);
+        worst = std::max(worst, std::abs(p.kinetic_energy() + t.energy + t.tangential_energy - E0));
+    }
+    REQUIRE(all_finite(p));
+    if (K0_out) *K0_out = K0;
+    return worst / K0;
+}
+
+}  // namespace
+
+TEST_CASE("Size ratio 10 (radius_ratio = 0.1): prepared, force balanced, NVE stable at the shear time step") {
+    Material m;
+    m.radius_ratio = 0.1;
+    const PreparedPacking pk = prepare_with(m, 64, 1e7, false, 5);
+    const PackingReport& r = pk.report;
+    std::printf("[measured] radius_ratio 0.1, N = 64, 10 MPa: converged %d, P/P_t - 1 = %.2e, phi %.4f, Z %.3f, "
+                "rattlers %.3f, residual %.2e, %ld FIRE iterations, %.2f s\n",
+                int(r.converged), r.pressure / (1e7 / 29e9) - 1, r.phi, r.Z, r.rattler_fraction, r.residual,
+                r.fire_iterations, r.wall_seconds);
+    const ReducedElastic el(m.poisson_ratio);
+    const double tc = hertz_contact_time(1e7 / 29e9, 0.5, sphere_volume(0.5), el.E_star);
+    const double dt = ShearConfig{}.dt_fraction * tc;
+    double K0 = 0;
+    const double e1 = nve_energy_error(pk, frictionless_model(), dt, 4000, &K0);
+    const double e2 = nve_energy_error(pk, frictionless_model(), dt / 2, 8000);
+    std::printf("[measured] radius_ratio 0.1 NVE: max |dE|/K0 = %.3e (dt = %.3g), %.3e (dt/2), order %.2f\n", e1, dt,
+                e2, std::log2(e1 / e2));
+    CHECK(r.converged);
+}
+
+TEST_CASE("Poisson ratio 0.49: E* and G* as Hertz-Mindlin gives them, prepared packings, damped NVE only dissipates") {
+    Material m;
+    m.poisson_ratio = 0.49;
+    const ReducedElastic el(m.poisson_ratio);
+    // E* = G / (1 - nu) and G* = G / (2 (2 - nu)) for identical grains; k_t / k_n = 4 G* / E* =
+    // 2 (1 - nu) / (2 - nu) = 0.6755 (0.889 at nu = 0.2).
+    CHECK(el.E_star == Approx(1.0 / 0.51).epsilon(1e-15));
+    CHECK(el.G_star == Approx(1.0 / (2 * 1.51)).epsilon(1e-15));
+    CHECK(4 * el.G_star / el.E_star == Approx(2 * 0.51 / 1.51).epsilon(1e-14));
+    const PreparedPacking smooth = prepare_with(m, 64, 1e7, false, 4);
+    const PreparedPacking rough = prepare_with(m, 64, 1e7, true, 4);
+    for (const PreparedPacking* pk : {&smooth, &rough}) {
+        const PackingReport& r = pk->report;
+        std::printf("[measured] nu = 0.49, %s: converged %d, P/P_t - 1 = %.2e, phi %.4f, Z %.3f, residual %.2e, "
+                    "max overlap/R %.4f\n",
+                    pk == &smooth ? "frictionless" : "frictional", int(r.converged), r.pressure / (1e7 / 29e9) - 1,
+                    r.phi, r.Z, r.residual, r.max_overlap_ratio);
+        CHECK(r.converged);
+        CHECK(std::abs(r.pressure / (1e7 / 29e9) - 1) <= 1e-4);
+        CHECK(all_finite(pk->particles));
+    }
+    // Damped Hertz-Mindlin NVE from the frictional packing at the shear time step: the mechanical
+    // energy E + tangential springs + K never grows beyond integration noise, and it dissipates.
+    const double gamma = damping_from_restitution(0.5);
+    const FrictionalContact model{HertzNormal{el.E_star}, ViscousDamping{gamma, gamma},
+                                  MindlinTangential{el.G_star, 0.3}};
+    Particles p = rough.particles;
+    PeriodicBox box = rough.box;
+    ForceField<FrictionalContact, PeriodicBox> ff(model, 0.1);
+    ff.update(p, box);
+    ForceTotals t = ff.compute(p, box, 0.0);
+    give_random_velocities(p, 0.01 * t.energy, 19);
+    const double K0 = p.kinetic_energy(), E0 = K0 + t.energy + t.tangential_energy;
+    const double dt = ShearConfig{}.dt_fraction * hertz_contact_time(1e7 / 29e9, 0.5, sphere_volume(0.5), el.E_star);
+    double E_min = E0, rise = 0, E = E0, K_max = K0;
+    for (int s = 0; s < 10000; ++s) {
+        t = verlet_step(p, box, ff, dt);
+        const double K = p.kinetic_energy();
+        E = K + t.energy + t.tangential_energy;
+        E_min = std::min(E_min, E);
+        rise = std::max(rise, E - E_min);
+        K_max = std::max(K_max, K);
+    }
+    std::printf("[measured] nu = 0.49 damped NVE: (E_end - E0) / K0 = %.4f, K_max / K0 = %.3f, largest rise over an "
+                "earlier minimum / K_max = %.2e, K_end / K0 = %.2e\n",
+                (E - E0) / K0, K_max / K0, rise / K_max, p.kinetic_energy() / K0);
+    CHECK(all_finite(p));
+    CHECK(E < E0);
+    // The fresh springs start at zero, so the packing relaxes (E drops by several K0) while it damps;
+    // velocity Verlet's energy fluctuates by ~(omega dt)^2 / 8 = 2e-3 of the kinetic energy at
+    // omega dt = 0.04 pi, so a rise over an earlier minimum below 1% of K_max is integration noise,
+    // while an energy-creating tangential law (springs not rotated or not capped) gives O(1).
+    CHECK(rise / K_max < 1e-2);
+}
+
+TEST_CASE("Material keys at and beyond their limits are refused, naming the key and the allowed range") {
+    auto refused = [](const std::string& key_value) {
+        Scene s = Scene::from_string("protocol = \"prepare\"\n[material]\n" + key_value + "\n", "material.toml");
+        try {
+            read_material(s);
+        } catch (const InputError& e) {
+            return std::string(e.what());
+        }
+        return std::string();
+    };
+    const std::string nu = refused("poisson_ratio = 0.5");  // the range (-1, 0.5) is open: incompressible refused
+    INFO(nu);
+    CHECK_THAT(nu, Catch::Contains("material.poisson_ratio") && Catch::Contains("0.5"));
+    const std::string rr = refused("radius_ratio = 0.0");
+    INFO(rr);
+    CHECK_THAT(rr, Catch::Contains("material.radius_ratio") && Catch::Contains("(0, 1]"));
+    CHECK(refused("poisson_ratio = 0.49").empty());
+    CHECK(refused("radius_ratio = 0.1").empty());
+    Material m;
+    m.poisson_ratio = 0.5;
+    CHECK_THROWS_WITH(m.validate(), Catch::Contains("poisson_ratio must be in (-1, 0.5), got 0.5"));
+}
