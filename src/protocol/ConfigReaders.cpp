@@ -68,6 +68,16 @@ ShearConfig read_shear_config(Scene& s, const std::string& prefix, ShearConfig c
     c.seed = read_seed(s, c.seed);
     c.restitution = s.get_double(prefix + "restitution", c.restitution, Range::left_open(0, 1));
     c.dt_fraction = s.get_double(prefix + "dt_fraction", c.dt_fraction, Range::left_open(0, 0.2));
+    // dt is a fraction of the large spheres' Hertz contact time at the pressure; two small spheres'
+    // is radius_ratio times it (t_c ~ sqrt(m / k_n) ~ R at a given pressure), so the bound 0.2 holds
+    // for them too only if dt_fraction <= 0.2 radius_ratio (at a size ratio of 10 the default 0.04
+    // is 0.4 of their contact time, and a packing of small spheres blows up).
+    if (c.dt_fraction > 0.2 * c.material.radius_ratio)
+        throw InputError(fmt::format(
+            "scene file '{}': key '{}dt_fraction' = {} is {:.3g} of the contact time of two small spheres (which is "
+            "material.radius_ratio = {} times the large spheres'); allowed (0, 0.2] of it: {}dt_fraction <= {:.6g}",
+            s.source(), prefix, c.dt_fraction, c.dt_fraction / c.material.radius_ratio, c.material.radius_ratio,
+            prefix, 0.2 * c.material.radius_ratio));
     c.skin = s.get_double(prefix + "skin", c.skin, Range::left_open(0, 1));
     c.preshear_strain = s.get_double(prefix + "preshear_strain", c.preshear_strain, Range::non_negative());
     c.barostat_time = s.get_double(prefix + "barostat_contact_times", c.barostat_time, Range::left_open(0, 1e6));

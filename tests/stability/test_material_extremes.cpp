@@ -1,6 +1,7 @@
 // The hard cases of the material: a size ratio of 10 (material.radius_ratio = 0.1) and a Poisson ratio
 // of 0.49 (near the incompressible limit 0.5). Packings are prepared, force balanced and stable under
-// NVE at the shear protocol's time step; the values outside the allowed ranges are refused by name.
+// NVE at the shear protocol's time step (a shear time step too long for two small spheres is refused);
+// the values outside the allowed ranges are refused by name.
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -71,6 +72,64 @@ TEST_CASE("Size ratio 10 (radius_ratio = 0.1): prepared, force balanced, NVE sta
     std::printf("[measured] radius_ratio 0.1 NVE: max |dE|/K0 = %.3e (dt = %.3g), %.3e (dt/2), order %.2f\n", e1, dt,
                 e2, std::log2(e1 / e2));
     CHECK(r.converged);
+    CHECK(std::abs(r.pressure / (1e7 / 29e9) - 1) <= 1e-4);
+    CHECK(r.residual <= 1e-9);
+    CHECK(all_finite(pk.particles));
+    // The small spheres (1e-3 of a large one's volume) all rattle in the large spheres' network here.
+    CHECK(r.rattler_fraction >= 0.45);
+    CHECK(e1 < 0.02);                               // as at 100 MPa: fluctuations below 2% of K0
+    CHECK(std::log2(e1 / e2) == Approx(2.0).margin(0.2));  // Verlet's O(dt^2)
+
+    // Small spheres only (small_fraction = 1): every contact is small-small, whose contact time at a
+    // pressure is radius_ratio times the large spheres' (t_c ~ sqrt(m / k_n) ~ R at fixed P).
+    PrepareConfig c;
+    c.material = m;
+    c.n = 64;
+    c.small_fraction = 1.0;
+    c.pressures_Pa = {1e7};
+    c.seed = 5;
+    const auto small = run_prepare(c);
+    const PackingReport& rs = small[0].report;
+    std::printf("[measured] radius_ratio 0.1, small spheres only: converged %d, P/P_t - 1 = %.2e, phi %.4f, Z %.3f, "
+                "residual %.2e, %ld FIRE iterations, %.2f s\n",
+                int(rs.converged), rs.pressure / (1e7 / 29e9) - 1, rs.phi, rs.Z, rs.residual, rs.fire_iterations,
+                rs.wall_seconds);
+    CHECK(rs.converged);
+    CHECK(rs.residual <= 1e-9);
+    CHECK(rs.rattler_fraction < 0.2);  // now the small spheres carry the load
+    // At the default dt_fraction (0.04 of the large spheres' contact time, 0.4 of the small spheres')
+    // the stiffest modes have omega dt > 2 and velocity Verlet blows up within a few hundred steps
+    // (measured: a pair beyond the overlap limit). A shear scene with it is therefore refused, naming
+    // the key and the bound 0.2 radius_ratio; at dt_fraction = 0.004 (0.04 of the small spheres'
+    // contact time) NVE conserves energy as a packing of large spheres does at 0.04.
+    bool blew_up = false;
+    try {
+        nve_energy_error(small[0], frictionless_model(), dt, 4000);
+    } catch (const PhysicsError&) {
+        blew_up = true;
+    }
+    CHECK(blew_up);
+    Scene scene = Scene::from_string("protocol = \"shear\"\n[material]\nradius_ratio = 0.1\n", "ratio10.toml");
+    try {
+        read_shear_config(scene, "shear.", ShearConfig{});
+        FAIL("a shear scene at radius_ratio 0.1 with dt_fraction 0.04 was accepted");
+    } catch (const InputError& e) {
+        const std::string what = e.what();
+        INFO(what);
+        CHECK_THAT(what, Catch::Contains("'shear.dt_fraction' = 0.04 is 0.4 of the contact time of two small spheres"));
+        CHECK_THAT(what, Catch::Contains("shear.dt_fraction <= 0.02"));
+        CHECK_THAT(what, Catch::Contains("ratio10.toml"));
+    }
+    Scene ok = Scene::from_string("protocol = \"shear\"\n[material]\nradius_ratio = 0.1\n[shear]\ndt_fraction = 0.004\n",
+                                  "ratio10.toml");
+    CHECK(read_shear_config(ok, "shear.", ShearConfig{}).dt_fraction == 0.004);
+    const double es1 = nve_energy_error(small[0], frictionless_model(), 0.1 * dt, 4000);
+    const double es2 = nve_energy_error(small[0], frictionless_model(), 0.05 * dt, 8000);
+    std::printf("[measured] radius_ratio 0.1 small only NVE: blew up at dt = %.3g: %d; max |dE|/K0 = %.3e (dt/10), "
+                "%.3e (dt/20), order %.2f\n",
+                dt, int(blew_up), es1, es2, std::log2(es1 / es2));
+    CHECK(es1 < 0.02);
+    CHECK(std::log2(es1 / es2) == Approx(2.0).margin(0.2));
 }
 
 TEST_CASE("Poisson ratio 0.49: E* and G* as Hertz-Mindlin gives them, prepared packings, damped NVE only dissipates") {
