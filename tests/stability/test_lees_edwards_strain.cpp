@@ -1,5 +1,6 @@
 // The hard case of a long Lees-Edwards strain: the maintained neighbour list gives the forces of a fresh
-// one at a strain of 1e3.
+// one at a strain of 1e3 reached step by step, and on to 1e4 and beyond (strains set directly, then
+// stepped): the offset is kept modulo Lx, so nothing may depend on how large the strain is.
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -15,7 +16,7 @@ using namespace edwards::test;
 
 // ---------------------------------------------------------------- (d) long Lees-Edwards strain
 
-TEST_CASE("Lees-Edwards strain to 1e3: forces from the maintained list equal those from a fresh list") {
+TEST_CASE("Lees-Edwards strain to 1e3 and 1e4: forces from the maintained list equal those from a fresh list") {
     const PreparedPacking pk = prepare_one(64, 1e7, false, 7);
     const Vec3 L = pk.box.lengths();
     LeesEdwardsBox box(L, 0.0);
@@ -75,8 +76,8 @@ TEST_CASE("Lees-Edwards strain to 1e3: forces from the maintained list equal tho
         else
             kept.compute(p, box, 0.0);
     }
-    // Also strains set directly just past a wrap (offset a few ulps above 0).
-    for (double k : {1.0, 10.0, 999.0, 1000.0}) {
+    // Also strains set directly just past a wrap (offset a few ulps above 0), up to 1e4 Lx / Ly.
+    for (double k : {1.0, 10.0, 999.0, 1000.0, 9999.0, 10000.0}) {
         const double gamma = k * L.x() / L.y();
         for (double eps : {1e-12, 1e-9, 1e-3}) {
             const double before = box.strain();
@@ -86,13 +87,42 @@ TEST_CASE("Lees-Edwards strain to 1e3: forces from the maintained list equal tho
             compare(true);
         }
     }
+    // From a strain of 1e4 on, 5000 more steps (strain 1e4 + 50) by advance(), compared every 100
+    // steps and just after each wrap: at 1e4 an offset kept unwrapped (1e4 Lx) would carry 1e4 times the
+    // rounding, ~1e-12 Lx, and the comparison below would see it in the forces at ~1e-10.
+    const double big = 1e4;
+    {
+        const double before = box.strain();
+        box.set_strain(big);
+        for (std::size_t i = 0; i < p.size(); ++i) p.x[i].x() += (box.strain() - before) * p.x[i].y();
+        kept.update(p, box);
+        compare(false);
+        since_wrap = 100;
+        for (long s = 1; s <= 5000; ++s) {
+            const double old_offset = box.offset();
+            box.advance(dt);
+            for (std::size_t i = 0; i < p.size(); ++i) p.x[i].x() += d_gamma * p.x[i].y();
+            kept.update(p, box);
+            since_wrap = box.offset() < old_offset ? 0 : since_wrap + 1;
+            if (since_wrap <= 2 || s % 100 == 0)
+                compare(since_wrap <= 2);
+            else
+                kept.compute(p, box, 0.0);
+        }
+    }
     std::printf(
         "[measured] Lees-Edwards to strain %.6g (offset %.6g of Lx = %.6g): %ld comparisons (%ld just past a "
         "wrap), max |F_kept - F_fresh| / max |F| = %.3e, max energy rel. diff = %.3e, contact-count "
         "mismatches %ld, list builds %zu\n",
         box.strain(), box.offset(), L.x(), compared, compared_after_wrap, worst_rel, worst_energy_rel,
         contact_mismatch, kept.list().builds());
-    CHECK(box.strain() > 999.0);
+    CHECK(box.strain() > big);
+    // The offset is the strain's modulo Lx, as if set directly: to the rounding of the 5000 additions
+    // to the unwrapped strain at 1e4 (half an ulp, 9e-13, each) times Ly; a drift of the offset
+    // (e.g. a wrap that lost or added Lx) is of order Lx.
+    const double wrapped = std::fmod(box.strain() * L.y(), L.x());
+    const double gap = std::abs(box.offset() - wrapped);
+    CHECK(std::min(gap, L.x() - gap) < 5000 * 1e-12 * L.y());
     CHECK(compared_after_wrap > 100);
     CHECK(contact_mismatch == 0);
     CHECK(worst_rel < 1e-12);

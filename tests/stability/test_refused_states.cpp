@@ -1,5 +1,5 @@
 // The hard cases of storage and refusal: frictionless models allocate no frictional state; coincident
-// particles, overlaps beyond the limit and non-finite states stop the run, naming what went wrong.
+// particles, overlaps beyond the limit (to the ulp) and non-finite states stop the run, naming what went wrong.
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -8,7 +8,10 @@
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "HardCases.hpp"
+#include "edwards/sampler/JammedEnergy.hpp"
 
 using namespace edwards;
 using namespace edwards::test;
@@ -191,5 +194,92 @@ T_aux = 1e-12
         CHECK_THAT(what, Catch::Contains(" of 2000 (T* = "));  // the trunk's length
         CHECK_THAT(what, Catch::Contains("T* = 1000, T_aux = 0.01 G d^3"));
         CHECK_THAT(what, Catch::Contains("of the smaller radius (limit 0.5)"));
+    }
+}
+
+// ---------------------------------------------------------------- exactly at the refuse limit
+
+namespace {
+
+/// delta / min(R_i, R_j) of particles 0 and 1 as the force pass forms it ((x_i - x_j) - shift, then
+/// R_i + R_j - sqrt(|dr|^2), divided by the smaller radius).
+double overlap_ratio_01(const Particles& p) {
+    const Vec3 dr = p.x[1] - p.x[0];
+    return (p.radius[0] + p.radius[1] - std::sqrt(dr.squaredNorm())) / std::min(p.radius[0], p.radius[1]);
+}
+
+/// The largest separation along x (moved one ulp at a time) whose overlap ratio is above `limit`:
+/// at it the pair is one ulp beyond the limit, one ulp further out it is at or below it.
+Particles one_ulp_beyond(Particles p, double limit) {
+    const double r_small = std::min(p.radius[0], p.radius[1]);
+    p.x[1] = p.x[0] + Vec3(p.radius[0] + p.radius[1] - limit * r_small, 0, 0);
+    while (overlap_ratio_01(p) <= limit) p.x[1].x() = std::nextafter(p.x[1].x(), -1.0);
+    for (;;) {
+        Particles q = p;
+        q.x[1].x() = std::nextafter(q.x[1].x(), 1e9);
+        if (overlap_ratio_01(q) <= limit) break;
+        p = q;
+    }
+    return p;
+}
+
+}  // namespace
+
+TEST_CASE("Overlaps exactly at the refuse limit: accepted with the Hertz force, one ulp beyond refused") {
+    // The hot force loop and the cold path that names the pair compute the ratio separately; if they
+    // rounded differently, a pair one ulp beyond the limit would be refused by the first and not found
+    // by the second ("no single pair identified"), or a pair at the limit refused. Both the default
+    // limit (0.5) and set_overlap_limit values, for ForceField and for the sampler's JammedEnergy.
+    PeriodicBox box(1.0);
+    const Particles base = sparse_set(box);
+    const HertzNormal law{k_glass.E_star};
+    for (double limit : {0.5, 0.3, 0.05}) {
+        const Particles beyond = one_ulp_beyond(base, limit);
+        Particles at = beyond;
+        at.x[1].x() = std::nextafter(at.x[1].x(), 1e9);
+        INFO("limit " << limit << ": ratio at " << overlap_ratio_01(at) << ", beyond " << overlap_ratio_01(beyond));
+        REQUIRE(overlap_ratio_01(at) <= limit);
+        REQUIRE(overlap_ratio_01(beyond) > limit);
+        const double lim_arg = limit == 0.5 ? -1 : limit;  // -1: the default limit, not set
+        // At the limit: accepted, and the force is Hertz's (4/3) E* sqrt(R*) delta^{3/2} to round-off.
+        CHECK(physics_error_of(frictionless_model(), at, box, lim_arg).empty());
+        {
+            Particles p = at;
+            ForceField<FrictionlessContact, PeriodicBox> ff(frictionless_model(), 0.1);
+            if (lim_arg > 0) ff.set_overlap_limit(limit);
+            ff.update(p, box);
+            const ForceTotals t = ff.compute(p, box, 0.0);
+            const double delta = overlap_ratio_01(at) * std::min(at.radius[0], at.radius[1]);
+            const double R_eff = effective_radius(at.radius[0], at.radius[1]);
+            const double F_hertz = 4.0 / 3.0 * law.E_star * std::sqrt(R_eff) * std::pow(delta, 1.5);
+            CHECK(t.contacts == 1);
+            CHECK(t.max_overlap_ratio == overlap_ratio_01(at));
+            CHECK(p.f[1].norm() == Approx(F_hertz).epsilon(1e-13));
+            CHECK((p.f[0] + p.f[1]).norm() == 0.0);
+        }
+        // One ulp beyond: refused, naming both ids and the limit.
+        const std::string msg = physics_error_of(frictionless_model(), beyond, box, lim_arg);
+        INFO(msg);
+        REQUIRE_FALSE(msg.empty());
+        CHECK(names_pair(msg, beyond.id[0], beyond.id[1]));
+        CHECK_THAT(msg, Catch::Contains(fmt::format("(limit {})", limit)));
+        // The same two states in the sampler's energy.
+        JammedEnergy<PeriodicBox> je(law, 1.0, 0.1);
+        je.set_overlap_limit(limit);
+        Particles p = at;
+        je.update(p, box);
+        CHECK_NOTHROW(je.forces(p));
+        Particles q = beyond;
+        je.list().invalidate();
+        je.update(q, box);
+        try {
+            je.forces(q);
+            FAIL("JammedEnergy accepted a pair one ulp beyond the limit");
+        } catch (const PhysicsError& e) {
+            const std::string what = e.what();
+            INFO(what);
+            CHECK(names_pair(what, q.id[0], q.id[1]));
+            CHECK_THAT(what, Catch::StartsWith("JammedEnergy: pair"));
+        }
     }
 }

@@ -1,0 +1,184 @@
+// The hard case of a resume on a machine with another thread count: a run stopped (the stop request
+// that SIGTERM sets, here set by the test once a checkpoint exists) and resumed with a different
+// `threads` key gives a summary bitwise identical to an uninterrupted run, for the anneal protocol
+// (1 -> 2 and 2 -> 3 threads, more threads than replicas) and the exchange protocol (2 -> 1).
+#include <atomic>
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "edwards/core/Error.hpp"
+#include "edwards/core/Stop.hpp"
+#include "edwards/protocol/Run.hpp"
+#include "support/ScratchDir.hpp"
+
+namespace fs = std::filesystem;
+using namespace edwards;
+
+namespace {
+
+// ~1.2e5 sampler steps at N = 32 (two replicas); a checkpoint every 0.05 s.
+const char* anneal_scene = R"(
+protocol = "anneal"
+seed = 12
+[prepare]
+n = 32
+pressure_MPa = 10
+[anneal]
+energy_unit = "seed"
+steps_scale = 0.0005
+replicas = 2
+threads = 1
+c_factor = 0.01
+checkpoint_seconds = 0.05
+[anneal.trunk]
+T_star = 3.4e-2
+T_aux = 3e-8
+[anneal.trunk.equilibrate]
+steps = 40_000_000
+[anneal.trunk.anneal]
+steps = 40_000_000
+T_star = 3.4e-4
+T_aux = 3e-10
+[anneal.branches.path1.cool]
+steps = 40_000_000
+T_star_over_T_eff = 1.0
+T_aux = 3e-14
+)";
+
+// The exchange protocol on 6 spheres, cut to a fraction of a second per run.
+const char* exchange_scene = R"(
+protocol = "exchange"
+seed = 5
+[exchange]
+n = 6
+phi = 0.80
+T_star = [1.0e-3, 1.4e-3]
+T_aux_over_T_star = [1e-5, 1.0]
+target_acceptance = 0.4
+c = 1.0
+friction = 1.0
+steps_per_round = 10
+equilibration_rounds = 200
+rounds = 2000
+sample_every = 4
+reference_quenches = 0
+starts = 2
+bootstrap = 20
+threads = 2
+checkpoint_seconds = 0.2
+)";
+
+/// The results without wall-clock entries and resume counters (the only parts allowed to differ).
+nlohmann::json results_without_clocks(const nlohmann::json& summary) {
+    nlohmann::json flat = summary.at("results").flatten();
+    for (auto it = flat.begin(); it != flat.end();) {
+        const std::string& k = it.key();
+        const bool clock = k.find("wall") != std::string::npos || k.find("per_second") != std::string::npos ||
+                           k.find("seconds") != std::string::npos || k.find("overhead") != std::string::npos ||
+                           (k.find("fraction") != std::string::npos && k.find("assign") != std::string::npos) ||
+                           k == "/table" || k == "/md_steps_resumed" || k == "/rounds_resumed";
+        it = clock ? flat.erase(it) : std::next(it);
+    }
+    return flat.unflatten();
+}
+
+bool has_checkpoint(const fs::path& dir) {
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(dir / "checkpoint", ec))
+        if (e.path().extension() == ".ckpt") return true;
+    return false;
+}
+
+/// Runs the scene into `out`, setting the stop request once a job checkpoint exists; returns true if
+/// the run was interrupted (false: it ended before the request, which the caller reports as a failure).
+bool run_and_stop(const fs::path& scene, const fs::path& out, const std::vector<std::string>& overrides) {
+    RunOptions opt;
+    opt.out_dir = out;
+    opt.quiet = true;
+    opt.overrides = overrides;
+    std::atomic<bool> done{false};
+    std::thread watcher([&] {
+        while (!done.load()) {
+            if (has_checkpoint(out)) {
+                stop_flag().store(true);
+                return;
+            }
+            std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        }
+    });
+    bool interrupted = false;
+    try {
+        run_scene(scene, opt);
+    } catch (const Interrupted&) {
+        interrupted = true;
+    }
+    done.store(true);
+    watcher.join();
+    return interrupted;
+}
+
+/// Reference run, then a run stopped with `threads_a` and resumed with `threads_b`; both summaries.
+void check_resume(const std::string& text, const std::string& key, int threads_a, int threads_b,
+                  const std::string& resumed_key) {
+    edwards::test::ScratchDir tmp("resume_threads");
+    const fs::path scene = tmp.path / "scene.toml";
+    std::ofstream(scene) << text;
+    RunOptions ref;
+    ref.out_dir = tmp.path / "ref";
+    ref.quiet = true;
+    ref.overrides = {key + "=" + std::to_string(threads_a)};
+    const nlohmann::json expected = run_scene(scene, ref);
+
+    const fs::path out = tmp.path / "stopped";
+    REQUIRE(run_and_stop(scene, out, {key + "=" + std::to_string(threads_a)}));
+    REQUIRE_FALSE(fs::exists(out / "summary.json"));
+    REQUIRE(has_checkpoint(out));
+    RunOptions again;
+    again.out_dir = out;
+    again.quiet = true;
+    again.resume = true;
+    again.overrides = {key + "=" + std::to_string(threads_b)};
+    const nlohmann::json resumed = run_scene(scene, again);
+    const long from_checkpoint = resumed.at("results").value(resumed_key, 0L);
+    std::printf("[measured] %s: stopped on %d thread(s), resumed on %d: %ld %s from checkpoints\n", key.c_str(),
+                threads_a, threads_b, from_checkpoint, resumed_key.c_str());
+    // A resume that ran the whole job again would still agree; it must have resumed something.
+    CHECK(from_checkpoint > 0);
+    // Bitwise: every number of the results (JSON doubles written with 17 digits) is the same.
+    const nlohmann::json a = results_without_clocks(resumed).flatten(), b = results_without_clocks(expected).flatten();
+    std::string differ;
+    for (const auto& [k, v] : b.items())
+        if (!a.contains(k) || a.at(k) != v) differ += k + " (" + v.dump() + " vs " + (a.contains(k) ? a.at(k).dump() : "-") + ")\n";
+    for (const auto& [k, v] : a.items())
+        if (!b.contains(k)) differ += k + " (only in the resumed run)\n";
+    INFO("entries that differ:\n" << differ);
+    CHECK(differ.empty());
+    // The scenes differ in the thread count only (an execution-only key: the checkpoints accept it).
+    nlohmann::json sa = resumed.at("scene").flatten(), sb = expected.at("scene").flatten();
+    const std::string tkey = fmt::format("/{}/threads", key.substr(0, key.find('.')));
+    CHECK(sa.at(tkey) == threads_b);
+    CHECK(sb.at(tkey) == threads_a);
+    sa.erase(tkey);
+    sb.erase(tkey);
+    CHECK(sa == sb);
+}
+
+}  // namespace
+
+TEST_CASE("anneal: stopped on 1 thread and resumed on 2 (and 2 -> 3) gives the uninterrupted summary bitwise") {
+    check_resume(anneal_scene, "anneal.threads", 1, 2, "md_steps_resumed");
+    check_resume(anneal_scene, "anneal.threads", 2, 3, "md_steps_resumed");
+}
+
+TEST_CASE("exchange: stopped on 2 threads and resumed on 1 gives the uninterrupted summary bitwise") {
+    check_resume(exchange_scene, "exchange.threads", 2, 1, "rounds_resumed");
+}
