@@ -77,9 +77,10 @@ TEST_CASE("Just above jamming (1 kPa): force balanced to 1e-9 of the mean force 
     CHECK(r.converged);
     CHECK(std::abs(r.pressure / (P_Pa / 29e9) - 1) <= 1e-4);
     CHECK(r.residual <= 1e-9);
-    // A jammed frictionless backbone is at least isostatic (Z' >= 2d = 6 up to the 2d/N' correction of a
-    // finite periodic packing, which lowers it by at most 6/N'); just above jamming it is close to it.
-    CHECK(r.Z_without_rattlers >= 6.0 - 6.0 / 64);
+    // A rigid frictionless backbone of N' spheres in a periodic box has at least d (N' - 1) contacts
+    // (its degrees of freedom less the translations): Z' >= 2d - 2d / N'; just above jamming it is close.
+    const double backbone = 64 * (1 - r.rattler_fraction);
+    CHECK(r.Z_without_rattlers >= 6.0 - 6.0 / backbone - 1e-12);
     CHECK(r.Z_without_rattlers < 6.6);
     // Most contacts are weak: the force distribution of a marginal packing puts more than half of the
     // contacts below the mean (measured ~0.6), some far below it.

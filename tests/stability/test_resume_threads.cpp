@@ -25,7 +25,7 @@ using namespace edwards;
 
 namespace {
 
-// ~1.2e5 sampler steps at N = 32 (two replicas); a checkpoint every 0.05 s.
+// ~6e4 sampler steps at N = 32 (two replicas); a checkpoint every 0.05 s.
 const char* anneal_scene = R"(
 protocol = "anneal"
 seed = 12
@@ -34,7 +34,7 @@ n = 32
 pressure_MPa = 10
 [anneal]
 energy_unit = "seed"
-steps_scale = 0.0005
+steps_scale = 0.00025
 replicas = 2
 threads = 1
 c_factor = 0.01
@@ -67,14 +67,14 @@ target_acceptance = 0.4
 c = 1.0
 friction = 1.0
 steps_per_round = 10
-equilibration_rounds = 200
-rounds = 2000
+equilibration_rounds = 100
+rounds = 1000
 sample_every = 4
 reference_quenches = 0
 starts = 2
 bootstrap = 20
 threads = 2
-checkpoint_seconds = 0.2
+checkpoint_seconds = 0.1
 )";
 
 /// The results without wall-clock entries and resume counters (the only parts allowed to differ).

@@ -155,7 +155,7 @@ TEST_CASE("E_jammed of N = 10^4 at its round-off floor: as predicted from the ul
     // Plain and compensated per-particle sums differ by far less than the floor: the positions'
     // resolution, not the summation, limits E_jammed at N = 10^4.
     CHECK(std::abs(tc.jammed_energy - t.jammed_energy) < 0.1 * floor);
-    // And the floor is 1e-13 of the thermal E_jammed at the smallest T_aux the scenes use (1e-12 G d^3
-    // above), so sampling never meets it.
+    // And the floor is far below the thermal E_jammed at T_aux = 1e-12 G d^3 (the case above; measured
+    // 1e-17 of it), so sampling at such T_aux never meets it: the bound leaves 7 orders for N or T_aux.
     CHECK(floor < 1e-10 * thermal);
 }
