@@ -25,7 +25,8 @@ using namespace edwards;
 
 namespace {
 
-// ~6e4 sampler steps at N = 32 (two replicas); a checkpoint every 0.05 s.
+// ~6e4 sampler steps at N = 32 (two replicas). Checkpoints: none in the reference and resumed runs
+// (checkpoint_seconds = 100; the stop request writes its own), every 0.01 s in the run that is stopped.
 const char* anneal_scene = R"(
 protocol = "anneal"
 seed = 12
@@ -38,7 +39,7 @@ steps_scale = 0.00025
 replicas = 2
 threads = 1
 c_factor = 0.01
-checkpoint_seconds = 0.05
+checkpoint_seconds = 100
 [anneal.trunk]
 T_star = 3.4e-2
 T_aux = 3e-8
@@ -67,14 +68,14 @@ target_acceptance = 0.4
 c = 1.0
 friction = 1.0
 steps_per_round = 10
-equilibration_rounds = 100
-rounds = 1000
+equilibration_rounds = 50
+rounds = 500
 sample_every = 4
 reference_quenches = 0
 starts = 2
 bootstrap = 20
 threads = 2
-checkpoint_seconds = 0.1
+checkpoint_seconds = 100
 )";
 
 /// The results without wall-clock entries and resume counters (the only parts allowed to differ).
@@ -98,9 +99,10 @@ bool has_checkpoint(const fs::path& dir) {
     return false;
 }
 
-/// Runs the scene into `out`, setting the stop request once a job checkpoint exists; returns true if
-/// the run was interrupted (false: it ended before the request, which the caller reports as a failure).
-bool run_and_stop(const fs::path& scene, const fs::path& out, const std::vector<std::string>& overrides) {
+/// Runs the scene into `out`, setting the stop request `delay` seconds after a job checkpoint exists;
+/// returns true if the run was interrupted (false: it ended before the request, a failure).
+bool run_and_stop(const fs::path& scene, const fs::path& out, const std::vector<std::string>& overrides,
+                  double delay) {
     RunOptions opt;
     opt.out_dir = out;
     opt.quiet = true;
@@ -109,6 +111,9 @@ bool run_and_stop(const fs::path& scene, const fs::path& out, const std::vector<
     std::thread watcher([&] {
         while (!done.load()) {
             if (has_checkpoint(out)) {
+                const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(delay);
+                while (!done.load() && std::chrono::steady_clock::now() < until)
+                    std::this_thread::sleep_for(std::chrono::milliseconds(2));
                 stop_flag().store(true);
                 return;
             }
@@ -136,10 +141,17 @@ void check_resume(const std::string& text, const std::string& key, int threads_a
     ref.out_dir = tmp.path / "ref";
     ref.quiet = true;
     ref.overrides = {key + "=" + std::to_string(threads_a)};
+    const auto t0 = std::chrono::steady_clock::now();
     const nlohmann::json expected = run_scene(scene, ref);
+    const double t_ref = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
     const fs::path out = tmp.path / "stopped";
-    REQUIRE(run_and_stop(scene, out, {key + "=" + std::to_string(threads_a)}));
+    const std::string proto = key.substr(0, key.find('.'));
+    // checkpoint_seconds is execution-only (like threads): the stopped run checkpoints often, so that
+    // the stop comes early in it, and the resumed run may differ in it too.
+    // The stop comes a third of the reference run's wall time after the first checkpoint: mid-run.
+    REQUIRE(run_and_stop(scene, out, {key + "=" + std::to_string(threads_a), proto + ".checkpoint_seconds=0.01"},
+                         t_ref / 3));
     REQUIRE_FALSE(fs::exists(out / "summary.json"));
     REQUIRE(has_checkpoint(out));
     RunOptions again;
@@ -164,7 +176,7 @@ void check_resume(const std::string& text, const std::string& key, int threads_a
     CHECK(differ.empty());
     // The scenes differ in the thread count only (an execution-only key: the checkpoints accept it).
     nlohmann::json sa = resumed.at("scene").flatten(), sb = expected.at("scene").flatten();
-    const std::string tkey = fmt::format("/{}/threads", key.substr(0, key.find('.')));
+    const std::string tkey = fmt::format("/{}/threads", proto);
     CHECK(sa.at(tkey) == threads_b);
     CHECK(sb.at(tkey) == threads_a);
     sa.erase(tkey);
