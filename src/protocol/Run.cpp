@@ -12,6 +12,7 @@
 
 #include "edwards/core/Error.hpp"
 #include "edwards/core/Stop.hpp"
+#include "edwards/core/SystemThreads.hpp"
 #include "edwards/core/Version.hpp"
 #include "edwards/io/AtomicFile.hpp"
 #include "edwards/io/H5Output.hpp"
@@ -119,6 +120,10 @@ nlohmann::json run_scene(const std::filesystem::path& scene_file, const RunOptio
     if (opt.seed) scene.set_override(fmt::format("seed={}", *opt.seed));
     const std::string protocol = scene.get_string("protocol", std::nullopt, protocol_names());
     scene.get_string("description", "");
+    // Threads inside each system (force pass, list build, integrator): the same numbers for any count.
+    const int system_threads_wanted =
+        static_cast<int>(scene.get_int("system_threads", 1, IntRange::between(1, 1024)));
+    scene.mark_execution_only("system_threads");
 
     // Every key is read and checked before anything is computed or written.
     const ProtocolEntry& entry = *find_protocol(protocol);
@@ -142,6 +147,7 @@ nlohmann::json run_scene(const std::filesystem::path& scene_file, const RunOptio
         h5.set_reduced_units(u.length, u.time(), u.stress);
     }
     RunContext ctx{opt.out_dir, h5, opt.quiet, checkpointed ? &ck : nullptr};
+    const SystemThreadsScope threads_scope(system_threads_wanted);
     const nlohmann::json results = run(ctx);
 
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -9,6 +9,7 @@
 #include "BenchCommon.hpp"
 #include "edwards/contact/ForceField.hpp"
 #include "edwards/core/Random.hpp"
+#include "edwards/core/SystemThreads.hpp"
 #include "edwards/integrate/TimeStep.hpp"
 #include "edwards/integrate/VelocityVerlet.hpp"
 
@@ -23,7 +24,9 @@ struct Timing {
 };
 
 template <class Model>
-Timing time_model(Particles p, const PeriodicBox& box0, const Model& model, double dt, double skin, long steps) {
+Timing time_model(Particles p, const PeriodicBox& box0, const Model& model, double dt, double skin, long steps,
+                  int threads) {
+    set_system_threads(threads);
     PeriodicBox box = box0;
     if constexpr (Model::needs_rotation) p.enable_rotation();
     ForceField<Model, PeriodicBox> ff(model, skin);
@@ -34,11 +37,12 @@ Timing time_model(Particles p, const PeriodicBox& box0, const Model& model, doub
     const auto t0 = std::chrono::steady_clock::now();
     for (long k = 0; k < steps; ++k) verlet_step(p, box, ff, dt, false);  // no virial, as LAMMPS between thermo steps
     const double s = seconds_since(t0);
+    set_system_threads(1);
     return {double(steps) * p.size() / s, ff.list().builds() - b0, double(ff.list().pair_count()) / p.size()};
 }
 
-void run(const std::vector<long>& sizes, double atom_steps, bool lammps, int cpu) {
-    pin_to_cpu(cpu);
+void run(const std::vector<long>& sizes, double atom_steps, bool lammps, int cpu, int threads) {
+    if (threads <= 1) pin_to_cpu(cpu);
     const Material mat;
     const Units u(mat);
     const ReducedElastic el(mat.poisson_ratio);
@@ -52,8 +56,9 @@ void run(const std::vector<long>& sizes, double atom_steps, bool lammps, int cpu
     fmt::print("force + integration step, N spheres jammed at 10 MPa, dt = 4% of the Hertz contact time "
                "= {:.4g} t0 = {:.4g} s, skin = 0.1 d_L = {:.3g} m, one thread{}\n",
                dt, dt * u.time(), skin * u.length, cpu >= 0 ? fmt::format(" on cpu {}", cpu) : "");
-    fmt::print("{:>7} {:>13} {:>14} {:>10} {:>8} {:>14} {:>10} {:>14} {:>10}\n", "N", "model", "atom-steps/s",
-               "pairs/atom", "builds", "LAMMPS a-s/s", "ratio", "friction cost", "");
+    fmt::print("{:>7} {:>13} {:>14} {:>10} {:>8} {:>14} {:>10} {:>14} {:>16} {:>9}\n", "N", "model", "atom-steps/s",
+               "pairs/atom", "builds", "LAMMPS a-s/s", "ratio", "friction cost",
+               fmt::format("{} threads a-s/s", threads), "speed-up");
 
     Particles base;
     PeriodicBox box0(1.0);
@@ -69,8 +74,10 @@ void run(const std::vector<long>& sizes, double atom_steps, bool lammps, int cpu
         for (auto& v : p.v) v = vs * Vec3(rng.normal(), rng.normal(), rng.normal());
         const long steps = std::max(50L, static_cast<long>(atom_steps / p.size()));
 
-        const Timing a = time_model(p, box, frictionless, dt, skin, steps);
-        const Timing b = time_model(p, box, frictional, dt, skin, steps);
+        const Timing a = time_model(p, box, frictionless, dt, skin, steps, 1);
+        const Timing b = time_model(p, box, frictional, dt, skin, steps, 1);
+        const Timing at = threads > 1 ? time_model(p, box, frictionless, dt, skin, steps, threads) : Timing{NAN, 0, 0};
+        const Timing bt = threads > 1 ? time_model(p, box, frictional, dt, skin, steps, threads) : Timing{NAN, 0, 0};
         std::optional<nlohmann::json> la, lb;
         if (lammps) {
             const auto data = std::filesystem::temp_directory_path() / fmt::format("edwards_bench_{}.data", p.size());
@@ -79,14 +86,16 @@ void run(const std::vector<long>& sizes, double atom_steps, bool lammps, int cpu
             la = run_lammps(data, "frictionless", dt * u.time(), skin * u.length, steps, c);
             lb = run_lammps(data, "frictional", dt * u.time(), skin * u.length, steps, c);
         }
-        auto row = [&](const char* name, const Timing& t, const std::optional<nlohmann::json>& l, double cost) {
+        auto row = [&](const char* name, const Timing& t, const Timing& tt, const std::optional<nlohmann::json>& l,
+                       double cost) {
             const double ls = l ? (*l)["atom_steps_per_second"].get<double>() : NAN;
-            fmt::print("{:>7} {:>13} {:>14.4g} {:>10.2f} {:>8} {:>14.4g} {:>10.2f} {:>14}\n", p.size(), name,
-                       t.atom_steps_per_second, t.pairs_per_atom, t.builds, ls, t.atom_steps_per_second / ls,
-                       std::isnan(cost) ? std::string("") : fmt::format("{:.2f}x", cost));
+            fmt::print("{:>7} {:>13} {:>14.4g} {:>10.2f} {:>8} {:>14.4g} {:>10.2f} {:>14} {:>16.4g} {:>9.2f}\n", p.size(),
+                       name, t.atom_steps_per_second, t.pairs_per_atom, t.builds, ls, t.atom_steps_per_second / ls,
+                       std::isnan(cost) ? std::string("") : fmt::format("{:.2f}x", cost), tt.atom_steps_per_second,
+                       tt.atom_steps_per_second / t.atom_steps_per_second);
         };
-        row("frictionless", a, la, NAN);
-        row("frictional", b, lb, a.atom_steps_per_second / b.atom_steps_per_second);
+        row("frictionless", a, at, la, NAN);
+        row("frictional", b, bt, lb, a.atom_steps_per_second / b.atom_steps_per_second);
         std::fflush(stdout);
     }
     fmt::print("ratio = edwards / LAMMPS (same configuration, dt, skin, steps, cpu); friction cost = "
@@ -101,11 +110,13 @@ void add_force_benchmark(CLI::App& app) {
     static double atom_steps = 2e7;
     static bool lammps = false;
     static int cpu = 0;
+    static int threads = 1;
     cmd->add_option("--sizes", sizes, "System sizes (tilings of a 1000-sphere packing)");
     cmd->add_option("--atom-steps", atom_steps, "Atom-steps per timing (steps = this / N)");
     cmd->add_flag("--lammps", lammps, "Also time LAMMPS (needs lmp: apt-get install -y lammps)");
-    cmd->add_option("--cpu", cpu, "Pin to this cpu (-1: no pinning)");
-    cmd->callback([] { run(sizes, atom_steps, lammps, cpu); });
+    cmd->add_option("--cpu", cpu, "Pin to this cpu (-1: no pinning; not pinned when --threads > 1)");
+    cmd->add_option("--threads", threads, "Also time the step on this many system threads (speed-up column)");
+    cmd->callback([] { run(sizes, atom_steps, lammps, cpu, threads); });
 }
 
 }  // namespace edwards::bench

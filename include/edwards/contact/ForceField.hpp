@@ -1,4 +1,5 @@
-// The contact force loop, written once as a template over the contact model and the box.
+// The contact force loop, written once as a template over the contact model and the box; on the system
+// threads, with the same bits as on one.
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -8,6 +9,7 @@
 #include "edwards/contact/Contact.hpp"
 #include "edwards/contact/OverlapError.hpp"
 #include "edwards/core/Particles.hpp"
+#include "edwards/core/SystemThreads.hpp"
 #include "edwards/neighbor/ForEachContact.hpp"
 #include "edwards/neighbor/NeighborList.hpp"
 
@@ -59,15 +61,50 @@ public:
     /// v_t dt_history (pass 0 to evaluate without advancing them). The virial
     /// (9 products per contact) is accumulated only when `virial` is true; the
     /// energy and contact count always are.
+    ///
+    /// Threads (system_threads() > 1 and N > chunk_rows). The rows of the half list are split into
+    /// fixed chunks. Each chunk's pairs store their force (and torques) instead of adding them to
+    /// particle j, and a second pass gathers every particle's force from its own row and from the
+    /// rows that list it (a reverse list, in list order) in exactly the order of the serial loop,
+    /// so the forces are bitwise those of one thread. Totals are summed per chunk and then over
+    /// chunks in order, on one thread as on many; for N <= chunk_rows that is the plain running sum.
     ForceTotals compute(Particles& p, const Box& box, double dt_history, bool virial = true) {
-        return virial ? compute_impl<true>(p, box, dt_history) : compute_impl<false>(p, box, dt_history);
+        const bool store = chunk_count(p.size()) > 1 && system_threads() > 1;
+        if (virial) return store ? compute_impl<true, true>(p, box, dt_history) : compute_impl<true, false>(p, box, dt_history);
+        return store ? compute_impl<false, true>(p, box, dt_history) : compute_impl<false, false>(p, box, dt_history);
     }
 
 private:
+    /// One chunk's totals.
+    struct Partial {
+        double energy = 0, e_t = 0, fn_sum = 0, f_check = 0, worst = 0;
+        std::size_t contacts = 0;
+        Mat3 virial = Mat3::Zero();
+    };
+    /// Ratios of the laws' constants, computed once per pass (with the laws' own expressions, so
+    /// the same bits as per contact; the loop's stores to double arrays would keep the compiler from
+    /// hoisting them, and each costs a division or a square root).
+    struct LawConstants {
+        double kt_ratio = 0;    ///< k_t / k_n
+        double root_ratio = 0;  ///< sqrt(k_t / k_n)
+    };
+    /// The torques of one contact on i and on j (subtracted from each).
+    struct PairTorque {
+        Vec3 i = Vec3::Zero(), j = Vec3::Zero();
+    };
+    template <bool Virial, bool Store>
+    ForceTotals compute_impl(Particles& p, const Box& box, double dt_history);
     /// Flattened: every call in the pair loop (the kernel's visitors, the laws) is inlined; a
     /// contact visitor left out of line costs the frictional loop ~16% in instructions (callgrind).
-    template <bool Virial>
-    [[gnu::flatten]] ForceTotals compute_impl(Particles& p, const Box& box, double dt_history);
+    /// Store: pair forces into m_pair_f (gathered later) instead of adding them to p.f[j].
+    template <bool Virial, bool Store>
+    [[gnu::flatten]] void row_pass(Particles& p, const Box& box, double dt_history, std::size_t chunk, Partial& s);
+    /// Each particle's force (and torque) from the stored pair forces, in the serial loop's order.
+    void gather(Particles& p, std::size_t chunk) const;
+    /// The reverse list (for each particle, the pairs of earlier rows that list it), for this build.
+    void build_reverse();
+    /// R* and m* of every listed pair, for this build.
+    void build_pair_constants(const Particles& p);
     struct Saved {
         std::int64_t a, b;  // ids, a < b
         Vec3 xi;            // oriented as the spring of a relative to b
@@ -78,79 +115,220 @@ private:
     /// The velocity-dependent part of one contact: damping (which may lower fn, passed in as the
     /// Hertz force) and the tangential spring (advanced by v_t dt_history; its energy into e_t,
     /// its torques into p.torque). Returns the total force on i.
-    Vec3 dissipative_force(Particles& p, const Box& box, const PairContact& c, const HertzNormal::Result& hz,
-                           double& fn, double& e_t, double dt_history);
+    Vec3 dissipative_force(const Particles& p, const Box& box, const PairContact& c, const HertzNormal::Result& hz,
+                           const LawConstants& k, double& fn, double& e_t, double dt_history, PairTorque& torque);
 
     Model m_model;
     NeighborList m_list;
     std::vector<Vec3> m_xi;
     std::vector<Saved> m_saved;
     double m_overlap_limit = 0.5;
+    // Threaded passes: per-chunk totals, stored pair forces and torques, the reverse list.
+    std::vector<Partial> m_partial;
+    std::vector<Vec3> m_pair_f;
+    std::vector<PairTorque> m_pair_t;
+    std::vector<std::uint8_t> m_touch;
+    std::vector<std::uint32_t> m_rev_start, m_rev_q;
+    std::uint64_t m_rev_stamp = 0;  // the list stamp the reverse list belongs to (0: none)
+    // Per-pair constants of this list build (R*, and m* for damped models): computed once per build
+    // with the expressions the loop used to evaluate per contact, so they are the same bits.
+    std::vector<double> m_reff, m_meff;
+    std::uint64_t m_const_stamp = 0;
 };
 
 template <class Model, class Box>
-template <bool Virial>
+template <bool Virial, bool Store>
 ForceTotals ForceField<Model, Box>::compute_impl(Particles& p, const Box& box, double dt_history) {
     const std::size_t n = p.size();
-    for (std::size_t i = 0; i < n; ++i) p.f[i].setZero();
-    if constexpr (Model::needs_rotation)
-        for (std::size_t i = 0; i < n; ++i) p.torque[i].setZero();
+    build_pair_constants(p);
+    if constexpr (Store) {
+        // Every row pass writes all of its pairs' entries, and the gather writes all of p.f.
+        build_reverse();
+        const std::size_t pairs = m_list.pair_count();
+        m_pair_f.resize(pairs);
+        m_touch.resize(pairs);
+        if constexpr (Model::needs_rotation) m_pair_t.resize(pairs);
+    } else {
+        for (std::size_t i = 0; i < n; ++i) p.f[i].setZero();
+        if constexpr (Model::needs_rotation)
+            for (std::size_t i = 0; i < n; ++i) p.torque[i].setZero();
+    }
+    m_partial.assign(chunk_count(n), Partial{});
+    if constexpr (Store) {
+        for_each_chunk(n, [&](std::size_t c) { row_pass<Virial, true>(p, box, dt_history, c, m_partial[c]); });
+        for_each_chunk(n, [&](std::size_t c) { gather(p, c); });
+    } else {
+        for (std::size_t c = 0; c < m_partial.size(); ++c) row_pass<Virial, false>(p, box, dt_history, c, m_partial[c]);
+    }
 
     ForceTotals t;
+    double f_check = 0, worst = 0;
+    for (const Partial& s : m_partial) {
+        t.energy += s.energy;
+        t.tangential_energy += s.e_t;
+        t.normal_force_sum += s.fn_sum;
+        f_check += s.f_check;
+        worst = std::max(worst, s.worst);
+        t.contacts += s.contacts;
+        if constexpr (Virial) t.virial += s.virial;
+    }
+    t.max_overlap_ratio = worst;
+    if (!(worst <= m_overlap_limit) || !std::isfinite(t.energy) || !std::isfinite(f_check) ||
+        !t.virial.allFinite())
+        throw_bad_pair("ForceField", m_list, p, m_overlap_limit, &p.f);
+    return t;
+}
+
+template <class Model, class Box>
+template <bool Virial, bool Store>
+void ForceField<Model, Box>::row_pass(Particles& p, const Box& box, double dt_history, std::size_t chunk,
+                                      Partial& s) {
     double energy = 0, e_t = 0, worst = 0, fn_sum = 0, f_check = 0;
+    // The overlap ratio delta / min(R_i, R_j) is divided out only for a contact that may exceed the
+    // largest so far: skipping those with delta < (1 - 1e-15) worst min(R_i, R_j) (rounded) leaves the
+    // maximum of the rounded ratios unchanged, bit for bit, and saves a division per contact.
+    double worst_guard = 0;
     std::size_t contacts = 0;
     Mat3 virial = Mat3::Zero();
+    const double* reff = m_reff.data();
+    [[maybe_unused]] LawConstants k;
+    if constexpr (Model::needs_history) {
+        k.kt_ratio = m_model.tangential.stiffness_ratio(m_model.normal);
+        k.root_ratio = m_model.tangential.root_stiffness_ratio(m_model.normal);
+    }
 
     const PairKernel kernel(m_list, p);
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = chunk_begin(chunk), end = chunk_end(chunk, p.size()); i < end; ++i) {
         Vec3 fi = Vec3::Zero();
         for_each_contact_of(
             kernel, p, i,
             [&](const PairContact& c) {
-                const auto hz = m_model.normal.evaluate(c.delta, c.R_eff);
+                const auto hz = m_model.normal.evaluate(c.delta, reff[c.q]);
                 double fn = hz.force;
                 energy += hz.energy;
                 ++contacts;
-                worst = std::max(worst, c.overlap_ratio());
+                if (const double min_r = std::min(c.Ri, c.Rj); c.delta >= worst_guard * min_r) {
+                    worst = std::max(worst, c.delta / min_r);
+                    worst_guard = worst * (1.0 - 1e-15);
+                }
                 Vec3 F;
+                [[maybe_unused]] PairTorque tq;
                 if constexpr (Model::needs_velocity) {
-                    F = dissipative_force(p, box, c, hz, fn, e_t, dt_history);
+                    F = dissipative_force(p, box, c, hz, k, fn, e_t, dt_history, tq);
                 } else {
                     F = fn * c.n;
                 }
                 fn_sum += fn;
                 f_check += F.x() + F.y() + F.z();  // cheap non-finite detector when the virial is off
                 fi += F;
-                p.f[c.j] -= F;
+                if constexpr (Store) {
+                    m_pair_f[c.q] = F;
+                    m_touch[c.q] = 1;
+                    if constexpr (Model::needs_rotation) m_pair_t[c.q] = tq;
+                } else {
+                    p.f[c.j] -= F;
+                    if constexpr (Model::needs_rotation) {
+                        p.torque[c.i] -= tq.i;
+                        p.torque[c.j] -= tq.j;
+                    }
+                }
                 if constexpr (Virial) virial.noalias() += c.dr * F.transpose();
             },
             [&](const ListedPair& pr) {
                 if constexpr (Model::needs_history) m_xi[pr.q].setZero();
+                if constexpr (Store) m_touch[pr.q] = 0;
             });
-        p.f[i] += fi;
+        if constexpr (!Store) p.f[i] += fi;
     }
-    t.energy = energy;
-    t.tangential_energy = e_t;
-    t.virial = virial;
-    t.contacts = contacts;
-    t.normal_force_sum = fn_sum;
-    t.max_overlap_ratio = worst;
-    if (!(worst <= m_overlap_limit) || !std::isfinite(energy) || !std::isfinite(f_check) ||
-        !virial.allFinite())
-        throw_bad_pair("ForceField", m_list, p, m_overlap_limit, &p.f);
-    return t;
+    s.energy = energy;
+    s.e_t = e_t;
+    s.fn_sum = fn_sum;
+    s.f_check = f_check;
+    s.worst = worst;
+    s.contacts = contacts;
+    if constexpr (Virial) s.virial = virial;
 }
 
 template <class Model, class Box>
-Vec3 ForceField<Model, Box>::dissipative_force(Particles& p, const Box& box, const PairContact& c,
-                                               const HertzNormal::Result& hz, double& fn, double& e_t,
-                                               [[maybe_unused]] double dt_history) {
+void ForceField<Model, Box>::gather(Particles& p, std::size_t chunk) const {
+    const std::uint32_t* start = m_list.start().data();
+    const std::uint32_t* partner = m_list.partner().data();
+    for (std::size_t k = chunk_begin(chunk), end = chunk_end(chunk, p.size()); k < end; ++k) {
+        // The serial loop: p.f[k] = 0, minus the force of every contact that lists k as partner j
+        // (earlier rows, then k's own self-image pairs, in list order), plus k's row sum.
+        Vec3 f = Vec3::Zero();
+        for (std::uint32_t r = m_rev_start[k]; r < m_rev_start[k + 1]; ++r) {
+            const std::uint32_t q = m_rev_q[r];
+            if (m_touch[q]) f -= m_pair_f[q];
+        }
+        Vec3 fi = Vec3::Zero();
+        for (std::uint32_t q = start[k]; q < start[k + 1]; ++q)
+            if (m_touch[q]) fi += m_pair_f[q];
+        p.f[k] = f + fi;
+        if constexpr (Model::needs_rotation) {
+            // Torques were subtracted pair by pair: earlier rows' j parts, then k's row in order
+            // (its i part, and right after it the j part of a self-image pair).
+            Vec3 t = Vec3::Zero();
+            for (std::uint32_t r = m_rev_start[k]; r < m_rev_start[k + 1]; ++r) {
+                const std::uint32_t q = m_rev_q[r];
+                if (q >= start[k]) break;
+                if (m_touch[q]) t -= m_pair_t[q].j;
+            }
+            for (std::uint32_t q = start[k]; q < start[k + 1]; ++q) {
+                if (!m_touch[q]) continue;
+                t -= m_pair_t[q].i;
+                if (partner[q] == k) t -= m_pair_t[q].j;
+            }
+            p.torque[k] = t;
+        }
+    }
+}
+
+template <class Model, class Box>
+void ForceField<Model, Box>::build_pair_constants(const Particles& p) {
+    if (m_const_stamp == m_list.stamp()) return;
+    const std::uint32_t* start = m_list.start().data();
+    const std::uint32_t* partner = m_list.partner().data();
+    m_reff.resize(m_list.pair_count());
+    if constexpr (Model::damped) m_meff.resize(m_list.pair_count());
+    for_each_chunk(p.size(), [&](std::size_t c) {
+        for (std::size_t i = chunk_begin(c), e = chunk_end(c, p.size()); i < e; ++i)
+            for (std::uint32_t q = start[i]; q < start[i + 1]; ++q) {
+                const std::uint32_t j = partner[q];
+                m_reff[q] = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);  // as PairContact::R_eff
+                if constexpr (Model::damped) m_meff[q] = effective_mass(p.mass[i], p.mass[j]);
+            }
+    });
+    m_const_stamp = m_list.stamp();
+}
+
+template <class Model, class Box>
+void ForceField<Model, Box>::build_reverse() {
+    // Rebuilt after every list build (and after a checkpoint load, which replaces the arrays).
+    if (m_rev_stamp == m_list.stamp()) return;
+    const auto& start = m_list.start();
+    const auto& partner = m_list.partner();
+    const std::size_t n = start.size() - 1;
+    m_rev_start.assign(n + 1, 0);
+    for (std::uint32_t j : partner) ++m_rev_start[j + 1];
+    for (std::size_t k = 0; k < n; ++k) m_rev_start[k + 1] += m_rev_start[k];
+    m_rev_q.resize(partner.size());
+    std::vector<std::uint32_t> fill(m_rev_start.begin(), m_rev_start.end() - 1);
+    for (std::uint32_t q = 0; q < partner.size(); ++q) m_rev_q[fill[partner[q]]++] = q;  // ascending q
+    m_rev_stamp = m_list.stamp();
+}
+
+template <class Model, class Box>
+Vec3 ForceField<Model, Box>::dissipative_force(const Particles& p, const Box& box, const PairContact& c,
+                                               const HertzNormal::Result& hz, [[maybe_unused]] const LawConstants& k,
+                                               double& fn, double& e_t, [[maybe_unused]] double dt_history,
+                                               [[maybe_unused]] PairTorque& torque) {
     const std::size_t i = c.i, j = c.j;
     const Vec3 vrel = p.v[i] - p.v[j] + box.streaming_difference(c.dr);
     const double vn = vrel.dot(c.n);
     [[maybe_unused]] double root_mkn = 0;
     if constexpr (Model::damped) {
-        root_mkn = ViscousDamping::root_mass_stiffness(effective_mass(p.mass[i], p.mass[j]), hz.stiffness);
+        root_mkn = ViscousDamping::root_mass_stiffness(m_meff[c.q], hz.stiffness);
         // Contacts never pull; written so that a NaN propagates (std::max would hide it).
         const double total = fn + m_model.damping.normal_from_root(root_mkn, vn);
         fn = total < 0.0 ? 0.0 : total;
@@ -163,18 +341,17 @@ Vec3 ForceField<Model, Box>::dissipative_force(Particles& p, const Box& box, con
         Vec3& xi = m_xi[c.q];
         // The contact frame also turns with the mean spin about the normal (twist).
         law.advance_history(xi, c.n, 0.5 * (p.omega[i] + p.omega[j]).dot(c.n) * dt_history, vt, dt_history);
-        const double kt = law.stiffness_ratio(m_model.normal) * hz.stiffness;
+        const double kt = k.kt_ratio * hz.stiffness;
         Vec3 fd = Vec3::Zero();
         if constexpr (Model::damped) {
-            const double root_ratio = law.root_stiffness_ratio(m_model.normal);
-            fd = -m_model.damping.tangential_coefficient_from_root(root_mkn, root_ratio) * vt;
+            fd = -m_model.damping.tangential_coefficient_from_root(root_mkn, k.root_ratio) * vt;
         }
         const Vec3 ft = law.force(xi, kt, fn, fd);
         e_t += 0.5 * kt * xi.squaredNorm();
         F += ft;
         const Vec3 nxft = c.n.cross(ft);
-        p.torque[i] -= li * nxft;
-        p.torque[j] -= lj * nxft;
+        torque.i = li * nxft;
+        torque.j = lj * nxft;
     }
     return F;
 }

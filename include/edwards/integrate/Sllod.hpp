@@ -20,24 +20,25 @@ ForceTotals sllod_step(Particles& p, LeesEdwardsBox& box, FF& ff, double dt, boo
     const double rate = box.shear_rate();
     const double h = 0.5 * dt;
     const bool ext = !p.f_ext.empty();
+    // Every loop is per particle, so on the system threads.
     auto kick_forces = [&] {
-        for (std::size_t i = 0; i < p.size(); ++i) {
+        for_each_item(p.size(), [&](std::size_t i) {
             Vec3 f = p.f[i];
             if (ext) f += p.f_ext[i];
             p.v[i] += (h / p.mass[i]) * f;
-        }
-        for (std::size_t i = 0; i < p.omega.size(); ++i) p.omega[i] += (h / p.inertia(i)) * p.torque[i];
+        });
+        for_each_item(p.omega.size(), [&](std::size_t i) { p.omega[i] += (h / p.inertia(i)) * p.torque[i]; });
     };
     auto kick_sllod = [&] {
-        for (auto& c : p.v) c.x() -= h * rate * c.y();
+        for_each_item(p.size(), [&](std::size_t i) { p.v[i].x() -= h * rate * p.v[i].y(); });
     };
     kick_forces();
     kick_sllod();
-    for (std::size_t i = 0; i < p.size(); ++i) {
+    for_each_item(p.size(), [&](std::size_t i) {
         const double y_mid = p.x[i].y() + h * p.v[i].y();
         p.x[i] += dt * p.v[i];
         p.x[i].x() += dt * rate * y_mid;
-    }
+    });
     box.advance(dt);
     ff.update(p, box);
     const ForceTotals t = ff.compute(p, box, dt, observe);

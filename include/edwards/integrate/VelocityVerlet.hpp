@@ -2,13 +2,15 @@
 #pragma once
 #include "edwards/contact/ForceField.hpp"
 #include "edwards/core/Particles.hpp"
+#include "edwards/core/SystemThreads.hpp"
 
 namespace edwards {
 
-/// Half kick of translations and rotations by h (forces and torques as stored).
+/// Half kick of translations and rotations by h (forces and torques as stored). Per particle, so on
+/// the system threads.
 inline void half_kick(Particles& p, double h) {
-    for (std::size_t i = 0; i < p.size(); ++i) p.v[i] += (h / p.mass[i]) * p.f[i];
-    for (std::size_t i = 0; i < p.omega.size(); ++i) p.omega[i] += (h / p.inertia(i)) * p.torque[i];
+    for_each_item(p.size(), [&](std::size_t i) { p.v[i] += (h / p.mass[i]) * p.f[i]; });
+    for_each_item(p.omega.size(), [&](std::size_t i) { p.omega[i] += (h / p.inertia(i)) * p.torque[i]; });
 }
 
 /// One velocity Verlet step of length dt in a non-sheared box. Expects p.f
@@ -19,7 +21,7 @@ inline void half_kick(Particles& p, double h) {
 template <class FF, class Box>
 ForceTotals verlet_step(Particles& p, Box& box, FF& ff, double dt, bool observe = true) {
     half_kick(p, 0.5 * dt);
-    for (std::size_t i = 0; i < p.size(); ++i) p.x[i] += dt * p.v[i];
+    for_each_item(p.size(), [&](std::size_t i) { p.x[i] += dt * p.v[i]; });
     ff.update(p, box);
     const ForceTotals t = ff.compute(p, box, dt, observe);
     half_kick(p, 0.5 * dt);

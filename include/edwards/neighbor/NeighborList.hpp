@@ -1,6 +1,7 @@
 // Cell list plus Verlet half list with skin, periodic images stored per pair; O(N) build.
 #pragma once
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -12,6 +13,7 @@
 #include "edwards/box/PeriodicBox.hpp"
 #include "edwards/core/Error.hpp"
 #include "edwards/core/Particles.hpp"
+#include "edwards/core/SystemThreads.hpp"
 #include "edwards/neighbor/ImageTable.hpp"
 
 namespace edwards {
@@ -39,6 +41,9 @@ public:
     double skin() const { return m_skin; }
     std::size_t pair_count() const { return m_j.size(); }
     std::size_t builds() const { return m_builds; }
+    /// Changes at every build() and load(), and is never the same for two lists: per-pair data kept
+    /// beside the list (pair constants, a reverse list) is recomputed when it changes.
+    std::uint64_t stamp() const { return m_stamp; }
     const std::vector<std::uint32_t>& start() const { return m_start; }
     const std::vector<std::uint32_t>& partner() const { return m_j; }
     const std::vector<std::uint16_t>& image_index() const { return m_img; }
@@ -77,13 +82,22 @@ public:
         if (affine >= m_skin) return true;
         const double limit = 0.5 * (m_skin - affine);
         const double limit2 = limit * limit;
-        for (std::size_t i = 0; i < p.size(); ++i) {
-            const Vec3& xb = m_x_build[i];
-            Vec3 a = p.x[i] - s * xb;
-            a.x() -= s * dg * xb.y();
-            if (a.squaredNorm() >= limit2) return true;
-        }
-        return false;
+        // Any particle past the limit: a test of each chunk on the system threads (a yes/no answer,
+        // the same for any thread count).
+        auto moved = [&](std::size_t b, std::size_t e) {
+            for (std::size_t i = b; i < e; ++i) {
+                const Vec3& xb = m_x_build[i];
+                Vec3 a = p.x[i] - s * xb;
+                a.x() -= s * dg * xb.y();
+                if (a.squaredNorm() >= limit2) return true;
+            }
+            return false;
+        };
+        const std::size_t n = p.size();
+        if (chunk_count(n) <= 1 || system_threads() <= 1) return moved(0, n);
+        m_chunk_moved.assign(chunk_count(n), 0);
+        for_each_chunk(n, [&](std::size_t c) { m_chunk_moved[c] = moved(chunk_begin(c), chunk_end(c, n)); });
+        return std::find(m_chunk_moved.begin(), m_chunk_moved.end(), 1) != m_chunk_moved.end();
     }
 
     /// Wrap positions into the box, optionally sort particles by cell, and rebuild.
@@ -122,12 +136,17 @@ public:
         a.get(m_strain_build);
         a.get(m_offset_build);
         m_L_shifts = Vec3::Zero();  // forces refresh_shifts to recompute the table
+        m_stamp = next_stamp();
         m_reordered = false;
         if (const std::string bad = loaded_problem(n); !bad.empty())
             throw InputError(fmt::format("checkpoint '{}': neighbour-list record: {}", a.path().string(), bad));
     }
 
 private:
+    static std::uint64_t next_stamp() {
+        static std::atomic<std::uint64_t> counter{0};
+        return ++counter;
+    }
     /// Why the loaded list cannot belong to `n` particles, or an empty string.
     std::string loaded_problem(std::size_t n) const {
         if (!m_valid) return "";
@@ -170,6 +189,7 @@ private:
     bool m_valid = false;
     bool m_reordered = false;
     std::size_t m_builds = 0;
+    std::uint64_t m_stamp = 0;
     double m_rmax = 0;
     std::vector<std::uint32_t> m_start, m_j;
     std::vector<std::uint16_t> m_img;
@@ -181,6 +201,10 @@ private:
     double m_offset_build = 0;
     // cell list scratch
     std::vector<std::uint32_t> m_cell_of, m_cell_start, m_cell_items;
+    // threaded build and rebuild test: per-chunk rows and flags
+    std::vector<std::vector<std::uint32_t>> m_chunk_j;
+    std::vector<std::vector<std::uint16_t>> m_chunk_img;
+    mutable std::vector<std::uint8_t> m_chunk_moved;
 };
 
 template <class Box>
@@ -190,7 +214,7 @@ void NeighborList::build(Particles& p, const Box& box) {
     m_rmax = p.max_radius();
     const double rc = 2.0 * m_rmax + m_skin;
 
-    for (std::size_t i = 0; i < n; ++i) box.wrap(p.x[i], p.image[i]);
+    for_each_item(n, [&](std::size_t i) { box.wrap(p.x[i], p.image[i]); });
 
     Eigen::Vector3i nc, reach;
     Vec3 w;
@@ -247,65 +271,92 @@ void NeighborList::build(Particles& p, const Box& box) {
     m_start.assign(n + 1, 0);
     m_j.clear();
     m_img.clear();
-    m_j.reserve(n * 8);
-    m_img.reserve(n * 8);
 
     struct Target { std::uint32_t cell; std::uint16_t image; };
-    std::vector<Target> stencil;
-    std::size_t stencil_cell = ncell;  // none yet
     const double sk = m_skin;
-
-    for (std::size_t i = 0; i < n; ++i) {
-        const Eigen::Vector3i ci = cell_coords(p.x[i]);
-        const std::size_t cidx = cell_index(ci);
-        if (cidx != stencil_cell) {
-            stencil.clear();
-            for (int b = -reach.y(); b <= reach.y(); ++b) {
-                const int ry = ci.y() + b;
-                const int iy = static_cast<int>(std::floor(static_cast<double>(ry) / nc.y()));
-                const int cy = ry - iy * nc.y();
-                // x range of cells whose (image-shifted) particles can be within rc.
-                const double sx = iy * offset;
-                const int x_lo = static_cast<int>(std::floor((ci.x() * w.x() - rc - sx) / w.x()));
-                const int x_hi = static_cast<int>(std::floor(((ci.x() + 1) * w.x() + rc - sx) / w.x()));
-                const int xa = (iy == 0) ? ci.x() - reach.x() : x_lo;
-                const int xb = (iy == 0) ? ci.x() + reach.x() : x_hi;
-                for (int rx = xa; rx <= xb; ++rx) {
-                    const int ix = static_cast<int>(std::floor(static_cast<double>(rx) / nc.x()));
-                    const int cx = rx - ix * nc.x();
-                    for (int c = -reach.z(); c <= reach.z(); ++c) {
-                        const int rz = ci.z() + c;
-                        const int iz = static_cast<int>(std::floor(static_cast<double>(rz) / nc.z()));
-                        const int cz = rz - iz * nc.z();
-                        const Eigen::Vector3i img(ix, iy, iz);
-                        if (!ImageTable::representable(img))
-                            throw InputError("NeighborList: periodic image beyond reach; box too small");
-                        stencil.push_back({static_cast<std::uint32_t>(
-                                               cell_index(Eigen::Vector3i(cx, cy, cz))),
-                                           ImageTable::index(img)});
+    // The half-list rows [i0, i1) appended to J and IMG; row_end[i - i0] = J.size() after row i.
+    // A row depends only on the particle and the cells, so rows built apart and joined in order are
+    // the rows built in one pass.
+    auto rows = [&](std::size_t i0, std::size_t i1, std::vector<std::uint32_t>& J, std::vector<std::uint16_t>& IMG,
+                    std::uint32_t* row_end) {
+        std::vector<Target> stencil;
+        std::size_t stencil_cell = ncell;  // none yet
+        for (std::size_t i = i0; i < i1; ++i) {
+            const Eigen::Vector3i ci = cell_coords(p.x[i]);
+            const std::size_t cidx = cell_index(ci);
+            if (cidx != stencil_cell) {
+                stencil.clear();
+                for (int b = -reach.y(); b <= reach.y(); ++b) {
+                    const int ry = ci.y() + b;
+                    const int iy = static_cast<int>(std::floor(static_cast<double>(ry) / nc.y()));
+                    const int cy = ry - iy * nc.y();
+                    // x range of cells whose (image-shifted) particles can be within rc.
+                    const double sx = iy * offset;
+                    const int x_lo = static_cast<int>(std::floor((ci.x() * w.x() - rc - sx) / w.x()));
+                    const int x_hi = static_cast<int>(std::floor(((ci.x() + 1) * w.x() + rc - sx) / w.x()));
+                    const int xa = (iy == 0) ? ci.x() - reach.x() : x_lo;
+                    const int xb = (iy == 0) ? ci.x() + reach.x() : x_hi;
+                    for (int rx = xa; rx <= xb; ++rx) {
+                        const int ix = static_cast<int>(std::floor(static_cast<double>(rx) / nc.x()));
+                        const int cx = rx - ix * nc.x();
+                        for (int c = -reach.z(); c <= reach.z(); ++c) {
+                            const int rz = ci.z() + c;
+                            const int iz = static_cast<int>(std::floor(static_cast<double>(rz) / nc.z()));
+                            const int cz = rz - iz * nc.z();
+                            const Eigen::Vector3i img(ix, iy, iz);
+                            if (!ImageTable::representable(img))
+                                throw InputError("NeighborList: periodic image beyond reach; box too small");
+                            stencil.push_back({static_cast<std::uint32_t>(
+                                                   cell_index(Eigen::Vector3i(cx, cy, cz))),
+                                               ImageTable::index(img)});
+                        }
+                    }
+                }
+                stencil_cell = cidx;
+            }
+            const Vec3 xi = p.x[i];
+            const double ri = p.radius[i];
+            for (const Target& t : stencil) {
+                const Vec3& s = m_images.shift(t.image);
+                const bool zero_image = t.image == ImageTable::zero_index;
+                for (std::uint32_t q = m_cell_start[t.cell]; q < m_cell_start[t.cell + 1]; ++q) {
+                    const std::uint32_t j = m_cell_items[q];
+                    if (j < i) continue;
+                    if (j == i && (zero_image || t.image < ImageTable::zero_index)) continue;
+                    const Vec3 dr = xi - p.x[j] - s;
+                    const double cut = ri + p.radius[j] + sk;
+                    if (dr.squaredNorm() < cut * cut) {
+                        J.push_back(j);
+                        IMG.push_back(t.image);
                     }
                 }
             }
-            stencil_cell = cidx;
+            row_end[i - i0] = static_cast<std::uint32_t>(J.size());
         }
-        const Vec3 xi = p.x[i];
-        const double ri = p.radius[i];
-        for (const Target& t : stencil) {
-            const Vec3& s = m_images.shift(t.image);
-            const bool zero_image = t.image == ImageTable::zero_index;
-            for (std::uint32_t q = m_cell_start[t.cell]; q < m_cell_start[t.cell + 1]; ++q) {
-                const std::uint32_t j = m_cell_items[q];
-                if (j < i) continue;
-                if (j == i && (zero_image || t.image < ImageTable::zero_index)) continue;
-                const Vec3 dr = xi - p.x[j] - s;
-                const double cut = ri + p.radius[j] + sk;
-                if (dr.squaredNorm() < cut * cut) {
-                    m_j.push_back(j);
-                    m_img.push_back(t.image);
-                }
-            }
+    };
+    const std::size_t chunks = chunk_count(n);
+    if (chunks <= 1 || system_threads() <= 1) {
+        m_j.reserve(n * 8);
+        m_img.reserve(n * 8);
+        rows(0, n, m_j, m_img, m_start.data() + 1);
+    } else {
+        m_chunk_j.resize(chunks);
+        m_chunk_img.resize(chunks);
+        for_each_chunk(n, [&](std::size_t c) {
+            m_chunk_j[c].clear();
+            m_chunk_img[c].clear();
+            rows(chunk_begin(c), chunk_end(c, n), m_chunk_j[c], m_chunk_img[c], m_start.data() + chunk_begin(c) + 1);
+        });
+        std::size_t total = 0;
+        for (std::size_t c = 0; c < chunks; ++c) total += m_chunk_j[c].size();
+        m_j.reserve(total);
+        m_img.reserve(total);
+        for (std::size_t c = 0; c < chunks; ++c) {
+            const auto offset_rows = static_cast<std::uint32_t>(m_j.size());
+            for (std::size_t i = chunk_begin(c); i < chunk_end(c, n); ++i) m_start[i + 1] += offset_rows;
+            m_j.insert(m_j.end(), m_chunk_j[c].begin(), m_chunk_j[c].end());
+            m_img.insert(m_img.end(), m_chunk_img[c].begin(), m_chunk_img[c].end());
         }
-        m_start[i + 1] = static_cast<std::uint32_t>(m_j.size());
     }
 
     m_x_build = p.x;
@@ -314,6 +365,7 @@ void NeighborList::build(Particles& p, const Box& box) {
     m_offset_build = offset;
     m_valid = true;
     ++m_builds;
+    m_stamp = next_stamp();
 }
 
 }  // namespace edwards
