@@ -20,21 +20,19 @@ ForceTotals sllod_step(Particles& p, LeesEdwardsBox& box, FF& ff, double dt, boo
     const double rate = box.shear_rate();
     const double h = 0.5 * dt;
     const bool ext = !p.f_ext.empty();
-    // Every loop is per particle, so on the system threads.
-    auto kick_forces = [&] {
-        for_each_item(p.size(), [&](std::size_t i) {
-            Vec3 f = p.f[i];
-            if (ext) f += p.f_ext[i];
-            p.v[i] += (h / p.mass[i]) * f;
-        });
-        for_each_item(p.omega.size(), [&](std::size_t i) { p.omega[i] += (h / p.inertia(i)) * p.torque[i]; });
+    // Per particle, so on the system threads: the first half kick (forces, then the SLLOD term) and
+    // the drift in one pass, the second half kick (SLLOD term, then forces) in another.
+    const bool rot = !p.omega.empty();
+    auto kick_forces = [&](std::size_t i) {
+        Vec3 f = p.f[i];
+        if (ext) f += p.f_ext[i];
+        p.v[i] += (h / p.mass[i]) * f;
+        if (rot) p.omega[i] += (h / p.inertia(i)) * p.torque[i];
     };
-    auto kick_sllod = [&] {
-        for_each_item(p.size(), [&](std::size_t i) { p.v[i].x() -= h * rate * p.v[i].y(); });
-    };
-    kick_forces();
-    kick_sllod();
+    auto kick_sllod = [&](std::size_t i) { p.v[i].x() -= h * rate * p.v[i].y(); };
     for_each_item(p.size(), [&](std::size_t i) {
+        kick_forces(i);
+        kick_sllod(i);
         const double y_mid = p.x[i].y() + h * p.v[i].y();
         p.x[i] += dt * p.v[i];
         p.x[i].x() += dt * rate * y_mid;
@@ -42,8 +40,10 @@ ForceTotals sllod_step(Particles& p, LeesEdwardsBox& box, FF& ff, double dt, boo
     box.advance(dt);
     ff.update(p, box);
     const ForceTotals t = ff.compute(p, box, dt, observe);
-    kick_sllod();
-    kick_forces();
+    for_each_item(p.size(), [&](std::size_t i) {
+        kick_sllod(i);
+        kick_forces(i);
+    });
     return t;
 }
 
