@@ -95,6 +95,10 @@ std::vector<BadCase> bad_cases() {
                  ok + "route = \"sequentail\"\n",
                  {},
                  {"key 'prepare.route'", "\"sequential\", \"independent\"", "did you mean \"sequential\"?"}});
+    c.push_back({"system threads out of range",
+                 ok,
+                 {"--set", "system_threads=0"},
+                 {"key 'system_threads'", "[1, 1024]", "got 0"}});
     return c;
 }
 
