@@ -6,6 +6,7 @@ void add_force_benchmark(CLI::App& app);
 void add_shear_benchmark(CLI::App& app);
 void add_sampler_benchmark(CLI::App& app);
 void add_enumerate_benchmark(CLI::App& app);
+void add_tile_command(CLI::App& app);
 }
 
 int main(int argc, char** argv) {
@@ -15,6 +16,7 @@ int main(int argc, char** argv) {
     edwards::bench::add_shear_benchmark(app);
     edwards::bench::add_sampler_benchmark(app);
     edwards::bench::add_enumerate_benchmark(app);
+    edwards::bench::add_tile_command(app);
     CLI11_PARSE(app, argc, argv);
     return 0;
 }
