@@ -1,0 +1,177 @@
+#!/usr/bin/python3
+"""calibrate_errors.py: are the engine's error bars right? Independent reruns against reported errors.
+
+Usage:
+  calibrate_errors.py shear    [--edwards BIN] [--runs 20] [--n 200] [--strain 4] [--replicas 2] [--work DIR]
+  calibrate_errors.py exchange [--edwards BIN] [--runs 20] [--work DIR]
+  calibrate_errors.py table DIR [DIR ...]          (the table again, from finished campaigns)
+
+Each campaign runs `nice -n 19 edwards run SCENE --set seed=S ...` once per seed, one process at a time,
+one thread (shear.threads = 1), into DIR/seed_S (a run whose summary.json exists is not repeated, so an
+interrupted campaign continues). Seeds are spaced by more than the replicas of one run (a run's replica
+r uses seed + r for its packing and shear), so no two runs share a replica.
+
+For each reported quantity x with its error e over the K runs it prints
+  sigma_rep    sqrt(mean e_i^2): the error one run claims (rms over the runs)
+  sigma_spread the standard deviation of the K values x_i (1/(K-1)): what the error should be
+  ratio        sigma_rep / sigma_spread, +- its one-sigma uncertainty: the spread of K Gaussian values is
+               itself uncertain by 1/sqrt(2 (K-1)) relative (16% at K = 20), combined with the scatter
+               of the e_i^2 (their standard error over K); the issue asks for ratio in [0.8, 1.25]
+  coverage     the fraction of runs whose interval x_i +- 1.96 e_i contains the pooled mean of all K
+               (binomial: 95% of 20 is 19 +- 1 runs, so coverage alone is a weak test)
+"""
+import argparse
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+
+sys.dont_write_bytecode = True
+
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+# name -> path in summary.json of (value, error)
+SHEAR_KEYS = [
+    ("T_eff", ("T_eff",), ("T_eff_err",)),
+    ("T_eff_parametric", ("T_eff_parametric",), ("T_eff_parametric_err",)),
+    ("D", ("D",), ("D_err",)),
+    ("chi", ("chi",), ("chi_err",)),
+    ("<E> sheared", ("E_mean",), ("E_mean_err",)),
+    ("<E> quenched", ("inherent_structures", "E_mean"), ("inherent_structures", "E_mean_err")),
+    ("pressure", ("pressure",), ("pressure_err",)),
+]
+
+
+def get(d, path):
+    for k in path:
+        if not isinstance(d, dict) or k not in d or d[k] is None:
+            return None
+        d = d[k]
+    return d
+
+
+def stats(values, errors):
+    """sigma_rep, sigma_spread, ratio, ratio_err, coverage (count, K) of K runs."""
+    K = len(values)
+    mean = sum(values) / K
+    sd = math.sqrt(sum((v - mean) ** 2 for v in values) / (K - 1))
+    e2 = [e * e for e in errors]
+    m2 = sum(e2) / K
+    rep = math.sqrt(m2)
+    var_e2 = sum((x - m2) ** 2 for x in e2) / (K - 1) if K > 1 else 0.0
+    # relative errors: of sd (Gaussian values), of rep = sqrt(mean e^2) (half that of the mean of e^2)
+    rel_sd = 1.0 / math.sqrt(2 * (K - 1))
+    rel_rep = 0.5 * math.sqrt(var_e2 / K) / m2 if m2 > 0 else 0.0
+    ratio = rep / sd if sd > 0 else float("nan")
+    covered = sum(1 for v, e in zip(values, errors) if abs(v - mean) <= 1.96 * e)
+    return {"K": K, "mean": mean, "sigma_rep": rep, "sigma_spread": sd, "ratio": ratio,
+            "ratio_err": ratio * math.sqrt(rel_sd ** 2 + rel_rep ** 2), "covered": covered,
+            "rel_spread": sd / abs(mean) if mean else float("nan")}
+
+
+def collect(work):
+    runs = []
+    for name in sorted(os.listdir(work)):
+        p = os.path.join(work, name, "summary.json")
+        if name.startswith("seed_") and os.path.exists(p):
+            with open(p) as f:
+                runs.append(json.load(f))
+    return runs
+
+
+def table(work, keys):
+    runs = collect(work)
+    meta_path = os.path.join(work, "campaign.json")
+    meta = json.load(open(meta_path)) if os.path.exists(meta_path) else {}
+    lines = [f"campaign {work}: {len(runs)} runs  {json.dumps(meta.get('settings', {}))}",
+             f"  {'quantity':<18} {'K':>3} {'mean':>11} {'rel.spread':>10} {'sigma_rep':>11} {'sigma_spread':>12} "
+             f"{'ratio':>14} {'coverage':>9}"]
+    rows = {}
+    for name, vpath, epath in keys:
+        vals, errs = [], []
+        for r in runs:
+            res = r.get("results", r)
+            v, e = get(res, vpath), get(res, epath)
+            if isinstance(v, (int, float)) and isinstance(e, (int, float)) and math.isfinite(v) and math.isfinite(e):
+                vals.append(float(v))
+                errs.append(float(e))
+        if len(vals) < 3:
+            continue
+        s = stats(vals, errs)
+        rows[name] = s
+        flag = "" if 0.8 <= s["ratio"] <= 1.25 else "  <- outside [0.8, 1.25]"
+        lines.append(f"  {name:<18} {s['K']:>3} {s['mean']:>11.4g} {s['rel_spread']:>10.3f} {s['sigma_rep']:>11.3g} "
+                     f"{s['sigma_spread']:>12.3g} {s['ratio']:>6.2f} +- {s['ratio_err']:<5.2f} "
+                     f"{s['covered']:>3}/{s['K']:<3}{flag}")
+    cpu = [get(r.get("results", r), ("wall_seconds_cpu",)) for r in runs]
+    cpu = [c for c in cpu if isinstance(c, (int, float))]
+    if cpu:
+        lines.append(f"  shear CPU seconds per run: {sum(cpu) / len(cpu):.1f} (total {sum(cpu) / 60:.1f} min)")
+    with open(os.path.join(work, "calibration.json"), "w") as f:
+        json.dump({"settings": meta.get("settings", {}), "rows": rows}, f, indent=1)
+    return "\n".join(lines)
+
+
+def run_campaign(args, scene, sets, seed_step, keys):
+    os.makedirs(args.work, exist_ok=True)
+    with open(os.path.join(args.work, "campaign.json"), "w") as f:
+        json.dump({"scene": scene, "settings": dict(s.split("=", 1) for s in sets), "edwards": args.edwards}, f)
+    for k in range(args.runs):
+        seed = 1 + seed_step * k
+        out = os.path.join(args.work, f"seed_{seed:05d}")
+        if os.path.exists(os.path.join(out, "summary.json")):
+            continue
+        cmd = ["nice", "-n", "19", args.edwards, "run", scene, "--out", out, "--overwrite", "--quiet",
+               "--set", f"seed={seed}"]
+        for s in sets:
+            cmd += ["--set", s]
+        t0 = time.time()
+        with open(out + ".log", "w") as log:
+            rc = subprocess.call(cmd, stdout=log, stderr=subprocess.STDOUT)
+        print(f"run {k + 1}/{args.runs} seed {seed}: rc {rc}, {time.time() - t0:.1f} s", flush=True)
+        if rc != 0:
+            print(open(out + ".log").read()[-2000:], file=sys.stderr)
+            sys.exit(1)
+    print(table(args.work, keys))
+
+
+def main(argv):
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = p.add_subparsers(dest="what", required=True)
+    for name in ("shear", "exchange"):
+        q = sub.add_parser(name)
+        q.add_argument("--edwards", default=os.path.join(REPO, "build", "edwards"))
+        q.add_argument("--runs", type=int, default=20)
+        q.add_argument("--work", default=None)
+        q.add_argument("--set", action="append", default=[], help="extra scene overrides KEY=VALUE")
+        if name == "shear":
+            q.add_argument("--n", type=int, default=200)
+            q.add_argument("--strain", type=float, default=4.0)
+            q.add_argument("--samples", type=int, default=0, help="0: 200 per strain unit (the scene's density)")
+            q.add_argument("--replicas", type=int, default=2)
+    t = sub.add_parser("table")
+    t.add_argument("dirs", nargs="+")
+    t.add_argument("--keys", choices=("shear", "exchange"), default="shear")
+    a = p.parse_args(argv)
+    if a.what == "table":
+        for d in a.dirs:
+            print(table(d, SHEAR_KEYS if a.keys == "shear" else EXCHANGE_KEYS))
+        return 0
+    if a.what == "shear":
+        samples = a.samples or int(round(200 * a.strain))
+        a.work = a.work or f"out/calibration/shear_N{a.n}_strain{a.strain:g}"
+        sets = [f"shear.n={a.n}", f"shear.measure_strain={a.strain:g}", f"shear.samples={samples}",
+                f"shear.replicas={a.replicas}", "shear.threads=1"] + a.set
+        run_campaign(a, os.path.join(REPO, "protocols", "shear_200.toml"), sets, max(a.replicas, 1) * 1000, SHEAR_KEYS)
+    else:
+        a.work = a.work or "out/calibration/exchange_quick"
+        run_campaign(a, os.path.join(REPO, "protocols", "exchange_quick.toml"), a.set, 1000, EXCHANGE_KEYS)
+    return 0
+
+
+EXCHANGE_KEYS = []  # filled in when the sampler's campaign is defined
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
