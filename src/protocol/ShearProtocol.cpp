@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "edwards/analysis/Blocking.hpp"
+#include "edwards/analysis/ReplicaError.hpp"
 #include "edwards/analysis/Response.hpp"
 #include "edwards/core/Parallel.hpp"
 #include "edwards/core/Progress.hpp"
@@ -34,7 +35,9 @@ struct Job {
 /// Pool the z trajectories of the selected particles over the replicas of one (model, rate).
 /// The tracers of one box are not independent of each other, so the bootstrap unit is the
 /// replica (ts.unit), cut into `time_blocks` stretches of time (response_options()).
-TrajectorySet pool(const std::vector<const Job*>& jobs, const std::function<bool(const ShearRecord&, std::size_t)>& pick) {
+using Pick = std::function<bool(const ShearRecord&, std::size_t)>;
+
+TrajectorySet pool(const std::vector<const Job*>& jobs, const Pick& pick) {
     TrajectorySet ts;
     ts.dt = jobs.front()->rec.dt_sample;
     std::size_t unit = 0;
@@ -145,6 +148,28 @@ std::vector<const Job*> group(const std::vector<Job>& jobs, const std::string& m
     return js;
 }
 
+/// The response of the picked tracers pooled over the replicas, errors widened to the between-replica
+/// spread where it is larger (estimate_replica_response; ReplicaError.hpp). The replicas of a scene
+/// without common_phi keep the volumes their pre-shears reached, and the values follow the volume
+/// (measured at N = 200: chi of a run against its phi, correlation -0.7); a bootstrap whose units are
+/// time blocks of 2 replicas does not see that spread (chi: reported/actual 0.59 over 40 reruns).
+ResponseEstimate pooled_response(const std::vector<const Job*>& js, const Pick& pick, double F) {
+    std::vector<TrajectorySet> replicas;
+    for (const Job* j : js) {
+        replicas.push_back(pool({j}, pick));
+        if (replicas.back().z.empty()) replicas.pop_back();  // a replica without such tracers
+    }
+    return estimate_replica_response(replicas, F, response_options());
+}
+
+/// One series per replica of the jobs (a member of ShearRecord).
+template <class Get>
+std::vector<std::vector<double>> per_replica(const std::vector<const Job*>& js, Get get) {
+    std::vector<std::vector<double>> s;
+    for (const Job* j : js) s.push_back(get(j->rec));
+    return s;
+}
+
 /// The response estimates of one (model, rate): every tracer forced like the first set (the overall
 /// estimate), each tracer set, and each species among the first kind; the species' T_k.
 void estimate(const ShearScene& cfg, double P, const std::vector<const Job*>& js, ShearSummary::Run& run) {
@@ -152,13 +177,12 @@ void estimate(const ShearScene& cfg, double P, const std::vector<const Job*>& js
     auto forced_like_first = [&](const ShearRecord& r, std::size_t id) {
         return r.tracer_set[id] >= 0 && cfg.tracer_force_over_Pd2[r.tracer_set[id]] * P == F0;
     };
-    run.estimate = estimate_response(pool(js, forced_like_first), F0, response_options());
+    run.estimate = pooled_response(js, forced_like_first, F0);
     for (std::size_t t = 0; t < cfg.base.tracers.size(); ++t) {
         const double F = cfg.tracer_force_over_Pd2[t] * P;
         run.tracer_sets.emplace_back(
             cfg.base.tracers[t].name,
-            estimate_response(pool(js, [&](const ShearRecord& r, std::size_t id) { return r.tracer_set[id] == int(t); }),
-                              F, response_options()));
+            pooled_response(js, [&](const ShearRecord& r, std::size_t id) { return r.tracer_set[id] == int(t); }, F));
     }
     for (int sp = 0; sp < 2; ++sp) {
         auto pick = [&](const ShearRecord& r, std::size_t id) { return forced_like_first(r, id) && r.species[id] == sp; };
@@ -166,27 +190,23 @@ void estimate(const ShearScene& cfg, double P, const std::vector<const Job*>& js
         for (const Job* j : js)
             for (std::size_t id = 0; id < j->rec.z.size(); ++id) count += pick(j->rec, id);
         ShearSummary::Species& s = run.species[sp];
-        if (count >= 2) s.estimate = estimate_response(pool(js, pick), F0, response_options());
-        std::vector<double> tk;
+        if (count >= 2) s.estimate = pooled_response(js, pick, F0);
+        std::vector<std::vector<double>> tk;
         for (const Job* j : js)
-            if (sp < static_cast<int>(j->rec.T_k.size())) tk.insert(tk.end(), j->rec.T_k[sp].begin(), j->rec.T_k[sp].end());
-        if (!tk.empty()) s.T_k = blocking_analysis(tk);
+            if (sp < static_cast<int>(j->rec.T_k.size()) && !j->rec.T_k[sp].empty()) tk.push_back(j->rec.T_k[sp]);
+        if (!tk.empty()) s.T_k = replica_blocking(tk);
     }
 }
 
-/// Energy, pressure, stress, Z: blocking over time within each replica, pooled; the energy histogram.
+/// Energy, pressure, stress, Z: blocking over time within each replica, the replicas' spread where it
+/// is larger (replica_blocking); the energy histogram of all replicas.
 void state_averages(int energy_bins, const std::vector<const Job*>& js, ShearSummary::Run& run) {
-    std::vector<double> E, Pt, tau, Z;
-    for (const Job* j : js) {
-        E.insert(E.end(), j->rec.energy.begin(), j->rec.energy.end());
-        Pt.insert(Pt.end(), j->rec.pressure.begin(), j->rec.pressure.end());
-        tau.insert(tau.end(), j->rec.shear_stress.begin(), j->rec.shear_stress.end());
-        Z.insert(Z.end(), j->rec.Z.begin(), j->rec.Z.end());
-    }
-    run.energy = blocking_analysis(E);
-    run.pressure = blocking_analysis(Pt);
-    run.shear_stress = blocking_analysis(tau);
-    run.Z = blocking_analysis(Z);
+    std::vector<double> E;
+    for (const Job* j : js) E.insert(E.end(), j->rec.energy.begin(), j->rec.energy.end());
+    run.energy = replica_blocking(per_replica(js, [](const ShearRecord& r) { return r.energy; }));
+    run.pressure = replica_blocking(per_replica(js, [](const ShearRecord& r) { return r.pressure; }));
+    run.shear_stress = replica_blocking(per_replica(js, [](const ShearRecord& r) { return r.shear_stress; }));
+    run.Z = replica_blocking(per_replica(js, [](const ShearRecord& r) { return r.Z; }));
     const auto [Emin, Emax] = std::minmax_element(E.begin(), E.end());
     std::vector<double> hist(energy_bins, 0.0), edges(energy_bins + 1);
     const double w = (*Emax - *Emin) / energy_bins;
@@ -198,23 +218,22 @@ void state_averages(int energy_bins, const std::vector<const Job*>& js, ShearSum
 }
 
 /// Statistics of the quenched copies of the sheared states (ShearConfig::quench_every), pooled over
-/// replicas; blocking errors (consecutive quenches of one replica may be correlated). None below 2.
+/// replicas; blocking errors (consecutive quenches of one replica may be correlated), the replicas'
+/// spread where it is larger (replica_blocking). None below 2.
 std::optional<ShearSummary::InherentStructures> inherent_structures(const std::vector<const Job*>& js) {
-    std::vector<double> E, P, tau;
+    std::vector<double> E;
     int converged = 0;
     for (const auto* j : js) {
         E.insert(E.end(), j->rec.quenched_energy.begin(), j->rec.quenched_energy.end());
-        P.insert(P.end(), j->rec.quenched_pressure.begin(), j->rec.quenched_pressure.end());
-        tau.insert(tau.end(), j->rec.quenched_shear_stress.begin(), j->rec.quenched_shear_stress.end());
         for (int c : j->rec.quenched_converged) converged += c;
     }
     if (E.size() < 2) return std::nullopt;
     ShearSummary::InherentStructures is;
     is.count = E.size();
     is.converged = converged;
-    is.energy = blocking_analysis(E);
-    is.pressure = blocking_analysis(P);
-    is.shear_stress = blocking_analysis(tau);
+    is.energy = replica_blocking(per_replica(js, [](const ShearRecord& r) { return r.quenched_energy; }));
+    is.pressure = replica_blocking(per_replica(js, [](const ShearRecord& r) { return r.quenched_pressure; }));
+    is.shear_stress = replica_blocking(per_replica(js, [](const ShearRecord& r) { return r.quenched_shear_stress; }));
     is.E_min = *std::min_element(E.begin(), E.end());
     is.E_max = *std::max_element(E.begin(), E.end());
     is.energies = std::move(E);
