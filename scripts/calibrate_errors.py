@@ -17,8 +17,10 @@ For each reported quantity x with its error e over the K runs it prints
   ratio        sigma_rep / sigma_spread, +- its one-sigma uncertainty: the spread of K Gaussian values is
                itself uncertain by 1/sqrt(2 (K-1)) relative (16% at K = 20), combined with the scatter
                of the e_i^2 (their standard error over K); the issue asks for ratio in [0.8, 1.25]
-  coverage     the fraction of runs whose interval x_i +- 1.96 e_i contains the pooled mean of all K
+  cov 1.96     the fraction of runs whose interval x_i +- 1.96 e_i contains the pooled mean of all K
                (binomial: 95% of 20 is 19 +- 1 runs, so coverage alone is a weak test)
+  cov t        the same with the engine's 95% interval, x_i +- t_{R-1, 0.975} e_i for a run of R >= 2
+               replicas (its error may be the replicas' spread, R - 1 degrees of freedom: ReplicaError.hpp)
 """
 import argparse
 import json
@@ -52,7 +54,17 @@ def get(d, path):
     return d
 
 
-def stats(values, errors):
+T975 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365, 8: 2.306, 9: 2.262, 10: 2.228}
+
+
+def t95(replicas):
+    """The 95% interval factor of an error from `replicas` replicas (1.96 for one)."""
+    if not replicas or replicas < 2:
+        return 1.96
+    return T975.get(replicas - 1, 1.96 + 2.5 / (replicas - 1))
+
+
+def stats(values, errors, replicas):
     """sigma_rep, sigma_spread, ratio, ratio_err, coverage (count, K) of K runs."""
     K = len(values)
     mean = sum(values) / K
@@ -66,8 +78,9 @@ def stats(values, errors):
     rel_rep = 0.5 * math.sqrt(var_e2 / K) / m2 if m2 > 0 else 0.0
     ratio = rep / sd if sd > 0 else float("nan")
     covered = sum(1 for v, e in zip(values, errors) if abs(v - mean) <= 1.96 * e)
+    covered_t = sum(1 for v, e, R in zip(values, errors, replicas) if abs(v - mean) <= t95(R) * e)
     return {"K": K, "mean": mean, "sigma_rep": rep, "sigma_spread": sd, "ratio": ratio,
-            "ratio_err": ratio * math.sqrt(rel_sd ** 2 + rel_rep ** 2), "covered": covered,
+            "ratio_err": ratio * math.sqrt(rel_sd ** 2 + rel_rep ** 2), "covered": covered, "covered_t": covered_t,
             "rel_spread": sd / abs(mean) if mean else float("nan")}
 
 
@@ -87,24 +100,25 @@ def table(work, keys):
     meta = json.load(open(meta_path)) if os.path.exists(meta_path) else {}
     lines = [f"campaign {work}: {len(runs)} runs  {json.dumps(meta.get('settings', {}))}",
              f"  {'quantity':<18} {'K':>3} {'mean':>11} {'rel.spread':>10} {'sigma_rep':>11} {'sigma_spread':>12} "
-             f"{'ratio':>14} {'coverage':>9}"]
+             f"{'ratio':>14} {'cov 1.96':>9} {'cov t':>7}"]
     rows = {}
     for name, vpath, epath in keys:
-        vals, errs = [], []
+        vals, errs, reps = [], [], []
         for r in runs:
             res = r.get("results", r)
             v, e = get(res, vpath), get(res, epath)
             if isinstance(v, (int, float)) and isinstance(e, (int, float)) and math.isfinite(v) and math.isfinite(e):
                 vals.append(float(v))
                 errs.append(float(e))
+                reps.append(res.get("replicas", 1))
         if len(vals) < 3:
             continue
-        s = stats(vals, errs)
+        s = stats(vals, errs, reps)
         rows[name] = s
         flag = "" if 0.8 <= s["ratio"] <= 1.25 else "  <- outside [0.8, 1.25]"
         lines.append(f"  {name:<18} {s['K']:>3} {s['mean']:>11.4g} {s['rel_spread']:>10.3f} {s['sigma_rep']:>11.3g} "
                      f"{s['sigma_spread']:>12.3g} {s['ratio']:>6.2f} +- {s['ratio_err']:<5.2f} "
-                     f"{s['covered']:>3}/{s['K']:<3}{flag}")
+                     f"{s['covered']:>5}/{s['K']:<3} {s['covered_t']:>3}/{s['K']:<3}{flag}")
     cpu = [get(r.get("results", r), ("wall_seconds_cpu",)) for r in runs]
     cpu = [c for c in cpu if isinstance(c, (int, float))]
     if cpu:

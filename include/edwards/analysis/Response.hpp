@@ -37,8 +37,10 @@
 // assumes units independent of each other: tracers that are not (the tracers of one simulation
 // box move collectively) should share a unit (TrajectorySet::unit, e.g. the replica); a set of few
 // units can use time_blocks > 1 (stretches of trajectories as units, see DisplacementOptions), at
-// the price of slightly optimistic errors. With n units an error is itself uncertain by about 1/sqrt(2(n-1))
-// (16% for 20 tracers), so a 95% interval is +- t_quantile_95(n) * error (2.09 for 20 tracers), not 1.96.
+// the price of slightly optimistic errors. Units that are time blocks of a few replicas do not see how
+// much the replicas differ from each other (their volumes, say): estimate_replica_response
+// (ReplicaError.hpp) widens the errors to the replicas' spread. With n units an error is itself
+// uncertain by about 1/sqrt(2(n-1)) (16% for 20 tracers), so a 95% interval is +- t_quantile_95(n) * error (2.09 for 20 tracers), not 1.96.
 #pragma once
 #include <cmath>
 #include <cstddef>
