@@ -40,7 +40,8 @@
 // the price of slightly optimistic errors. Units that are time blocks of a few replicas do not see how
 // much the replicas differ from each other (their volumes, say): estimate_replica_response
 // (ReplicaError.hpp) widens the errors to the replicas' spread. With n units an error is itself
-// uncertain by about 1/sqrt(2(n-1)) (16% for 20 tracers), so a 95% interval is +- t_quantile_95(n) * error (2.09 for 20 tracers), not 1.96.
+// uncertain by about 1/sqrt(2(n-1)) (16% for 20 tracers), so a 95% interval is
+// +- t_quantile_95(n) * error (2.09 for 20 tracers), not 1.96.
 #pragma once
 #include <cmath>
 #include <cstddef>
