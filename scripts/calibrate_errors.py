@@ -48,9 +48,14 @@ SHEAR_KEYS = [
 
 def get(d, path):
     for k in path:
-        if not isinstance(d, dict) or k not in d or d[k] is None:
+        if isinstance(k, int):
+            if not isinstance(d, list) or k >= len(d):
+                return None
+        elif not isinstance(d, dict) or k not in d:
             return None
         d = d[k]
+        if d is None:
+            return None
     return d
 
 
@@ -185,7 +190,9 @@ def main(argv):
     return 0
 
 
-EXCHANGE_KEYS = []  # filled in when the sampler's campaign is defined
+# the sampler's <E>(T*) per column (raw Boltzmann and flat-measure reweighted), exchange_quick's two T*
+EXCHANGE_KEYS = [(f"<E>_{kind} T*[{m}]", ("columns", m, f"E_{kind}"), ("columns", m, f"E_{kind}_err"))
+                 for m in range(2) for kind in ("raw", "flat")]
 
 if __name__ == "__main__":
     sys.exit(main(sys.argv[1:]))

@@ -33,28 +33,16 @@ ReplicaError replica_error(std::span<const double> values, double within) {
 
 BlockingResult replica_blocking(const std::vector<std::vector<double>>& series) {
     if (series.size() == 1) return blocking_analysis(series.front());
-    std::vector<double> all;
-    for (const auto& s : series) all.insert(all.end(), s.begin(), s.end());
-    BlockingResult pooled = blocking_analysis(all);
-    std::vector<double> means;
-    double within2 = 0;
-    bool per_replica = true;
+    std::vector<double> all, means;
     for (const auto& s : series) {
         if (s.empty()) continue;  // a replica without samples (no quench converged) has no mean
-        if (s.size() < 8) {
-            per_replica = false;
-            double m = 0;
-            for (double v : s) m += v;
-            means.push_back(m / static_cast<double>(s.size()));
-            continue;
-        }
-        const BlockingResult b = blocking_analysis(s);
-        means.push_back(b.mean);
-        within2 += b.standard_error * b.standard_error;
+        all.insert(all.end(), s.begin(), s.end());
+        double m = 0;
+        for (double v : s) m += v;
+        means.push_back(m / static_cast<double>(s.size()));
     }
-    const double R = static_cast<double>(means.size());
-    const double within = per_replica ? std::sqrt(within2) / R : pooled.standard_error;
-    pooled.standard_error = replica_error(means, within).error;
+    BlockingResult pooled = blocking_analysis(all);
+    pooled.standard_error = replica_error(means, pooled.standard_error).error;
     return pooled;
 }
 

@@ -10,7 +10,8 @@
 // replicas see sigma_b only through the few replicas' differences folded into many units, so they
 // underestimate Var(M) (measured: <E> of shear_200 at strain 4, 40 reruns: reported/actual 0.55).
 // The sample variance s^2 of the m_r estimates sigma_b^2 + mean(e_r^2) without bias, so
-//     error^2 = max(s^2 / R, within^2),  within^2 = (1/R^2) sum e_r^2 (or a pooled within error),
+//     error^2 = max(s^2 / R, within^2),  within^2 = (1/R^2) sum e_r^2 (or a pooled within error:
+//     the blocking or bootstrap error of all replicas together, as the shear protocol uses),
 // i.e. the larger of the between-replica spread and the within-replica error, each as the variance
 // of the pooled mean. With R = 1 it is the within error. With few replicas s^2 is itself uncertain
 // (R - 1 degrees of freedom): a 95% interval is +- t_quantile_95(R) errors (t_{R-1, 0.975}; 12.7 for
@@ -40,11 +41,12 @@ struct ReplicaError {
 /// R < 2, or a non-finite replica value, the within error). A non-finite within error is returned as is.
 ReplicaError replica_error(std::span<const double> replica_values, double within);
 
-/// Blocking of a series measured in several replicas: mean, variance and levels of the concatenated
-/// series (as blocking_analysis of it), and standard_error = replica_error of the replica means with
-/// within^2 = (1/R^2) sum SE_r^2 from each replica's own blocking (a replica shorter than 8 samples:
-/// the concatenated series' SE). One replica: exactly blocking_analysis(series[0]). Throws InputError
-/// as blocking_analysis for a concatenation shorter than 8 samples.
+/// Blocking of a series measured in several replicas: blocking_analysis of their concatenation, its
+/// standard_error widened to replica_error of the replica means where their spread is larger (the
+/// blocking error of the concatenation is the within error: measured on AR(1) replicas without
+/// offsets it is right to 1%, test_replica_error.cpp). Where it is not larger, or with one replica,
+/// the result is exactly blocking_analysis of the concatenation. Empty replicas are skipped. Throws
+/// InputError as blocking_analysis for a concatenation shorter than 8 samples.
 BlockingResult replica_blocking(const std::vector<std::vector<double>>& series);
 
 /// The response of tracers measured in several independent replicas (one TrajectorySet each, with the

@@ -91,8 +91,8 @@ TEST_CASE("replica_error: the larger of the replicas' spread and the within erro
 // each replica's volume sets its energy). 300 seeds give sqrt(mean err^2 / truth) to about 3% (err^2
 // from 3 degrees of freedom scatters by 0.82 of itself; over 300 seeds 4.7%, halved by the root),
 // so [0.9, 1.2] is more than 3 sigma wide about the expected 1.0-1.05 (the max() can only raise err).
-// Measured: old 0.58, new 1.06; t_3 intervals cover 289/300 (96.3%; binomial sd 1.3% at 95%, so
-// >= 91% is 3 sigma), 1.96-error intervals only 260/300 (87%). Without offsets: old 0.99, new 1.16
+// Measured: old 0.58, new 1.06; t_3 intervals cover 288/300 (96.0%; binomial sd 1.3% at 95%, so
+// >= 91% is 3 sigma), 1.96-error intervals only 260/300 (87%). Without offsets: old 0.99, new 1.15
 // (the max() with a chance spread; 3 sigma below 1.25).
 TEST_CASE("replica_blocking: the error of <E> over replicas with different means is not underestimated") {
     const int seeds = 300;
