@@ -7,7 +7,7 @@ Usage:
   calibrate_errors.py table DIR [DIR ...]          (the table again, from finished campaigns)
 
 Each campaign runs `nice -n 19 edwards run SCENE --set seed=S ...` once per seed, one process at a time,
-one thread (shear.threads = 1), into DIR/seed_S (a run whose summary.json exists is not repeated, so an
+one thread (shear.threads = 1, exchange.threads = 1), into DIR/seed_S (a run whose summary.json exists is not repeated, so an
 interrupted campaign continues). Seeds are spaced by more than the replicas of one run (a run's replica
 r uses seed + r for its packing and shear), so no two runs share a replica.
 
@@ -186,7 +186,8 @@ def main(argv):
         run_campaign(a, os.path.join(REPO, "protocols", "shear_200.toml"), sets, max(a.replicas, 1) * 1000, SHEAR_KEYS)
     else:
         a.work = a.work or "out/calibration/exchange_quick"
-        run_campaign(a, os.path.join(REPO, "protocols", "exchange_quick.toml"), a.set, 1000, EXCHANGE_KEYS)
+        run_campaign(a, os.path.join(REPO, "protocols", "exchange_quick.toml"), ["exchange.threads=1"] + a.set, 1000,
+                     EXCHANGE_KEYS)
     return 0
 
 
