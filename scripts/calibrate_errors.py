@@ -107,11 +107,13 @@ def table(work, keys):
              f"  {'quantity':<18} {'K':>3} {'mean':>11} {'rel.spread':>10} {'sigma_rep':>11} {'sigma_spread':>12} "
              f"{'ratio':>14} {'cov 1.96':>9} {'cov t':>7}"]
     rows = {}
-    for name, vpath, epath in keys:
-        vals, errs, reps = [], [], []
+    for name, vpath, epath, *truth in keys:
+        vals, errs, reps, exact = [], [], [], []
         for r in runs:
             res = r.get("results", r)
             v, e = get(res, vpath), get(res, epath)
+            if truth and isinstance(get(res, truth[0]), (int, float)):
+                exact.append(float(get(res, truth[0])))
             if isinstance(v, (int, float)) and isinstance(e, (int, float)) and math.isfinite(v) and math.isfinite(e):
                 vals.append(float(v))
                 errs.append(float(e))
@@ -119,11 +121,16 @@ def table(work, keys):
         if len(vals) < 3:
             continue
         s = stats(vals, errs, reps)
+        if len(exact) == len(vals):
+            s["covered_exact"] = sum(1 for v, e, x in zip(vals, errs, exact) if abs(v - x) <= 1.96 * e)
+            s["bias_over_sem"] = (s["mean"] - exact[0]) / (s["sigma_spread"] / math.sqrt(len(vals)))
         rows[name] = s
         flag = "" if 0.8 <= s["ratio"] <= 1.25 else "  <- outside [0.8, 1.25]"
         lines.append(f"  {name:<18} {s['K']:>3} {s['mean']:>11.4g} {s['rel_spread']:>10.3f} {s['sigma_rep']:>11.3g} "
                      f"{s['sigma_spread']:>12.3g} {s['ratio']:>6.2f} +- {s['ratio_err']:<5.2f} "
-                     f"{s['covered']:>5}/{s['K']:<3} {s['covered_t']:>3}/{s['K']:<3}{flag}")
+                     f"{s['covered']:>5}/{s['K']:<3} {s['covered_t']:>3}/{s['K']:<3}"
+                     + (f" exact: cov {s['covered_exact']}/{s['K']}, (mean - exact)/sem {s['bias_over_sem']:+.1f}"
+                        if "covered_exact" in s else "") + flag)
     cpu = [get(r.get("results", r), ("wall_seconds_cpu",)) for r in runs]
     cpu = [c for c in cpu if isinstance(c, (int, float))]
     if cpu:
@@ -192,8 +199,9 @@ def main(argv):
 
 
 # the sampler's <E>(T*) per column (raw Boltzmann and flat-measure reweighted), exchange_quick's two T*
-EXCHANGE_KEYS = [(f"<E>_{kind} T*[{m}]", ("columns", m, f"E_{kind}"), ("columns", m, f"E_{kind}_err"))
-                 for m in range(2) for kind in ("raw", "flat")]
+# (and the count's exact value, a truth the 95% intervals are also checked against: "cov exact")
+EXCHANGE_KEYS = [(f"<E>_{kind} T*[{m}]", ("columns", m, f"E_{kind}"), ("columns", m, f"E_{kind}_err"),
+                  ("columns", m, f"E_{kind}_exact")) for m in range(2) for kind in ("raw", "flat")]
 
 if __name__ == "__main__":
     sys.exit(main(sys.argv[1:]))
