@@ -200,8 +200,8 @@ def main(argv):
 
 # the sampler's <E>(T*) per column (raw Boltzmann and flat-measure reweighted), exchange_quick's two T*
 # (and the count's exact value, a truth the 95% intervals are also checked against: "cov exact")
-EXCHANGE_KEYS = [(f"<E>_{kind} T*[{m}]", ("columns", m, f"E_{kind}"), ("columns", m, f"E_{kind}_err"),
-                  ("columns", m, f"E_{kind}_exact")) for m in range(2) for kind in ("raw", "flat")]
+EXCHANGE_KEYS = [(f"<E>_{kind} T*[{m}]", ("exact_test", m, f"E_{kind}"), ("exact_test", m, f"E_{kind}_err"),
+                  ("exact_test", m, f"E_{kind}_exact")) for m in range(2) for kind in ("raw", "flat")]
 
 if __name__ == "__main__":
     sys.exit(main(sys.argv[1:]))
