@@ -45,8 +45,8 @@ ReplicaError replica_error(std::span<const double> replica_values, double within
 /// standard_error widened to replica_error of the replica means where their spread is larger (the
 /// blocking error of the concatenation is the within error: measured on AR(1) replicas without
 /// offsets its rms is 0.99 of the truth, test_replica_error.cpp). Where it is not larger, or with one
-/// replica, the result is exactly blocking_analysis of the concatenation. Empty replicas are skipped. Throws
-/// InputError as blocking_analysis for a concatenation shorter than 8 samples.
+/// replica, the result is exactly blocking_analysis of the concatenation. Empty replicas are skipped.
+/// Throws InputError as blocking_analysis for a concatenation shorter than 8 samples.
 BlockingResult replica_blocking(const std::vector<std::vector<double>>& series);
 
 /// The response of tracers measured in several independent replicas (one TrajectorySet each, with the
