@@ -33,6 +33,8 @@ bool is_forced_like_first(const ShearScene& cfg, double P, const ShearRecord& r,
 /// summary reports. `max_lag` [samples]: the fit's largest lag (0: the estimator's default).
 ResponseEstimate overall_estimate(const ShearScene& cfg, double P, const std::vector<const Job*>& js,
                                   std::size_t max_lag);
+/// One series per replica of the jobs, in replica order (for replica_blocking).
+std::vector<std::vector<double>> per_replica(const std::vector<const Job*>& js, std::vector<double> ShearRecord::*series);
 /// One series of every replica, pooled in replica order.
 std::vector<double> pooled(const std::vector<const Job*>& js, std::vector<double> ShearRecord::*series);
 

@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 
 #include "edwards/analysis/Blocking.hpp"
+#include "edwards/analysis/ReplicaError.hpp"
 #include "edwards/analysis/Response.hpp"
 #include "edwards/core/Parallel.hpp"
 #include "edwards/core/Progress.hpp"
@@ -30,7 +31,9 @@ using namespace shear_jobs;
 /// Pool the z trajectories of the selected particles over the replicas of one (model, rate).
 /// The tracers of one box are not independent of each other, so the bootstrap unit is the
 /// replica (ts.unit), cut into `time_blocks` stretches of time (response_options()).
-TrajectorySet pool(const std::vector<const Job*>& jobs, const std::function<bool(const ShearRecord&, std::size_t)>& pick) {
+using Pick = std::function<bool(const ShearRecord&, std::size_t)>;
+
+TrajectorySet pool(const std::vector<const Job*>& jobs, const Pick& pick) {
     TrajectorySet ts;
     ts.dt = jobs.front()->record().dt_sample;
     std::size_t unit = 0;
@@ -155,11 +158,33 @@ bool is_forced_like_first(const ShearScene& cfg, double P, const ShearRecord& r,
     return r.tracer_set[id] >= 0 && cfg.tracer_force_over_Pd2[r.tracer_set[id]] * P == cfg.tracer_force_over_Pd2.front() * P;
 }
 
+/// The response of the picked tracers pooled over the replicas, errors widened to the between-replica
+/// spread where it is larger (estimate_replica_response; ReplicaError.hpp). The replicas of a scene
+/// without common_phi keep the volumes their pre-shears reached, and the values follow the volume
+/// (measured at N = 200: chi of a run against its phi, correlation -0.7); a bootstrap whose units are
+/// time blocks of 2 replicas does not see that spread (chi: reported/actual 0.59 over 40 reruns).
+/// `max_lag` [samples]: the fit's largest lag (0: the estimator's default).
+ResponseEstimate pooled_response(const std::vector<const Job*>& js, const Pick& pick, double F, std::size_t max_lag) {
+    std::vector<TrajectorySet> replicas;
+    for (const Job* j : js) {
+        replicas.push_back(pool({j}, pick));
+        if (replicas.back().z.empty()) replicas.pop_back();  // a replica without such tracers
+    }
+    return estimate_replica_response(replicas, F, response_options(max_lag));
+}
+
 /// The overall response estimate of one (model, rate): its T_eff and T_eff_err.
 ResponseEstimate overall_estimate(const ShearScene& cfg, double P, const std::vector<const Job*>& js,
                                   std::size_t max_lag) {
     auto pick = [&](const ShearRecord& r, std::size_t id) { return is_forced_like_first(cfg, P, r, id); };
-    return estimate_response(pool(js, pick), cfg.tracer_force_over_Pd2.front() * P, response_options(max_lag));
+    return pooled_response(js, pick, cfg.tracer_force_over_Pd2.front() * P, max_lag);
+}
+
+/// One series per replica of the jobs (a member of ShearRecord).
+std::vector<std::vector<double>> per_replica(const std::vector<const Job*>& js, std::vector<double> ShearRecord::*series) {
+    std::vector<std::vector<double>> s;
+    for (const Job* j : js) s.push_back(j->record().*series);
+    return s;
 }
 
 /// One series of every replica, pooled in replica order.
@@ -186,8 +211,8 @@ void estimate(const ShearScene& cfg, double P, const std::vector<const Job*>& js
         const double F = cfg.tracer_force_over_Pd2[t] * P;
         run.tracer_sets.emplace_back(
             cfg.base.tracers[t].name,
-            estimate_response(pool(js, [&](const ShearRecord& r, std::size_t id) { return r.tracer_set[id] == int(t); }),
-                              F, response_options(max_lag)));
+            pooled_response(js, [&](const ShearRecord& r, std::size_t id) { return r.tracer_set[id] == int(t); }, F,
+                            max_lag));
     }
     for (int sp = 0; sp < 2; ++sp) {
         auto pick = [&](const ShearRecord& r, std::size_t id) { return forced_like_first(r, id) && r.species[id] == sp; };
@@ -195,21 +220,23 @@ void estimate(const ShearScene& cfg, double P, const std::vector<const Job*>& js
         for (const Job* j : js)
             for (std::size_t id = 0; id < j->record().z.size(); ++id) count += pick(j->record(), id);
         ShearSummary::Species& s = run.species[sp];
-        if (count >= 2) s.estimate = estimate_response(pool(js, pick), F0, response_options(max_lag));
-        std::vector<double> tk;
+        if (count >= 2) s.estimate = pooled_response(js, pick, F0, max_lag);
+        std::vector<std::vector<double>> tk;
         for (const Job* j : js)
-            if (sp < static_cast<int>(j->record().T_k.size())) tk.insert(tk.end(), j->record().T_k[sp].begin(), j->record().T_k[sp].end());
-        if (!tk.empty()) s.T_k = blocking_analysis(tk);
+            if (sp < static_cast<int>(j->record().T_k.size()) && !j->record().T_k[sp].empty())
+                tk.push_back(j->record().T_k[sp]);
+        if (!tk.empty()) s.T_k = replica_blocking(tk);
     }
 }
 
-/// Energy, pressure, stress, Z: blocking over time within each replica, pooled; the energy histogram.
+/// Energy, pressure, stress, Z: blocking over time within each replica, the replicas' spread where it
+/// is larger (replica_blocking); the energy histogram of all replicas.
 void state_averages(int energy_bins, const std::vector<const Job*>& js, ShearSummary::Run& run) {
     const std::vector<double> E = pooled(js, &ShearRecord::energy);
-    run.energy = blocking_analysis(E);
-    run.pressure = blocking_analysis(pooled(js, &ShearRecord::pressure));
-    run.shear_stress = blocking_analysis(pooled(js, &ShearRecord::shear_stress));
-    run.Z = blocking_analysis(pooled(js, &ShearRecord::Z));
+    run.energy = replica_blocking(per_replica(js, &ShearRecord::energy));
+    run.pressure = replica_blocking(per_replica(js, &ShearRecord::pressure));
+    run.shear_stress = replica_blocking(per_replica(js, &ShearRecord::shear_stress));
+    run.Z = replica_blocking(per_replica(js, &ShearRecord::Z));
     const auto [Emin, Emax] = std::minmax_element(E.begin(), E.end());
     std::vector<double> hist(energy_bins, 0.0), edges(energy_bins + 1);
     const double w = (*Emax - *Emin) / energy_bins;
@@ -221,23 +248,22 @@ void state_averages(int energy_bins, const std::vector<const Job*>& js, ShearSum
 }
 
 /// Statistics of the quenched copies of the sheared states (ShearConfig::quench_every), pooled over
-/// replicas; blocking errors (consecutive quenches of one replica may be correlated). None below 2.
+/// replicas; blocking errors (consecutive quenches of one replica may be correlated), the replicas'
+/// spread where it is larger (replica_blocking). None below 2.
 std::optional<ShearSummary::InherentStructures> inherent_structures(const std::vector<const Job*>& js) {
-    std::vector<double> E, P, tau;
+    std::vector<double> E;
     int converged = 0;
     for (const auto* j : js) {
         E.insert(E.end(), j->record().quenched_energy.begin(), j->record().quenched_energy.end());
-        P.insert(P.end(), j->record().quenched_pressure.begin(), j->record().quenched_pressure.end());
-        tau.insert(tau.end(), j->record().quenched_shear_stress.begin(), j->record().quenched_shear_stress.end());
         for (int c : j->record().quenched_converged) converged += c;
     }
     if (E.size() < 2) return std::nullopt;
     ShearSummary::InherentStructures is;
     is.count = E.size();
     is.converged = converged;
-    is.energy = blocking_analysis(E);
-    is.pressure = blocking_analysis(P);
-    is.shear_stress = blocking_analysis(tau);
+    is.energy = replica_blocking(per_replica(js, &ShearRecord::quenched_energy));
+    is.pressure = replica_blocking(per_replica(js, &ShearRecord::quenched_pressure));
+    is.shear_stress = replica_blocking(per_replica(js, &ShearRecord::quenched_shear_stress));
     is.E_min = *std::min_element(E.begin(), E.end());
     is.E_max = *std::max_element(E.begin(), E.end());
     is.energies = std::move(E);

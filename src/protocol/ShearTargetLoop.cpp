@@ -5,6 +5,7 @@
 
 #include "ShearJobs.hpp"
 #include "edwards/analysis/Blocking.hpp"
+#include "edwards/analysis/ReplicaError.hpp"
 #include "edwards/core/Parallel.hpp"
 
 namespace edwards::shear_jobs {
@@ -12,7 +13,7 @@ namespace edwards::shear_jobs {
 namespace {
 
 /// The achieved-to-target ratios of the errors a (model, rate) has targets for (ShearScene::target),
-/// from the estimators its summary reports (overall_estimate, blocking_analysis). `max_lag` 0 (the
+/// from the estimators its summary reports (overall_estimate, replica_blocking). `max_lag` 0 (the
 /// first look) is set to the largest lag the estimator chose.
 std::vector<double> target_ratios(const ShearScene& cfg, double P, const std::vector<const Job*>& js,
                                   std::size_t& max_lag) {
@@ -24,7 +25,7 @@ std::vector<double> target_ratios(const ShearScene& cfg, double P, const std::ve
         ratios.push_back(relative_error(T.value, T.error) / cfg.target.rel_error_T_eff);
     }
     if (cfg.target.rel_error_E > 0) {
-        const BlockingResult E = blocking_analysis(pooled(js, &ShearRecord::energy));
+        const BlockingResult E = replica_blocking(per_replica(js, &ShearRecord::energy));
         ratios.push_back(relative_error(E.mean, E.standard_error) / cfg.target.rel_error_E);
     }
     return ratios;
