@@ -15,7 +15,9 @@ using namespace edwards::test;
 
 namespace {
 
-/// shear_200.toml shrunk to 64 grains, 2 replicas and a strain-2 first measurement (about 2 s). The
+/// shear_200.toml shrunk to 64 grains, 2 replicas at one volume (common_phi: replicas at the volumes their
+/// pre-shears reached differ by more than a longer run can average away, and the error, which includes
+/// that spread, then stops falling with strain) and a strain-2 first measurement (about 2 s). The
 /// tracer force is 4 times the scene's (F = 0.2 P d^2): at N = 64 and F = 0.05 T_eff's relative error
 /// is above 100% at strain 20, at 0.2 it is about 10% at strain 2 (measured), which is what a fast test
 /// of the stopping rule needs; whether F = 0.2 is still linear response is not this test's question.
@@ -24,7 +26,7 @@ std::vector<std::string> small_shear(const fs::path& out, const std::vector<std:
                                   "--out", out.string(),
                                   "--quiet"};
     for (const char* s : {"shear.n=64", "shear.replicas=2", "shear.preshear_strain=0.2",
-                          "shear.equilibration_strain=0.2", "shear.measure_strain=2", "shear.samples=200",
+                          "shear.equilibration_strain=0.2", "shear.common_phi=true", "shear.measure_strain=2", "shear.samples=200",
                           "shear.tracers.large.force_over_Pd2=0.2", "shear.tracers.small.force_over_Pd2=0.2"})
         args.insert(args.end(), {"--set", s});
     for (const auto& s : sets) args.insert(args.end(), {"--set", s});
