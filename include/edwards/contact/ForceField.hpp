@@ -62,16 +62,18 @@ public:
     /// (9 products per contact) is accumulated only when `virial` is true; the
     /// energy and contact count always are.
     ///
-    /// Threads (system_threads() > 1 and N > chunk_rows). The rows of the half list are split into
-    /// fixed chunks. Each chunk's pairs store their force (and torques) instead of adding them to
-    /// particle j, and a second pass gathers every particle's force from its own row and from the
-    /// rows that list it (a reverse list, in list order) in exactly the order of the serial loop,
-    /// so the forces are bitwise those of one thread. Totals are summed per chunk and then over
-    /// chunks in order, on one thread as on many; for N <= chunk_rows that is the plain running sum.
+    /// Chunks and threads. For N > chunk_rows the rows of the half list are split into fixed chunks
+    /// (chunk_rows each), and the pass runs chunk by chunk, on the system threads or on one:
+    ///  1. each chunk zeroes its particles' forces and runs its rows in order; a contact whose partner
+    ///     j lies in the same chunk is added to j at once (as in the plain loop), one whose partner lies
+    ///     in a later chunk stores its force (and the torque on j) for later;
+    ///  2. each chunk then subtracts, particle by particle, the stored forces of the pairs that list
+    ///     its particles from earlier chunks, in list order (a reverse list of those pairs).
+    /// No chunk writes another's particles, and the order of every sum is fixed by the chunks, so the
+    /// result is the same for any thread count. Totals are summed per chunk, then over chunks in
+    /// order. For N <= chunk_rows (one chunk) this is the plain serial loop, bit for bit.
     ForceTotals compute(Particles& p, const Box& box, double dt_history, bool virial = true) {
-        const bool store = chunk_count(p.size()) > 1 && system_threads() > 1;
-        if (virial) return store ? compute_impl<true, true>(p, box, dt_history) : compute_impl<true, false>(p, box, dt_history);
-        return store ? compute_impl<false, true>(p, box, dt_history) : compute_impl<false, false>(p, box, dt_history);
+        return virial ? compute_impl<true>(p, box, dt_history) : compute_impl<false>(p, box, dt_history);
     }
 
 private:
@@ -92,16 +94,17 @@ private:
     struct PairTorque {
         Vec3 i = Vec3::Zero(), j = Vec3::Zero();
     };
-    template <bool Virial, bool Store>
+    template <bool Virial>
     ForceTotals compute_impl(Particles& p, const Box& box, double dt_history);
     /// Flattened: every call in the pair loop (the kernel's visitors, the laws) is inlined; a
     /// contact visitor left out of line costs the frictional loop ~16% in instructions (callgrind).
-    /// Store: pair forces into m_pair_f (gathered later) instead of adding them to p.f[j].
-    template <bool Virial, bool Store>
+    /// Step 1 for one chunk: its rows; pairs whose partner lies in a later chunk are stored.
+    template <bool Virial>
     [[gnu::flatten]] void row_pass(Particles& p, const Box& box, double dt_history, std::size_t chunk, Partial& s);
-    /// Each particle's force (and torque) from the stored pair forces, in the serial loop's order.
+    /// Step 2 for one chunk: the stored forces (and torques) of pairs from earlier chunks.
     void gather(Particles& p, std::size_t chunk) const;
-    /// The reverse list (for each particle, the pairs of earlier rows that list it), for this build.
+    /// The reverse list of the pairs that cross chunks (for each particle, those from earlier
+    /// chunks that list it, in list order), for this build.
     void build_reverse();
     /// R* and m* of every listed pair, for this build.
     void build_pair_constants(const Particles& p);
@@ -125,9 +128,7 @@ private:
     double m_overlap_limit = 0.5;
     // Threaded passes: per-chunk totals, stored pair forces and torques, the reverse list.
     std::vector<Partial> m_partial;
-    std::vector<Vec3> m_pair_f;
-    std::vector<PairTorque> m_pair_t;
-    std::vector<std::uint8_t> m_touch;
+    std::vector<Vec3> m_pair_f, m_pair_tj;  // force and torque on j of pairs that cross chunks
     std::vector<std::uint32_t> m_rev_start, m_rev_q;
     std::uint64_t m_rev_stamp = 0;  // the list stamp the reverse list belongs to (0: none)
     // Per-pair constants of this list build (R*, and m* for damped models): computed once per build
@@ -137,28 +138,20 @@ private:
 };
 
 template <class Model, class Box>
-template <bool Virial, bool Store>
+template <bool Virial>
 ForceTotals ForceField<Model, Box>::compute_impl(Particles& p, const Box& box, double dt_history) {
     const std::size_t n = p.size();
     build_pair_constants(p);
-    if constexpr (Store) {
-        // Every row pass writes all of its pairs' entries, and the gather writes all of p.f.
+    const std::size_t chunks = chunk_count(n);
+    m_partial.assign(chunks, Partial{});
+    if (chunks <= 1) {
+        if (chunks == 1) row_pass<Virial>(p, box, dt_history, 0, m_partial[0]);
+    } else {
         build_reverse();
-        const std::size_t pairs = m_list.pair_count();
-        m_pair_f.resize(pairs);
-        m_touch.resize(pairs);
-        if constexpr (Model::needs_rotation) m_pair_t.resize(pairs);
-    } else {
-        for (std::size_t i = 0; i < n; ++i) p.f[i].setZero();
-        if constexpr (Model::needs_rotation)
-            for (std::size_t i = 0; i < n; ++i) p.torque[i].setZero();
-    }
-    m_partial.assign(chunk_count(n), Partial{});
-    if constexpr (Store) {
-        for_each_chunk(n, [&](std::size_t c) { row_pass<Virial, true>(p, box, dt_history, c, m_partial[c]); });
+        m_pair_f.resize(m_list.pair_count());
+        if constexpr (Model::needs_rotation) m_pair_tj.resize(m_list.pair_count());
+        for_each_chunk(n, [&](std::size_t c) { row_pass<Virial>(p, box, dt_history, c, m_partial[c]); });
         for_each_chunk(n, [&](std::size_t c) { gather(p, c); });
-    } else {
-        for (std::size_t c = 0; c < m_partial.size(); ++c) row_pass<Virial, false>(p, box, dt_history, c, m_partial[c]);
     }
 
     ForceTotals t;
@@ -180,9 +173,13 @@ ForceTotals ForceField<Model, Box>::compute_impl(Particles& p, const Box& box, d
 }
 
 template <class Model, class Box>
-template <bool Virial, bool Store>
+template <bool Virial>
 void ForceField<Model, Box>::row_pass(Particles& p, const Box& box, double dt_history, std::size_t chunk,
                                       Partial& s) {
+    const std::size_t begin = chunk_begin(chunk), end = chunk_end(chunk, p.size());
+    for (std::size_t k = begin; k < end; ++k) p.f[k].setZero();
+    if constexpr (Model::needs_rotation)
+        for (std::size_t k = begin; k < end; ++k) p.torque[k].setZero();
     double energy = 0, e_t = 0, worst = 0, fn_sum = 0, f_check = 0;
     // The overlap ratio delta / min(R_i, R_j) is divided out only for a contact that may exceed the
     // largest so far: skipping those with delta < (1 - 1e-15) worst min(R_i, R_j) (rounded) leaves the
@@ -198,7 +195,7 @@ void ForceField<Model, Box>::row_pass(Particles& p, const Box& box, double dt_hi
     }
 
     const PairKernel kernel(m_list, p);
-    for (std::size_t i = chunk_begin(chunk), end = chunk_end(chunk, p.size()); i < end; ++i) {
+    for (std::size_t i = begin; i < end; ++i) {
         Vec3 fi = Vec3::Zero();
         for_each_contact_of(
             kernel, p, i,
@@ -221,24 +218,26 @@ void ForceField<Model, Box>::row_pass(Particles& p, const Box& box, double dt_hi
                 fn_sum += fn;
                 f_check += F.x() + F.y() + F.z();  // cheap non-finite detector when the virial is off
                 fi += F;
-                if constexpr (Store) {
-                    m_pair_f[c.q] = F;
-                    m_touch[c.q] = 1;
-                    if constexpr (Model::needs_rotation) m_pair_t[c.q] = tq;
-                } else {
+                if constexpr (Model::needs_rotation) p.torque[c.i] -= tq.i;
+                if (c.j < end) {  // j in this chunk (j >= i in a half list)
                     p.f[c.j] -= F;
-                    if constexpr (Model::needs_rotation) {
-                        p.torque[c.i] -= tq.i;
-                        p.torque[c.j] -= tq.j;
-                    }
+                    if constexpr (Model::needs_rotation) p.torque[c.j] -= tq.j;
+                } else {
+                    m_pair_f[c.q] = F;
+                    if constexpr (Model::needs_rotation) m_pair_tj[c.q] = tq.j;
                 }
                 if constexpr (Virial) virial.noalias() += c.dr * F.transpose();
             },
             [&](const ListedPair& pr) {
                 if constexpr (Model::needs_history) m_xi[pr.q].setZero();
-                if constexpr (Store) m_touch[pr.q] = 0;
+                // A separated pair that crosses chunks stores +0: x - (+0) is x for every x (-0 and
+                // NaN included), so step 2 may subtract it as if the pair had been skipped.
+                if (pr.j >= end) {
+                    m_pair_f[pr.q].setZero();
+                    if constexpr (Model::needs_rotation) m_pair_tj[pr.q].setZero();
+                }
             });
-        if constexpr (!Store) p.f[i] += fi;
+        p.f[i] += fi;
     }
     s.energy = energy;
     s.e_t = e_t;
@@ -251,36 +250,17 @@ void ForceField<Model, Box>::row_pass(Particles& p, const Box& box, double dt_hi
 
 template <class Model, class Box>
 void ForceField<Model, Box>::gather(Particles& p, std::size_t chunk) const {
-    const std::uint32_t* start = m_list.start().data();
-    const std::uint32_t* partner = m_list.partner().data();
     for (std::size_t k = chunk_begin(chunk), end = chunk_end(chunk, p.size()); k < end; ++k) {
-        // The serial loop: p.f[k] = 0, minus the force of every contact that lists k as partner j
-        // (earlier rows, then k's own self-image pairs, in list order), plus k's row sum.
-        Vec3 f = Vec3::Zero();
+        Vec3 f = p.f[k];
+        [[maybe_unused]] Vec3 t;
+        if constexpr (Model::needs_rotation) t = p.torque[k];
         for (std::uint32_t r = m_rev_start[k]; r < m_rev_start[k + 1]; ++r) {
             const std::uint32_t q = m_rev_q[r];
-            if (m_touch[q]) f -= m_pair_f[q];
+            f -= m_pair_f[q];
+            if constexpr (Model::needs_rotation) t -= m_pair_tj[q];
         }
-        Vec3 fi = Vec3::Zero();
-        for (std::uint32_t q = start[k]; q < start[k + 1]; ++q)
-            if (m_touch[q]) fi += m_pair_f[q];
-        p.f[k] = f + fi;
-        if constexpr (Model::needs_rotation) {
-            // Torques were subtracted pair by pair: earlier rows' j parts, then k's row in order
-            // (its i part, and right after it the j part of a self-image pair).
-            Vec3 t = Vec3::Zero();
-            for (std::uint32_t r = m_rev_start[k]; r < m_rev_start[k + 1]; ++r) {
-                const std::uint32_t q = m_rev_q[r];
-                if (q >= start[k]) break;
-                if (m_touch[q]) t -= m_pair_t[q].j;
-            }
-            for (std::uint32_t q = start[k]; q < start[k + 1]; ++q) {
-                if (!m_touch[q]) continue;
-                t -= m_pair_t[q].i;
-                if (partner[q] == k) t -= m_pair_t[q].j;
-            }
-            p.torque[k] = t;
-        }
+        p.f[k] = f;
+        if constexpr (Model::needs_rotation) p.torque[k] = t;
     }
 }
 
@@ -309,12 +289,19 @@ void ForceField<Model, Box>::build_reverse() {
     const auto& start = m_list.start();
     const auto& partner = m_list.partner();
     const std::size_t n = start.size() - 1;
+    // Pair q of row i crosses when its partner lies beyond i's chunk.
+    std::vector<std::uint8_t> crosses(partner.size(), 0);
+    for (std::size_t i = 0; i < n; ++i)
+        for (std::uint32_t q = start[i]; q < start[i + 1]; ++q)
+            crosses[q] = partner[q] >= chunk_end(i / chunk_rows, n);
     m_rev_start.assign(n + 1, 0);
-    for (std::uint32_t j : partner) ++m_rev_start[j + 1];
+    for (std::uint32_t q = 0; q < partner.size(); ++q)
+        if (crosses[q]) ++m_rev_start[partner[q] + 1];
     for (std::size_t k = 0; k < n; ++k) m_rev_start[k + 1] += m_rev_start[k];
-    m_rev_q.resize(partner.size());
+    m_rev_q.resize(m_rev_start[n]);
     std::vector<std::uint32_t> fill(m_rev_start.begin(), m_rev_start.end() - 1);
-    for (std::uint32_t q = 0; q < partner.size(); ++q) m_rev_q[fill[partner[q]]++] = q;  // ascending q
+    for (std::uint32_t q = 0; q < partner.size(); ++q)
+        if (crosses[q]) m_rev_q[fill[partner[q]]++] = q;  // ascending q
     m_rev_stamp = m_list.stamp();
 }
 

@@ -25,10 +25,12 @@ private:
     int m_previous;
 };
 
-/// Loops split into chunks of this many particles (rows). A chunk is the unit of work and of
+/// Loops split into chunks of this many particles (rows): large enough that few force pairs cross
+/// chunks (at N = 64000 one thread pays 12% for the crossings at 8192, 18% at 2048), small enough
+/// for 8 chunks at N = 64000. A chunk is the unit of work and of
 /// every reduction: per-chunk partial sums are combined in chunk order, so a loop's result is
 /// the same for any thread count, and for N <= chunk_rows it is the plain serial loop's.
-inline constexpr std::size_t chunk_rows = 2048;
+inline constexpr std::size_t chunk_rows = 8192;
 
 inline std::size_t chunk_count(std::size_t n) { return (n + chunk_rows - 1) / chunk_rows; }
 inline std::size_t chunk_begin(std::size_t c) { return c * chunk_rows; }

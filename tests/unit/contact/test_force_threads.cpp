@@ -57,6 +57,7 @@ Outcome run(const Model& model, Particles p, Box box, int threads, int steps) {
         for (auto& w : p.omega) w = 0.05 * Vec3(rng.normal(), rng.normal(), rng.normal());
     }
     ForceField<Model, Box> ff(model, 0.1);
+    ff.set_overlap_limit(0.9);  // an undamped lattice of 17576 has a few hard collisions; overlaps are not this test's question
     ff.update(p, box);
     Outcome o;
     o.totals.push_back(ff.compute(p, box, 0.0));
@@ -118,10 +119,10 @@ const double k_E = 1.25, k_G = 0.52;  // reduced E*, G* of nu = 0.2 (any positiv
 }  // namespace
 
 TEST_CASE("force threads: three chunks of a bidisperse lattice give the bits of one thread", "[threads]") {
-    // 17^3 = 4913 spheres: chunks of 2048, 2048 and 817 rows, so pairs cross chunk boundaries.
-    const Particles p = lattice(17, 17, 17, 0.96, true, 3);
+    // 26^3 = 17576 spheres: chunks of 8192, 8192 and 1192 rows, so pairs cross chunk boundaries.
+    const Particles p = lattice(26, 26, 26, 0.96, true, 3);
     REQUIRE(chunk_count(p.size()) == 3);
-    const Vec3 L = Vec3::Constant(17 * 0.96);
+    const Vec3 L = Vec3::Constant(26 * 0.96);
     SECTION("frictionless") { check_model(FrictionlessContact{HertzNormal{k_E}}, p, L); }
     SECTION("damped") { check_model(DampedContact{HertzNormal{k_E}, ViscousDamping{0.3, 0.0}}, p, L); }
     SECTION("frictional") {
@@ -132,10 +133,10 @@ TEST_CASE("force threads: three chunks of a bidisperse lattice give the bits of 
 TEST_CASE("force threads: self-image contacts in a slab thinner than a sphere", "[threads]") {
     // One layer of large spheres in a box of height 0.98 < 2R: every sphere touches its own image
     // above and below (a self pair j == i, listed once), whose force and torque enter twice.
-    Particles p = lattice(48, 48, 1, 0.96, false, 4);
+    Particles p = lattice(96, 96, 1, 0.96, false, 4);
     for (auto& x : p.x) x.z() = 0.49;
     for (auto& v : p.v) v *= 0.4;  // gentler than the 3D lattice (in-plane collisions); more steps to rebuild
-    const Vec3 L(48 * 0.96, 48 * 0.96, 0.98);
+    const Vec3 L(96 * 0.96, 96 * 0.96, 0.98);
     REQUIRE(chunk_count(p.size()) == 2);
     SECTION("frictionless") { check_model(FrictionlessContact{HertzNormal{k_E}}, p, L, 150); }
     SECTION("frictional") {

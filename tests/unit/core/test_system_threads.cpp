@@ -14,7 +14,7 @@ using namespace edwards;
 TEST_CASE("for_each_chunk runs every chunk once, on any number of system threads", "[threads]") {
     for (int t : {1, 2, 3, 8}) {
         set_system_threads(t);
-        for (std::size_t n : {0u, 1u, 2048u, 2049u, 10000u}) {
+        for (std::size_t n : {0u, 1u, 8192u, 8193u, 30000u}) {
             CAPTURE(t, n);
             std::vector<std::atomic<int>> seen(n);
             for_each_item(n, [&](std::size_t i) { ++seen[i]; });
