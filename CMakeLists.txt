@@ -32,6 +32,23 @@ find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)  # CRC-32 of checkpoint archives
+# MPI (Open MPI from Debian): replicas, rungs and shear runs distributed over ranks. AUTO uses it when
+# found; a build without it runs on one rank and refuses mpirun -np > 1 with a message.
+set(EDWARDS_MPI AUTO CACHE STRING "Distribute jobs over MPI ranks: AUTO, ON or OFF")
+set_property(CACHE EDWARDS_MPI PROPERTY STRINGS AUTO ON OFF)
+set(EDWARDS_WITH_MPI OFF)
+if(NOT EDWARDS_MPI STREQUAL "OFF")
+  set(MPI_CXX_SKIP_MPICXX ON)
+  if(EDWARDS_MPI STREQUAL "ON")
+    find_package(MPI REQUIRED COMPONENTS CXX)
+  else()
+    find_package(MPI QUIET COMPONENTS CXX)
+  endif()
+  if(MPI_CXX_FOUND)
+    set(EDWARDS_WITH_MPI ON)
+  endif()
+endif()
+message(STATUS "edwards: MPI ${EDWARDS_WITH_MPI}")
 
 # Engine version and git hash, recorded in every summary.json.
 execute_process(COMMAND git rev-parse --short=12 HEAD
@@ -59,6 +76,11 @@ target_include_directories(edwards SYSTEM PUBLIC "$<BUILD_INTERFACE:${HDF5_INCLU
 target_link_libraries(edwards PUBLIC Eigen3::Eigen GSL::gsl NLopt::nlopt
   "$<BUILD_INTERFACE:${HDF5_C_LIBRARIES}>" $<INSTALL_INTERFACE:edwards::hdf5> tomlplusplus::tomlplusplus fmt::fmt
   nlohmann_json::nlohmann_json Threads::Threads ZLIB::ZLIB)
+if(EDWARDS_WITH_MPI)
+  # Only src/core/Ranks.cpp includes mpi.h; the public headers do not.
+  set_source_files_properties(src/core/Ranks.cpp PROPERTIES COMPILE_DEFINITIONS EDWARDS_HAVE_MPI)
+  target_link_libraries(edwards PUBLIC MPI::MPI_CXX)
+endif()
 # The project's own flags: every target of this build (library, CLI, tests) is compiled with them,
 # a program linking the installed edwards::edwards is not. -fno-math-errno lets sqrt compile to one
 # instruction (the engine never reads errno).

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <iostream>
 #include <new>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,7 @@
 #include "PlotCommand.hpp"
 #include "edwards/core/Error.hpp"
 #include "edwards/core/Printable.hpp"
+#include "edwards/core/Ranks.hpp"
 #include "edwards/core/Stop.hpp"
 #include "edwards/core/Version.hpp"
 #include "edwards/protocol/Run.hpp"
@@ -49,6 +51,13 @@ std::string command_problem(int argc, char** argv, const std::vector<std::string
            " (edwards --help)";
 }
 
+/// A run's error message. When every rank of a distributed run ends with the same error, rank 0 alone
+/// prints it (naming the rank it came from); an error of one rank is printed by that rank.
+template <class... A>
+void report(const char* format, A... args) {
+    if (edwards::is_root_rank() || !edwards::failure_agreed()) std::fprintf(stderr, format, args...);
+}
+
 void add_run_command(CLI::App& app, edwards::RunOptions& opt, std::string& scene) {
     CLI::App* run = app.add_subcommand("run", "Run a protocol scene file (TOML)");
     run->add_option("scene", scene, "Scene file, e.g. protocols/prepare.toml")->required();
@@ -73,24 +82,33 @@ void add_run_command(CLI::App& app, edwards::RunOptions& opt, std::string& scene
             opt.resume = true;
         }
         edwards::install_stop_handlers();
+        // An error the ranks did not all reach together (one rank's file write, say) ends every rank.
+        struct EndRanksOnError {
+            int code = 0;
+            ~EndRanksOnError() {
+                if (code != 0) edwards::end_ranks_unless_agreed(code);
+            }
+        } end_ranks;
+        end_ranks.code = 1;
         try {
             edwards::run_scene(scene, opt);
+            end_ranks.code = 0;
         } catch (const edwards::Interrupted& e) {
-            std::fprintf(stderr, "\nedwards run: %s\ncontinue with: edwards run %s --resume %s (and the same --set/--seed)\n", edwards::printable(e.what()).c_str(),
+            report("\nedwards run: %s\ncontinue with: edwards run %s --resume %s (and the same --set/--seed)\n", edwards::printable(e.what()).c_str(),
                          scene.c_str(), opt.out_dir.string().c_str());
             const int sig = edwards::stop_signal();
             throw CLI::RuntimeError(sig > 0 ? 128 + sig : 130);
         } catch (const edwards::InputError& e) {
-            std::fprintf(stderr, "edwards run: %s\n", edwards::printable(e.what()).c_str());
+            report("edwards run: %s\n", edwards::printable(e.what()).c_str());
             throw CLI::RuntimeError(2);
         } catch (const edwards::PhysicsError& e) {
-            std::fprintf(stderr, "edwards run: simulation stopped: %s\n", edwards::printable(e.what()).c_str());
+            report("edwards run: simulation stopped: %s\n", edwards::printable(e.what()).c_str());
             throw CLI::RuntimeError(3);
         } catch (const std::bad_alloc&) {
-            std::fprintf(stderr, "edwards run: out of memory (a size in the scene too large for this machine?)\n");
+            report("edwards run: out of memory (a size in the scene too large for this machine?)\n");
             throw CLI::RuntimeError(1);
         } catch (const std::exception& e) {
-            std::fprintf(stderr, "edwards run: %s\n", edwards::printable(e.what()).c_str());
+            report("edwards run: %s\n", edwards::printable(e.what()).c_str());
             throw CLI::RuntimeError(1);
         }
     });
@@ -99,6 +117,13 @@ void add_run_command(CLI::App& app, edwards::RunOptions& opt, std::string& scene
 }  // namespace
 
 int main(int argc, char** argv) {
+    std::optional<edwards::RanksSession> ranks;  // MPI for the whole process (a no-op without it)
+    try {
+        ranks.emplace(argc, argv);
+    } catch (const edwards::InputError& e) {
+        std::fprintf(stderr, "edwards: %s\n", edwards::printable(e.what()).c_str());
+        return 2;
+    }
     CLI::App app{"edwards: statistical mechanics of jammed granular matter"};
     app.set_version_flag("--version",
                          std::string("edwards ") + edwards::version + " (git " + edwards::git_hash + ")");

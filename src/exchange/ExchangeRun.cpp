@@ -10,6 +10,7 @@
 #include <limits>
 
 #include "edwards/core/Error.hpp"
+#include "edwards/core/Distributed.hpp"
 #include "edwards/core/Parallel.hpp"
 #include "edwards/sampler/EdwardsSampler.hpp"
 
@@ -207,10 +208,18 @@ void advance_round(ExchangeState& st) {
     ExchangeResult& res = st.res;
     const std::size_t R = ladder.rungs();
     auto t0 = clock_type::now();
-    run_parallel(R, prm.threads, [&](std::size_t r) {
-        const std::size_t k = st.exchange.rung_of(r);
-        st.samplers[r].run_at(ladder.point(k), res.dt[k], prm.steps_per_round);
-    });
+    // Each replica's MD on its rank; then every rank holds every replica's state (Distributed.hpp), so
+    // the swaps, samples and checkpoints that follow are computed alike on every rank.
+    run_distributed(
+        R, prm.threads,
+        [&](std::size_t r) {
+            const std::size_t k = st.exchange.rung_of(r);
+            st.samplers[r].run_at(ladder.point(k), res.dt[k], prm.steps_per_round);
+        },
+        [&](std::size_t r) { return sealed_bytes("exchange replica", [&](ArchiveWriter& a) { st.samplers[r].save(a); }); },
+        [&](std::size_t r, const std::string& b) {
+            read_sealed(b, "exchange replica", [&](ArchiveReader& a) { st.samplers[r].load(a); });
+        });
     res.md_seconds += seconds_since(t0);
     res.atom_steps += double(st.samplers[0].particles().size()) * double(prm.steps_per_round) * double(R);
     t0 = clock_type::now();
@@ -325,7 +334,7 @@ ExchangeResult run_exchange(const ExchangeParams& prm, const std::vector<Particl
     auto last_checkpoint = clock_type::now();
     std::vector<PolishedSample> polished(cols);
     while (st.round < total) {
-        if (ck.stop_requested()) ck.interrupt(st);
+        if (any_rank(ck.stop_requested())) ck.interrupt(st);  // agreed: every rank stops at the same round
         advance_round(st);
         const long production = st.round - prm.equilibration_rounds;
         if (production > 0 && production % prm.sample_every == 0)

@@ -70,6 +70,18 @@ ArchiveReader::ArchiveReader(const std::filesystem::path& path, const std::strin
     std::ostringstream ss;
     ss << in.rdbuf();
     m_buf = ss.str();
+    open(kind);
+}
+
+ArchiveReader ArchiveReader::from_bytes(std::string sealed, const std::string& kind, const std::string& label) {
+    ArchiveReader a;
+    a.m_path = label;
+    a.m_buf = std::move(sealed);
+    a.open(kind);
+    return a;
+}
+
+void ArchiveReader::open(const std::string& kind) {
     verify_seal();
     m_pos = sizeof magic;
     const std::string k = get_string();

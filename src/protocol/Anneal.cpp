@@ -10,8 +10,9 @@
 #include <optional>
 
 #include "edwards/core/Error.hpp"
-#include "edwards/core/Parallel.hpp"
+#include "edwards/core/Distributed.hpp"
 #include "edwards/integrate/TimeStep.hpp"
+#include "AnnealResultArchive.hpp"
 #include "JobCheckpoint.hpp"
 
 namespace edwards {
@@ -172,15 +173,20 @@ AnnealResult run_anneal(const AnnealConfig& cfg, const std::function<void(long, 
     // Phase 1: the trunk of every replica.
     res.replicas.resize(R);
     std::vector<std::optional<EdwardsSampler<PeriodicBox>>> at_trunk_end(R);
-    run_parallel(
+    auto replica_sampler = [&](std::size_t r) {
+        AnnealReplicaResult& rr = res.replicas[r];
+        rr.replica = static_cast<int>(r);
+        rr.noise_seed = stream_seed(cfg.prepare.seed, static_cast<int>(r), -1);
+        return EdwardsSampler<PeriodicBox>(res.packing.particles, res.packing.box, setup.law, res.c, cfg.skin,
+                                           setup.sampler, rr.noise_seed);
+    };
+    // Each job on its rank (Distributed.hpp); the others receive its result and, after the trunk, its sampler.
+    run_distributed(
         R, cfg.threads,
         [&](std::size_t r) {
             const auto t0 = std::chrono::steady_clock::now();
             AnnealReplicaResult& rr = res.replicas[r];
-            rr.replica = static_cast<int>(r);
-            rr.noise_seed = stream_seed(cfg.prepare.seed, static_cast<int>(r), -1);
-            EdwardsSampler<PeriodicBox> s(res.packing.particles, res.packing.box, setup.law, res.c, cfg.skin,
-                                          setup.sampler, rr.noise_seed);
+            EdwardsSampler<PeriodicBox> s = replica_sampler(r);
             long last = 0;
             // The saved end state is where every branch of the replica starts.
             JobCheckpoint(checkpoint, fmt::format("trunk_r{}", r))
@@ -189,11 +195,17 @@ AnnealResult run_anneal(const AnnealConfig& cfg, const std::function<void(long, 
             rr.trunk_wall_seconds = seconds_since(t0);
             at_trunk_end[r].emplace(std::move(s));
         },
+        [&](std::size_t r) { return anneal_trunk_bytes(res.replicas[r], *at_trunk_end[r]); },
+        [&](std::size_t r, const std::string& bytes) {
+            EdwardsSampler<PeriodicBox> s = replica_sampler(r);
+            read_anneal_trunk(bytes, res.replicas[r], s);
+            at_trunk_end[r].emplace(std::move(s));
+        },
         poll);
 
     // Phase 2: every (replica, branch) from its replica's trunk end state, with its own noise stream.
     for (auto& rr : res.replicas) rr.branches.resize(B);
-    run_parallel(
+    run_distributed(
         R * B, cfg.threads,
         [&](std::size_t k) {
             const std::size_t r = k / B, b = k % B;
@@ -216,6 +228,10 @@ AnnealResult run_anneal(const AnnealConfig& cfg, const std::function<void(long, 
             br.hessian = s.hessian(cfg.hessian_zero_tol);
             br.positions = wrapped_positions(s.particles(), s.box());
             br.wall_seconds = seconds_since(t0);
+        },
+        [&](std::size_t k) { return anneal_branch_bytes(res.replicas[k / B].branches[k % B]); },
+        [&](std::size_t k, const std::string& bytes) {
+            res.replicas[k / B].branches[k % B] = anneal_branch_from_bytes(bytes);
         },
         poll);
     poll();

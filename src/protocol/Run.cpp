@@ -7,10 +7,14 @@
 #include <ctime>
 #include <fstream>
 #include <optional>
+#include <system_error>
+
+#include <unistd.h>
 
 #include <fmt/format.h>
 
 #include "edwards/core/Error.hpp"
+#include "edwards/core/Ranks.hpp"
 #include "edwards/core/Stop.hpp"
 #include "edwards/core/SystemThreads.hpp"
 #include "edwards/core/Version.hpp"
@@ -111,30 +115,75 @@ CheckpointOptions open_checkpoint_dir(const RunOptions& opt, const nlohmann::jso
     return ck;
 }
 
+/// Where a rank other than 0 writes (it computes what rank 0 computes; rank 0 writes the run
+/// directory): a private directory under the system's temporary one, removed when the run ends.
+struct RankScratch {
+    std::filesystem::path dir;
+    RankScratch() {
+        dir = std::filesystem::temp_directory_path() /
+              fmt::format("edwards-rank{}-{}", rank_index(), static_cast<long>(::getpid()));
+        std::filesystem::create_directories(dir);
+    }
+    ~RankScratch() {
+        std::error_code ec;
+        std::filesystem::remove_all(dir, ec);
+    }
+};
+
+/// Rank 0 keeps the options; another rank runs quietly into its scratch directory.
+RunOptions rank_options(const RunOptions& opt, const std::optional<RankScratch>& scratch) {
+    if (rank_count() > 1 && opt.resume)
+        throw InputError(fmt::format(
+            "--resume '{}': a run continues on one rank (plain `edwards run`, not mpirun -np {}); it then "
+            "resumes rank 0's checkpoints and recomputes the other ranks' jobs, with the same numbers",
+            opt.out_dir.string(), rank_count()));
+    if (!scratch) return opt;
+    RunOptions o = opt;
+    o.out_dir = scratch->dir;
+    o.quiet = true;
+    o.overwrite = true;
+    return o;
+}
+
 }  // namespace
 
-nlohmann::json run_scene(const std::filesystem::path& scene_file, const RunOptions& opt) {
+nlohmann::json run_scene(const std::filesystem::path& scene_file, const RunOptions& options) {
     const auto t0 = std::chrono::steady_clock::now();
-    Scene scene = Scene::from_file(scene_file);
-    for (const auto& o : opt.overrides) scene.set_override(o);
-    if (opt.seed) scene.set_override(fmt::format("seed={}", *opt.seed));
-    const std::string protocol = scene.get_string("protocol", std::nullopt, protocol_names());
-    scene.get_string("description", "");
-    // Threads inside each system (force pass, list build, integrator): the same numbers for any count.
-    const int system_threads_wanted =
-        static_cast<int>(scene.get_int("system_threads", 1, IntRange::between(1, 1024)));
-    scene.mark_execution_only("system_threads");
-
-    // Every key is read and checked before anything is computed or written.
-    const ProtocolEntry& entry = *find_protocol(protocol);
-    const ProtocolRun run = entry.read(scene);
-    scene.finish();
-
-    const bool checkpointed = entry.checkpointed;
-    check_output_dir(opt, protocol, checkpointed);
+    std::optional<RankScratch> scratch;
+    RunOptions opt;
+    // Every key is read and checked before anything is computed or written; a refusal on any rank
+    // (a file one rank cannot read, rank 0's --out) stops every rank before computing.
+    std::optional<Scene> read_scene;
+    std::string protocol;
+    int system_threads_wanted = 1;
+    const ProtocolEntry* entry = nullptr;
+    ProtocolRun run;
     std::optional<CheckpointLock> lock;
     CheckpointOptions ck;
-    if (checkpointed) ck = open_checkpoint_dir(opt, checkpoint_fingerprint(scene.results_fingerprint()), lock);
+    std::exception_ptr refused;
+    try {
+        if (!is_root_rank()) scratch.emplace();
+        opt = rank_options(options, scratch);
+        Scene& scene = read_scene.emplace(Scene::from_file(scene_file));
+        for (const auto& o : opt.overrides) scene.set_override(o);
+        if (opt.seed) scene.set_override(fmt::format("seed={}", *opt.seed));
+        protocol = scene.get_string("protocol", std::nullopt, protocol_names());
+        scene.get_string("description", "");
+        // Threads inside each system (force pass, list build, integrator): the same numbers for any count.
+        system_threads_wanted = static_cast<int>(scene.get_int("system_threads", 1, IntRange::between(1, 1024)));
+        scene.mark_execution_only("system_threads");
+        entry = find_protocol(protocol);
+        run = entry->read(scene);
+        scene.finish();
+        check_output_dir(opt, protocol, entry->checkpointed);
+        if (entry->checkpointed)
+            ck = open_checkpoint_dir(opt, checkpoint_fingerprint(scene.results_fingerprint()), lock);
+    } catch (...) {
+        refused = std::current_exception();
+    }
+    agree_or_throw(refused);
+    Scene& scene = *read_scene;
+    const bool checkpointed = entry->checkpointed;
     remove_stale_temporaries(opt.out_dir);  // left by a killed run (after the lock: no live run owns them)
     ck.stop = &stop_flag();
     std::optional<StopListener> listening;  // SIGINT/SIGTERM: checkpoint and stop (else: default action)
@@ -161,6 +210,10 @@ nlohmann::json run_scene(const std::filesystem::path& scene_file, const RunOptio
                               {"units", units_info(read_material(scene))},
                               {"results", results},
                               {"wall_seconds", wall}};
+    if (rank_count() > 1)  // how it ran, not what it found: results and scene are the one-rank run's
+        summary["execution"] = {{"ranks", rank_count()},
+                                {"rank0_comm_seconds", rank_comm_seconds()},
+                                {"rank0_comm_calls", rank_comm_calls()}};
     write_summary(opt.out_dir, summary);
     if (checkpointed) std::filesystem::remove_all(ck.dir);  // the run is complete (the lock goes with it)
     return summary;

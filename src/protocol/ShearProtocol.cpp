@@ -15,12 +15,14 @@
 #include "edwards/analysis/Blocking.hpp"
 #include "edwards/analysis/ReplicaError.hpp"
 #include "edwards/analysis/Response.hpp"
-#include "edwards/core/Parallel.hpp"
+#include "edwards/core/Distributed.hpp"
+#include "edwards/io/Archive.hpp"
 #include "edwards/core/Progress.hpp"
 #include "edwards/protocol/Prepare.hpp"
 #include "edwards/protocol/Run.hpp"
 #include "edwards/protocol/RunContext.hpp"
 #include "ShearJobs.hpp"
+#include "ShearRecordArchive.hpp"
 
 namespace edwards {
 
@@ -111,10 +113,16 @@ std::vector<Job> run_jobs(const ShearScene& cfg, bool common_phi, bool quiet) {
 
     std::map<std::pair<std::string, double>, double> group_phi;
     if (common_phi) {
-        run_parallel(jobs.size(), cfg.threads, [&](std::size_t k) {
-            const PreparedPacking pk = packing(jobs[k]);
-            jobs[k].preshear_phi = run_preshear(job_config(cfg, jobs[k], P), pk.particles, pk.box).phi;
-        });
+        run_distributed(
+            jobs.size(), cfg.threads,
+            [&](std::size_t k) {
+                const PreparedPacking pk = packing(jobs[k]);
+                jobs[k].preshear_phi = run_preshear(job_config(cfg, jobs[k], P), pk.particles, pk.box).phi;
+            },
+            [&](std::size_t k) { return sealed_bytes("phi", [&](ArchiveWriter& a) { a.put(jobs[k].preshear_phi); }); },
+            [&](std::size_t k, const std::string& b) {
+                read_sealed(b, "phi", [&](ArchiveReader& a) { jobs[k].preshear_phi = a.get_double(); });
+            });
         std::map<std::pair<std::string, double>, int> group_size;
         for (const Job& j : jobs) group_phi[{j.model, j.I}] += j.preshear_phi, ++group_size[{j.model, j.I}];
         for (auto& [key, phi] : group_phi) phi /= group_size.at(key);
@@ -122,7 +130,8 @@ std::vector<Job> run_jobs(const ShearScene& cfg, bool common_phi, bool quiet) {
 
     std::atomic<long> done{0};
     Progress progress("shear", static_cast<long>(jobs.size()), !quiet);
-    run_parallel(
+    // Each job on its rank; the others receive its record (a run to a target error stays on its rank).
+    run_distributed(
         jobs.size(), cfg.threads,
         [&](std::size_t k) {
             Job& j = jobs[k];
@@ -135,6 +144,8 @@ std::vector<Job> run_jobs(const ShearScene& cfg, bool common_phi, bool quiet) {
                 j.rec = run_shear(sc, pk.particles, pk.box);
             ++done;
         },
+        [&](std::size_t k) { return shear_record_bytes(jobs[k].record()); },
+        [&](std::size_t k, const std::string& b) { jobs[k].rec = shear_record_from_bytes(b); },
         progress.enabled() ? std::function<void()>([&] { progress.update(done.load(), "shear runs"); })
                            : nullptr);
     progress.finish();

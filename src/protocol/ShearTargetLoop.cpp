@@ -4,9 +4,10 @@
 #include <cstdio>
 
 #include "ShearJobs.hpp"
+#include "ShearRecordArchive.hpp"
 #include "edwards/analysis/Blocking.hpp"
 #include "edwards/analysis/ReplicaError.hpp"
-#include "edwards/core/Parallel.hpp"
+#include "edwards/core/Distributed.hpp"
 
 namespace edwards::shear_jobs {
 
@@ -49,6 +50,7 @@ long next_samples(const ShearScene& cfg, double P, TargetGroup& g) {
     const ShearRecord& r0 = g.js.front()->record();
     double seconds = g.look_seconds;
     for (const Job* j : g.js) seconds += j->record().wall_seconds;
+    seconds = root_value(seconds);  // a wall-clock budget decides alike on every rank
     return next_block_samples(cfg.target, cfg.base.measure_strain, ratios, r0.shear_rate * r0.dt_sample,
                               static_cast<long>(r0.t.size()), seconds, g.out.stopped_by);
 }
@@ -81,7 +83,12 @@ std::map<std::pair<std::string, double>, ShearTargetOutcome> extend_to_target(co
                              "by %ld samples (block %d)\n", g->js.front()->model.c_str(), g->js.front()->I, g->worst,
                              g->js.front()->record().strain.back(), n, g->out.blocks);
         }
-        run_parallel(block.size(), cfg.threads, [&](std::size_t b) { jobs[block[b].first].run->extend(block[b].second); });
+        // Each run is extended on the rank that holds it; the others receive its record.
+        run_distributed(
+            block.size(), cfg.threads, [&](std::size_t b) { jobs[block[b].first].run->extend(block[b].second); },
+            [&](std::size_t b) { return shear_record_bytes(jobs[block[b].first].record()); },
+            [&](std::size_t b, const std::string& bytes) { jobs[block[b].first].rec = shear_record_from_bytes(bytes); },
+            nullptr, [&](std::size_t b) { return job_rank(block[b].first); });
         open = std::move(still);
     }
     std::map<std::pair<std::string, double>, ShearTargetOutcome> outcomes;
@@ -98,6 +105,7 @@ std::map<std::pair<std::string, double>, ShearTargetOutcome> extend_to_target(co
         outcomes[{g.js.front()->model, g.js.front()->I}] = o;
     }
     for (Job& j : jobs) {
+        if (!j.run) continue;  // run on another rank: its record was received
         j.rec = j.run->take_record();
         j.run.reset();
     }

@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include "edwards/core/Error.hpp"
 #include "edwards/core/Particles.hpp"
 #include "edwards/core/Vec3.hpp"
 
@@ -62,6 +63,9 @@ class ArchiveReader {
 public:
     /// Read `path`; its checksum must match and its kind must be `kind`.
     ArchiveReader(const std::filesystem::path& path, const std::string& kind);
+    /// Read an ArchiveWriter::sealed() buffer (a result sent between ranks); `label` names it in
+    /// messages where a file name would.
+    static ArchiveReader from_bytes(std::string sealed, const std::string& kind, const std::string& label);
 
     double get_double() { return scalar<double>('d'); }
     std::int64_t get_int() { return scalar<std::int64_t>('i'); }
@@ -87,6 +91,8 @@ public:
     bool at_end() const { return m_pos == m_buf.size(); }
 
 private:
+    ArchiveReader() = default;
+    void open(const std::string& kind);
     template <class T>
     T scalar(char tag) {
         T v;
@@ -126,6 +132,21 @@ std::vector<T> ArchiveReader::get_vector() {
     if (count) std::memcpy(static_cast<void*>(v.data()), m_buf.data() + m_pos, count * sizeof(T));
     m_pos += count * sizeof(T);
     return v;
+}
+
+/// write(a) into a fresh archive of `kind`, sealed: bytes for read_sealed (results between ranks).
+template <class Write>
+std::string sealed_bytes(const std::string& kind, Write&& write) {
+    ArchiveWriter a(kind);
+    write(a);
+    return a.sealed();
+}
+/// read(a) over sealed_bytes' output; every record must be read.
+template <class Read>
+void read_sealed(const std::string& bytes, const std::string& kind, Read&& read) {
+    ArchiveReader a = ArchiveReader::from_bytes(bytes, kind, kind + " from another rank");
+    read(a);
+    if (!a.at_end()) throw InputError(kind + " from another rank: unexpected data at the end");
 }
 
 /// CRC-32 (zlib's polynomial, as in gzip and PNG) of `n` bytes.

@@ -1,0 +1,60 @@
+// The processes of a distributed run (MPI ranks): which rank runs which job, and the results every
+// rank then holds. Built without MPI, or started without mpirun, there is one rank and every call
+// here is trivial.
+//
+// The model: every rank reads the same scene and computes the same decisions; a loop of independent
+// jobs runs each job on one rank (round robin), and its result is then shared, bitwise, with every
+// rank (run_distributed, Distributed.hpp). So after each such loop all ranks hold the same data, and
+// rank 0 writes the run's files. A failure on any rank stops every rank with the same kind of error.
+#pragma once
+#include <cstddef>
+#include <exception>
+#include <string>
+#include <vector>
+
+namespace edwards {
+
+/// Starts and ends MPI for the process (MPI_Init_thread / MPI_Finalize; the main thread is the only
+/// one that calls MPI). Built without MPI, it refuses a process started by mpirun with more than one
+/// rank (InputError): each copy would run the whole scene and write the same files.
+class RanksSession {
+public:
+    RanksSession(int& argc, char**& argv);
+    ~RanksSession();
+    RanksSession(const RanksSession&) = delete;
+    RanksSession& operator=(const RanksSession&) = delete;
+};
+
+/// Whether this build can run on several ranks.
+bool ranks_built();
+/// This process's rank, 0 ... rank_count() - 1 (0 without MPI).
+int rank_index();
+/// The number of ranks (1 without MPI or mpirun).
+int rank_count();
+inline bool is_root_rank() { return rank_index() == 0; }
+/// The rank that runs job k of a distributed loop: k mod rank_count().
+inline int job_rank(std::size_t k) { return static_cast<int>(k % static_cast<std::size_t>(rank_count())); }
+
+/// Collective: every rank passes the exception its jobs ended with (or none). If no rank failed, it
+/// returns. Else every rank throws: the failing rank of the lowest index rethrows its own exception,
+/// the others throw the same kind (InputError, PhysicsError, Interrupted, else std::runtime_error)
+/// with its message, naming that rank.
+void agree_or_throw(std::exception_ptr local);
+/// After an error on this rank: if it was not one agree_or_throw raised on every rank (others may wait
+/// in a collective), end all ranks (MPI_Abort with `code`). Without MPI, or on one rank, nothing.
+void end_ranks_unless_agreed(int code);
+/// Whether the last error was raised by agree_or_throw on every rank (rank 0 then reports it for all).
+bool failure_agreed();
+/// Collective: blobs[k] is filled on the rank owner[k]; afterwards every rank holds every blob.
+void share_blobs(std::vector<std::string>& blobs, const std::vector<int>& owner);
+/// Collective: rank 0's `bytes` on every rank.
+void broadcast_from_root(std::string& bytes);
+/// Collective: rank 0's value on every rank (a clock reading that must be agreed on).
+double root_value(double v);
+/// Collective: true on every rank if `flag` is true on any.
+bool any_rank(bool flag);
+/// Seconds spent in this process's collectives so far (communication cost), and how many there were.
+double rank_comm_seconds();
+long rank_comm_calls();
+
+}  // namespace edwards

@@ -1,0 +1,221 @@
+// MPI ranks (EDWARDS_HAVE_MPI) or the one-rank stand-in.
+#include "edwards/core/Ranks.hpp"
+
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "edwards/core/Error.hpp"
+
+#ifdef EDWARDS_HAVE_MPI
+#include <mpi.h>
+#endif
+
+namespace edwards {
+
+namespace {
+
+int g_rank = 0, g_count = 1;
+bool g_mpi_started = false;
+bool g_failure_agreed = false;  ///< the last error came from agree_or_throw on every rank
+double g_comm_seconds = 0;
+long g_comm_calls = 0;
+
+/// The kind of an exception, as a code every rank can rethrow.
+enum Kind : int { none = 0, other = 1, input = 2, physics = 3, interrupted = 4 };
+
+[[maybe_unused]] Kind kind_of(std::exception_ptr e, std::string& message) {
+    if (!e) return none;
+    try {
+        std::rethrow_exception(e);
+    } catch (const InputError& x) {
+        message = x.what();
+        return input;
+    } catch (const PhysicsError& x) {
+        message = x.what();
+        return physics;
+    } catch (const Interrupted& x) {
+        message = x.what();
+        return interrupted;
+    } catch (const std::exception& x) {
+        message = x.what();
+        return other;
+    } catch (...) {
+        message = "an unknown exception";
+        return other;
+    }
+}
+
+[[noreturn, maybe_unused]] void throw_kind(Kind k, const std::string& message) {
+    switch (k) {
+        case input: throw InputError(message);
+        case physics: throw PhysicsError(message);
+        case interrupted: throw Interrupted(message);
+        default: throw std::runtime_error(message);
+    }
+}
+
+/// How many processes the launcher says it started (for the refusal of a build without MPI).
+[[maybe_unused]] int launcher_size() {
+    for (const char* var : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "MPI_LOCALNRANKS", "PMIX_SIZE"})
+        if (const char* v = std::getenv(var)) return std::atoi(v);
+    return 1;
+}
+
+#ifdef EDWARDS_HAVE_MPI
+/// Times one collective into the counters.
+struct CommTimer {
+    std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
+    ~CommTimer() {
+        g_comm_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        ++g_comm_calls;
+    }
+};
+#endif
+
+}  // namespace
+
+#ifdef EDWARDS_HAVE_MPI
+
+RanksSession::RanksSession(int& argc, char**& argv) {
+    int provided = 0;
+    MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
+    g_mpi_started = true;
+    MPI_Comm_rank(MPI_COMM_WORLD, &g_rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &g_count);
+    // Rank 0 prints the run's tables; the others compute the same and stay silent (errors: report()).
+    if (g_rank != 0 && !std::freopen("/dev/null", "w", stdout)) std::fclose(stdout);
+}
+
+RanksSession::~RanksSession() {
+    if (g_mpi_started) MPI_Finalize();
+    g_mpi_started = false;
+}
+
+bool ranks_built() { return true; }
+
+void agree_or_throw(std::exception_ptr local) {
+    if (g_count == 1) {
+        if (local) std::rethrow_exception(local);
+        return;
+    }
+    std::string message;
+    const Kind mine = kind_of(local, message);
+    int first = mine == none ? g_count : g_rank, lowest = g_count;
+    {
+        CommTimer t;
+        MPI_Allreduce(&first, &lowest, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+    }
+    if (lowest == g_count) return;
+    std::string text = mine == none ? std::string() : message;
+    int kind = mine;
+    {
+        CommTimer t;
+        MPI_Bcast(&kind, 1, MPI_INT, lowest, MPI_COMM_WORLD);
+    }
+    std::string shared = text;
+    if (g_rank != lowest) shared.clear();
+    {
+        // The failing rank's message, as broadcast_from_root does it from `lowest`.
+        CommTimer t;
+        std::uint64_t len = shared.size();
+        MPI_Bcast(&len, 1, MPI_UINT64_T, lowest, MPI_COMM_WORLD);
+        shared.resize(len);
+        MPI_Bcast(shared.data(), static_cast<int>(len), MPI_CHAR, lowest, MPI_COMM_WORLD);
+    }
+    g_failure_agreed = true;
+    if (g_rank == lowest) std::rethrow_exception(local);
+    throw_kind(static_cast<Kind>(kind), fmt::format("rank {} of {}: {}", lowest, g_count, shared));
+}
+
+void end_ranks_unless_agreed(int code) {
+    if (g_count > 1 && !g_failure_agreed) MPI_Abort(MPI_COMM_WORLD, code);
+}
+
+void share_blobs(std::vector<std::string>& blobs, const std::vector<int>& owner) {
+    if (g_count == 1) return;
+    CommTimer t;
+    const std::size_t n = blobs.size();
+    // Each rank's blobs in job order, concatenated; their lengths first.
+    std::vector<std::uint64_t> len(n, 0), all_len(n, 0);
+    std::string mine;
+    for (std::size_t k = 0; k < n; ++k)
+        if (owner[k] == g_rank) len[k] = blobs[k].size(), mine += blobs[k];
+    MPI_Allreduce(len.data(), all_len.data(), static_cast<int>(n), MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
+    std::vector<int> counts(g_count, 0), displs(g_count, 0);
+    for (std::size_t k = 0; k < n; ++k) counts[owner[k]] += static_cast<int>(all_len[k]);
+    for (int r = 1; r < g_count; ++r) displs[r] = displs[r - 1] + counts[r - 1];
+    const std::size_t total = static_cast<std::size_t>(displs.back()) + counts.back();
+    if (total > static_cast<std::size_t>(INT32_MAX))
+        throw PhysicsError(fmt::format("share_blobs: {} bytes of results exceed one MPI message (2^31 - 1)", total));
+    std::string all(total, '\0');
+    MPI_Allgatherv(mine.data(), static_cast<int>(mine.size()), MPI_CHAR, all.data(), counts.data(), displs.data(),
+                   MPI_CHAR, MPI_COMM_WORLD);
+    std::vector<std::size_t> at(displs.begin(), displs.end());
+    for (std::size_t k = 0; k < n; ++k) {
+        const int r = owner[k];
+        if (r != g_rank) blobs[k] = all.substr(at[r], all_len[k]);
+        at[r] += all_len[k];
+    }
+}
+
+void broadcast_from_root(std::string& bytes) {
+    if (g_count == 1) return;
+    CommTimer t;
+    std::uint64_t len = bytes.size();
+    MPI_Bcast(&len, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
+    bytes.resize(len);
+    MPI_Bcast(bytes.data(), static_cast<int>(len), MPI_CHAR, 0, MPI_COMM_WORLD);
+}
+
+double root_value(double v) {
+    if (g_count == 1) return v;
+    CommTimer t;
+    MPI_Bcast(&v, 1, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+    return v;
+}
+
+bool any_rank(bool flag) {
+    if (g_count == 1) return flag;
+    CommTimer t;
+    int in = flag ? 1 : 0, out = 0;
+    MPI_Allreduce(&in, &out, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    return out != 0;
+}
+
+#else  // one rank
+
+RanksSession::RanksSession(int&, char**&) {
+    if (const int n = launcher_size(); n > 1)
+        throw InputError(fmt::format(
+            "this edwards was built without MPI, but was started as one of {} ranks (mpirun -np {}): each "
+            "copy would run the whole scene and write the same files. Rebuild with MPI (Debian: "
+            "apt-get install libopenmpi-dev openmpi-bin, then cmake -DEDWARDS_MPI=ON), or run it without mpirun",
+            n, n));
+}
+RanksSession::~RanksSession() = default;
+bool ranks_built() { return false; }
+void agree_or_throw(std::exception_ptr local) {
+    if (local) std::rethrow_exception(local);
+}
+void share_blobs(std::vector<std::string>&, const std::vector<int>&) {}
+void end_ranks_unless_agreed(int) {}
+
+void broadcast_from_root(std::string&) {}
+double root_value(double v) { return v; }
+bool any_rank(bool flag) { return flag; }
+
+#endif
+
+bool failure_agreed() { return g_failure_agreed; }
+int rank_index() { return g_rank; }
+int rank_count() { return g_count; }
+double rank_comm_seconds() { return g_comm_seconds; }
+long rank_comm_calls() { return g_comm_calls; }
+
+}  // namespace edwards
