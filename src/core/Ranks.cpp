@@ -60,11 +60,21 @@ enum Kind : int { none = 0, other = 1, input = 2, physics = 3, interrupted = 4 }
     }
 }
 
-/// How many processes the launcher says it started (for the refusal of a build without MPI).
+/// The variables a launcher (Open MPI's mpirun, MPICH's hydra, PMIx) sets in the processes it starts.
+constexpr const char* launcher_vars[] = {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "MPI_LOCALNRANKS", "PMIX_SIZE"};
+
+/// How many processes the launcher says it started (1 without one).
 [[maybe_unused]] int launcher_size() {
-    for (const char* var : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "MPI_LOCALNRANKS", "PMIX_SIZE"})
+    for (const char* var : launcher_vars)
         if (const char* v = std::getenv(var)) return std::atoi(v);
     return 1;
+}
+
+/// Whether a launcher started this process.
+[[maybe_unused]] bool launched() {
+    for (const char* var : launcher_vars)
+        if (std::getenv(var)) return true;
+    return false;
 }
 
 #ifdef EDWARDS_HAVE_MPI
@@ -83,6 +93,9 @@ struct CommTimer {
 #ifdef EDWARDS_HAVE_MPI
 
 RanksSession::RanksSession(int& argc, char**& argv) {
+    // MPI starts only in a process a launcher started: a plain `edwards` (every test, every tool
+    // call) is one rank without MPI_Init's cost (0.6 s for a singleton Open MPI here).
+    if (!launched()) return;
     int provided = 0;
     MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
     g_mpi_started = true;

@@ -6,7 +6,9 @@
 #include <cmath>
 
 #include "edwards/core/Error.hpp"
-#include "edwards/core/Parallel.hpp"
+#include "edwards/core/Distributed.hpp"
+#include "edwards/io/Archive.hpp"
+#include "edwards/io/FieldArchive.hpp"
 #include "edwards/core/Random.hpp"
 #include "edwards/enumerate/CubeSymmetry.hpp"
 #include "edwards/enumerate/EnumerationResult.hpp"
@@ -56,6 +58,33 @@ struct QuenchRecord {
     Particles p;
 };
 
+/// A quench's record through one field list (sent between ranks, bitwise).
+template <class R, class F>
+void record_fields(R& r, F&& f) {
+    f(r.quench.fire_iterations), f(r.quench.newton_iterations), f(r.quench.newton_residuals);
+    f(r.quench.residual), f(r.quench.converged), f(r.quench.no_contacts);
+    auto& a = r.analysis;
+    f(a.E), f(a.P), f(a.residual), f(a.max_force), f(a.mean_contact_force), f(a.contacts), f(a.Z_backbone);
+    f(a.rattlers), f(a.backbone), f(a.eigenvalues), f(a.lambda_max), f(a.zero_tol), f(a.negative), f(a.zero);
+    f(a.ln_det_H), f(a.nonzero);
+}
+
+void put_record(ArchiveWriter& a, const QuenchRecord& r) {
+    save_particles(a, r.p);
+    record_fields(r, FieldWriter{a});
+    a.put(static_cast<std::int64_t>(r.analysis.kind));
+    a.put(std::vector<int>(r.analysis.rattler.begin(), r.analysis.rattler.end()));
+}
+
+void get_record(ArchiveReader& a, QuenchRecord& r) {
+    load_particles(a, r.p);
+    record_fields(r, FieldReader{a});
+    StateAnalysis& an = r.analysis;
+    an.kind = static_cast<StateKind>(a.get_int());
+    const auto rattler = a.get_vector<int>();
+    an.rattler.assign(rattler.begin(), rattler.end());
+}
+
 void check_config(const EnumerationConfig& c) {
     if (c.n < 2 || c.n > enumeration_dense_limit)
         throw InputError(fmt::format("enumerate: n must be in [2, {}] (the dense-Hessian limit), got {}",
@@ -83,13 +112,21 @@ EnumerationResult run_enumeration(const EnumerationConfig& cfg, const std::funct
     for (std::size_t first = 0; first < cfg.quenches; first += cfg.batch) {
         const std::size_t m = std::min(cfg.batch, cfg.quenches - first);
         batch.assign(m, QuenchRecord{});
-        run_parallel(m, cfg.threads, [&](std::size_t j) {
-            Random rng(quench_seed(cfg.seed, first + j));
-            QuenchRecord& r = batch[j];
-            r.p = enumeration_start(cfg.n, cfg.radius_ratio, res.L, rng);
-            r.quench = quench_to_balance(r.p, box, law, cfg.quench);
-            r.analysis = analyse_state(r.p, box, law, cfg.zero_tol, cfg.quench.skin);
-        });
+        // Each quench on its rank (Distributed.hpp); every rank then catalogues the batch alike.
+        run_distributed(
+            m, cfg.threads,
+            [&](std::size_t j) {
+                Random rng(quench_seed(cfg.seed, first + j));
+                QuenchRecord& r = batch[j];
+                r.p = enumeration_start(cfg.n, cfg.radius_ratio, res.L, rng);
+                r.quench = quench_to_balance(r.p, box, law, cfg.quench);
+                r.analysis = analyse_state(r.p, box, law, cfg.zero_tol, cfg.quench.skin);
+            },
+            [&](std::size_t j) { return sealed_bytes("quench", [&](ArchiveWriter& a) { put_record(a, batch[j]); }); },
+            [&](std::size_t j, const std::string& b) {
+                read_sealed(b, "quench", [&](ArchiveReader& a) { get_record(a, batch[j]); });
+            },
+            nullptr, [&](std::size_t j) { return job_rank(first + j); });
         for (std::size_t j = 0; j < m; ++j) {
             const QuenchRecord& r = batch[j];
             fire_sum += double(r.quench.fire_iterations);

@@ -1,7 +1,7 @@
 // Every field of an anneal job's result through one list, for writing and reading.
 #include "AnnealResultArchive.hpp"
 
-#include "FieldArchive.hpp"
+#include "edwards/io/FieldArchive.hpp"
 #include "JobCheckpoint.hpp"
 
 namespace edwards {

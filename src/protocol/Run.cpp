@@ -115,6 +115,30 @@ CheckpointOptions open_checkpoint_dir(const RunOptions& opt, const nlohmann::jso
     return ck;
 }
 
+/// A scene read and checked, with its protocol's runner.
+struct ReadScene {
+    Scene scene;
+    std::string protocol;
+    int system_threads = 1;
+    const ProtocolEntry* entry = nullptr;
+    ProtocolRun run;
+};
+
+ReadScene read_scene(const std::filesystem::path& scene_file, const RunOptions& opt) {
+    Scene scene = Scene::from_file(scene_file);
+    for (const auto& o : opt.overrides) scene.set_override(o);
+    if (opt.seed) scene.set_override(fmt::format("seed={}", *opt.seed));
+    const std::string protocol = scene.get_string("protocol", std::nullopt, protocol_names());
+    scene.get_string("description", "");
+    // Threads inside each system (force pass, list build, integrator): the same numbers for any count.
+    const int threads = static_cast<int>(scene.get_int("system_threads", 1, IntRange::between(1, 1024)));
+    scene.mark_execution_only("system_threads");
+    const ProtocolEntry* entry = find_protocol(protocol);
+    ProtocolRun run = entry->read(scene);
+    scene.finish();
+    return {std::move(scene), protocol, threads, entry, std::move(run)};
+}
+
 /// Where a rank other than 0 writes (it computes what rank 0 computes; rank 0 writes the run
 /// directory): a private directory under the system's temporary one, removed when the run ends.
 struct RankScratch {
@@ -153,36 +177,26 @@ nlohmann::json run_scene(const std::filesystem::path& scene_file, const RunOptio
     RunOptions opt;
     // Every key is read and checked before anything is computed or written; a refusal on any rank
     // (a file one rank cannot read, rank 0's --out) stops every rank before computing.
-    std::optional<Scene> read_scene;
-    std::string protocol;
-    int system_threads_wanted = 1;
-    const ProtocolEntry* entry = nullptr;
-    ProtocolRun run;
+    std::optional<ReadScene> read;
     std::optional<CheckpointLock> lock;
     CheckpointOptions ck;
     std::exception_ptr refused;
     try {
         if (!is_root_rank()) scratch.emplace();
         opt = rank_options(options, scratch);
-        Scene& scene = read_scene.emplace(Scene::from_file(scene_file));
-        for (const auto& o : opt.overrides) scene.set_override(o);
-        if (opt.seed) scene.set_override(fmt::format("seed={}", *opt.seed));
-        protocol = scene.get_string("protocol", std::nullopt, protocol_names());
-        scene.get_string("description", "");
-        // Threads inside each system (force pass, list build, integrator): the same numbers for any count.
-        system_threads_wanted = static_cast<int>(scene.get_int("system_threads", 1, IntRange::between(1, 1024)));
-        scene.mark_execution_only("system_threads");
-        entry = find_protocol(protocol);
-        run = entry->read(scene);
-        scene.finish();
-        check_output_dir(opt, protocol, entry->checkpointed);
-        if (entry->checkpointed)
-            ck = open_checkpoint_dir(opt, checkpoint_fingerprint(scene.results_fingerprint()), lock);
+        read.emplace(read_scene(scene_file, opt));
+        check_output_dir(opt, read->protocol, read->entry->checkpointed);
+        if (read->entry->checkpointed)
+            ck = open_checkpoint_dir(opt, checkpoint_fingerprint(read->scene.results_fingerprint()), lock);
     } catch (...) {
         refused = std::current_exception();
     }
     agree_or_throw(refused);
-    Scene& scene = *read_scene;
+    Scene& scene = read->scene;
+    const std::string& protocol = read->protocol;
+    const ProtocolRun& run = read->run;
+    const int system_threads_wanted = read->system_threads;
+    const ProtocolEntry* entry = read->entry;
     const bool checkpointed = entry->checkpointed;
     remove_stale_temporaries(opt.out_dir);  // left by a killed run (after the lock: no live run owns them)
     ck.stop = &stop_flag();

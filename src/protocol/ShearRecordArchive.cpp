@@ -1,7 +1,7 @@
 // Every field of a ShearRecord through one list, for writing and reading.
 #include "ShearRecordArchive.hpp"
 
-#include "FieldArchive.hpp"
+#include "edwards/io/FieldArchive.hpp"
 
 namespace edwards {
 

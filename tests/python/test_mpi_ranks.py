@@ -1,8 +1,8 @@
 #!/usr/bin/python3
 """`mpiexec -n 2 edwards run SCENE` against the one-rank run of the same scene: summary.json (every
 result and the resolved scene) and every dataset of run.h5 must be identical, clock fields aside.
-Shear (replicas over ranks, with and without a target error), anneal (trunks and branches over ranks)
-and exchange (rungs over ranks). Also: rank 1 leaves no scratch directory behind, an input error stops
+Shear (replicas over ranks, with and without a target error), anneal (trunks and branches over ranks),
+enumerate (quenches over ranks) and exchange (rungs over ranks). Also: rank 1 leaves no scratch directory behind, an input error stops
 both ranks with exit code 2 and one message, and --resume is refused on two ranks.
 
 usage: test_mpi_ranks.py MPIEXEC EDWARDS SOURCE_DIR SCRATCH_DIR
@@ -33,6 +33,7 @@ SCENES = {
     "shear_target": ("shear_200.toml", "shear.n=64", "shear.measure_strain=0.5", "shear.samples=100",
                      "shear.target_rel_error=0.01", "shear.max_measure_strain=1.5"),
     "anneal": ("anneal_seed.toml", "prepare.n=64", "anneal.steps_scale=0.0005"),
+    "enumerate": ("enumerate_quick.toml", "enumerate.quenches=400"),
     "exchange": ("exchange_quick.toml", "exchange.rounds=600", "exchange.equilibration_rounds=100",
                  "exchange.reference_quenches=200"),
 }

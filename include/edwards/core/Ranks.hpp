@@ -15,8 +15,9 @@
 namespace edwards {
 
 /// Starts and ends MPI for the process (MPI_Init_thread / MPI_Finalize; the main thread is the only
-/// one that calls MPI). Built without MPI, it refuses a process started by mpirun with more than one
-/// rank (InputError): each copy would run the whole scene and write the same files.
+/// one that calls MPI) when a launcher (mpirun) started it; otherwise the process is one rank and MPI
+/// is not started. Built without MPI, it refuses a process started by mpirun with more than one rank
+/// (InputError): each copy would run the whole scene and write the same files.
 class RanksSession {
 public:
     RanksSession(int& argc, char**& argv);

@@ -1,6 +1,6 @@
-// One field list for writing and reading a result struct (internal to src/protocol): `fields(r, f)`
+// One field list for writing and reading a result struct: `fields(r, f)`
 // calls f on every member in order; FieldWriter puts each into an archive, FieldReader gets it back,
-// bitwise. For results sent between ranks (ShearRecordArchive, AnnealResultArchive).
+// bitwise. For results sent between ranks (run_distributed).
 #pragma once
 #include <cstddef>
 #include <cstdint>
