@@ -17,10 +17,12 @@ case $cxx in
   clang++*) cc=clang ;;
   *) cc=gcc ;;
 esac
-extra=(-DEDWARDS_FUZZ=OFF -DCMAKE_CXX_FLAGS=)
+# Without MPI: the Release build covers the ranks; this one checks that a build without them works and
+# refuses mpirun (cli:ranks_without_mpi).
+extra=(-DEDWARDS_FUZZ=OFF -DCMAKE_CXX_FLAGS= -DEDWARDS_MPI=OFF)
 if [ "${2:-}" = fuzz ]; then
   [ $cc = clang ] || { echo "tests/sanitize/configure.sh: fuzzing needs clang (apt-get install clang)" >&2; exit 2; }
-  extra=(-DEDWARDS_FUZZ=ON -DCMAKE_CXX_FLAGS=-fsanitize=fuzzer-no-link)
+  extra=(-DEDWARDS_FUZZ=ON -DCMAKE_CXX_FLAGS=-fsanitize=fuzzer-no-link -DEDWARDS_MPI=OFF)
 fi
 mkdir -p "$b"
 # shellcheck disable=SC2086

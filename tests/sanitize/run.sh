@@ -3,8 +3,9 @@
 # usage: tests/sanitize/run.sh [ci|full] [BUILD_DIR]            (default: ci, build-sanitize)
 #   ci    the readers and loaders (CI runs this on every push): the unit_io (archives, checkpoint CRC,
 #         atomic files, HDF5), unit_scene, unit_neighbor, unit_sampler (sampler checkpoints) and
-#         unit_enumerate programs, unit_protocol's checkpoint and evaluation-cache tests and unit_cli's
-#         bad-input tests; only the programs these need are built
+#         unit_enumerate programs, unit_protocol's checkpoint, evaluation-cache and rank-transfer tests,
+#         unit_cli's bad-input tests and the refusal of mpirun by this build (built without MPI); only
+#         the programs these need are built
 #   full  the whole suite (README: "Sanitizers and fuzzing")
 # tests/sanitize/configure.sh chooses the compiler and flags; SANITIZE_FUZZ=1 configures the build for
 # tests/fuzz/run.sh as well (CI: one sanitized build for both). JOBS (default 2) is the build and ctest
@@ -24,7 +25,7 @@ case $mode in
     # here) and unit_cli's resume tests; and the Lees-Edwards gradient check of unit_sampler, which
     # imposes a strain of 0.37 on a packing jammed in a periodic box and so depends on that packing:
     # the one clang -O1 prepares has a pair overlapping past the limit across the sheared boundary.
-    select=(-R '^(unit_io|unit_scene|unit_neighbor|unit_sampler|unit_enumerate):|^unit_protocol:.*([Cc]heckpoint|evaluation cache)|^unit_cli:.*(refuses|bad)'
+    select=(-R '^(unit_io|unit_scene|unit_neighbor|unit_sampler|unit_enumerate):|^unit_protocol:.*([Cc]heckpoint|evaluation cache|from bytes|result bytes)|^unit_cli:.*(refuses|bad)|^cli:ranks_without_mpi$'
             -E 'Displacement criterion|Lees-Edwards box at many strains|gradient across sheared')
     ;;
   full) targets=(); select=() ;;
