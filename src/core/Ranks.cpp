@@ -21,7 +21,7 @@ namespace edwards {
 namespace {
 
 int g_rank = 0, g_count = 1;
-bool g_mpi_started = false;
+[[maybe_unused]] bool g_mpi_started = false;
 bool g_failure_agreed = false;  ///< the last error came from agree_or_throw on every rank
 double g_comm_seconds = 0;
 long g_comm_calls = 0;
