@@ -1,6 +1,7 @@
 // Threads inside one system: a fork-join team that runs fixed chunks of a loop, so results never
 // depend on how many threads ran them.
 #pragma once
+#include <atomic>
 #include <cstddef>
 #include <type_traits>
 #include <utility>
@@ -55,6 +56,26 @@ void for_each_chunk(std::size_t n, Body&& body) {
     using B = std::remove_reference_t<Body>;
     detail::run_chunks(chunks, [](void* ctx, std::size_t c) { (*static_cast<B*>(ctx))(c); },
                        const_cast<void*>(static_cast<const void*>(&body)));
+}
+
+/// True if pred(c) holds for some chunk c of a loop over n items, tested on the system threads. An
+/// any-of does not depend on which thread tested which chunk or in what order, so the answer is the
+/// same for any thread count. Once some chunk has answered yes, chunks not yet begun are skipped:
+/// pred must only read.
+template <class Pred>
+bool any_chunk(std::size_t n, Pred&& pred) {
+    const std::size_t chunks = chunk_count(n);
+    if (chunks <= 1 || system_threads() <= 1) {
+        for (std::size_t c = 0; c < chunks; ++c)
+            if (pred(c)) return true;
+        return false;
+    }
+    // Relaxed is enough: run_chunks returns after every chunk has ended (a release/acquire join).
+    std::atomic<bool> found{false};
+    for_each_chunk(n, [&](std::size_t c) {
+        if (!found.load(std::memory_order_relaxed) && pred(c)) found.store(true, std::memory_order_relaxed);
+    });
+    return found.load(std::memory_order_relaxed);
 }
 
 /// for_each_chunk over items: body(i) for i in [0, n).
