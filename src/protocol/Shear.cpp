@@ -247,6 +247,9 @@ private:
         const ShearConfig& cfg = m_cfg;
         Particles& p = m_p;
         const long k_end = m_k + m_every * samples;
+        // Every particle's z series grows by exactly `samples`: reserve that (doubling would leave up
+        // to half of each series unused, ~0.4 KiB a particle at 80 samples, and holes in the heap).
+        for (auto& z : rec.z) z.reserve(z.size() + static_cast<std::size_t>(samples));
         for (long k = m_k + 1; k <= k_end; ++k) {
             const bool sample = (k % m_every) == 0;
             m_ft = sllod_step(p, m_box, m_ff, m_dt, sample);
