@@ -13,16 +13,20 @@ namespace edwards {
 void TrajectorySet::validate() const {
     if (!(dt > 0) || !std::isfinite(dt))
         throw InputError(fmt::format("TrajectorySet: dt must be a finite number > 0, got {}", dt));
-    if (!begin.empty() && begin.size() != z.size())
+    if (!z.empty() && !views.empty())
+        throw InputError(fmt::format("TrajectorySet: {} trajectories held and {} views; give one kind", z.size(),
+                                     views.size()));
+    const std::size_t n_tracers = size();
+    if (!begin.empty() && begin.size() != n_tracers)
         throw InputError(
-            fmt::format("TrajectorySet: begin has {} entries for {} tracers", begin.size(), z.size()));
-    if (!end.empty() && end.size() != z.size())
+            fmt::format("TrajectorySet: begin has {} entries for {} tracers", begin.size(), n_tracers));
+    if (!end.empty() && end.size() != n_tracers)
         throw InputError(
-            fmt::format("TrajectorySet: end has {} entries for {} tracers", end.size(), z.size()));
+            fmt::format("TrajectorySet: end has {} entries for {} tracers", end.size(), n_tracers));
     if (!unit.empty()) {
-        if (unit.size() != z.size())
+        if (unit.size() != n_tracers)
             throw InputError(
-                fmt::format("TrajectorySet: unit has {} entries for {} tracers", unit.size(), z.size()));
+                fmt::format("TrajectorySet: unit has {} entries for {} tracers", unit.size(), n_tracers));
         const std::size_t n = n_units();
         std::vector<bool> used(n, false);
         for (std::size_t u : unit) used[u] = true;
@@ -31,19 +35,20 @@ void TrajectorySet::validate() const {
                 throw InputError(fmt::format(
                     "TrajectorySet: unit ids must be 0 .. {} with none unused; {} is unused", n - 1, u));
     }
-    for (std::size_t i = 0; i < z.size(); ++i) {
-        if (first(i) > last(i) || last(i) > z[i].size())
+    for (std::size_t i = 0; i < n_tracers; ++i) {
+        const std::span<const double> zi = series(i);
+        if (first(i) > last(i) || last(i) > zi.size())
             throw InputError(
                 fmt::format("TrajectorySet: tracer {} has valid range [{}, {}) outside its {} samples", i,
-                            first(i), last(i), z[i].size()));
+                            first(i), last(i), zi.size()));
         for (std::size_t k = first(i); k < last(i); ++k)
-            if (std::isinf(z[i][k]))
+            if (std::isinf(zi[k]))
                 throw InputError(fmt::format("TrajectorySet: tracer {} sample {} is infinite", i, k));
     }
 }
 
 std::size_t TrajectorySet::n_units() const {
-    if (unit.empty()) return z.size();
+    if (unit.empty()) return size();
     std::size_t n = 0;
     for (std::size_t u : unit) n = std::max(n, u + 1);
     return n;
@@ -79,7 +84,7 @@ DisplacementSums::DisplacementSums(const TrajectorySet& set, std::vector<std::si
     const std::size_t stride = static_cast<std::size_t>(max_power + 1);
     m_sums.assign(m_n_units * m_lags.size() * stride, 0.0);
     for (std::size_t i = 0; i < set.size(); ++i) {
-        const std::vector<double>& z = set.z[i];
+        const std::span<const double> z = set.series(i);
         const std::size_t b0 = set.first(i), b1 = set.last(i), n = b1 - b0;
         for (std::size_t l = 0; l < m_lags.size(); ++l) {
             const std::size_t lag = m_lags[l];
@@ -189,7 +194,7 @@ void fill_histogram(DisplacementDistribution& d, const TrajectorySet& set, std::
     const double sd = std::sqrt(m2);
     if (sd > 0) {
         for (std::size_t i = 0; i < set.size(); ++i) {
-            const std::vector<double>& z = set.z[i];
+            const std::span<const double> z = set.series(i);
             for (std::size_t t0 = set.first(i); t0 + lag < set.last(i); ++t0) {
                 const double u = (z[t0 + lag] - z[t0] - d.mean) / sd;
                 if (std::isnan(u)) continue;

@@ -48,7 +48,7 @@ BlockingResult replica_blocking(const std::vector<std::vector<double>>& series) 
 
 namespace {
 
-/// The tracers of every replica in one set, one bootstrap unit per replica.
+/// The tracers of every replica in one set (views of the replicas' series), one bootstrap unit per replica.
 TrajectorySet pool(const std::vector<TrajectorySet>& replicas) {
     TrajectorySet all;
     if (replicas.empty()) throw InputError("estimate_replica_response: no replicas given");
@@ -59,7 +59,7 @@ TrajectorySet pool(const std::vector<TrajectorySet>& replicas) {
             throw InputError(fmt::format("estimate_replica_response: replica {} has dt = {}, replica 0 has {}", r,
                                          s.dt, all.dt));
         for (std::size_t i = 0; i < s.size(); ++i) {
-            all.z.push_back(s.z[i]);
+            all.views.push_back(s.series(i));
             all.unit.push_back(r);
         }
     }
@@ -94,8 +94,11 @@ ResponseEstimate estimate_replica_response(const std::vector<TrajectorySet>& rep
     std::vector<double> D, v, chi;
     for (const TrajectorySet& one : replicas) {
         if (one.size() < 2) return r;
-        TrajectorySet s = one;
-        s.unit.clear();  // values only: any units do; each tracer its own keeps >= 2 of them
+        TrajectorySet s;  // `one` without its units, as views of its series
+        s.dt = one.dt;
+        for (std::size_t i = 0; i < one.size(); ++i) s.views.push_back(one.series(i));
+        s.begin = one.begin;
+        s.end = one.end;  // values only: any units do; each tracer its own keeps >= 2 of them
         const ResponseEstimate e = estimate_response(s, F, o);
         D.push_back(e.D.value);
         v.push_back(e.drift_velocity.value);

@@ -106,7 +106,7 @@ Spans tracer_spans(const TrajectorySet& z) {
     Spans s;
     for (std::size_t i = 0; i < z.size(); ++i) {
         s.sorted.push_back(z.span(i));
-        for (std::size_t k = z.first(i); k < z.last(i); ++k) s.n_samples += std::isnan(z.z[i][k]) ? 0 : 1;
+        for (std::size_t k = z.first(i); k < z.last(i); ++k) s.n_samples += std::isnan(z.series(i)[k]) ? 0 : 1;
     }
     std::sort(s.sorted.begin(), s.sorted.end());
     return s;

@@ -90,7 +90,7 @@ nlohmann::json input_json(const TracerAnalysisOptions& o, const TracerCsvData& d
                            {"rows", data.n_rows[i]},
                            {"lines", {data.first_line[i], data.last_line[i]}},
                            {"t_start", data.t_start[i]},
-                           {"duration", static_cast<double>(data.trajectories.z[i].size() - 1) * dt}});
+                           {"duration", static_cast<double>(data.trajectories.series(i).size() - 1) * dt}});
     return {{"file", o.csv.string()},
             {"rows", data.total_rows},
             {"particles", data.ids.size()},

@@ -16,9 +16,14 @@ namespace edwards {
 /// a dense matrix with unused parts (simulation) are both direct. A NaN sample is a missing frame
 /// (a tracer lost for a while): displacements with a NaN end are skipped. Units are the caller's:
 /// z in a length unit, dt in a time unit; the statistics come out in those units.
+///
+/// The set holds its trajectories (z) or refers to the caller's (views: a simulation's records are
+/// estimated in place, without a copy of every series; the caller's storage must outlive the set);
+/// one of the two is empty. series(i) is tracer i's trajectory either way.
 struct TrajectorySet {
     double dt = 1.0;                     ///< sampling interval [time]
     std::vector<std::vector<double>> z;  ///< z[i][k]: position of tracer i at sample k [length]
+    std::vector<std::span<const double>> views;  ///< or: views[i][k], not owned (z empty)
     std::vector<std::size_t> begin;      ///< optional: first valid sample of each tracer
     std::vector<std::size_t> end;        ///< optional: one past the last valid sample
     /// Optional: the bootstrap unit of each tracer (0 .. n_units-1, each used). Empty: every tracer
@@ -26,16 +31,18 @@ struct TrajectorySet {
     /// simulation box, say) share a unit so that they are resampled together (e.g. unit = replica).
     std::vector<std::size_t> unit;
 
-    std::size_t size() const { return z.size(); }
+    std::size_t size() const { return views.empty() ? z.size() : views.size(); }
+    /// Tracer i's trajectory: z[i], or views[i] for a set of views.
+    std::span<const double> series(std::size_t i) const { return views.empty() ? std::span<const double>(z[i]) : views[i]; }
     std::size_t first(std::size_t i) const { return begin.empty() ? 0 : begin[i]; }
-    std::size_t last(std::size_t i) const { return end.empty() ? z[i].size() : end[i]; }
+    std::size_t last(std::size_t i) const { return end.empty() ? series(i).size() : end[i]; }
     /// Samples in the valid range of tracer i (missing ones included).
     std::size_t span(std::size_t i) const { return last(i) - first(i); }
     std::size_t unit_of(std::size_t i) const { return unit.empty() ? i : unit[i]; }
     /// Bootstrap units (tracers, or distinct `unit` values).
     std::size_t n_units() const;
-    /// Throws InputError ("TrajectorySet: ...") unless dt > 0 is finite, begin/end/unit are empty or
-    /// one per tracer with begin <= end <= z[i].size(), the unit ids are 0 .. n-1 with none
+    /// Throws InputError ("TrajectorySet: ...") unless dt > 0 is finite, z or views is empty,
+    /// begin/end/unit are empty or one per tracer with begin <= end <= series(i).size(), the unit ids are 0 .. n-1 with none
     /// unused, and every sample is finite or NaN (no inf).
     void validate() const;
 };
