@@ -338,7 +338,7 @@ ShearSummary measure_shear(const ShearScene& cfg, bool quiet) {
                                                                 run.energy.standard_error);
             // Its series go to run.h5; moved, not copied (the group's estimates are done with it; at
             // N = 10^6 a copy is 0.67 GB).
-            run.first_replica = js.front()->record();
+            run.first_replica = take_record(jobs[static_cast<std::size_t>(js.front() - jobs.data())]);
             out.runs.push_back(std::move(run));
         }
     out.rate_sweep = rate_sweep(cfg.models, out.runs);
