@@ -9,6 +9,7 @@
 #include <mutex>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
@@ -75,6 +76,43 @@ PreparedPacking prepare_packing(const ShearScene& cfg, const std::string& model,
     return run_prepare(pc)[0];
 }
 
+/// The packings of the jobs, one per (model, replica), prepared once (on the worker threads, by the
+/// first job to ask) and shared by its `uses` jobs: each gets a copy but the last, which takes the
+/// stored packing (at N = 10^6 a packing is 0.11 GB; a copy nobody will use again is that much peak).
+class PackingCache {
+public:
+    PackingCache(const ShearScene& cfg, std::size_t uses) : m_cfg(cfg), m_uses(uses) {}
+
+    PreparedPacking take(const std::string& model, int replica) {
+        const std::pair<std::string, int> key{model, replica};
+        {
+            std::lock_guard<std::mutex> lk(m_mutex);
+            auto it = m_slots.find(key);
+            if (it != m_slots.end()) return hand_out(it->second);
+        }
+        PreparedPacking pk = prepare_packing(m_cfg, model, replica);
+        std::lock_guard<std::mutex> lk(m_mutex);
+        // Another job may have prepared it meanwhile: then its packing (the same bits) is the one kept.
+        return hand_out(m_slots.emplace(key, Slot{std::move(pk), 0}).first->second);
+    }
+
+private:
+    struct Slot {
+        PreparedPacking packing;
+        std::size_t taken = 0;
+    };
+    PreparedPacking hand_out(Slot& s) {
+        if (++s.taken < m_uses) return s.packing;
+        if (s.taken > m_uses) throw std::logic_error("PackingCache: a packing taken more often than its uses");
+        return std::move(s.packing);
+    }
+
+    const ShearScene& m_cfg;
+    const std::size_t m_uses;
+    std::mutex m_mutex;
+    std::map<std::pair<std::string, int>, Slot> m_slots;
+};
+
 /// The shear configuration of one job: its model, rate (I = gamma_dot d sqrt(rho/P), d = rho = 1),
 /// seed and tracer forces; P the reduced pressure.
 ShearConfig job_config(const ShearScene& cfg, const Job& j, double P) {
@@ -97,24 +135,14 @@ std::vector<Job> run_jobs(const ShearScene& cfg, bool common_phi, bool quiet) {
             for (int r = 0; r < cfg.replicas; ++r) jobs.push_back({m, I, r, {}, 0.0, nullptr});
 
     // Packings: one per (model, replica), shared by the rates (prepared once, on the worker threads).
-    std::map<std::pair<std::string, int>, PreparedPacking> packings;
-    std::mutex pk_mutex;
-    auto packing = [&](const Job& j) {
-        {
-            std::lock_guard<std::mutex> lk(pk_mutex);
-            auto it = packings.find({j.model, j.replica});
-            if (it != packings.end()) return it->second;
-        }
-        PreparedPacking pk = prepare_packing(cfg, j.model, j.replica);
-        std::lock_guard<std::mutex> lk(pk_mutex);
-        return packings.emplace(std::make_pair(j.model, j.replica), pk).first->second;
-    };
+    PackingCache packings(cfg, cfg.inertial_numbers.size() * (common_phi ? 2 : 1));
+    auto packing = [&](const Job& j) { return packings.take(j.model, j.replica); };
 
     std::map<std::pair<std::string, double>, double> group_phi;
     if (common_phi) {
         run_parallel(jobs.size(), cfg.threads, [&](std::size_t k) {
-            const PreparedPacking pk = packing(jobs[k]);
-            jobs[k].preshear_phi = run_preshear(job_config(cfg, jobs[k], P), pk.particles, pk.box).phi;
+            PreparedPacking pk = packing(jobs[k]);
+            jobs[k].preshear_phi = run_preshear(job_config(cfg, jobs[k], P), std::move(pk.particles), pk.box).phi;
         });
         std::map<std::pair<std::string, double>, int> group_size;
         for (const Job& j : jobs) group_phi[{j.model, j.I}] += j.preshear_phi, ++group_size[{j.model, j.I}];
@@ -127,13 +155,13 @@ std::vector<Job> run_jobs(const ShearScene& cfg, bool common_phi, bool quiet) {
         jobs.size(), cfg.threads,
         [&](std::size_t k) {
             Job& j = jobs[k];
-            const PreparedPacking pk = packing(j);
+            PreparedPacking pk = packing(j);
             ShearConfig sc = job_config(cfg, j, P);
             if (common_phi) sc.phi = group_phi.at({j.model, j.I});
             if (cfg.target.active())
-                j.run = std::make_unique<ShearRun>(sc, pk.particles, pk.box);  // kept for its extensions
+                j.run = std::make_unique<ShearRun>(sc, std::move(pk.particles), pk.box);  // kept for its extensions
             else
-                j.rec = run_shear(sc, pk.particles, pk.box);
+                j.rec = run_shear(sc, std::move(pk.particles), pk.box);
             ++done;
         },
         progress.enabled() ? std::function<void()>([&] { progress.update(done.load(), "shear runs"); })
