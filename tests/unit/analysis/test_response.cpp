@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "SyntheticTracers.hpp"
+#include "edwards/analysis/ReplicaError.hpp"
 #include "edwards/analysis/Response.hpp"
 #include "edwards/core/Error.hpp"
 
@@ -247,4 +248,55 @@ TEST_CASE("to_json writes every number with its unit") {
     CHECK(j["fit_window"]["t_first"].get<double>() == r.window.t_first);
     CHECK(j["kurtosis"].size() == r.distributions.size());
     CHECK(j["curves"]["t"].size() == r.curves.t.size());
+}
+
+// A set of views (TrajectorySet::views, how the shear protocol estimates its records in place) is the
+// set it views: the same estimate to the bit, valid ranges and units included, also over replicas.
+TEST_CASE("a TrajectorySet of views estimates as the trajectories it views, bit for bit") {
+    WalkParams p;
+    p.length_spread = 0.5;
+    auto owned = drift_diffusion(p, 23);
+    for (std::size_t k = 5; k < owned.z[2].size(); k += 61) owned.z[2][k] = NAN;
+    owned.begin.assign(owned.size(), 2);
+    owned.end.resize(owned.size());
+    for (std::size_t i = 0; i < owned.size(); ++i) owned.end[i] = owned.z[i].size() - 1;
+    owned.unit.resize(owned.size());
+    for (std::size_t i = 0; i < owned.size(); ++i) owned.unit[i] = i / 2;
+    edwards::TrajectorySet view;
+    view.dt = owned.dt;
+    for (const auto& z : owned.z) view.views.emplace_back(z);
+    view.begin = owned.begin;
+    view.end = owned.end;
+    view.unit = owned.unit;
+    REQUIRE(view.size() == owned.size());
+    ResponseOptions o;
+    o.time_blocks = 3;
+    const ResponseEstimate a = estimate_response(owned, 2.0, o), b = estimate_response(view, 2.0, o);
+    CHECK(a.D.value == b.D.value);
+    CHECK(a.D.error == b.D.error);
+    CHECK(a.chi.value == b.chi.value);
+    CHECK(a.T_eff.value == b.T_eff.value);
+    CHECK(a.T_eff.error == b.T_eff.error);
+    CHECK(a.n_samples == b.n_samples);
+    CHECK(a.curves.msd_connected == b.curves.msd_connected);
+    REQUIRE(a.distributions.size() == b.distributions.size());
+    for (std::size_t l = 0; l < a.distributions.size(); ++l)
+        CHECK(a.distributions[l].density == b.distributions[l].density);
+    // Over replicas (estimate_replica_response pools them as views): owned replicas against views.
+    std::vector<edwards::TrajectorySet> owned_reps(2), view_reps(2);
+    for (std::size_t r = 0; r < 2; ++r) {
+        owned_reps[r].dt = view_reps[r].dt = owned.dt;
+        for (std::size_t i = r; i < owned.size(); i += 2) {
+            owned_reps[r].z.push_back(owned.z[i]);
+            view_reps[r].views.emplace_back(owned.z[i]);
+        }
+    }
+    const ResponseEstimate ra = edwards::estimate_replica_response(owned_reps, 2.0, o);
+    const ResponseEstimate rb = edwards::estimate_replica_response(view_reps, 2.0, o);
+    CHECK(ra.T_eff.value == rb.T_eff.value);
+    CHECK(ra.T_eff.error == rb.T_eff.error);
+    CHECK(ra.chi.error == rb.chi.error);
+    // One kind only: a set holding trajectories and views is refused.
+    view.z.push_back(owned.z[0]);
+    CHECK_THROWS_WITH(estimate_response(view, 2.0), Catch::Contains("give one kind"));
 }
