@@ -249,13 +249,15 @@ private:
         const long k_end = m_k + m_every * samples;
         // Every particle's z series grows by exactly `samples`: reserve that (doubling would leave up
         // to half of each series unused, ~0.4 KiB a particle at 80 samples, and holes in the heap).
-        for (auto& z : rec.z) z.reserve(z.size() + static_cast<std::size_t>(samples));
+        for (std::size_t id = 0; id < rec.z.size(); ++id)
+            if (!cfg.z_tracers_only || rec.tracer_set[id] >= 0)
+                rec.z[id].reserve(rec.z[id].size() + static_cast<std::size_t>(samples));
         for (long k = m_k + 1; k <= k_end; ++k) {
             const bool sample = (k % m_every) == 0;
             m_ft = sllod_step(p, m_box, m_ff, m_dt, sample);
             if (cfg.trajectory_every > 0) m_images.after_step(p, m_box, m_ff.list().builds());
             if (!sample) continue;
-            record_sample(p, m_box, m_ft, k * m_dt, m_box.strain() - m_strain0, m_species, rec);
+            record_sample(p, m_box, m_ft, k * m_dt, m_box.strain() - m_strain0, m_species, cfg.z_tracers_only, rec);
             if (cfg.quench_every > 0 && quench_due(cfg, rec.t.size() - 1, m_box.offset(), m_last_offset))
                 quench_copy(cfg, p, m_box, rec);
             m_last_offset = m_box.offset();

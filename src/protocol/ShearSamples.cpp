@@ -26,9 +26,10 @@ int record_species(const Particles& p, ShearRecord& rec) {
     return n_species;
 }
 
-/// One measurement sample: time, strain, energy, stress, Z, unwrapped z by id, T_k per species.
+/// One measurement sample: time, strain, energy, stress, Z, unwrapped z by id (`tracers_only`: of the
+/// tracers), T_k per species.
 void record_sample(const Particles& p, const LeesEdwardsBox& box, const ForceTotals& ft, double t, double strain,
-                   int n_species, ShearRecord& rec) {
+                   int n_species, bool tracers_only, ShearRecord& rec) {
     const Mat3 sigma = (ft.virial + kinetic_tensor(p)) / box.volume();
     rec.t.push_back(t);
     rec.strain.push_back(strain);
@@ -43,7 +44,7 @@ void record_sample(const Particles& p, const LeesEdwardsBox& box, const ForceTot
     std::vector<double> ek(n_species, 0.0);
     std::vector<int> cnt(n_species, 0);
     for (std::size_t i = 0; i < p.size(); ++i) {
-        rec.z[p.id[i]].push_back(p.x[i].z() + p.image[i].z() * Lz);
+        if (!tracers_only || rec.tracer_set[p.id[i]] >= 0) rec.z[p.id[i]].push_back(p.x[i].z() + p.image[i].z() * Lz);
         ek[p.species[i]] += p.mass[i] * p.v[i].squaredNorm() / 3.0;
         ++cnt[p.species[i]];
     }

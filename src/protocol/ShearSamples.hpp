@@ -15,9 +15,10 @@ namespace edwards::shear_samples {
 Mat3 kinetic_tensor(const Particles& p);
 /// Species, masses and radii by particle id into rec; returns the number of species.
 int record_species(const Particles& p, ShearRecord& rec);
-/// One measurement sample: time, strain, energy, stress, Z, unwrapped z by id, T_k per species.
+/// One measurement sample: time, strain, energy, stress, Z, unwrapped z by id (`tracers_only`: of the
+/// tracers, rec.tracer_set >= 0), T_k per species.
 void record_sample(const Particles& p, const LeesEdwardsBox& box, const ForceTotals& ft, double t, double strain,
-                   int n_species, ShearRecord& rec);
+                   int n_species, bool tracers_only, ShearRecord& rec);
 /// Wrapped positions and lab velocities by id.
 void lab_state(const Particles& p, const LeesEdwardsBox& box, std::vector<Vec3>& xs, std::vector<Vec3>& vs);
 /// A trajectory frame: wrapped positions, lab velocities and images by id, the sheared box edges.

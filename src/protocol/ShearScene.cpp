@@ -83,6 +83,8 @@ ShearScene read_shear_scene(Scene& s) {
         static_cast<int>(s.get_int("output.trajectory_every", b.trajectory_every, IntRange::non_negative()));
     if (s.has("output.xyz_every"))  // read only when given: scenes without it resolve as before
         b.xyz_every = static_cast<int>(s.get_int("output.xyz_every", std::nullopt, IntRange::non_negative()));
+    if (s.has("shear.z_series"))  // read only when given: scenes without it resolve as before
+        b.z_tracers_only = s.get_string("shear.z_series", std::nullopt, {"all", "tracers"}) == "tracers";
     for (const std::string& name : s.table_keys("shear.tracers")) {
         const std::string k = "shear.tracers." + name;
         TracerSet t;

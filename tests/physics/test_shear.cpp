@@ -258,3 +258,36 @@ TEST_CASE("A shear pays only for what it asks: no quench_every, no FIRE; no outp
     CHECK(on.virial.trace() > 0);
     CHECK(ff.history().empty());  // a frictionless model keeps no tangential history
 }
+
+TEST_CASE("ShearConfig::z_tracers_only keeps the tracers' z series, the same bits, and no other's") {
+    const PreparedPacking pk = packing(64, 7);
+    ShearConfig c = shear_at_I_1e2(1e-9, 60);  // one step per sample, as above
+    c.preshear_strain = 0.05;
+    c.equilibration_strain = 0.05;
+    TracerSet t;
+    t.name = "half";
+    t.fraction = 0.5;
+    t.force = 0.05 * 10e6 / c.material.shear_modulus;
+    c.tracers = {t};
+    const ShearRecord all = run_shear(c, pk.particles, pk.box);
+    c.z_tracers_only = true;
+    c.samples = 40;
+    ShearRun run(c, pk.particles, pk.box);
+    run.extend(20);  // the series grow past the first block's reservation
+    const ShearRecord some = run.take_record();
+    REQUIRE(some.z.size() == all.z.size());
+    std::size_t n_tracers = 0;
+    for (std::size_t id = 0; id < all.z.size(); ++id) {
+        REQUIRE(all.z[id].size() == 60);
+        if (all.tracer_set[id] >= 0) {
+            ++n_tracers;
+            CHECK(some.z[id] == all.z[id]);
+        } else {
+            CHECK(some.z[id].empty());
+            CHECK(some.z[id].capacity() == 0);  // nothing reserved for it either
+        }
+    }
+    CHECK(n_tracers == 32);
+    CHECK(some.energy == all.energy);
+    CHECK(some.end_x == all.end_x);
+}

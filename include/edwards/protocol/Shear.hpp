@@ -41,6 +41,10 @@ struct ShearConfig {
     double measure_strain = 5.0;     ///< constant-volume measurement
     int samples = 2000;              ///< samples over the measurement
     std::vector<TracerSet> tracers;
+    /// ShearRecord::z of the tracers only (tracer_set >= 0), the others' left empty: the tracers' are
+    /// all the estimators read; at N = 10^6 and 80 samples the series are 0.64 GB, 0.16 GB of them the
+    /// tracers' in the scale scene (scene key shear.z_series = "tracers"; default "all").
+    bool z_tracers_only = false;
     int trajectory_every = 0;        ///< keep positions/velocities every this many samples (0: none)
     int xyz_every = 0;               ///< keep frames for the extended XYZ trajectory every this many samples (0: none)
     /// Every this many samples (0: never), a copy of the sheared state is quenched by FIRE on the
@@ -72,7 +76,7 @@ struct ShearRecord {
     std::vector<double> t, energy, pressure, pressure_static, shear_stress, Z, strain;
     std::vector<std::vector<double>> T_k;            ///< [species][sample], (m/3)<|c|^2>
     std::vector<Mat3> stress;                        ///< total stress tensor per sample (positive compressive)
-    std::vector<std::vector<double>> z;              ///< [id][sample] unwrapped z
+    std::vector<std::vector<double>> z;              ///< [id][sample] unwrapped z (ShearConfig::z_tracers_only: empty but the tracers')
     std::vector<int> species;                        ///< by id
     std::vector<double> mass;                        ///< by id
     std::vector<double> radius;                      ///< by id [d_L]
