@@ -9,6 +9,7 @@
 #include <mutex>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
@@ -30,9 +31,10 @@ namespace {
 
 using namespace shear_jobs;
 
-/// Pool the z trajectories of the selected particles over the replicas of one (model, rate).
-/// The tracers of one box are not independent of each other, so the bootstrap unit is the
-/// replica (ts.unit), cut into `time_blocks` stretches of time (response_options()).
+/// Pool the z trajectories of the selected particles over the replicas of one (model, rate), as
+/// views of the records' series (no copy: at N = 10^6 a copy is 0.64 GB). The tracers of one box are
+/// not independent of each other, so the bootstrap unit is the replica (ts.unit), cut into
+/// `time_blocks` stretches of time (response_options()).
 using Pick = std::function<bool(const ShearRecord&, std::size_t)>;
 
 TrajectorySet pool(const std::vector<const Job*>& jobs, const Pick& pick) {
@@ -43,7 +45,7 @@ TrajectorySet pool(const std::vector<const Job*>& jobs, const Pick& pick) {
         bool any = false;
         for (std::size_t id = 0; id < j->record().z.size(); ++id)
             if (pick(j->record(), id)) {
-                ts.z.push_back(j->record().z[id]);
+                ts.views.emplace_back(j->record().z[id]);
                 ts.unit.push_back(unit);
                 any = true;
             }
@@ -76,6 +78,43 @@ PreparedPacking prepare_packing(const ShearScene& cfg, const std::string& model,
     return run_prepare(pc)[0];
 }
 
+/// The packings of the jobs, one per (model, replica), prepared once (on the worker threads, by the
+/// first job to ask) and shared by its `uses` jobs: each gets a copy but the last, which takes the
+/// stored packing (at N = 10^6 a packing is 0.11 GB; a copy nobody will use again is that much peak).
+class PackingCache {
+public:
+    PackingCache(const ShearScene& cfg, std::size_t uses) : m_cfg(cfg), m_uses(uses) {}
+
+    PreparedPacking take(const std::string& model, int replica) {
+        const std::pair<std::string, int> key{model, replica};
+        {
+            std::lock_guard<std::mutex> lk(m_mutex);
+            auto it = m_slots.find(key);
+            if (it != m_slots.end()) return hand_out(it->second);
+        }
+        PreparedPacking pk = prepare_packing(m_cfg, model, replica);
+        std::lock_guard<std::mutex> lk(m_mutex);
+        // Another job may have prepared it meanwhile: then its packing (the same bits) is the one kept.
+        return hand_out(m_slots.emplace(key, Slot{std::move(pk), 0}).first->second);
+    }
+
+private:
+    struct Slot {
+        PreparedPacking packing;
+        std::size_t taken = 0;
+    };
+    PreparedPacking hand_out(Slot& s) {
+        if (++s.taken < m_uses) return s.packing;
+        if (s.taken > m_uses) throw std::logic_error("PackingCache: a packing taken more often than its uses");
+        return std::move(s.packing);
+    }
+
+    const ShearScene& m_cfg;
+    const std::size_t m_uses;
+    std::mutex m_mutex;
+    std::map<std::pair<std::string, int>, Slot> m_slots;
+};
+
 /// The shear configuration of one job: its model, rate (I = gamma_dot d sqrt(rho/P), d = rho = 1),
 /// seed and tracer forces; P the reduced pressure.
 ShearConfig job_config(const ShearScene& cfg, const Job& j, double P) {
@@ -98,26 +137,16 @@ std::vector<Job> run_jobs(const ShearScene& cfg, bool common_phi, bool quiet) {
             for (int r = 0; r < cfg.replicas; ++r) jobs.push_back({m, I, r, {}, 0.0, nullptr});
 
     // Packings: one per (model, replica), shared by the rates (prepared once, on the worker threads).
-    std::map<std::pair<std::string, int>, PreparedPacking> packings;
-    std::mutex pk_mutex;
-    auto packing = [&](const Job& j) {
-        {
-            std::lock_guard<std::mutex> lk(pk_mutex);
-            auto it = packings.find({j.model, j.replica});
-            if (it != packings.end()) return it->second;
-        }
-        PreparedPacking pk = prepare_packing(cfg, j.model, j.replica);
-        std::lock_guard<std::mutex> lk(pk_mutex);
-        return packings.emplace(std::make_pair(j.model, j.replica), pk).first->second;
-    };
+    PackingCache packings(cfg, cfg.inertial_numbers.size() * (common_phi ? 2 : 1));
+    auto packing = [&](const Job& j) { return packings.take(j.model, j.replica); };
 
     std::map<std::pair<std::string, double>, double> group_phi;
     if (common_phi) {
         run_distributed(
             jobs.size(), cfg.threads,
             [&](std::size_t k) {
-                const PreparedPacking pk = packing(jobs[k]);
-                jobs[k].preshear_phi = run_preshear(job_config(cfg, jobs[k], P), pk.particles, pk.box).phi;
+                PreparedPacking pk = packing(jobs[k]);
+                jobs[k].preshear_phi = run_preshear(job_config(cfg, jobs[k], P), std::move(pk.particles), pk.box).phi;
             },
             [&](std::size_t k) { return sealed_bytes("phi", [&](ArchiveWriter& a) { a.put(jobs[k].preshear_phi); }); },
             [&](std::size_t k, const std::string& b) {
@@ -135,13 +164,13 @@ std::vector<Job> run_jobs(const ShearScene& cfg, bool common_phi, bool quiet) {
         jobs.size(), cfg.threads,
         [&](std::size_t k) {
             Job& j = jobs[k];
-            const PreparedPacking pk = packing(j);
+            PreparedPacking pk = packing(j);
             ShearConfig sc = job_config(cfg, j, P);
             if (common_phi) sc.phi = group_phi.at({j.model, j.I});
             if (cfg.target.active())
-                j.run = std::make_unique<ShearRun>(sc, pk.particles, pk.box);  // kept for its extensions
+                j.run = std::make_unique<ShearRun>(sc, std::move(pk.particles), pk.box);  // kept for its extensions
             else
-                j.rec = run_shear(sc, pk.particles, pk.box);
+                j.rec = run_shear(sc, std::move(pk.particles), pk.box);
             ++done;
         },
         [&](std::size_t k) { return shear_record_bytes(jobs[k].record()); },
@@ -179,7 +208,7 @@ ResponseEstimate pooled_response(const std::vector<const Job*>& js, const Pick& 
     std::vector<TrajectorySet> replicas;
     for (const Job* j : js) {
         replicas.push_back(pool({j}, pick));
-        if (replicas.back().z.empty()) replicas.pop_back();  // a replica without such tracers
+        if (replicas.back().size() == 0) replicas.pop_back();  // a replica without such tracers
     }
     return estimate_replica_response(replicas, F, response_options(max_lag));
 }
@@ -296,6 +325,9 @@ void volumes(const std::vector<const Job*>& js, bool common_phi, ShearSummary::R
     for (const Job* j : js) run.wall_seconds_cpu += j->record().wall_seconds;
 }
 
+/// The record of `j`, moved out: the job is spent.
+ShearRecord take_record(Job& j) { return j.run ? j.run->take_record() : std::move(j.rec); }
+
 /// Rate independence of T_eff per model (chi-square consistency over the rates), for models with
 /// at least two rates.
 std::vector<ShearSummary::RateSweep> rate_sweep(const std::vector<std::string>& models,
@@ -343,7 +375,9 @@ ShearSummary measure_shear(const ShearScene& cfg, bool quiet) {
             if (cfg.target.active()) run.target = with_errors(cfg.target, outcomes.at({model, I}), run.estimate.T_eff.value,
                                                                 run.estimate.T_eff.error, run.energy.mean,
                                                                 run.energy.standard_error);
-            run.first_replica = js.front()->record();  // its series go to run.h5
+            // Its series go to run.h5; moved, not copied (the group's estimates are done with it; at
+            // N = 10^6 a copy is 0.67 GB).
+            run.first_replica = take_record(jobs[static_cast<std::size_t>(js.front() - jobs.data())]);
             out.runs.push_back(std::move(run));
         }
     out.rate_sweep = rate_sweep(cfg.models, out.runs);
