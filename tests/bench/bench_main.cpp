@@ -7,6 +7,7 @@ void add_shear_benchmark(CLI::App& app);
 void add_sampler_benchmark(CLI::App& app);
 void add_enumerate_benchmark(CLI::App& app);
 void add_tile_command(CLI::App& app);
+void add_accuracy_benchmarks(CLI::App& app);
 }
 
 int main(int argc, char** argv) {
@@ -17,6 +18,7 @@ int main(int argc, char** argv) {
     edwards::bench::add_sampler_benchmark(app);
     edwards::bench::add_enumerate_benchmark(app);
     edwards::bench::add_tile_command(app);
+    edwards::bench::add_accuracy_benchmarks(app);
     CLI11_PARSE(app, argc, argv);
     return 0;
 }
