@@ -193,12 +193,12 @@ def mean_se(v):
 
 
 def setting(r):
-    return (r["N"], r["model"], r["I"], r["replicas"], r["common_phi"])
+    return (r["N"], r["model"], r["I"], r["replicas"], r["common_phi"], round(r["looks"][-1][0]))
 
 
 def label(key):
-    N, model, I, R, cp = key
-    return f"N = {N}, {model}, I = {I:g}, {R} replicas{', common phi' if cp else ''}"
+    N, model, I, R, cp, S = key
+    return f"N = {N}, {model}, I = {I:g}, {R} replicas{', common phi' if cp else ''}, to strain {S}"
 
 
 def shear_fits(runs, min_strain):
@@ -223,8 +223,8 @@ def median(v):
 
 
 def order(kv):
-    N, model, I, R, cp = kv[0]
-    return (N, model, -I, R, cp)
+    N, model, I, R, cp, S = kv[0]
+    return (N, model, -I, R, cp, S)
 
 
 def report_shear(data, min_strain):
@@ -288,6 +288,21 @@ def report_shear(data, min_strain):
             print(f"| {label(key)} | {rs[0]['looks'][-1][0]:.3g} | {K} | {a:.3g} | {m:.4g} +- {se:.2g} | {sd / m:.3f} | "
                   f"{rep / m:.3f} | {rep / sd:.2f} +- {rep / sd / math.sqrt(2 * (K - 1)):.2f} | "
                   f"{sd / m * math.sqrt(a):.3g} +- {sd / m * math.sqrt(a) / math.sqrt(2 * (K - 1)):.2g} |")
+    pairs = {}
+    for r in data["shear"]:  # the same seed and setting to two strains: one trajectory, the shorter a prefix
+        pairs.setdefault(setting(r)[:5] + (r["seed"],), []).append(r)
+    pairs = {k: sorted(v, key=lambda r: r["looks"][-1][0]) for k, v in pairs.items() if len(v) == 2}
+    if pairs:
+        print("\nOne trajectory at two strains (same seed; the shorter run is the longer one's prefix, bitwise):")
+        print("| setting | seed | T_eff short [G d^3] | T_eff long [G d^3] | long / short |")
+        print("|---|---|---|---|---|")
+        ratios = []
+        for k, (a, b) in sorted(pairs.items()):
+            ratios.append(b["T_eff"] / a["T_eff"])
+            print(f"| {label(setting(a)[:5] + (round(a['looks'][-1][0]),))} -> {b['looks'][-1][0]:.3g} | {k[5]} | "
+                  f"{a['T_eff']:.4g} +- {a['T_eff_err']:.2g} | {b['T_eff']:.4g} +- {b['T_eff_err']:.2g} | {ratios[-1]:.3f} |")
+        m, se, K = mean_se(ratios)
+        print(f"  mean ratio long / short: {m:.3f} +- {se:.3f} (K = {K})")
     print("\nFinite size (frictionless, I = 0.01, replicas at their own volume): mean over the K runs, its error the "
           "larger of the SE from their spread (K >= 2) and sqrt(sum e_k^2) / K from their reported errors")
     print("| N | runs (replicas each) | T_eff [G d^3] | <E>/N [G d^3] | phi |")
@@ -405,10 +420,10 @@ def figure(data, groups, path):
     ax[0].plot(x, 0.1 * (x / 2e8) ** -0.5, "k--", lw=1, label="slope -1/2")
     ax[0].set_xscale("log")
     ax[0].set_yscale("log")
-    ax[0].set_ylim(0.004, 3)
+    ax[0].set_ylim(0.004, 30)
     ax[0].set_xlabel("cost [atom-steps] (shear stages, summed over replicas)")
     ax[0].set_ylabel("T_eff relative error (as the run reports it)")
-    ax[0].legend(fontsize=6, loc="lower left")
+    ax[0].legend(fontsize=6, loc="upper right")
     ax[0].set_title("shear: T_eff error against cost (runs thin, median bold)")
     ex = sorted(usable_exchange(data), key=lambda r: r["dt_safety"])
     if ex:
