@@ -304,12 +304,14 @@ def report_shear(data, min_strain):
         m, se, K = mean_se(ratios)
         print(f"  mean ratio long / short: {m:.3f} +- {se:.3f} (K = {K})")
     print("\nFinite size (frictionless, I = 0.01, replicas at their own volume): mean over the K runs, its error the "
-          "larger of the SE from their spread (K >= 2) and sqrt(sum e_k^2) / K from their reported errors")
+          "larger of the SE from their spread (K >= 2) and sqrt(sum e_k^2) / K from their reported errors; a run that is "
+          "another's prefix left out")
     print("| N | runs (replicas each) | T_eff [G d^3] | <E>/N [G d^3] | phi |")
     print("|---|---|---|---|---|")
     byN = {}
+    prefixes = {id(v[0]) for v in pairs.values()}  # a run that is another's prefix is not independent of it
     for r in data["shear"]:
-        if r["model"] == "frictionless" and abs(r["I"] - 0.01) < 1e-9 and not r["common_phi"]:
+        if r["model"] == "frictionless" and abs(r["I"] - 0.01) < 1e-9 and not r["common_phi"] and id(r) not in prefixes:
             byN.setdefault(r["N"], []).append(r)
     for N, rs in sorted(byN.items()):
         def mse(vals, errs):
