@@ -84,14 +84,22 @@ public:
         const double limit2 = limit * limit;
         // Any particle past the limit: a test of each chunk on the system threads (an any-of, the
         // same for any thread count).
-        auto moved = [&](std::size_t b, std::size_t e) {
+        // The largest squared displacement of the chunk, branch-free in plain doubles (an early exit and
+        // Eigen temporaries made this loop a chain of stack round trips: 21 ns per particle at N = 1000).
+        // Per particle the arithmetic is the old a = x - s xb, a.x -= (s dg) xb.y, |a|^2, in its order.
+        const double sdg = s * dg;
+        auto moved = [&p, this, s, sdg, limit2](std::size_t b, std::size_t e) {
+            double worst = 0;
             for (std::size_t i = b; i < e; ++i) {
                 const Vec3& xb = m_x_build[i];
-                Vec3 a = p.x[i] - s * xb;
-                a.x() -= s * dg * xb.y();
-                if (a.squaredNorm() >= limit2) return true;
+                const Vec3& x = p.x[i];
+                const double ax = (x.x() - s * xb.x()) - sdg * xb.y();
+                const double ay = x.y() - s * xb.y();
+                const double az = x.z() - s * xb.z();
+                const double a2 = (ax * ax + ay * ay) + az * az;
+                worst = a2 > worst ? a2 : worst;  // a NaN never moves (as a2 >= limit2 was false for it)
             }
-            return false;
+            return worst >= limit2;
         };
         const std::size_t n = p.size();
         return any_chunk(n, [&](std::size_t c) { return moved(chunk_begin(c), chunk_end(c, n)); });
