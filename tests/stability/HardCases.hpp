@@ -28,8 +28,11 @@ namespace edwards::test {
 
 inline const ReducedElastic k_glass(0.2);  // the default material (nu = 0.2), reduced units
 
-inline PreparedPacking prepare_one(std::size_t n, double P_Pa, bool frictional, std::uint64_t seed) {
+/// One packing of n spheres of `material` prepared at P_Pa [Pa]; REQUIREs that it converged.
+inline PreparedPacking prepare_one(std::size_t n, double P_Pa, bool frictional, std::uint64_t seed,
+                                   const Material& material = Material{}) {
     PrepareConfig c;
+    c.material = material;
     c.n = n;
     c.pressures_Pa = {P_Pa};
     c.frictional = frictional;

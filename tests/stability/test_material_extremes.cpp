@@ -19,18 +19,6 @@ using namespace edwards::test;
 
 namespace {
 
-PreparedPacking prepare_with(const Material& m, std::size_t n, double P_Pa, bool frictional, std::uint64_t seed) {
-    PrepareConfig c;
-    c.material = m;
-    c.n = n;
-    c.pressures_Pa = {P_Pa};
-    c.frictional = frictional;
-    c.seed = seed;
-    auto out = run_prepare(c);
-    REQUIRE(out.size() == 1);
-    return out[0];
-}
-
 /// max |E - E0| / K0 of an NVE run of `steps` steps of dt (kinetic energy K0 = 1% of the packing's E).
 template <class Model>
 double nve_energy_error(const PreparedPacking& pk, const Model& model, double dt, long steps, double* K0_out = nullptr) {
@@ -57,7 +45,7 @@ double nve_energy_error(const PreparedPacking& pk, const Model& model, double dt
 TEST_CASE("Size ratio 10 (radius_ratio = 0.1): prepared, force balanced, NVE stable at the shear time step") {
     Material m;
     m.radius_ratio = 0.1;
-    const PreparedPacking pk = prepare_with(m, 64, 1e7, false, 5);
+    const PreparedPacking pk = prepare_one(64, 1e7, false, 5, m);
     const PackingReport& r = pk.report;
     std::printf("[measured] radius_ratio 0.1, N = 64, 10 MPa: converged %d, P/P_t - 1 = %.2e, phi %.4f, Z %.3f, "
                 "rattlers %.3f, residual %.2e, %ld FIRE iterations, %.2f s\n",
@@ -141,8 +129,8 @@ TEST_CASE("Poisson ratio 0.49: E* and G* as Hertz-Mindlin gives them, prepared p
     CHECK(el.E_star == Approx(1.0 / 0.51).epsilon(1e-15));
     CHECK(el.G_star == Approx(1.0 / (2 * 1.51)).epsilon(1e-15));
     CHECK(4 * el.G_star / el.E_star == Approx(2 * 0.51 / 1.51).epsilon(1e-14));
-    const PreparedPacking smooth = prepare_with(m, 64, 1e7, false, 4);
-    const PreparedPacking rough = prepare_with(m, 64, 1e7, true, 4);
+    const PreparedPacking smooth = prepare_one(64, 1e7, false, 4, m);
+    const PreparedPacking rough = prepare_one(64, 1e7, true, 4, m);
     for (const PreparedPacking* pk : {&smooth, &rough}) {
         const PackingReport& r = pk->report;
         std::printf("[measured] nu = 0.49, %s: converged %d, P/P_t - 1 = %.2e, phi %.4f, Z %.3f, residual %.2e, "

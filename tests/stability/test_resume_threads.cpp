@@ -18,42 +18,23 @@
 #include "edwards/core/Error.hpp"
 #include "edwards/core/Stop.hpp"
 #include "edwards/protocol/Run.hpp"
+#include "support/ResultsWithoutClocks.hpp"
 #include "support/ScratchDir.hpp"
+#include "support/SmallAnnealScene.hpp"
 
 namespace fs = std::filesystem;
 using namespace edwards;
+using edwards::test::results_without_clocks;
 
 namespace {
 
 // ~6e4 sampler steps at N = 32 (two replicas). Checkpoints: none in the reference and resumed runs
 // (checkpoint_seconds = 100; the stop request writes its own), every 0.01 s in the run that is stopped.
-const char* anneal_scene = R"(
-protocol = "anneal"
-seed = 12
-[prepare]
-n = 32
-pressure_MPa = 10
-[anneal]
-energy_unit = "seed"
-steps_scale = 0.00025
-replicas = 2
+const std::string anneal_scene = edwards::test::small_anneal_scene(12, R"(steps_scale = 0.00025
 threads = 1
 c_factor = 0.01
 checkpoint_seconds = 100
-[anneal.trunk]
-T_star = 3.4e-2
-T_aux = 3e-8
-[anneal.trunk.equilibrate]
-steps = 40_000_000
-[anneal.trunk.anneal]
-steps = 40_000_000
-T_star = 3.4e-4
-T_aux = 3e-10
-[anneal.branches.path1.cool]
-steps = 40_000_000
-T_star_over_T_eff = 1.0
-T_aux = 3e-14
-)";
+)");
 
 // The exchange protocol on 6 spheres, cut to a fraction of a second per run.
 const char* exchange_scene = R"(
@@ -77,20 +58,6 @@ bootstrap = 20
 threads = 2
 checkpoint_seconds = 100
 )";
-
-/// The results without wall-clock entries and resume counters (the only parts allowed to differ).
-nlohmann::json results_without_clocks(const nlohmann::json& summary) {
-    nlohmann::json flat = summary.at("results").flatten();
-    for (auto it = flat.begin(); it != flat.end();) {
-        const std::string& k = it.key();
-        const bool clock = k.find("wall") != std::string::npos || k.find("per_second") != std::string::npos ||
-                           k.find("seconds") != std::string::npos || k.find("overhead") != std::string::npos ||
-                           (k.find("fraction") != std::string::npos && k.find("assign") != std::string::npos) ||
-                           k == "/table" || k == "/md_steps_resumed" || k == "/rounds_resumed";
-        it = clock ? flat.erase(it) : std::next(it);
-    }
-    return flat.unflatten();
-}
 
 bool has_checkpoint(const fs::path& dir) {
     std::error_code ec;

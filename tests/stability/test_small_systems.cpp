@@ -16,6 +16,20 @@ using namespace edwards::test;
 
 namespace {
 
+/// body(i, j, dr) for every pair i < j through every image n in [-3, 3]^3, and every particle i = j with
+/// its own images n != 0; dr = x_i - x_j - L n.
+template <class Body>
+void for_each_image_pair(const Particles& p, double L, Body&& body) {
+    for (std::size_t i = 0; i < p.size(); ++i)
+        for (std::size_t j = i; j < p.size(); ++j)
+            for (int nx = -3; nx <= 3; ++nx)
+                for (int ny = -3; ny <= 3; ++ny)
+                    for (int nz = -3; nz <= 3; ++nz) {
+                        if (i == j && nx == 0 && ny == 0 && nz == 0) continue;
+                        body(i, j, Vec3(p.x[i] - p.x[j] - L * Vec3(nx, ny, nz)));
+                    }
+}
+
 /// E and the forces by a direct sum over every image n in [-3, 3]^3 (no neighbour list): pair (i, j)
 /// with i < j through every image, and each particle with its own images n != 0 at half weight.
 struct LatticeSum {
@@ -25,40 +39,28 @@ struct LatticeSum {
 LatticeSum lattice_sum(const Particles& p, double L, const HertzNormal& law) {
     LatticeSum s;
     s.f.assign(p.size(), Vec3::Zero());
-    for (std::size_t i = 0; i < p.size(); ++i)
-        for (std::size_t j = i; j < p.size(); ++j)
-            for (int nx = -3; nx <= 3; ++nx)
-                for (int ny = -3; ny <= 3; ++ny)
-                    for (int nz = -3; nz <= 3; ++nz) {
-                        if (i == j && nx == 0 && ny == 0 && nz == 0) continue;
-                        const Vec3 dr = p.x[i] - p.x[j] - L * Vec3(nx, ny, nz);
-                        const double delta = p.radius[i] + p.radius[j] - dr.norm();
-                        if (delta <= 0) continue;
-                        const auto hz = law.evaluate(delta, effective_radius(p.radius[i], p.radius[j]));
-                        const Vec3 F = hz.force * dr / dr.norm();
-                        if (i == j) {
-                            s.energy += 0.5 * hz.energy;  // the image pair (n, -n) shares one contact
-                        } else {
-                            s.energy += hz.energy;
-                            s.f[i] += F;
-                            s.f[j] -= F;
-                        }
-                    }
+    for_each_image_pair(p, L, [&](std::size_t i, std::size_t j, const Vec3& dr) {
+        const double delta = p.radius[i] + p.radius[j] - dr.norm();
+        if (delta <= 0) return;
+        const auto hz = law.evaluate(delta, effective_radius(p.radius[i], p.radius[j]));
+        const Vec3 F = hz.force * dr / dr.norm();
+        if (i == j) {
+            s.energy += 0.5 * hz.energy;  // the image pair (n, -n) shares one contact
+        } else {
+            s.energy += hz.energy;
+            s.f[i] += F;
+            s.f[j] -= F;
+        }
+    });
     return s;
 }
 
 /// The largest delta / min(R_i, R_j) over every pair and image (the lattice sum's pairs).
 double max_overlap_ratio(const Particles& p, double L) {
     double worst = 0;
-    for (std::size_t i = 0; i < p.size(); ++i)
-        for (std::size_t j = i; j < p.size(); ++j)
-            for (int nx = -3; nx <= 3; ++nx)
-                for (int ny = -3; ny <= 3; ++ny)
-                    for (int nz = -3; nz <= 3; ++nz) {
-                        if (i == j && nx == 0 && ny == 0 && nz == 0) continue;
-                        const double r = (p.x[i] - p.x[j] - L * Vec3(nx, ny, nz)).norm();
-                        worst = std::max(worst, (p.radius[i] + p.radius[j] - r) / std::min(p.radius[i], p.radius[j]));
-                    }
+    for_each_image_pair(p, L, [&](std::size_t i, std::size_t j, const Vec3& dr) {
+        worst = std::max(worst, (p.radius[i] + p.radius[j] - dr.norm()) / std::min(p.radius[i], p.radius[j]));
+    });
     return worst;
 }
 

@@ -6,29 +6,10 @@
 #include "edwards/analysis/Blocking.hpp"
 #include "edwards/core/Error.hpp"
 #include "edwards/core/Random.hpp"
+#include "support/Ar1Series.hpp"
 
-namespace {
-
-/// Stationary AR(1): x_{k+1} = a x_k + sqrt(1 - a^2) e_k, unit variance.
-std::vector<double> ar1(std::size_t n, double a, std::uint64_t seed, double offset = 0.0) {
-    edwards::Random rng(seed);
-    std::vector<double> x(n);
-    double v = rng.normal();
-    const double s = std::sqrt(1 - a * a);
-    for (auto& xi : x) {
-        xi = offset + v;
-        v = a * v + s * rng.normal();
-    }
-    return x;
-}
-
-/// Exact variance of the mean of n samples of unit-variance stationary AR(1).
-double ar1_var_mean(std::size_t n, double a) {
-    const double N = static_cast<double>(n);
-    return ((1 + a) / (1 - a) - 2 * a * (1 - std::pow(a, N)) / (N * (1 - a) * (1 - a))) / N;
-}
-
-}  // namespace
+using edwards::test::ar1;
+using edwards::test::ar1_var_mean;
 
 TEST_CASE("blocking recovers the standard error of the mean of an AR(1) series") {
     // a = 0.9: tau_int = (1 + a) / (2 (1 - a)) = 9.5 samples, exponential time -1/ln a = 9.49.

@@ -8,8 +8,10 @@
 #include "edwards/analysis/Mbar.hpp"
 #include "edwards/core/Error.hpp"
 #include "edwards/core/Random.hpp"
+#include "support/Ar1Series.hpp"
 
 using edwards::Mbar;
+using edwards::test::ar1;
 
 namespace {
 
@@ -51,19 +53,6 @@ struct Harmonic {
         return v;
     }
 };
-
-/// Stationary AR(1) with unit variance: x_{t+1} = a x_t + sqrt(1 - a^2) e_t.
-std::vector<double> ar1(std::size_t n, double a, std::uint64_t seed) {
-    edwards::Random rng(seed);
-    std::vector<double> x(n);
-    double v = rng.normal();
-    const double s = std::sqrt(1 - a * a);
-    for (auto& xi : x) {
-        xi = v;
-        v = a * v + s * rng.normal();
-    }
-    return x;
-}
 
 }  // namespace
 

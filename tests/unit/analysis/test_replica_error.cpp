@@ -8,29 +8,14 @@
 #include "edwards/analysis/Blocking.hpp"
 #include "edwards/analysis/ReplicaError.hpp"
 #include "edwards/core/Random.hpp"
+#include "support/Ar1Series.hpp"
 
+using edwards::test::ar1;
+using edwards::test::ar1_var_mean;
 using edwards::test::drift_diffusion;
 using edwards::test::WalkParams;
 
 namespace {
-
-/// Stationary unit-variance AR(1) x_{k+1} = a x_k + sqrt(1 - a^2) e_k, plus a constant offset.
-std::vector<double> ar1(std::size_t n, double a, edwards::Random& rng, double offset) {
-    std::vector<double> x(n);
-    double v = rng.normal();
-    const double s = std::sqrt(1 - a * a);
-    for (auto& xi : x) {
-        xi = offset + v;
-        v = a * v + s * rng.normal();
-    }
-    return x;
-}
-
-/// Exact variance of the mean of n samples of unit-variance stationary AR(1).
-double ar1_var_mean(std::size_t n, double a) {
-    const double N = static_cast<double>(n);
-    return ((1 + a) / (1 - a) - 2 * a * (1 - std::pow(a, N)) / (N * (1 - a) * (1 - a))) / N;
-}
 
 struct Calibration {
     double ratio_old = 0, ratio_new = 0;  ///< sqrt(mean err^2 / true variance)

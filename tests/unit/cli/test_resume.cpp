@@ -11,7 +11,9 @@
 #include <nlohmann/json.hpp>
 
 #include "support/Process.hpp"
+#include "support/ResultsWithoutClocks.hpp"
 #include "support/ScratchDir.hpp"
+#include "support/SmallAnnealScene.hpp"
 
 namespace fs = std::filesystem;
 using edwards::test::Child;
@@ -19,36 +21,14 @@ using edwards::test::Child;
 namespace {
 
 // ~1.6e6 sampler steps at N = 32 on two threads (a few seconds); checkpoints every 0.1 s.
-const char* scene_text = R"(
-protocol = "anneal"
-seed = 8
-[prepare]
-n = 32
-pressure_MPa = 10
-[anneal]
-energy_unit = "seed"
-steps_scale = 0.005
-replicas = 2
+const std::string scene_text = edwards::test::small_anneal_scene(8, R"(steps_scale = 0.005
 threads = 2
 c_factor = 0.01
 checkpoint_seconds = 0.1
-[anneal.trunk]
-T_star = 3.4e-2
-T_aux = 3e-8
-[anneal.trunk.equilibrate]
-steps = 40_000_000
-[anneal.trunk.anneal]
-steps = 40_000_000
-T_star = 3.4e-4
-T_aux = 3e-10
-[anneal.branches.path1.cool]
-steps = 40_000_000
-T_star_over_T_eff = 1.0
-T_aux = 3e-14
-[anneal.branches.path3.cool]
+)", R"([anneal.branches.path3.cool]
 steps = 40_000_000
 T_aux = 3e-14
-)";
+)");
 
 /// Steps loaded from checkpoints by the run that wrote `dir`'s summary (0 for an uninterrupted run).
 long resumed_steps(const fs::path& dir) {
@@ -56,22 +36,11 @@ long resumed_steps(const fs::path& dir) {
     return nlohmann::json::parse(in).at("results").at("md_steps_resumed").get<long>();
 }
 
-/// The results with every wall-clock entry (times, rates) and the resumed step count removed (the
-/// only parts allowed to differ).
+/// The results of `dir`'s summary without the entries allowed to differ (support/ResultsWithoutClocks.hpp).
 nlohmann::json results_without_clocks(const fs::path& dir) {
     std::ifstream in(dir / "summary.json");
     REQUIRE(in.good());
-    nlohmann::json r = nlohmann::json::parse(in).at("results");
-    nlohmann::json flat = r.flatten();
-    for (auto it = flat.begin(); it != flat.end();)
-        it = it.key().find("wall") != std::string::npos || it.key().find("per_second") != std::string::npos ||
-                     it.key().find("seconds") != std::string::npos || it.key().find("overhead") != std::string::npos ||
-                     it.key().find("fraction") != std::string::npos && it.key().find("assign") != std::string::npos ||
-                     it.key() == "/table" ||  // the printed table ends with the wall time
-                     it.key() == "/md_steps_resumed" || it.key() == "/rounds_resumed"
-                 ? flat.erase(it)
-                 : std::next(it);
-    return flat.unflatten();
+    return edwards::test::results_without_clocks(nlohmann::json::parse(in));
 }
 
 /// A job checkpoint whose name starts with `prefix` ("trunk_": the first phase, "r": a branch) exists.

@@ -13,6 +13,19 @@
 
 using namespace edwards::test;
 
+namespace {
+
+/// A short shear of 32 spheres at 10 MPa that starts from the packing file `from` (prepare.from).
+std::string shear_from(const fs::path& from) {
+    return "protocol = \"shear\"\nseed = 1\n[material]\nshear_modulus = 29e9\npoisson_ratio = 0.2\n"
+           "[prepare]\nfrom = \"" + from.string() + "\"\n"
+           "[shear]\nn = 32\npressure_MPa = 10\ninertial_numbers = [1e-2]\npreshear_strain = 0.1\n"
+           "equilibration_strain = 0.1\nmeasure_strain = 0.5\nsamples = 100\n"
+           "[shear.tracers.all]\nfraction = 0.5\n";
+}
+
+}  // namespace
+
 TEST_CASE("edwards run: a shear starts from a packing exported by prepare (prepare.from)") {
     TempDir work("start_from_file");
     SceneParts prep;
@@ -23,12 +36,7 @@ TEST_CASE("edwards run: a shear starts from a packing exported by prepare (prepa
     const fs::path packing = work / "p" / "packings" / "frictionless_10MPa_r0.data";
     REQUIRE(fs::exists(packing));
 
-    const std::string shear =
-        "protocol = \"shear\"\nseed = 1\n[material]\nshear_modulus = 29e9\npoisson_ratio = 0.2\n"
-        "[prepare]\nfrom = \"" + packing.string() + "\"\n"
-        "[shear]\nn = 32\npressure_MPa = 10\ninertial_numbers = [1e-2]\npreshear_strain = 0.1\n"
-        "equilibration_strain = 0.1\nmeasure_strain = 0.5\nsamples = 100\n"
-        "[shear.tracers.all]\nfraction = 0.5\n";
+    const std::string shear = shear_from(packing);
     write_text(work / "shear.toml", shear);
     const CliResult s = run_cli({"run", (work / "shear.toml").string(), "--out", (work / "s").string(), "--quiet"}, work);
     INFO(s.err);
@@ -86,12 +94,7 @@ TEST_CASE("edwards run: an anneal starts from an exported packing and its end st
         for (int r = 0; r < 2; ++r)
             CHECK(fs::exists(work / "a" / "end_states" / ("anneal_r" + std::to_string(r) + "_" + path + ".data")));
 
-    const std::string shear =
-        "protocol = \"shear\"\nseed = 1\n[material]\nshear_modulus = 29e9\npoisson_ratio = 0.2\n"
-        "[prepare]\nfrom = \"" + (work / "a" / "end_states" / "anneal_r0_path1.data").string() + "\"\n"
-        "[shear]\nn = 32\npressure_MPa = 10\ninertial_numbers = [1e-2]\npreshear_strain = 0.1\n"
-        "equilibration_strain = 0.1\nmeasure_strain = 0.5\nsamples = 100\n"
-        "[shear.tracers.all]\nfraction = 0.5\n";
+    const std::string shear = shear_from(work / "a" / "end_states" / "anneal_r0_path1.data");
     write_text(work / "shear.toml", shear);
     const CliResult s = run_cli({"run", (work / "shear.toml").string(), "--out", (work / "s").string(), "--quiet"}, work);
     INFO(s.err);

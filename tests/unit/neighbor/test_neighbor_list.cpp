@@ -15,6 +15,16 @@ using namespace edwards;
 namespace {
 using PairKey = std::tuple<std::int64_t, std::int64_t, int, int, int>;
 
+/// The pair (i, j) seen at separation dr, identified by the ids (ordered) and the separation vector
+/// (rounded), independent of bookkeeping.
+std::tuple<std::int64_t, std::int64_t, long> pair_key(const Particles& p, std::size_t i, std::size_t j, const Vec3& dr) {
+    const long key = std::lround(dr.x() * 1e6) * 1000003L + std::lround(dr.y() * 1e6) * 7919L + std::lround(dr.z() * 1e6);
+    std::int64_t a_id = p.id[i], b_id = p.id[j];
+    long k = key;
+    if (a_id > b_id || (a_id == b_id && key < 0)) { std::swap(a_id, b_id); k = -key; }
+    return {a_id, b_id, k};
+}
+
 // Every (i, j, image) with |x_i - x_j - shift| < R_i + R_j + skin, ids ordered.
 template <class Box>
 std::set<std::tuple<std::int64_t, std::int64_t, long>> brute_force(const Particles& p, const Box& box,
@@ -29,13 +39,7 @@ std::set<std::tuple<std::int64_t, std::int64_t, long>> brute_force(const Particl
                         const Vec3 dr = p.x[i] - p.x[j] - box.image_shift(a, b, c);
                         const double cut = p.radius[i] + p.radius[j] + skin;
                         if (dr.squaredNorm() >= cut * cut) continue;
-                        // Identify by the separation vector (rounded), independent of bookkeeping.
-                        const long key = std::lround(dr.x() * 1e6) * 1000003L + std::lround(dr.y() * 1e6) * 7919L +
-                                         std::lround(dr.z() * 1e6);
-                        std::int64_t a_id = p.id[i], b_id = p.id[j];
-                        long k = key;
-                        if (a_id > b_id || (a_id == b_id && key < 0)) { std::swap(a_id, b_id); k = -key; }
-                        out.insert({a_id, b_id, k});
+                        out.insert(pair_key(p, i, j, dr));
                     }
     return out;
 }
@@ -47,12 +51,7 @@ std::set<std::tuple<std::int64_t, std::int64_t, long>> from_list(const Particles
         for (auto q = nl.start()[i]; q < nl.start()[i + 1]; ++q) {
             const auto j = nl.partner()[q];
             const Vec3 dr = p.x[i] - p.x[j] - nl.images().shift(nl.image_index()[q]);
-            const long key = std::lround(dr.x() * 1e6) * 1000003L + std::lround(dr.y() * 1e6) * 7919L +
-                             std::lround(dr.z() * 1e6);
-            std::int64_t a_id = p.id[i], b_id = p.id[j];
-            long k = key;
-            if (a_id > b_id || (a_id == b_id && key < 0)) { std::swap(a_id, b_id); k = -key; }
-            out.insert({a_id, b_id, k});
+            out.insert(pair_key(p, i, j, dr));
         }
     return out;
 }

@@ -6,44 +6,23 @@
 #include "edwards/io/Scene.hpp"
 #include "edwards/protocol/AnnealProtocol.hpp"
 #include "support/ScratchDir.hpp"
+#include "support/SmallAnnealScene.hpp"
 
 using namespace edwards;
 using Catch::Matchers::Contains;
 
 namespace {
 
-const char* small_scene = R"(
-protocol = "anneal"
-seed = 4
-[prepare]
-n = 32
-pressure_MPa = 10
-[anneal]
-energy_unit = "seed"
-T_eff = 2.8e-5
+const std::string small_scene = test::small_anneal_scene(4, R"(T_eff = 2.8e-5
 steps_scale = 0.0001
-replicas = 2
 threads = 2
-[anneal.trunk]
-T_star = 3.4e-2
-T_aux = 3e-8
-[anneal.trunk.equilibrate]
-steps = 40_000_000
-[anneal.trunk.anneal]
-steps = 40_000_000
-T_star = 3.4e-4
-T_aux = 3e-10
-[anneal.branches.path1.cool]
-steps = 40_000_000
-T_star_over_T_eff = 1.0
-T_aux = 3e-14
-[anneal.branches.path3]
+)", R"([anneal.branches.path3]
 descent = false
 [anneal.branches.path3.cool]
 steps = 20_000_000
 T_aux_over_T_star = 1e-9
 interpolation = "linear"
-)";
+)");
 
 /// Run the protocol in a scratch directory (removed afterwards); the results, with run.h5 checked written.
 nlohmann::json run_in_scratch(const AnnealScene& a, const std::string& tag) {
