@@ -21,6 +21,17 @@ if(EDWARDS_SANITIZE)
   add_compile_options(${EDWARDS_SANITIZE_FLAGS})
   add_link_options(${EDWARDS_SANITIZE_FLAGS})
 endif()
+# ThreadSanitizer on every target, for the threaded loops (tests/sanitize/run.sh tsan); it cannot be
+# combined with AddressSanitizer.
+option(EDWARDS_SANITIZE_THREAD "Build everything with -fsanitize=thread" OFF)
+if(EDWARDS_SANITIZE_THREAD)
+  if(EDWARDS_SANITIZE)
+    message(FATAL_ERROR "EDWARDS_SANITIZE_THREAD and EDWARDS_SANITIZE cannot both be ON")
+  endif()
+  set(EDWARDS_SANITIZE_FLAGS -fsanitize=thread -fno-omit-frame-pointer)
+  add_compile_options(${EDWARDS_SANITIZE_FLAGS})
+  add_link_options(${EDWARDS_SANITIZE_FLAGS})
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(GSL REQUIRED)

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Configure BUILD_DIR for AddressSanitizer and UndefinedBehaviorSanitizer; shared by tests/sanitize/run.sh
-# and tests/fuzz/run.sh so that CI compiles the sanitized library once for both.
-# usage: tests/sanitize/configure.sh BUILD_DIR [fuzz]
+# and tests/fuzz/run.sh so that CI compiles the sanitized library once for both. With `tsan`: for
+# ThreadSanitizer instead (EDWARDS_SANITIZE_THREAD=ON, same compiler and optimisation).
+# usage: tests/sanitize/configure.sh BUILD_DIR [fuzz|tsan]
 # The compiler is clang when installed (SANITIZE_CXX=g++ to choose g++). With `fuzz` (clang only) the
 # build also gets the libFuzzer harnesses (EDWARDS_FUZZ=ON) and the coverage instrumentation they need;
 # the tests run in it too, but the instrumentation of every comparison makes long runs several times
@@ -17,13 +18,15 @@ case $cxx in
   clang++*) cc=clang ;;
   *) cc=gcc ;;
 esac
-extra=(-DEDWARDS_FUZZ=OFF -DCMAKE_CXX_FLAGS=)
-if [ "${2:-}" = fuzz ]; then
+extra=(-DEDWARDS_FUZZ=OFF -DCMAKE_CXX_FLAGS= -DEDWARDS_SANITIZE=ON -DEDWARDS_SANITIZE_THREAD=OFF)
+if [ "${2:-}" = tsan ]; then
+  extra=(-DEDWARDS_FUZZ=OFF -DCMAKE_CXX_FLAGS= -DEDWARDS_SANITIZE=OFF -DEDWARDS_SANITIZE_THREAD=ON)
+elif [ "${2:-}" = fuzz ]; then
   [ $cc = clang ] || { echo "tests/sanitize/configure.sh: fuzzing needs clang (apt-get install clang)" >&2; exit 2; }
-  extra=(-DEDWARDS_FUZZ=ON -DCMAKE_CXX_FLAGS=-fsanitize=fuzzer-no-link)
+  extra=(-DEDWARDS_FUZZ=ON -DCMAKE_CXX_FLAGS=-fsanitize=fuzzer-no-link -DEDWARDS_SANITIZE=ON -DEDWARDS_SANITIZE_THREAD=OFF)
 fi
 mkdir -p "$b"
 # shellcheck disable=SC2086
 CC=$cc CXX=$cxx cmake -S . -B "$b" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
-  -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1" -DEDWARDS_SANITIZE=ON "${extra[@]}" ${SANITIZE_CMAKE_ARGS:-} \
+  -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1" "${extra[@]}" ${SANITIZE_CMAKE_ARGS:-} \
   > "$b/configure.log" || { cat "$b/configure.log"; exit 1; }
