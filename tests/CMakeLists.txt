@@ -51,7 +51,7 @@ add_test(NAME python:plot
                  $<TARGET_FILE:edwards_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/python_plot)
 set_tests_properties(python:plot PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
-# Two MPI ranks against one (README "Ranks (MPI)"): shear, anneal and exchange scenes give identical
+# Two MPI ranks against one (README "Ranks (MPI)"): shear, anneal, enumerate and exchange scenes give identical
 # summaries and run.h5 datasets; an input error stops both ranks; --resume is refused on two ranks.
 if(EDWARDS_WITH_MPI AND MPIEXEC_EXECUTABLE)
   add_test(NAME mpi:two_ranks
@@ -59,10 +59,12 @@ if(EDWARDS_WITH_MPI AND MPIEXEC_EXECUTABLE)
                    $<TARGET_FILE:edwards_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mpi_ranks)
   set_tests_properties(mpi:two_ranks PROPERTIES TIMEOUT 600 PROCESSORS 2)
 endif()
-# A build without MPI refuses to be one of several ranks (what mpirun's environment tells it).
+# A build without MPI refuses to be one of several ranks (what mpirun's environment tells it): exit code 2
+# and the message.
 if(NOT EDWARDS_WITH_MPI)
-  add_test(NAME cli:ranks_without_mpi COMMAND $<TARGET_FILE:edwards_cli> run ${PROJECT_SOURCE_DIR}/protocols/prepare.toml
-           --out ${CMAKE_CURRENT_BINARY_DIR}/ranks_without_mpi)
-  set_tests_properties(cli:ranks_without_mpi PROPERTIES ENVIRONMENT "OMPI_COMM_WORLD_SIZE=2"
-                       PASS_REGULAR_EXPRESSION "built without MPI, but was started as one of 2 ranks")
+  add_test(NAME cli:ranks_without_mpi
+           COMMAND sh -c "out=$(OMPI_COMM_WORLD_SIZE=2 \"$0\" run \"$1\" --out \"$2\" 2>&1); rc=$?; echo \"$out\"; \
+                          [ $rc -eq 2 ] && echo \"$out\" | grep -q 'built without MPI, but was started as one of 2 ranks'"
+                   $<TARGET_FILE:edwards_cli> ${PROJECT_SOURCE_DIR}/protocols/prepare.toml
+                   ${CMAKE_CURRENT_BINARY_DIR}/ranks_without_mpi)
 endif()

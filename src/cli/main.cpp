@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
 
 #include "AnalyzeCommand.hpp"
 #include "EvalCommand.hpp"
@@ -51,11 +52,35 @@ std::string command_problem(int argc, char** argv, const std::vector<std::string
            " (edwards --help)";
 }
 
-/// A run's error message. When every rank of a distributed run ends with the same error, rank 0 alone
-/// prints it (naming the rank it came from); an error of one rank is printed by that rank.
-template <class... A>
-void report(const char* format, A... args) {
-    if (edwards::is_root_rank() || !edwards::failure_agreed()) std::fprintf(stderr, format, args...);
+/// The exit code of a run's error, its message printed. When every rank of a distributed run ends with
+/// the same agreed error, rank 0 alone prints it; an error of one rank (or one the ranks met apart) is
+/// printed by each rank that has it and ends every rank (MPI_Abort) with its code.
+int run_error(const std::string& scene, const edwards::RunOptions& opt) {
+    const std::exception_ptr e = std::current_exception();
+    const bool say = edwards::is_root_rank() || !edwards::failure_agreed(e);
+    int code = 1;
+    std::string text;
+    try {
+        std::rethrow_exception(e);
+    } catch (const edwards::Interrupted& x) {
+        text = fmt::format("\nedwards run: {}\ncontinue with: edwards run {} --resume {} (and the same --set/--seed)",
+                           edwards::printable(x.what()), scene, opt.out_dir.string());
+        const int sig = edwards::stop_signal();
+        code = sig > 0 ? 128 + sig : 130;
+    } catch (const edwards::InputError& x) {
+        text = "edwards run: " + edwards::printable(x.what());
+        code = 2;
+    } catch (const edwards::PhysicsError& x) {
+        text = "edwards run: simulation stopped: " + edwards::printable(x.what());
+        code = 3;
+    } catch (const std::bad_alloc&) {
+        text = "edwards run: out of memory (a size in the scene too large for this machine?)";
+    } catch (const std::exception& x) {
+        text = "edwards run: " + edwards::printable(x.what());
+    }
+    if (say) std::fprintf(stderr, "%s\n", text.c_str());
+    edwards::end_ranks_unless_agreed(e, code);
+    return code;
 }
 
 void add_run_command(CLI::App& app, edwards::RunOptions& opt, std::string& scene) {
@@ -82,34 +107,10 @@ void add_run_command(CLI::App& app, edwards::RunOptions& opt, std::string& scene
             opt.resume = true;
         }
         edwards::install_stop_handlers();
-        // An error the ranks did not all reach together (one rank's file write, say) ends every rank.
-        struct EndRanksOnError {
-            int code = 0;
-            ~EndRanksOnError() {
-                if (code != 0) edwards::end_ranks_unless_agreed(code);
-            }
-        } end_ranks;
-        end_ranks.code = 1;
         try {
             edwards::run_scene(scene, opt);
-            end_ranks.code = 0;
-        } catch (const edwards::Interrupted& e) {
-            report("\nedwards run: %s\ncontinue with: edwards run %s --resume %s (and the same --set/--seed)\n", edwards::printable(e.what()).c_str(),
-                         scene.c_str(), opt.out_dir.string().c_str());
-            const int sig = edwards::stop_signal();
-            throw CLI::RuntimeError(sig > 0 ? 128 + sig : 130);
-        } catch (const edwards::InputError& e) {
-            report("edwards run: %s\n", edwards::printable(e.what()).c_str());
-            throw CLI::RuntimeError(2);
-        } catch (const edwards::PhysicsError& e) {
-            report("edwards run: simulation stopped: %s\n", edwards::printable(e.what()).c_str());
-            throw CLI::RuntimeError(3);
-        } catch (const std::bad_alloc&) {
-            report("edwards run: out of memory (a size in the scene too large for this machine?)\n");
-            throw CLI::RuntimeError(1);
-        } catch (const std::exception& e) {
-            report("edwards run: %s\n", edwards::printable(e.what()).c_str());
-            throw CLI::RuntimeError(1);
+        } catch (...) {
+            throw CLI::RuntimeError(run_error(scene, opt));
         }
     });
 }
@@ -136,6 +137,13 @@ int main(int argc, char** argv) {
     add_plot_command(app);
     if (const std::string problem = command_problem(argc, argv, {"run", "eval", "analyze", "plot"}); !problem.empty()) {
         std::fprintf(stderr, "%s\n", problem.c_str());
+        return 2;
+    }
+    if (edwards::rank_count() > 1 && argc >= 2 && std::string(argv[1]) != "run") {
+        // Only `run` divides its work; another command would run whole on every rank, into the same files.
+        if (edwards::is_root_rank())
+            std::fprintf(stderr, "edwards: only `edwards run` runs on several ranks (mpirun -np %d); run '%s' "
+                         "without mpirun\n", edwards::rank_count(), edwards::printable(argv[1]).c_str());
         return 2;
     }
     try {

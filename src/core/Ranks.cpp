@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
+#include <algorithm>
 #include <string>
 
 #include <fmt/format.h>
@@ -22,7 +23,7 @@ namespace {
 
 int g_rank = 0, g_count = 1;
 [[maybe_unused]] bool g_mpi_started = false;
-bool g_failure_agreed = false;  ///< the last error came from agree_or_throw on every rank
+std::exception_ptr g_agreed;  ///< the last exception agree_or_throw raised on every rank
 double g_comm_seconds = 0;
 long g_comm_calls = 0;
 
@@ -51,30 +52,25 @@ enum Kind : int { none = 0, other = 1, input = 2, physics = 3, interrupted = 4 }
     }
 }
 
-[[noreturn, maybe_unused]] void throw_kind(Kind k, const std::string& message) {
+[[maybe_unused]] std::exception_ptr make_kind(Kind k, const std::string& message) {
     switch (k) {
-        case input: throw InputError(message);
-        case physics: throw PhysicsError(message);
-        case interrupted: throw Interrupted(message);
-        default: throw std::runtime_error(message);
+        case input: return std::make_exception_ptr(InputError(message));
+        case physics: return std::make_exception_ptr(PhysicsError(message));
+        case interrupted: return std::make_exception_ptr(Interrupted(message));
+        default: return std::make_exception_ptr(std::runtime_error(message));
     }
 }
 
 /// The variables a launcher (Open MPI's mpirun, MPICH's hydra, PMIx) sets in the processes it starts.
 constexpr const char* launcher_vars[] = {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "MPI_LOCALNRANKS", "PMIX_SIZE"};
 
-/// How many processes the launcher says it started (1 without one).
+/// How many processes the launcher says it started (0 without one). EDWARDS_RANKS=0 ignores the
+/// launcher's variables (an edwards started by a script that itself runs under mpirun inherits them).
 [[maybe_unused]] int launcher_size() {
+    if (const char* off = std::getenv("EDWARDS_RANKS"); off && std::string(off) == "0") return 0;
     for (const char* var : launcher_vars)
-        if (const char* v = std::getenv(var)) return std::atoi(v);
-    return 1;
-}
-
-/// Whether a launcher started this process.
-[[maybe_unused]] bool launched() {
-    for (const char* var : launcher_vars)
-        if (std::getenv(var)) return true;
-    return false;
+        if (const char* v = std::getenv(var)) return std::max(1, std::atoi(v));
+    return 0;
 }
 
 #ifdef EDWARDS_HAVE_MPI
@@ -95,7 +91,7 @@ struct CommTimer {
 RanksSession::RanksSession(int& argc, char**& argv) {
     // MPI starts only in a process a launcher started: a plain `edwards` (every test, every tool
     // call) is one rank without MPI_Init's cost (0.6 s for a singleton Open MPI here).
-    if (!launched()) return;
+    if (launcher_size() == 0) return;
     int provided = 0;
     MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
     g_mpi_started = true;
@@ -125,29 +121,22 @@ void agree_or_throw(std::exception_ptr local) {
         MPI_Allreduce(&first, &lowest, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
     }
     if (lowest == g_count) return;
-    std::string text = mine == none ? std::string() : message;
     int kind = mine;
+    std::string shared = g_rank == lowest ? message : std::string();
     {
         CommTimer t;
         MPI_Bcast(&kind, 1, MPI_INT, lowest, MPI_COMM_WORLD);
     }
-    std::string shared = text;
-    if (g_rank != lowest) shared.clear();
-    {
-        // The failing rank's message, as broadcast_from_root does it from `lowest`.
-        CommTimer t;
-        std::uint64_t len = shared.size();
-        MPI_Bcast(&len, 1, MPI_UINT64_T, lowest, MPI_COMM_WORLD);
-        shared.resize(len);
-        MPI_Bcast(shared.data(), static_cast<int>(len), MPI_CHAR, lowest, MPI_COMM_WORLD);
-    }
-    g_failure_agreed = true;
-    if (g_rank == lowest) std::rethrow_exception(local);
-    throw_kind(static_cast<Kind>(kind), fmt::format("rank {} of {}: {}", lowest, g_count, shared));
+    broadcast_from(lowest, shared);
+    // Every rank throws together: this exception may end the process without MPI_Abort.
+    // The same message as on the failing rank (no rank named in it): what a protocol records of an error
+    // (a failed search evaluation, say) is then the one-rank run's.
+    g_agreed = g_rank == lowest ? local : make_kind(static_cast<Kind>(kind), shared);
+    std::rethrow_exception(g_agreed);
 }
 
-void end_ranks_unless_agreed(int code) {
-    if (g_count > 1 && !g_failure_agreed) MPI_Abort(MPI_COMM_WORLD, code);
+void end_ranks_unless_agreed(std::exception_ptr e, int code) {
+    if (g_count > 1 && !failure_agreed(e)) MPI_Abort(MPI_COMM_WORLD, code);
 }
 
 void share_blobs(std::vector<std::string>& blobs, const std::vector<int>& owner) {
@@ -160,12 +149,16 @@ void share_blobs(std::vector<std::string>& blobs, const std::vector<int>& owner)
     for (std::size_t k = 0; k < n; ++k)
         if (owner[k] == g_rank) len[k] = blobs[k].size(), mine += blobs[k];
     MPI_Allreduce(len.data(), all_len.data(), static_cast<int>(n), MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
+    std::vector<std::uint64_t> bytes_of(g_count, 0);
+    for (std::size_t k = 0; k < n; ++k) bytes_of[owner[k]] += all_len[k];
+    std::uint64_t total = 0;
+    for (std::uint64_t b : bytes_of) total += b;
+    if (total > static_cast<std::uint64_t>(INT32_MAX))  // the same sum on every rank: all throw together
+        throw PhysicsError(fmt::format("share_blobs: {} bytes of results exceed one MPI message (2^31 - 1 bytes); "
+                                       "run fewer replicas per scene on ranks", total));
     std::vector<int> counts(g_count, 0), displs(g_count, 0);
-    for (std::size_t k = 0; k < n; ++k) counts[owner[k]] += static_cast<int>(all_len[k]);
+    for (int r = 0; r < g_count; ++r) counts[r] = static_cast<int>(bytes_of[r]);
     for (int r = 1; r < g_count; ++r) displs[r] = displs[r - 1] + counts[r - 1];
-    const std::size_t total = static_cast<std::size_t>(displs.back()) + counts.back();
-    if (total > static_cast<std::size_t>(INT32_MAX))
-        throw PhysicsError(fmt::format("share_blobs: {} bytes of results exceed one MPI message (2^31 - 1)", total));
     std::string all(total, '\0');
     MPI_Allgatherv(mine.data(), static_cast<int>(mine.size()), MPI_CHAR, all.data(), counts.data(), displs.data(),
                    MPI_CHAR, MPI_COMM_WORLD);
@@ -177,13 +170,13 @@ void share_blobs(std::vector<std::string>& blobs, const std::vector<int>& owner)
     }
 }
 
-void broadcast_from_root(std::string& bytes) {
+void broadcast_from(int root, std::string& bytes) {
     if (g_count == 1) return;
     CommTimer t;
     std::uint64_t len = bytes.size();
-    MPI_Bcast(&len, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
+    MPI_Bcast(&len, 1, MPI_UINT64_T, root, MPI_COMM_WORLD);
     bytes.resize(len);
-    MPI_Bcast(bytes.data(), static_cast<int>(len), MPI_CHAR, 0, MPI_COMM_WORLD);
+    MPI_Bcast(bytes.data(), static_cast<int>(len), MPI_CHAR, root, MPI_COMM_WORLD);
 }
 
 double root_value(double v) {
@@ -217,15 +210,15 @@ void agree_or_throw(std::exception_ptr local) {
     if (local) std::rethrow_exception(local);
 }
 void share_blobs(std::vector<std::string>&, const std::vector<int>&) {}
-void end_ranks_unless_agreed(int) {}
+void end_ranks_unless_agreed(std::exception_ptr, int) {}
 
-void broadcast_from_root(std::string&) {}
+void broadcast_from(int, std::string&) {}
 double root_value(double v) { return v; }
 bool any_rank(bool flag) { return flag; }
 
 #endif
 
-bool failure_agreed() { return g_failure_agreed; }
+bool failure_agreed(std::exception_ptr e) { return e && e == g_agreed; }
 int rank_index() { return g_rank; }
 int rank_count() { return g_count; }
 double rank_comm_seconds() { return g_comm_seconds; }

@@ -334,7 +334,7 @@ ExchangeResult run_exchange(const ExchangeParams& prm, const std::vector<Particl
     auto last_checkpoint = clock_type::now();
     std::vector<PolishedSample> polished(cols);
     while (st.round < total) {
-        if (any_rank(ck.stop_requested())) ck.interrupt(st);  // agreed: every rank stops at the same round
+        if (any_rank(ck.stop_requested())) agreed([&] { ck.interrupt(st); });  // every rank, the same round
         advance_round(st);
         const long production = st.round - prm.equilibration_rounds;
         if (production > 0 && production % prm.sample_every == 0)

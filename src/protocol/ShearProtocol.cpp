@@ -83,19 +83,22 @@ PreparedPacking prepare_packing(const ShearScene& cfg, const std::string& model,
 /// stored packing (at N = 10^6 a packing is 0.11 GB; a copy nobody will use again is that much peak).
 class PackingCache {
 public:
-    PackingCache(const ShearScene& cfg, std::size_t uses) : m_cfg(cfg), m_uses(uses) {}
+    /// `uses`: how often this process takes each (model, replica)'s packing (the last take gets the stored
+    /// copy itself).
+    PackingCache(const ShearScene& cfg, std::map<std::pair<std::string, int>, std::size_t> uses)
+        : m_cfg(cfg), m_uses(std::move(uses)) {}
 
     PreparedPacking take(const std::string& model, int replica) {
         const std::pair<std::string, int> key{model, replica};
         {
             std::lock_guard<std::mutex> lk(m_mutex);
             auto it = m_slots.find(key);
-            if (it != m_slots.end()) return hand_out(it->second);
+            if (it != m_slots.end()) return hand_out(key, it->second);
         }
         PreparedPacking pk = prepare_packing(m_cfg, model, replica);
         std::lock_guard<std::mutex> lk(m_mutex);
         // Another job may have prepared it meanwhile: then its packing (the same bits) is the one kept.
-        return hand_out(m_slots.emplace(key, Slot{std::move(pk), 0}).first->second);
+        return hand_out(key, m_slots.emplace(key, Slot{std::move(pk), 0}).first->second);
     }
 
 private:
@@ -103,14 +106,16 @@ private:
         PreparedPacking packing;
         std::size_t taken = 0;
     };
-    PreparedPacking hand_out(Slot& s) {
-        if (++s.taken < m_uses) return s.packing;
-        if (s.taken > m_uses) throw std::logic_error("PackingCache: a packing taken more often than its uses");
+    PreparedPacking hand_out(const std::pair<std::string, int>& key, Slot& s) {
+        const auto it = m_uses.find(key);
+        const std::size_t uses = it == m_uses.end() ? 0 : it->second;
+        if (++s.taken < uses) return s.packing;
+        if (s.taken > uses) throw std::logic_error("PackingCache: a packing taken more often than its uses");
         return std::move(s.packing);
     }
 
     const ShearScene& m_cfg;
-    const std::size_t m_uses;
+    const std::map<std::pair<std::string, int>, std::size_t> m_uses;
     std::mutex m_mutex;
     std::map<std::pair<std::string, int>, Slot> m_slots;
 };
@@ -137,7 +142,11 @@ std::vector<Job> run_jobs(const ShearScene& cfg, bool common_phi, bool quiet) {
             for (int r = 0; r < cfg.replicas; ++r) jobs.push_back({m, I, r, {}, 0.0, nullptr});
 
     // Packings: one per (model, replica), shared by the rates (prepared once, on the worker threads).
-    PackingCache packings(cfg, cfg.inertial_numbers.size() * (common_phi ? 2 : 1));
+    // Each is used by this rank's jobs of it (twice each with common_phi: the pre-shear, then the run).
+    std::map<std::pair<std::string, int>, std::size_t> uses;
+    for (std::size_t k = 0; k < jobs.size(); ++k)
+        if (job_rank(k) == rank_index()) uses[{jobs[k].model, jobs[k].replica}] += common_phi ? 2 : 1;
+    PackingCache packings(cfg, std::move(uses));
     auto packing = [&](const Job& j) { return packings.take(j.model, j.replica); };
 
     std::map<std::pair<std::string, double>, double> group_phi;
@@ -353,7 +362,7 @@ ShearSummary measure_shear(const ShearScene& cfg, bool quiet) {
     out.pressure = cfg.base.pressure_Pa / Units(cfg.base.material).stress;
     const double P = out.pressure;
     for (double I : cfg.inertial_numbers)
-        if (I > cfg.quasi_static_max_I)
+        if (I > cfg.quasi_static_max_I && is_root_rank())
             std::fprintf(stderr, "edwards run: warning: inertial number %g is above the quasi-static range the "
                          "scene declares (shear.quasi_static_max_I = %g)\n", I, cfg.quasi_static_max_I);
     const bool common_phi = cfg.common_phi && cfg.replicas > 1;  // one replica keeps its own volume

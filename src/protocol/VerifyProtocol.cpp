@@ -13,6 +13,7 @@
 #include <gsl/gsl_cdf.h>
 
 #include "edwards/core/Error.hpp"
+#include "edwards/core/Ranks.hpp"
 #include "edwards/io/AtomicFile.hpp"
 #include "edwards/protocol/Run.hpp"
 #include "edwards/protocol/VerifyStates.hpp"
@@ -92,7 +93,15 @@ private:
         m_packing = c.value("packing", nlohmann::json(nullptr));
         return c.at("E_end").get<std::vector<double>>();
     }
+    /// One evaluation of the search, agreed over the ranks (its files are each rank's own: a failure on
+    /// one rank must not let the ranks' searches part).
     std::vector<double> anneal(std::size_t i, double T) {
+        std::vector<double> e;
+        agreed([&] { e = anneal_here(i, T); });
+        return e;
+    }
+
+    std::vector<double> anneal_here(std::size_t i, double T) {
         AnnealConfig a = config_for(m_cfg, m_T_eff, m_phi, T);
         a.branches[0].name = fmt::format("eval{}", i);
         std::optional<CheckpointOptions> o;

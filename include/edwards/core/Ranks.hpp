@@ -15,7 +15,7 @@
 namespace edwards {
 
 /// Starts and ends MPI for the process (MPI_Init_thread / MPI_Finalize; the main thread is the only
-/// one that calls MPI) when a launcher (mpirun) started it; otherwise the process is one rank and MPI
+/// one that calls MPI) when a launcher (mpirun) started it (EDWARDS_RANKS=0: ignore the launcher); otherwise the process is one rank and MPI
 /// is not started. Built without MPI, it refuses a process started by mpirun with more than one rank
 /// (InputError): each copy would run the whole scene and write the same files.
 class RanksSession {
@@ -36,20 +36,32 @@ inline bool is_root_rank() { return rank_index() == 0; }
 /// The rank that runs job k of a distributed loop: k mod rank_count().
 inline int job_rank(std::size_t k) { return static_cast<int>(k % static_cast<std::size_t>(rank_count())); }
 
-/// Collective: every rank passes the exception its jobs ended with (or none). If no rank failed, it
+/// Collective: every rank passes the exception its work ended with (or none). If no rank failed, it
 /// returns. Else every rank throws: the failing rank of the lowest index rethrows its own exception,
 /// the others throw the same kind (InputError, PhysicsError, Interrupted, else std::runtime_error)
-/// with its message, naming that rank.
+/// with the same message.
 void agree_or_throw(std::exception_ptr local);
-/// After an error on this rank: if it was not one agree_or_throw raised on every rank (others may wait
-/// in a collective), end all ranks (MPI_Abort with `code`). Without MPI, or on one rank, nothing.
-void end_ranks_unless_agreed(int code);
-/// Whether the last error was raised by agree_or_throw on every rank (rank 0 then reports it for all).
-bool failure_agreed();
+/// Runs `work` on every rank and agrees on its outcome (agree_or_throw): a failure on any rank is
+/// thrown on all. For work outside run_distributed whose error one rank alone may meet (its files).
+template <class Work>
+void agreed(Work&& work) {
+    std::exception_ptr e;
+    try {
+        work();
+    } catch (...) {
+        e = std::current_exception();
+    }
+    agree_or_throw(e);
+}
+/// After the error `e` on this rank: unless agree_or_throw raised it on every rank (others may wait in
+/// a collective), end all ranks (MPI_Abort with `code`). Without MPI, or on one rank, nothing.
+void end_ranks_unless_agreed(std::exception_ptr e, int code);
+/// Whether `e` is the exception agree_or_throw last raised on every rank (rank 0 reports it for all).
+bool failure_agreed(std::exception_ptr e);
 /// Collective: blobs[k] is filled on the rank owner[k]; afterwards every rank holds every blob.
 void share_blobs(std::vector<std::string>& blobs, const std::vector<int>& owner);
-/// Collective: rank 0's `bytes` on every rank.
-void broadcast_from_root(std::string& bytes);
+/// Collective: rank `root`'s `bytes` on every rank.
+void broadcast_from(int root, std::string& bytes);
 /// Collective: rank 0's value on every rank (a clock reading that must be agreed on).
 double root_value(double v);
 /// Collective: true on every rank if `flag` is true on any.
