@@ -118,6 +118,11 @@ std::string target_line(const ShearTargetOutcome& o) {
 double ShearSummary::Run::T_k_large() const { return species[0].T_k ? species[0].T_k->mean : NAN; }
 double ShearSummary::Run::T_k_large_err() const { return species[0].T_k ? species[0].T_k->standard_error : NAN; }
 
+std::string ShearSummary::run_name(const Run& r) const {
+    const std::string name = fmt::format("{}_I{:g}", r.model, r.inertial_number);
+    return label.empty() ? name : label + "_" + name;
+}
+
 nlohmann::json ShearSummary::run_json(const Run& r) const {
     const Units u(material);
     const ResponseUnits ru = reduced_units();
@@ -190,7 +195,7 @@ void ShearSummary::write_h5(H5Output& h5) const {
     h5.set_reduced_units(u.length, u.time(), u.stress);
     for (const Run& r : runs) {
         const ShearRecord& r0 = r.first_replica;
-        const std::string name = fmt::format("{}_I{:g}", r.model, r.inertial_number);
+        const std::string name = run_name(r);
         const std::string g = "shear/" + name;
         // H5MD trajectory of the first replica, only when the scene asks (output.trajectory_every),
         // with the images that unwrap it continuously through the sheared lattice (LeesEdwardsImages).
@@ -234,7 +239,7 @@ void ShearSummary::write_end_states(const std::filesystem::path& dir) const {
     const Units u(material);
     for (const Run& r : runs) {
         const ShearRecord& r0 = r.first_replica;
-        write_packing_files(dir / "end_states", fmt::format("shear_{}_I{:g}", r.model, r.inertial_number),
+        write_packing_files(dir / "end_states", "shear_" + run_name(r),
                             si_configuration(r0.end_x, r0.radius, r0.species, &r0.end_v, r0.end_box, u));
     }
 }
@@ -250,7 +255,7 @@ void ShearSummary::write_xyz_trajectories(const std::filesystem::path& dir) cons
                                                r0.xyz_box[f], u),
                               r0.xyz_step[f], r0.xyz_step[f] * r0.dt * u.time()});
         std::filesystem::create_directories(dir / "trajectories");
-        TempPath out(dir / "trajectories" / fmt::format("shear_{}_I{:g}.xyz", r.model, r.inertial_number));
+        TempPath out(dir / "trajectories" / ("shear_" + run_name(r) + ".xyz"));
         write_xyz_trajectory(out.temp(), frames);
         out.commit();
     }

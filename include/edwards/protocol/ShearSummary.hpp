@@ -70,6 +70,9 @@ struct ShearSummary {
 
     Material material;
     double pressure = 0;  ///< the target pressure [G]
+    /// Empty for the shear protocol; a state's name in shear_states: the run names of run.h5 and of the
+    /// written files are then <label>_<model>_I<I> (run_name).
+    std::string label;
     std::vector<Run> runs;  ///< models x inertial numbers, in scene order
     std::vector<RateSweep> rate_sweep;
 
@@ -86,6 +89,8 @@ struct ShearSummary {
     /// dir/trajectories/shear_<model>_I<I>.xyz: the first replica's extended XYZ trajectory (SI, one
     /// frame every output.xyz_every samples, the sheared cell as Lattice), when it has frames.
     void write_xyz_trajectories(const std::filesystem::path& dir) const;
+    /// <model>_I<I>, after "<label>_" when there is a label.
+    std::string run_name(const Run& r) const;
     /// The printed table: one line per run.
     std::string table() const;
 };

@@ -1,0 +1,60 @@
+// The shear_states protocol: the shear protocol's sweep once per state, then T_eff and T_k against phi.
+#include "edwards/protocol/ShearStatesProtocol.hpp"
+
+#include <cstdio>
+
+#include "edwards/core/Ranks.hpp"
+#include "edwards/io/H5Output.hpp"
+
+namespace edwards {
+
+namespace {
+
+/// The trends of one (model, rate) across the states that ran it.
+ShearStatesSummary::PhiTrend phi_trend(const std::vector<ShearSummary>& summaries, const std::string& model, double I) {
+    ShearStatesSummary::PhiTrend t;
+    t.model = model;
+    t.inertial_number = I;
+    for (const ShearSummary& s : summaries)
+        for (const ShearSummary::Run& r : s.runs)
+            if (r.model == model && r.inertial_number == I) {
+                t.phi.push_back(r.phi_mean);
+                t.T_eff.push_back(r.estimate.T_eff.value);
+                t.T_eff_err.push_back(r.estimate.T_eff.error);
+                t.T_k.push_back(r.T_k_large());
+                t.T_k_err.push_back(r.T_k_large_err());
+            }
+    t.T_eff_trend = log_trend(t.phi, t.T_eff, t.T_eff_err);
+    t.T_k_trend = log_trend(t.phi, t.T_k, t.T_k_err);
+    return t;
+}
+
+}  // namespace
+
+ShearStatesSummary measure_shear_states(const ShearStatesScene& cfg, bool quiet) {
+    ShearStatesSummary out;
+    out.states = cfg.states;
+    for (const ShearState& st : cfg.states) {
+        if (!quiet && is_root_rank()) std::fprintf(stderr, "shear_states: state %s\n", st.name.c_str());
+        ShearSummary s = measure_shear(cfg.state_scene(st), quiet);
+        s.label = st.name;
+        out.summaries.push_back(std::move(s));
+    }
+    if (cfg.states.size() >= 2)
+        for (const std::string& model : cfg.shear.models)
+            for (double I : cfg.shear.inertial_numbers) out.trends.push_back(phi_trend(out.summaries, model, I));
+    return out;
+}
+
+ShearStatesSummary run_shear_states_protocol(const ShearStatesScene& cfg, RunContext& ctx) {
+    ShearStatesSummary s = measure_shear_states(cfg, ctx.quiet);
+    for (const ShearSummary& st : s.summaries) {
+        st.write_h5(ctx.h5);
+        st.write_end_states(ctx.out_dir);
+        st.write_xyz_trajectories(ctx.out_dir);
+    }
+    std::fputs(s.table().c_str(), stdout);
+    return s;
+}
+
+}  // namespace edwards

@@ -1,0 +1,71 @@
+// The shear_states protocol's result as JSON (summary.json) and as the printed table.
+#include <fmt/format.h>
+
+#include "edwards/core/Material.hpp"
+#include "edwards/protocol/ShearStatesProtocol.hpp"
+
+namespace edwards {
+
+namespace {
+
+nlohmann::json trend_json(const Trend& t) {
+    return {{"dlnT_dphi", t.slope}, {"dlnT_dphi_err", t.slope_err}, {"z", t.z}, {"chi2", t.chi2}, {"dof", t.dof},
+            {"p_value", t.p_value},
+            {"direction", t.sign() > 0 ? "increases" : (t.sign() < 0 ? "decreases" : "no trend at 2 sigma")}};
+}
+
+std::string state_label(const ShearState& st) {
+    return st.pressure_Pa > 0 ? fmt::format("P = {:g} MPa", st.pressure_Pa / 1e6) : fmt::format("phi = {:g}", st.phi);
+}
+
+}  // namespace
+
+nlohmann::json ShearStatesSummary::to_json() const {
+    nlohmann::json states_json = nlohmann::json::array(), verdicts = nlohmann::json::array();
+    for (std::size_t k = 0; k < states.size(); ++k) {
+        const ShearState& st = states[k];
+        const ShearSummary& s = summaries[k];
+        nlohmann::json results = s.to_json();
+        results.erase("table");
+        nlohmann::json e = {{"name", st.name},
+                            {"pressure_MPa", st.pressure_Pa > 0 ? nlohmann::json(st.pressure_Pa / 1e6) : nullptr},
+                            {"phi", st.phi > 0 ? nlohmann::json(st.phi) : nullptr},
+                            {"preparation_pressure_MPa", s.pressure * Units(s.material).stress / 1e6},
+                            {"results", results}};
+        states_json.push_back(e);
+        for (const ShearSummary::RateSweep& rs : s.rate_sweep)
+            verdicts.push_back({{"state", st.name}, {"model", rs.model}, {"chi2", rs.test.chi2}, {"dof", rs.test.dof},
+                                {"p_value", rs.test.p_value}, {"rate_independent", rs.test.p_value > 0.05}});
+    }
+    nlohmann::json trends_json = nlohmann::json::array();
+    for (const PhiTrend& t : trends)
+        trends_json.push_back({{"model", t.model}, {"inertial_number", t.inertial_number}, {"phi_mean", t.phi},
+                               {"T_eff", t.T_eff}, {"T_eff_err", t.T_eff_err}, {"T_k", t.T_k}, {"T_k_err", t.T_k_err},
+                               {"T_eff_against_phi", trend_json(t.T_eff_trend)},
+                               {"T_k_against_phi", trend_json(t.T_k_trend)}});
+    return {{"states", states_json},
+            {"rate_independence", verdicts},
+            {"rate_independence_definition", "per state and model, the chi-square test that T_eff agrees over the "
+                                             "rates run (shear protocol's rate_sweep); rate_independent: p > 0.05"},
+            {"trends_against_phi", trends_json},
+            {"trends_definition", "per model and rate, weighted least squares of ln T against the states' mean "
+                                  "volume fraction (errors err / T), T_eff and the large species' T_k; direction "
+                                  "at |z| > 2, z = slope / its error"},
+            {"table", table()}};
+}
+
+std::string ShearStatesSummary::table() const {
+    std::string out;
+    for (std::size_t k = 0; k < states.size(); ++k)
+        out += fmt::format("state {} ({}):\n{}", states[k].name, state_label(states[k]), summaries[k].table());
+    for (const PhiTrend& t : trends)
+        out += fmt::format("{} I = {:g}: d ln T_eff / d phi = {:.3g} +- {:.2g} ({}), d ln T_k / d phi = {:.3g} +- {:.2g} "
+                           "({})\n",
+                           t.model, t.inertial_number, t.T_eff_trend.slope, t.T_eff_trend.slope_err,
+                           t.T_eff_trend.sign() > 0 ? "rises" : (t.T_eff_trend.sign() < 0 ? "falls" : "no trend"),
+                           t.T_k_trend.slope, t.T_k_trend.slope_err,
+                           t.T_k_trend.sign() > 0 ? "rises" : (t.T_k_trend.sign() < 0 ? "falls" : "no trend"));
+    return out;
+}
+
+}  // namespace edwards
