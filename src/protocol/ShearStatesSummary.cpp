@@ -2,7 +2,7 @@
 #include <fmt/format.h>
 
 #include "edwards/core/Material.hpp"
-#include "edwards/protocol/ShearStatesProtocol.hpp"
+#include "edwards/protocol/ShearStatesSummary.hpp"
 
 namespace edwards {
 
