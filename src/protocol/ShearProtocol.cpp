@@ -120,12 +120,19 @@ private:
     std::map<std::pair<std::string, int>, Slot> m_slots;
 };
 
-/// The shear configuration of one job: its model, rate (I = gamma_dot d sqrt(rho/P), d = rho = 1),
-/// seed and tracer forces; P the reduced pressure.
+/// The shear rate of inertial number I: I sqrt(P_I) with d = rho = 1, P_I the reduced
+/// ShearScene::rate_pressure_Pa, or the shear's pressure P without one.
+double shear_rate_of(const ShearScene& cfg, double I, double P) {
+    const double P_I = cfg.rate_pressure_Pa > 0 ? cfg.rate_pressure_Pa / Units(cfg.base.material).stress : P;
+    return I * std::sqrt(P_I);
+}
+
+/// The shear configuration of one job: its model, rate (shear_rate_of), seed and tracer forces; P the
+/// reduced pressure.
 ShearConfig job_config(const ShearScene& cfg, const Job& j, double P) {
     ShearConfig sc = cfg.base;
     sc.frictional = j.model == "frictional";
-    sc.shear_rate = j.I * std::sqrt(P);
+    sc.shear_rate = shear_rate_of(cfg, j.I, P);
     sc.seed = cfg.base.seed + static_cast<std::uint64_t>(j.replica);
     for (std::size_t t = 0; t < sc.tracers.size(); ++t) sc.tracers[t].force = cfg.tracer_force_over_Pd2[t] * P;
     return sc;
@@ -375,7 +382,7 @@ ShearSummary measure_shear(const ShearScene& cfg, bool quiet) {
             ShearSummary::Run run;
             run.model = model;
             run.inertial_number = I;
-            run.shear_rate = I * std::sqrt(P);
+            run.shear_rate = shear_rate_of(cfg, I, P);
             estimate(cfg, P, js, cfg.target.active() ? outcomes.at({model, I}).max_lag : 0, run);
             state_averages(cfg.energy_bins, js, run);
             run.inherent_structures = inherent_structures(js);

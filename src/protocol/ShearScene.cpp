@@ -65,6 +65,8 @@ ShearScene read_shear_scene(Scene& s) {
                                      "false; at least one model is needed", s.source()));
     b.mu = s.get_double("shear.mu", b.mu, Range::non_negative());
     c.inertial_numbers = s.get_double_list("shear.inertial_numbers", c.inertial_numbers, Range::left_open(0, 1));
+    if (s.has("shear.rate_pressure_MPa"))  // read only when given: scenes without it resolve as before
+        c.rate_pressure_Pa = 1e6 * s.get_double("shear.rate_pressure_MPa", std::nullopt, Range::left_open(0, 1e4));
     c.quasi_static_max_I = s.get_double("shear.quasi_static_max_I", c.quasi_static_max_I, Range::left_open(0, 1));
     c.replicas = static_cast<int>(s.get_int("shear.replicas", c.replicas, IntRange::between(1, 1000)));
     if (!b.from.empty()) {

@@ -1,6 +1,7 @@
 // The shear_states protocol: the shear protocol's sweep once per state, then T_eff and T_k against phi.
 #include "edwards/protocol/ShearStatesProtocol.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
 #include "edwards/core/Ranks.hpp"
@@ -15,6 +16,7 @@ ShearStatesSummary::PhiTrend phi_trend(const std::vector<ShearSummary>& summarie
     ShearStatesSummary::PhiTrend t;
     t.model = model;
     t.inertial_number = I;
+    std::vector<double> rates;
     for (const ShearSummary& s : summaries)
         for (const ShearSummary::Run& r : s.runs)
             if (r.model == model && r.inertial_number == I) {
@@ -23,7 +25,9 @@ ShearStatesSummary::PhiTrend phi_trend(const std::vector<ShearSummary>& summarie
                 t.T_eff_err.push_back(r.estimate.T_eff.error);
                 t.T_k.push_back(r.T_k_large());
                 t.T_k_err.push_back(r.T_k_large_err());
+                rates.push_back(r.shear_rate);
             }
+    t.one_shear_rate = std::all_of(rates.begin(), rates.end(), [&](double g) { return g == rates.front(); });
     t.T_eff_trend = log_trend(t.phi, t.T_eff, t.T_eff_err);
     t.T_k_trend = log_trend(t.phi, t.T_k, t.T_k_err);
     return t;

@@ -39,7 +39,8 @@ nlohmann::json ShearStatesSummary::to_json() const {
     }
     nlohmann::json trends_json = nlohmann::json::array();
     for (const PhiTrend& t : trends)
-        trends_json.push_back({{"model", t.model}, {"inertial_number", t.inertial_number}, {"phi_mean", t.phi},
+        trends_json.push_back({{"model", t.model}, {"inertial_number", t.inertial_number},
+                               {"one_shear_rate", t.one_shear_rate}, {"phi_mean", t.phi},
                                {"T_eff", t.T_eff}, {"T_eff_err", t.T_eff_err}, {"T_k", t.T_k}, {"T_k_err", t.T_k_err},
                                {"T_eff_against_phi", trend_json(t.T_eff_trend)},
                                {"T_k_against_phi", trend_json(t.T_k_trend)}});
@@ -48,7 +49,8 @@ nlohmann::json ShearStatesSummary::to_json() const {
             {"rate_independence_definition", "per state and model, the chi-square test that T_eff agrees over the "
                                              "rates run (shear protocol's rate_sweep); rate_independent: p > 0.05"},
             {"trends_against_phi", trends_json},
-            {"trends_definition", "per model and rate, weighted least squares of ln T against the states' mean "
+            {"trends_definition", "per model and inertial number (one shear rate for every state when the scene sets "
+                                  "shear.rate_pressure_MPa: one_shear_rate), weighted least squares of ln T against the states' mean "
                                   "volume fraction (errors err / T), T_eff and the large species' T_k; direction "
                                   "at |z| > 2, z = slope / its error"},
             {"table", table()}};
@@ -59,9 +61,10 @@ std::string ShearStatesSummary::table() const {
     for (std::size_t k = 0; k < states.size(); ++k)
         out += fmt::format("state {} ({}):\n{}", states[k].name, state_label(states[k]), summaries[k].table());
     for (const PhiTrend& t : trends)
-        out += fmt::format("{} I = {:g}: d ln T_eff / d phi = {:.3g} +- {:.2g} ({}), d ln T_k / d phi = {:.3g} +- {:.2g} "
+        out += fmt::format("{} I = {:g}{}: d ln T_eff / d phi = {:.3g} +- {:.2g} ({}), d ln T_k / d phi = {:.3g} +- {:.2g} "
                            "({})\n",
-                           t.model, t.inertial_number, t.T_eff_trend.slope, t.T_eff_trend.slope_err,
+                           t.model, t.inertial_number, t.one_shear_rate ? " (one shear rate)" : " (shear rates differ)",
+                           t.T_eff_trend.slope, t.T_eff_trend.slope_err,
                            t.T_eff_trend.sign() > 0 ? "rises" : (t.T_eff_trend.sign() < 0 ? "falls" : "no trend"),
                            t.T_k_trend.slope, t.T_k_trend.slope_err,
                            t.T_k_trend.sign() > 0 ? "rises" : (t.T_k_trend.sign() < 0 ? "falls" : "no trend"));

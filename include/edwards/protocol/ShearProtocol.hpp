@@ -17,6 +17,9 @@ struct ShearScene {
     std::size_t n = 1000;                ///< spheres
     std::vector<std::string> models;     ///< "frictionless", "frictional"
     std::vector<double> inertial_numbers = {1e-3};  ///< I = gamma_dot d sqrt(rho / P)
+    /// > 0: the P of I = gamma_dot d sqrt(rho / P) [Pa] (scene key shear.rate_pressure_MPa, read only
+    /// when given); 0: the shear's pressure. Lets states at several pressures share one shear rate.
+    double rate_pressure_Pa = 0;
     double quasi_static_max_I = 1e-2;    ///< warn above this inertial number
     std::vector<double> tracer_force_over_Pd2;  ///< per tracer set, F / (P d_L^2)
     int replicas = 1;                    ///< independent packings, pooled tracers

@@ -27,6 +27,7 @@ struct ShearStatesSummary {
         std::string model;
         double inertial_number = 0;
         std::vector<double> phi, T_eff, T_eff_err, T_k, T_k_err;  ///< per state, in scene order
+        bool one_shear_rate = false;  ///< every state sheared at the same gamma_dot (shear.rate_pressure_MPa)
         Trend T_eff_trend, T_k_trend;
     };
     std::vector<ShearState> states;

@@ -100,4 +100,18 @@ TEST_CASE("edwards run: a shear_states scene gives, per state, the shear protoco
     CHECK(fs::exists(work / "states" / "end_states" / "shear_loose_frictionless_I0.02.xyz"));
     CHECK(h5.doubles("observables/shear_P30_frictionless_I0.02_energy/value") ==
           H5Reader(work / "p30" / "run.h5").doubles("observables/shear_frictionless_I0.02_energy/value"));
+    CHECK_FALSE(t.at("one_shear_rate").get<bool>());
+
+    SECTION("shear.rate_pressure_MPa: every state at one shear rate per I; the state at that pressure unchanged") {
+        std::string keys = shear_keys("shear_states");
+        keys.replace(keys.find("replicas = 2"), 12, "replicas = 2\nrate_pressure_MPa = 10.0");
+        const nlohmann::json one = run_results(work, "one_rate", keys + "[states.P10]\npressure_MPa = 10.0\n"
+                                                                        "[states.P30]\npressure_MPa = 30.0\n");
+        CHECK(without_clocks(one.at("states")[0].at("results")) == without_clocks(p10));
+        const nlohmann::json& r30 = one.at("states")[1].at("results").at("runs");
+        CHECK(r30[0].at("shear_rate").at("value") == p10.at("runs")[0].at("shear_rate").at("value"));
+        CHECK(r30[1].at("shear_rate").at("value") == p10.at("runs")[1].at("shear_rate").at("value"));
+        CHECK(r30[0].at("shear_rate").at("value") != p30.at("runs")[0].at("shear_rate").at("value"));
+        CHECK(one.at("trends_against_phi")[0].at("one_shear_rate").get<bool>());
+    }
 }

@@ -33,6 +33,13 @@ TEST_CASE("Shear scene: shear.phi sets the constant-volume phi, common_phi the r
                       Contains("shear.common_phi") && Contains("shear.equilibration_strain"));
 }
 
+TEST_CASE("Shear scene: shear.rate_pressure_MPa, read only when given, sets the P that turns I into a shear rate") {
+    CHECK(read("").rate_pressure_Pa == 0);
+    CHECK(read("rate_pressure_MPa = 2.5\n").rate_pressure_Pa == 2.5e6);
+    CHECK_THROWS_WITH(read("rate_pressure_MPa = -1.0\n"),
+                      Contains("volume_keys") && Contains("shear.rate_pressure_MPa") && Contains("(0, 1e4]"));
+}
+
 TEST_CASE("Shear scene: the target error keys are read only when given, and bad values are refused naming the "
           "file, the key and the range") {
     const ShearScene none = read("");
