@@ -34,6 +34,9 @@ Trend weighted_trend(std::span<const double> x, std::span<const double> y, std::
     t.chi2 = chisq;
     t.dof = xs.size() - 2;
     if (t.dof > 0) t.p_value = gsl_cdf_chisq_Q(chisq, static_cast<double>(t.dof));
+    const double birge = t.dof > 0 ? std::sqrt(std::max(1.0, chisq / static_cast<double>(t.dof))) : 1.0;
+    t.slope_err_scaled = t.slope_err * birge;
+    t.z_scaled = t.slope / t.slope_err_scaled;
     return t;
 }
 

@@ -9,7 +9,8 @@ namespace edwards {
 namespace {
 
 nlohmann::json trend_json(const Trend& t) {
-    return {{"dlnT_dphi", t.slope}, {"dlnT_dphi_err", t.slope_err}, {"z", t.z}, {"chi2", t.chi2}, {"dof", t.dof},
+    return {{"dlnT_dphi", t.slope}, {"dlnT_dphi_err", t.slope_err}, {"z", t.z},
+            {"dlnT_dphi_err_scaled", t.slope_err_scaled}, {"z_scaled", t.z_scaled}, {"chi2", t.chi2}, {"dof", t.dof},
             {"p_value", t.p_value},
             {"direction", t.sign() > 0 ? "increases" : (t.sign() < 0 ? "decreases" : "no trend at 2 sigma")}};
 }
@@ -52,7 +53,8 @@ nlohmann::json ShearStatesSummary::to_json() const {
             {"trends_definition", "per model and inertial number (one shear rate for every state when the scene sets "
                                   "shear.rate_pressure_MPa: one_shear_rate), weighted least squares of ln T against the states' mean "
                                   "volume fraction (errors err / T), T_eff and the large species' T_k; direction "
-                                  "at |z| > 2, z = slope / its error"},
+                                  "at |z_scaled| > 2, z_scaled = slope / its error widened by sqrt(chi2 / dof) where "
+                                  "that is above 1"},
             {"table", table()}};
 }
 
@@ -64,9 +66,9 @@ std::string ShearStatesSummary::table() const {
         out += fmt::format("{} I = {:g}{}: d ln T_eff / d phi = {:.3g} +- {:.2g} ({}), d ln T_k / d phi = {:.3g} +- {:.2g} "
                            "({})\n",
                            t.model, t.inertial_number, t.one_shear_rate ? " (one shear rate)" : " (shear rates differ)",
-                           t.T_eff_trend.slope, t.T_eff_trend.slope_err,
+                           t.T_eff_trend.slope, t.T_eff_trend.slope_err_scaled,
                            t.T_eff_trend.sign() > 0 ? "rises" : (t.T_eff_trend.sign() < 0 ? "falls" : "no trend"),
-                           t.T_k_trend.slope, t.T_k_trend.slope_err,
+                           t.T_k_trend.slope, t.T_k_trend.slope_err_scaled,
                            t.T_k_trend.sign() > 0 ? "rises" : (t.T_k_trend.sign() < 0 ? "falls" : "no trend"));
     return out;
 }

@@ -14,8 +14,11 @@ struct Trend {
     double chi2 = NAN;                            ///< of the line: sum ((y - line) / err)^2
     std::size_t dof = 0;                          ///< points - 2
     double p_value = NAN;                         ///< P(chi2' >= chi2) for dof >= 1; NaN at dof = 0
-    /// Rises (z > 2), falls (z < -2), or neither at two sigma.
-    int sign() const { return z > 2 ? 1 : (z < -2 ? -1 : 0); }
+    /// slope_err widened by the Birge ratio sqrt(chi2 / dof) where it is above 1 (a line that does not
+    /// fit the points says less about their trend than its formal error claims), and z with it.
+    double slope_err_scaled = NAN, z_scaled = NAN;
+    /// Rises (z_scaled > 2), falls (z_scaled < -2), or neither at two sigma.
+    int sign() const { return z_scaled > 2 ? 1 : (z_scaled < -2 ? -1 : 0); }
 };
 
 /// y = intercept + slope x, weights 1/err^2 (errors taken as known: the slope's error is not rescaled

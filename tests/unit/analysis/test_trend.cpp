@@ -31,7 +31,7 @@ TEST_CASE("weighted_trend: 95% of noisy fits cover the true slope at 1.96 of the
     const std::vector<double> x{0.0, 1.0, 2.0, 3.0, 4.0};
     const std::vector<double> err{0.5, 1.0, 0.3, 2.0, 0.7};  // unequal: the weights matter
     const int trials = 4000;
-    int covered = 0, signed_flat = 0;
+    int covered = 0, signed_flat = 0, signed_flat_scaled = 0;
     for (int k = 0; k < trials; ++k) {
         std::vector<double> y(5), flat(5);
         for (int i = 0; i < 5; ++i) {
@@ -40,12 +40,33 @@ TEST_CASE("weighted_trend: 95% of noisy fits cover the true slope at 1.96 of the
         }
         const Trend t = weighted_trend(x, y, err);
         covered += std::abs(t.slope + 0.8) <= 1.96 * t.slope_err;
-        signed_flat += weighted_trend(x, flat, err).sign() != 0;
+        const Trend f = weighted_trend(x, flat, err);
+        signed_flat += std::abs(f.z) > 2;
+        signed_flat_scaled += f.sign() != 0;
     }
     // Binomial SD at p = 0.95 over 4000 trials: 0.0034; +- 4 SD.
     CHECK(covered / double(trials) == Approx(0.95).margin(0.014));
     // |z| > 2 for a Gaussian: 4.55%, SD 0.0033.
     CHECK(signed_flat / double(trials) == Approx(0.0455).margin(0.014));
+    // The Birge-scaled test (sign()) is more cautious, never less: 2.8% measured here.
+    CHECK(signed_flat_scaled <= signed_flat);
+    CHECK(signed_flat_scaled > 0);
+}
+
+TEST_CASE("weighted_trend: a line that does not fit widens its slope's error by the Birge ratio") {
+    // A zigzag about a weak rise: the formal z is large, the scaled one is not.
+    const std::vector<double> x{0, 1, 2, 3, 4, 5}, y{0.0, 1.0, 0.2, 1.2, 0.4, 1.4}, err(6, 0.01);
+    const Trend t = weighted_trend(x, y, err);
+    CHECK(t.chi2 / t.dof > 100);
+    CHECK(t.slope_err_scaled == Approx(t.slope_err * std::sqrt(t.chi2 / t.dof)));
+    CHECK(t.z > 2);
+    CHECK(t.z_scaled < 2);
+    CHECK(t.sign() == 0);
+    // A line that fits (chi2 / dof <= 1) keeps its formal error.
+    const std::vector<double> good{0.0, 0.2, 0.4, 0.6, 0.8, 1.0};
+    const Trend g = weighted_trend(x, good, err);
+    CHECK(g.slope_err_scaled == g.slope_err);
+    CHECK(g.sign() == 1);
 }
 
 TEST_CASE("log_trend fits ln y: an exponential's rate, errors err / y") {
