@@ -150,7 +150,20 @@ nlohmann::json ShearSummary::run_json(const Run& r) const {
     run["phi_mean"] = r.phi_mean;
     run["phi_replicas"] = r.phi_replicas;
     run["common_phi"] = r.common_phi;
-    if (r.common_phi) run["phi_after_preshear"] = r.phi_after_preshear;
+    if (r.common_phi) {
+        run["phi_after_preshear"] = r.phi_after_preshear;
+        // The shared volume is itself a mean of R pre-shears: its run-to-run error, which no error above
+        // includes (they are conditional on it).
+        const std::size_t R = r.phi_after_preshear.size();
+        double m = 0, ss = 0;
+        for (double p : r.phi_after_preshear) m += p / static_cast<double>(R);
+        for (double p : r.phi_after_preshear) ss += (p - m) * (p - m);
+        run["phi_common_err"] = R > 1 ? std::sqrt(ss / static_cast<double>(R - 1) / static_cast<double>(R)) : NAN;
+        run["errors_condition"] =
+            "conditional on the shared volume fraction phi (common_phi): the errors leave out the run-to-run "
+            "variation of phi (phi_common_err), which moves <E> and P by about 3 times their errors at N = 200 "
+            "(README, 'Error bars'); for errors at the pressure, shear without common_phi";
+    }
     run["phi_before_preshear"] = r.phi_before_preshear;
     run["strain"] = r.strain;
     run["replicas"] = r.replicas;

@@ -51,6 +51,9 @@ TEST_CASE("verify_anneal_quick.toml, shrunk, runs end to end and writes all summ
     CHECK(pre[0] != pre[1]);  // different packings reach different volumes
     for (double phi : sh.at("phi_replicas").get<std::vector<double>>())
         CHECK(phi == Approx((pre[0] + pre[1]) / 2).epsilon(1e-12));
+    // The shared volume's own run-to-run error: the standard error of the two pre-shear volumes.
+    CHECK(sh.at("phi_common_err").get<double>() == Approx(std::abs(pre[0] - pre[1]) / 2).epsilon(1e-9));
+    CHECK_THAT(sh.at("errors_condition").get<std::string>(), Catch::Contains("conditional"));
     // The anneals start from the prepared packing rescaled to that volume and force balanced (its
     // measured phi, from its box, not the requested one).
     const auto& pk = r.at("anneal_packing");
