@@ -1,4 +1,4 @@
-// Bottom-rung averages (raw and flat), block bootstrap, chi-squared of the state frequencies, verdict.
+// Bottom-rung averages (raw and flat), their errors over the replicas, chi-squared of the state frequencies, verdict.
 #include "edwards/exchange/ExchangeAnalysis.hpp"
 
 #include <fmt/format.h>
@@ -10,6 +10,7 @@
 
 #include "edwards/analysis/Blocking.hpp"
 #include "edwards/analysis/Bootstrap.hpp"
+#include "edwards/analysis/ClusterRatio.hpp"
 #include "edwards/core/Random.hpp"
 #include "edwards/enumerate/CanonicalAverage.hpp"
 #include "edwards/enumerate/StateCatalogue.hpp"
@@ -36,6 +37,7 @@ struct Sums {
 struct ColumnSeries {
     std::vector<std::uint8_t> rigid;
     std::vector<double> E, ln_det;
+    std::vector<std::int32_t> replica;  ///< the replica on the bottom rung at each sample
 };
 
 std::pair<double, double> ratio_estimates(const ColumnSeries& c, const std::vector<std::size_t>& take,
@@ -50,6 +52,42 @@ std::pair<double, double> ratio_estimates(const ColumnSeries& c, const std::vect
         s.we += w * c.E[t];
     }
     return {s.n > 0 ? s.e / s.n : NAN, s.w > 0 ? s.we / s.w : NAN};
+}
+
+/// The errors of the raw and flat averages with each replica's bottom samples as one cluster
+/// (cluster_ratio_error; ExchangeAnalysisParams::min_error_replicas says why). False, and nothing set,
+/// where fewer than `min_replicas` replicas visited the bottom.
+bool replica_errors(const ColumnSeries& c, double ln_det_ref, double E_raw, double E_flat, std::size_t min_replicas,
+                    ColumnEstimate& out) {
+    std::int32_t top = -1;
+    for (std::int32_t r : c.replica) top = std::max(top, r);
+    if (top < 0 || c.replica.size() != c.rigid.size()) return false;
+    const std::size_t slots = std::size_t(top) + 1;
+    std::vector<std::uint8_t> seen(slots, 0);
+    std::vector<double> a_raw(slots, 0.0), b_raw(slots, 0.0), a_flat(slots, 0.0), b_flat(slots, 0.0);
+    for (std::size_t t = 0; t < c.rigid.size(); ++t) {
+        if (c.replica[t] < 0) return false;
+        const auto u = std::size_t(c.replica[t]);
+        seen[u] = 1;
+        if (!c.rigid[t]) continue;
+        const double w = std::exp(c.ln_det[t] - ln_det_ref);
+        a_raw[u] += c.E[t];
+        b_raw[u] += 1;
+        a_flat[u] += w * c.E[t];
+        b_flat[u] += w;
+    }
+    std::size_t units = 0;
+    for (std::size_t u = 0; u < slots; ++u)
+        if (seen[u]) {
+            a_raw[units] = a_raw[u], b_raw[units] = b_raw[u], a_flat[units] = a_flat[u], b_flat[units] = b_flat[u];
+            ++units;
+        }
+    if (units < std::max<std::size_t>(min_replicas, 2)) return false;
+    a_raw.resize(units), b_raw.resize(units), a_flat.resize(units), b_flat.resize(units);
+    out.E_raw_err = cluster_ratio_error(a_raw, b_raw, E_raw);
+    out.E_flat_err = cluster_ratio_error(a_flat, b_flat, E_flat);
+    out.error_replicas = units;
+    return true;
 }
 
 void averages(const ColumnSeries& c, const ExchangeAnalysisParams& prm, const std::vector<double>& bottom_E,
@@ -76,6 +114,7 @@ void averages(const ColumnSeries& c, const ExchangeAnalysisParams& prm, const st
     const double want = std::max(std::isfinite(tau) ? prm.block_tau_factor * tau : 1.0, per_trip);
     out.block = std::max<std::size_t>(1, std::min<std::size_t>(n / 8, std::size_t(std::ceil(want))));
     if (out.rigid < 2 || n < 16) return;
+    if (replica_errors(c, ref, out.E_raw, out.E_flat, prm.min_error_replicas, out)) return;
     const std::size_t blocks = n / out.block;
     Random rng(prm.seed);
     std::vector<double> raw, flat;
@@ -187,6 +226,8 @@ ColumnSeries count_visits(const ExchangeResult& r, std::size_t m, const Referenc
     const auto& v = r.visits[m];
     c.samples = v.size();
     ColumnSeries cs;
+    const RungSeries& bottom = r.series[r.params.ladder.rung(m, 0)];
+    if (bottom.replica.size() == v.size()) cs.replica = bottom.replica;
     std::vector<std::uint8_t> seen(r.states.size(), 0);
     if (ref.count) c.reference_visits.assign(ref.count->states.size(), 0);
     for (std::int32_t code : v) {

@@ -42,6 +42,7 @@ nlohmann::json column_json(const ColumnEstimate& c, const ExchangeResult& r, std
             {"tau_int_samples", num(c.tau_int)},
             {"n_effective", num(c.n_effective)},
             {"bootstrap_block", c.block},
+            {"error_replicas", c.error_replicas},
             {"top_quenched_samples", c.top_samples},
             {"top_distinct_basins", c.top_basins},
             {"top_basin_change_fraction", num(c.top_change_fraction)},

@@ -1,5 +1,5 @@
 // From an exchange run to the Edwards measure: per-T* averages over the bottom rung's rigid states (raw
-// 1/|det' H| and flat-corrected), block-bootstrap errors, diagnostics, and the exact test against a count.
+// 1/|det' H| and flat-corrected), errors over the replicas, diagnostics, and the exact test against a count.
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -19,6 +19,20 @@ struct ExchangeAnalysisParams {
     /// round trip (a basin's stay at the bottom), at most n / 8. The chi-squared test of the visit
     /// counts divides them by g = 2 tau_int of the occupation of the most visited states (>= 5%).
     double block_tau_factor = 4;
+    /// The errors of the column averages E_raw and E_flat (ratios of sums over the bottom's rigid
+    /// samples) treat each replica's samples at the bottom as one cluster: cluster_ratio_error (the delta
+    /// method, numerator and denominator together) over the replicas that visited the bottom, when at
+    /// least this many did; with fewer, the block bootstrap over time (blocks as above). Why replicas:
+    /// they are the independent units of an exchange run (each has its own noise; a swap exchanges their
+    /// temperatures, never their configurations), while time blocks of one rung are not independent. Over
+    /// 20 reruns of exchange_quick.toml the flat contributions of its 8 time blocks are anticorrelated
+    /// (mean correlation of two blocks -0.071 +- 0.023 and -0.057 +- 0.022 in the two columns), almost all
+    /// of it between different replicas' samples: which replicas hold the bottom during a block varies
+    /// from block to block more than their shares of the whole run do. The block bootstrap counted that
+    /// variation: flat errors 1.47 and 1.31 times the spread of the reruns; over the replicas 1.20 and
+    /// 1.12 (raw: 1.08, 0.86 before, 0.87, 0.96 now). Where a replica keeps its basin over several
+    /// visits to the bottom, time blocks share it and underestimate instead (test_exchange_errors.cpp).
+    std::size_t min_error_replicas = 8;
     long min_round_trips = 5;           ///< per replica, for the verdict "equilibrated"
     double chi2_p_min = 0.01;           ///< the frequency test passes above this p-value
     double sigma_tolerance = 2;         ///< the exact test: |estimate - exact| <= this many sigma
@@ -32,11 +46,13 @@ struct ColumnEstimate {
     std::size_t samples = 0, rigid = 0, saddle = 0, floppy = 0, unjammed = 0, unbalanced = 0, rattlers = 0;
     std::size_t distinct_states = 0;  ///< rigid states visited in this column
     /// <E> over the rigid states visited: raw (the sampler's own measure, 1/|det' H| in the T_aux -> 0
-    /// limit) and flat (each sample weighed by |det' H| of its state), with block-bootstrap errors.
+    /// limit) and flat (each sample weighed by |det' H| of its state), with errors over the replicas
+    /// (ExchangeAnalysisParams::min_error_replicas; a 95% interval is +- 1.96 errors for many replicas).
     double E_raw = NAN, E_raw_err = NAN, E_flat = NAN, E_flat_err = NAN;
+    std::size_t error_replicas = 0;  ///< the replicas behind those errors (0: block bootstrap over time)
     double tau_int = NAN;       ///< of the bottom-rung E series [samples] (blocking)
     double n_effective = NAN;   ///< samples / (2 tau_int)
-    std::size_t block = 1;      ///< bootstrap block length [samples]
+    std::size_t block = 1;      ///< bootstrap block length [samples] (MBAR curves; column errors with few replicas)
     /// The top rung's mobility: quenched top samples, the distinct rigid basins among them, and the
     /// fraction of consecutive top visits of one replica (the same replica at the top twice in a row of
     /// quenched samples) whose basins differ; 0 means the top does not change basins.
