@@ -28,7 +28,7 @@ TEST_CASE("exchange_quick.toml: raw and corrected <E>(T*) agree with the count, 
     REQUIRE(r.at("diagnostics").at("min_round_trips").get<long>() >= 1);
     REQUIRE(r.at("exact_test").size() == 2);
     for (const auto& e : r.at("exact_test")) {
-        // 3 sigma here (the sampler's own block-bootstrap sigma): with 4 compared numbers a correct
+        // 3 sigma here (the sampler's own sigma, over its replicas): with 4 compared numbers a correct
         // sampler fails a 2 sigma test 17% of the time, a 3 sigma one 1%; exchange_exact.toml reports the
         // issue's 2 sigma criterion on its longer run.
         const double raw = e.at("E_raw"), raw_err = e.at("E_raw_err"), raw_exact = e.at("E_raw_exact");
