@@ -189,6 +189,9 @@ private:
     /// Flattened like ForceField::compute_impl, so that the pair kernel's visitor is inlined.
     template <bool Compensated>
     [[gnu::flatten]] JammedTotals force_pass(const Particles& p);
+    /// R* of every listed pair, for this list build (as ForceField: the expression of
+    /// PairContact::R_eff, once per build instead of per contact, so the same bits).
+    void build_pair_constants(const Particles& p);
 
     HertzNormal m_law;
     double m_c;
@@ -197,6 +200,8 @@ private:
     bool m_compensated = false;
     std::vector<Vec3> m_F, m_comp, m_HF;
     std::vector<JammedContact> m_contacts;
+    std::vector<double> m_reff;
+    std::uint64_t m_const_stamp = 0;  // the list stamp m_reff belongs to (0: none)
 };
 
 namespace jammed_detail {
@@ -221,16 +226,24 @@ JammedTotals JammedEnergy<Box>::force_pass(const Particles& p) {
     m_F.assign(n, Vec3::Zero());
     if constexpr (Compensated) m_comp.assign(n, Vec3::Zero());
     m_contacts.clear();
+    build_pair_constants(p);
+    const double* reff = m_reff.data();
     double energy = 0, fn_sum = 0, worst = 0;
+    // The overlap ratio delta / min(R_i, R_j) is divided out only for a contact that may exceed the
+    // largest so far (as in ForceField::row_pass: the maximum of the rounded ratios is unchanged).
+    double worst_guard = 0;
 
     const PairKernel kernel(m_list, p);
     for (std::size_t i = 0; i < n; ++i) {
         Vec3 fi = Vec3::Zero(), ci = Vec3::Zero();
         for_each_contact_of(kernel, p, i, [&](const PairContact& c) {
-            const auto hz = m_law.evaluate(c.delta, c.R_eff);
+            const auto hz = m_law.evaluate(c.delta, reff[c.q]);
             energy += hz.energy;
             fn_sum += hz.force;
-            worst = std::max(worst, c.overlap_ratio());
+            if (const double min_r = std::min(c.Ri, c.Rj); c.delta >= worst_guard * min_r) {
+                worst = std::max(worst, c.delta / min_r);
+                worst_guard = worst * (1.0 - 1e-15);
+            }
             const Vec3 F = hz.force * c.n;
             if constexpr (Compensated) {
                 jammed_detail::two_sum_add(fi, ci, F);
@@ -266,6 +279,20 @@ JammedTotals JammedEnergy<Box>::force_pass(const Particles& p) {
     if (!(worst <= m_overlap_limit) || !std::isfinite(sum2) || !std::isfinite(energy))
         throw_bad_pair("JammedEnergy", m_list, p, m_overlap_limit, nullptr);
     return t;
+}
+
+template <class Box>
+void JammedEnergy<Box>::build_pair_constants(const Particles& p) {
+    if (m_const_stamp == m_list.stamp()) return;
+    const std::uint32_t* start = m_list.start().data();
+    const std::uint32_t* partner = m_list.partner().data();
+    m_reff.resize(m_list.pair_count());
+    for (std::size_t i = 0; i < p.size(); ++i)
+        for (std::uint32_t q = start[i]; q < start[i + 1]; ++q) {
+            const std::uint32_t j = partner[q];
+            m_reff[q] = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);  // as PairContact::R_eff
+        }
+    m_const_stamp = m_list.stamp();
 }
 
 template <class Box>
