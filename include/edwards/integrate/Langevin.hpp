@@ -4,9 +4,12 @@
 #include <fmt/format.h>
 
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <utility>
+#include <vector>
 
 #include "edwards/core/Error.hpp"
 #include "edwards/core/Particles.hpp"
@@ -61,30 +64,70 @@ public:
         const double h = 0.5 * dt;
         const double c1 = std::exp(-m_gamma * dt);
         const double c2 = std::sqrt(std::max(0.0, -std::expm1(-2.0 * m_gamma * dt)) * temperature);
+        const PerParticle& k = coefficients(p, h, c2);
         for (std::size_t i = 0; i < n; ++i) {
-            const double inv_m = 1.0 / p.mass[i];
-            p.v[i] += (h * inv_m) * p.f[i];
+            p.v[i] += k.kick_first[i] * p.f[i];
             p.x[i] += h * p.v[i];
         }
         if (c2 > 0) {
+            m_xi.resize(3 * n);
+            m_noise.fill(m_xi.data(), 3 * n);  // the draws of fill3 per particle, in the same order
             for (std::size_t i = 0; i < n; ++i) {
-                const double s = c2 / std::sqrt(p.mass[i]);
-                Vec3 xi;
-                m_noise.fill3(xi);
-                p.v[i] = c1 * p.v[i] + s * xi;
+                const Vec3 xi(m_xi[3 * i], m_xi[3 * i + 1], m_xi[3 * i + 2]);
+                p.v[i] = c1 * p.v[i] + k.noise[i] * xi;
             }
         } else if (c1 != 1.0) {
             for (std::size_t i = 0; i < n; ++i) p.v[i] *= c1;
         }
         for (std::size_t i = 0; i < n; ++i) p.x[i] += h * p.v[i];
         auto result = force(p);
-        for (std::size_t i = 0; i < n; ++i) p.v[i] += (h / p.mass[i]) * p.f[i];
+        for (std::size_t i = 0; i < n; ++i) p.v[i] += k.kick_last[i] * p.f[i];
         return result;
     }
 
 private:
+    /// The per-particle factors of a step, each with the expression the step used to evaluate per
+    /// particle (so the same bits): h (1/m), h / m, c2 / sqrt(m). Kept while the masses (bitwise), h
+    /// and c2 are those of the last step: a division and a square root per particle and step saved.
+    struct PerParticle {
+        std::vector<double> mass, kick_first, kick_last, noise;
+        double h = 0, c2 = 0;
+        bool kick_valid = false, noise_valid = false;
+    };
+    static bool same_bits(double a, double b) {
+        return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+    }
+    const PerParticle& coefficients(const Particles& p, double h, double c2) {
+        PerParticle& k = m_coef;
+        const std::size_t n = p.size();
+        if (k.mass.size() != n || (n > 0 && std::memcmp(k.mass.data(), p.mass.data(), n * sizeof(double)) != 0)) {
+            k.mass.assign(p.mass.begin(), p.mass.begin() + static_cast<std::ptrdiff_t>(n));
+            k.kick_valid = k.noise_valid = false;
+        }
+        if (!k.kick_valid || !same_bits(k.h, h)) {
+            k.kick_first.resize(n);
+            k.kick_last.resize(n);
+            for (std::size_t i = 0; i < n; ++i) {
+                const double inv_m = 1.0 / k.mass[i];
+                k.kick_first[i] = h * inv_m;
+                k.kick_last[i] = h / k.mass[i];
+            }
+            k.h = h;
+            k.kick_valid = true;
+        }
+        if (c2 > 0 && (!k.noise_valid || !same_bits(k.c2, c2))) {
+            k.noise.resize(n);
+            for (std::size_t i = 0; i < n; ++i) k.noise[i] = c2 / std::sqrt(k.mass[i]);
+            k.c2 = c2;
+            k.noise_valid = true;
+        }
+        return k;
+    }
+
     double m_gamma;
     NormalGenerator m_noise;
+    PerParticle m_coef;
+    std::vector<double> m_xi;  ///< the step's 3N normal draws
 };
 
 /// Kinetic temperature sum_i m_i |v_i|^2 / (3N) [G d^3] (all 3N components are thermostatted).

@@ -2,6 +2,7 @@
 #pragma once
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 
 #include "edwards/core/Vec3.hpp"
@@ -48,6 +49,35 @@ public:
         v.y() = (*this)();
         v.z() = (*this)();
     }
+    /// out[0..count) = `count` successive draws of operator() (the same stream, bit for bit), with the
+    /// generator state in locals for the fast path (operator() keeps it in the members, a store and a
+    /// reload per word); a draw that misses the fast path hands the state back and finishes as operator().
+    void fill(double* out, std::size_t count) {
+        std::uint64_t s0 = m_s[0], s1 = m_s[1], s2 = m_s[2], s3 = m_s[3];
+        for (std::size_t k = 0; k < count; ++k) {
+            const std::uint64_t b = rotl(s0 + s3, 23) + s0;  // bits(), on the locals
+            const std::uint64_t t = s1 << 17;
+            s2 ^= s0;
+            s3 ^= s1;
+            s1 ^= s2;
+            s0 ^= s3;
+            s2 ^= t;
+            s3 = rotl(s3, 45);
+            const int i = static_cast<int>(b & 0x7Fu);
+            const double u = 2.0 * (static_cast<double>(b >> 11) * 0x1.0p-53) - 1.0;  // [-1, 1)
+            if (std::abs(u) < m_ratio[i]) {
+                out[k] = u * m_x[i];
+                continue;
+            }
+            m_s = {s0, s1, s2, s3};
+            out[k] = rejected(u, i);
+            s0 = m_s[0];
+            s1 = m_s[1];
+            s2 = m_s[2];
+            s3 = m_s[3];
+        }
+        m_s = {s0, s1, s2, s3};
+    }
     /// Uniform in [0, 1) with 53 random bits.
     double uniform() { return static_cast<double>(bits() >> 11) * 0x1.0p-53; }
     /// One 64-bit word of xoshiro256++.
@@ -71,6 +101,15 @@ private:
     static constexpr double R = 3.442619855899;       // start of the tail
     static constexpr double V = 9.91256303526217e-3;  // area of each layer
 
+    /// The rest of operator() after a word (layer i, uniform u) that missed the fast path.
+    [[gnu::noinline]] double rejected(double u, int i) {
+        if (i == 0) return tail(u < 0);
+        const double x = u * m_x[i];
+        const double f0 = std::exp(-0.5 * (m_x[i] * m_x[i] - x * x));
+        const double f1 = std::exp(-0.5 * (m_x[i + 1] * m_x[i + 1] - x * x));
+        if (f1 + uniform() * (f0 - f1) < 1.0) return x;
+        return (*this)();  // rejected: operator()'s loop starts a fresh draw
+    }
     static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
     static std::uint64_t splitmix64(std::uint64_t& z) {
         std::uint64_t r = (z += 0x9E3779B97F4A7C15ull);
