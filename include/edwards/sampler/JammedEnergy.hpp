@@ -70,6 +70,7 @@ struct JammedContact {
     Vec3 n;           ///< (x_i - x_j - shift) / r
     double kn;        ///< k_n = dF_n/d delta [G d]
     double f_over_r;  ///< F_n / r [G d]
+    double kn_plus_f_over_r;  ///< kn + f_over_r, the factor of n (n . v) in the H product [G d]
 };
 
 /// E_jammed and its gradient for frictionless Hertz spheres in a box (PeriodicBox
@@ -137,14 +138,28 @@ public:
     }
 
     /// out = H v using the contacts of the last force pass (v, out: one Vec3 per particle).
+    /// The contacts come in rows of the same i (list order): out[i] is kept in a register over its
+    /// row (out[i] += g, then out[j] -= g per contact, in that order, as a loop over the contacts
+    /// through memory would do: the same bits, without a store and reload of out[i] per contact).
     void hessian_product(const std::vector<Vec3>& v, std::vector<Vec3>& out) const {
         out.assign(v.size(), Vec3::Zero());
-        for (const JammedContact& k : m_contacts) {
-            const Vec3 d = v[k.i] - v[k.j];
-            const double dn = k.n.dot(d);
-            const Vec3 g = ((k.kn + k.f_over_r) * dn) * k.n - k.f_over_r * d;
-            out[k.i] += g;
-            out[k.j] -= g;
+        const JammedContact* k = m_contacts.data();
+        const JammedContact* const end = k + m_contacts.size();
+        while (k != end) {
+            const std::uint32_t i = k->i;
+            const Vec3 vi = v[i];
+            Vec3 oi = out[i];
+            for (; k != end && k->i == i; ++k) {
+                const Vec3 d = vi - v[k->j];
+                const double dn = k->n.dot(d);
+                const Vec3 g = (k->kn_plus_f_over_r * dn) * k->n - k->f_over_r * d;
+                oi += g;
+                if (k->j == i)
+                    oi -= g;  // a particle touching its own image
+                else
+                    out[k->j] -= g;
+            }
+            out[i] = oi;
         }
     }
 
@@ -252,7 +267,9 @@ JammedTotals JammedEnergy<Box>::force_pass(const Particles& p) {
                 fi += F;
                 m_F[c.j] -= F;
             }
-            m_contacts.push_back({static_cast<std::uint32_t>(i), c.j, c.n, hz.stiffness, hz.force / c.r});
+            const double f_over_r = hz.force / c.r;
+            m_contacts.push_back(
+                {static_cast<std::uint32_t>(i), c.j, c.n, hz.stiffness, f_over_r, hz.stiffness + f_over_r});
         });
         if constexpr (Compensated) {
             jammed_detail::two_sum_add(m_F[i], m_comp[i], fi);
