@@ -2,6 +2,7 @@
 // step.
 #include <fmt/format.h>
 #include <sched.h>
+#include <time.h>
 
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -18,6 +19,18 @@
 namespace edwards::bench {
 
 namespace {
+
+/// The clock of the timings: wall (steady_clock) or, with --cpu-clock, this thread's CPU time (on a
+/// shared machine the wall time of a step also counts the other jobs' time slices).
+bool g_cpu_clock = false;
+double now_seconds() {
+    if (g_cpu_clock) {
+        timespec ts{};
+        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+        return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+    }
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
 
 struct SamplerTiming {
     double plain_us = 0, sampler_us = 0, compensated_us = 0;
@@ -47,9 +60,9 @@ SamplerTiming time_size(const Particles& p0, const PeriodicBox& box0, long steps
         const double dt = 0.04 * hertz_contact_time(P, 0.5, sphere_volume(0.5), el.E_star);
         for (int k = 0; k < 200; ++k) verlet_step(p, box, ff, dt, false);
         const std::size_t b0 = ff.list().builds();
-        const auto t0 = std::chrono::steady_clock::now();
+        const double t0 = now_seconds();
         for (long k = 0; k < steps; ++k) verlet_step(p, box, ff, dt, false);
-        t.plain_us = seconds_since(t0) / steps * 1e6;
+        t.plain_us = (now_seconds() - t0) / steps * 1e6;
         t.plain_builds = ff.list().builds() - b0;
     }
     // Sampler step at a fixed set-point (T* = 1e6 T_aux, i.e. w = 1e-6), with the production time
@@ -64,9 +77,9 @@ SamplerTiming time_size(const Particles& p0, const PeriodicBox& box0, long steps
         std::vector<SamplerSample> obs;
         s.run(Schedule(pt, {{"warm", 200, pt}}), obs);
         const std::size_t b0 = s.energy().list().builds();
-        const auto t0 = std::chrono::steady_clock::now();
+        const double t0 = now_seconds();
         s.run(Schedule(pt, {{"time", steps, pt}}), obs);
-        const double us = seconds_since(t0) / steps * 1e6;
+        const double us = (now_seconds() - t0) / steps * 1e6;
         if (builds) *builds = s.energy().list().builds() - b0;
         if (dt) *dt = s.time_step();
         return us;
@@ -81,17 +94,17 @@ SamplerTiming time_size(const Particles& p0, const PeriodicBox& box0, long steps
         JammedEnergy<PeriodicBox> je(HertzNormal{el.E_star}, c, skin);
         je.update(p, box);
         const long reps = steps;
-        auto t0 = std::chrono::steady_clock::now();
+        double t0 = now_seconds();
         double sink = 0;
         for (long k = 0; k < reps; ++k) sink += je.forces(p).jammed_energy;
-        t.force_pass_us = seconds_since(t0) / reps * 1e6;
+        t.force_pass_us = (now_seconds() - t0) / reps * 1e6;
         std::vector<Vec3> hf;
-        t0 = std::chrono::steady_clock::now();
+        t0 = now_seconds();
         for (long k = 0; k < reps; ++k) {
             je.hessian_product(je.hertz_forces(), hf);
             sink += hf[0].x();
         }
-        t.hf_pass_us = seconds_since(t0) / reps * 1e6;
+        t.hf_pass_us = (now_seconds() - t0) / reps * 1e6;
         if (sink == 42.0) std::puts("");
     }
     return t;
@@ -110,8 +123,8 @@ void run(const std::vector<long>& sizes, double atom_steps, int cpu) {
     const double T_aux = 1e-10;
     fmt::print(
         "flat sampler step vs plain frictionless Verlet step, N spheres jammed at 10 MPa, skin 0.1 d_L, "
-        "T_aux = {:g} G d^3, one thread{}\n",
-        T_aux, cpu >= 0 ? fmt::format(" on cpu {}", cpu) : "");
+        "T_aux = {:g} G d^3, one thread{}, {} time\n",
+        T_aux, cpu >= 0 ? fmt::format(" on cpu {}", cpu) : "", g_cpu_clock ? "thread CPU" : "wall");
     fmt::print("{:>6} {:>10} {:>11} {:>7} {:>14} {:>13} {:>11} {:>10} {:>10} {:>9} {:>10}\n", "N", "plain us",
                "sampler us", "ratio", "sampler a-s/s", "compens. us", "force pass", "H F pass", "builds",
                "dt [t0]", "40e6 steps");
@@ -150,6 +163,7 @@ void add_sampler_benchmark(CLI::App& app) {
     cmd->add_option("--sizes", sizes, "System sizes (prepared frictionless packings at 10 MPa)");
     cmd->add_option("--atom-steps", atom_steps, "Atom-steps per timing (steps = this / N)");
     cmd->add_option("--cpu", cpu, "Pin to this cpu (-1: no pinning)");
+    cmd->add_flag("--cpu-clock", g_cpu_clock, "Time with the thread's CPU time instead of the wall clock");
     cmd->callback([] { run(sizes, atom_steps, cpu); });
 }
 
