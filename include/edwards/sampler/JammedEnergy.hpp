@@ -70,6 +70,7 @@ struct JammedContact {
     Vec3 n;           ///< (x_i - x_j - shift) / r
     double kn;        ///< k_n = dF_n/d delta [G d]
     double f_over_r;  ///< F_n / r [G d]
+    double kn_plus_f_over_r;  ///< kn + f_over_r, the factor of n (n . v) in the H product [G d]
 };
 
 /// E_jammed and its gradient for frictionless Hertz spheres in a box (PeriodicBox
@@ -137,14 +138,28 @@ public:
     }
 
     /// out = H v using the contacts of the last force pass (v, out: one Vec3 per particle).
+    /// The contacts come in rows of the same i (list order): out[i] is kept in a register over its
+    /// row (out[i] += g, then out[j] -= g per contact, in that order, as a loop over the contacts
+    /// through memory would do: the same bits, without a store and reload of out[i] per contact).
     void hessian_product(const std::vector<Vec3>& v, std::vector<Vec3>& out) const {
         out.assign(v.size(), Vec3::Zero());
-        for (const JammedContact& k : m_contacts) {
-            const Vec3 d = v[k.i] - v[k.j];
-            const double dn = k.n.dot(d);
-            const Vec3 g = ((k.kn + k.f_over_r) * dn) * k.n - k.f_over_r * d;
-            out[k.i] += g;
-            out[k.j] -= g;
+        const JammedContact* k = m_contacts.data();
+        const JammedContact* const end = k + m_contacts.size();
+        while (k != end) {
+            const std::uint32_t i = k->i;
+            const Vec3 vi = v[i];
+            Vec3 oi = out[i];
+            for (; k != end && k->i == i; ++k) {
+                const Vec3 d = vi - v[k->j];
+                const double dn = k->n.dot(d);
+                const Vec3 g = (k->kn_plus_f_over_r * dn) * k->n - k->f_over_r * d;
+                oi += g;
+                if (k->j == i)
+                    oi -= g;  // a particle touching its own image
+                else
+                    out[k->j] -= g;
+            }
+            out[i] = oi;
         }
     }
 
@@ -189,6 +204,9 @@ private:
     /// Flattened like ForceField::compute_impl, so that the pair kernel's visitor is inlined.
     template <bool Compensated>
     [[gnu::flatten]] JammedTotals force_pass(const Particles& p);
+    /// R* of every listed pair, for this list build (as ForceField: the expression of
+    /// PairContact::R_eff, once per build instead of per contact, so the same bits).
+    void build_pair_constants(const Particles& p);
 
     HertzNormal m_law;
     double m_c;
@@ -197,6 +215,8 @@ private:
     bool m_compensated = false;
     std::vector<Vec3> m_F, m_comp, m_HF;
     std::vector<JammedContact> m_contacts;
+    std::vector<double> m_reff;
+    std::uint64_t m_const_stamp = 0;  // the list stamp m_reff belongs to (0: none)
 };
 
 namespace jammed_detail {
@@ -221,16 +241,24 @@ JammedTotals JammedEnergy<Box>::force_pass(const Particles& p) {
     m_F.assign(n, Vec3::Zero());
     if constexpr (Compensated) m_comp.assign(n, Vec3::Zero());
     m_contacts.clear();
+    build_pair_constants(p);
+    const double* reff = m_reff.data();
     double energy = 0, fn_sum = 0, worst = 0;
+    // The overlap ratio delta / min(R_i, R_j) is divided out only for a contact that may exceed the
+    // largest so far (as in ForceField::row_pass: the maximum of the rounded ratios is unchanged).
+    double worst_guard = 0;
 
     const PairKernel kernel(m_list, p);
     for (std::size_t i = 0; i < n; ++i) {
         Vec3 fi = Vec3::Zero(), ci = Vec3::Zero();
         for_each_contact_of(kernel, p, i, [&](const PairContact& c) {
-            const auto hz = m_law.evaluate(c.delta, c.R_eff);
+            const auto hz = m_law.evaluate(c.delta, reff[c.q]);
             energy += hz.energy;
             fn_sum += hz.force;
-            worst = std::max(worst, c.overlap_ratio());
+            if (const double min_r = std::min(c.Ri, c.Rj); c.delta >= worst_guard * min_r) {
+                worst = std::max(worst, c.delta / min_r);
+                worst_guard = worst * (1.0 - 1e-15);
+            }
             const Vec3 F = hz.force * c.n;
             if constexpr (Compensated) {
                 jammed_detail::two_sum_add(fi, ci, F);
@@ -239,7 +267,9 @@ JammedTotals JammedEnergy<Box>::force_pass(const Particles& p) {
                 fi += F;
                 m_F[c.j] -= F;
             }
-            m_contacts.push_back({static_cast<std::uint32_t>(i), c.j, c.n, hz.stiffness, hz.force / c.r});
+            const double f_over_r = hz.force / c.r;
+            m_contacts.push_back(
+                {static_cast<std::uint32_t>(i), c.j, c.n, hz.stiffness, f_over_r, hz.stiffness + f_over_r});
         });
         if constexpr (Compensated) {
             jammed_detail::two_sum_add(m_F[i], m_comp[i], fi);
@@ -266,6 +296,20 @@ JammedTotals JammedEnergy<Box>::force_pass(const Particles& p) {
     if (!(worst <= m_overlap_limit) || !std::isfinite(sum2) || !std::isfinite(energy))
         throw_bad_pair("JammedEnergy", m_list, p, m_overlap_limit, nullptr);
     return t;
+}
+
+template <class Box>
+void JammedEnergy<Box>::build_pair_constants(const Particles& p) {
+    if (m_const_stamp == m_list.stamp()) return;
+    const std::uint32_t* start = m_list.start().data();
+    const std::uint32_t* partner = m_list.partner().data();
+    m_reff.resize(m_list.pair_count());
+    for (std::size_t i = 0; i < p.size(); ++i)
+        for (std::uint32_t q = start[i]; q < start[i + 1]; ++q) {
+            const std::uint32_t j = partner[q];
+            m_reff[q] = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);  // as PairContact::R_eff
+        }
+    m_const_stamp = m_list.stamp();
 }
 
 template <class Box>
