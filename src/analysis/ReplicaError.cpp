@@ -4,14 +4,23 @@
 #include <algorithm>
 
 #include <fmt/format.h>
+#include <gsl/gsl_cdf.h>
 
 #include "edwards/core/Error.hpp"
 
 namespace edwards {
 
-ReplicaError replica_error(std::span<const double> values, double within) {
+double replica_pool_threshold(std::size_t replicas, double within_dof) {
+    if (replicas < 2) return INFINITY;
+    const double df1 = static_cast<double>(replicas - 1);
+    if (!(within_dof < INFINITY)) return gsl_cdf_chisq_Pinv(0.95, df1) / df1;
+    return gsl_cdf_fdist_Pinv(0.95, df1, std::max(within_dof, 1.0));
+}
+
+ReplicaError replica_error(std::span<const double> values, double within, double within_dof) {
     ReplicaError r;
     r.within = within;
+    r.within_dof = within_dof;
     r.error = within;
     r.replicas = values.size();
     const std::size_t R = values.size();
@@ -25,24 +34,54 @@ ReplicaError replica_error(std::span<const double> values, double within) {
     double s2 = 0;
     for (double v : values) s2 += (v - m) * (v - m);
     s2 /= static_cast<double>(R - 1);
-    r.between = std::sqrt(s2 / static_cast<double>(R));
-    r.between_dominates = r.between > within;
-    r.error = std::max(r.between, within);
+    const double B = s2 / static_cast<double>(R);  // the spread as a variance of the mean, R - 1 dof
+    const double W = within * within;
+    r.between = std::sqrt(B);
+    r.threshold = replica_pool_threshold(R, within_dof);
+    r.between_dominates = B > r.threshold * W;
+    if (r.between_dominates) {
+        r.error = r.between;
+    } else if (!(within_dof < INFINITY)) {
+        r.error = within;  // an exact within variance: the spread adds nothing
+    } else {
+        const double df1 = static_cast<double>(R - 1), nu = std::max(within_dof, 1.0);
+        r.error = std::sqrt((nu * W + df1 * B) / (nu + df1));
+    }
     return r;
 }
 
 BlockingResult replica_blocking(const std::vector<std::vector<double>>& series) {
     if (series.size() == 1) return blocking_analysis(series.front());
     std::vector<double> all, means;
+    bool each_blockable = true;
     for (const auto& s : series) {
         if (s.empty()) continue;  // a replica without samples (no quench converged) has no mean
         all.insert(all.end(), s.begin(), s.end());
         double m = 0;
         for (double v : s) m += v;
         means.push_back(m / static_cast<double>(s.size()));
+        each_blockable = each_blockable && s.size() >= 8;
     }
     BlockingResult pooled = blocking_analysis(all);
-    pooled.standard_error = replica_error(means, pooled.standard_error).error;
+    if (means.size() < 2) return pooled;
+    // The within error from each replica's own blocking: blocks of the joined series that straddle
+    // two replicas, and the larger blocks the jump between their means makes the plateau rule pick,
+    // carry the replicas' offsets into it (AR(1) pairs with offsets of 20x the within variance of
+    // their mean: the joined series' error 4.6x the within variance), which would pass the F test below.
+    double W2 = pooled.standard_error * pooled.standard_error;
+    double nu = static_cast<double>(pooled.levels[pooled.level].n_blocks) - 1;
+    if (each_blockable) {
+        W2 = 0, nu = 0;
+        const double n = static_cast<double>(all.size());
+        for (const auto& s : series) {
+            if (s.empty()) continue;
+            const BlockingResult b = blocking_analysis(s);
+            const double w = static_cast<double>(s.size()) / n;  // the pooled mean weighs by samples
+            W2 += w * w * b.standard_error * b.standard_error;
+            nu += static_cast<double>(b.levels[b.level].n_blocks) - 1;
+        }
+    }
+    pooled.standard_error = replica_error(means, std::sqrt(W2), nu).error;
     return pooled;
 }
 
@@ -71,10 +110,11 @@ TrajectorySet pool(const std::vector<TrajectorySet>& replicas) {
     return all;
 }
 
-/// The error of `b` widened to the spread of the replicas' values when that is larger.
-void widen(BootstrapValue& b, const std::vector<double>& replica_values) {
-    const ReplicaError e = replica_error(replica_values, b.error);
-    if (!e.between_dominates) return;
+/// The error of `b` (a bootstrap over `units` units) combined with the spread of the replicas' values
+/// (replica_error, within_dof = units - 1); the percentile interval scaled about the value alike.
+void widen(BootstrapValue& b, const std::vector<double>& replica_values, std::size_t units) {
+    const ReplicaError e = replica_error(replica_values, b.error, static_cast<double>(units) - 1);
+    if (!std::isfinite(e.error) || !(b.error > 0) || e.error == b.error) return;
     const double f = e.error / b.error;
     b.ci_low = b.value - f * (b.value - b.ci_low);
     b.ci_high = b.value + f * (b.ci_high - b.value);
@@ -104,8 +144,8 @@ ResponseEstimate estimate_replica_response(const std::vector<TrajectorySet>& rep
         v.push_back(e.drift_velocity.value);
         chi.push_back(e.chi.value);
     }
-    widen(r.D, D);
-    widen(r.drift_velocity, v);
+    widen(r.D, D, r.n_units);
+    widen(r.drift_velocity, v, r.n_units);
     if (F != 0) {
         // T_eff = D F / v by the delta method: a replica's own ratio D_r F / v_r has the heavy tail of
         // 1 / v_r (few tracers per replica), which the ratio of the pooled fits does not have.
@@ -116,9 +156,9 @@ ResponseEstimate estimate_replica_response(const std::vector<TrajectorySet>& rep
             T.push_back(r.T_eff.value * rel);
             Tp.push_back(r.T_eff_parametric.value * rel);
         }
-        widen(r.chi, chi);
-        widen(r.T_eff, T);
-        widen(r.T_eff_parametric, Tp);
+        widen(r.chi, chi, r.n_units);
+        widen(r.T_eff, T, r.n_units);
+        widen(r.T_eff_parametric, Tp, r.n_units);
     }
     return r;
 }
