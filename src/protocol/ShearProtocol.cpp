@@ -214,8 +214,9 @@ bool is_forced_like_first(const ShearScene& cfg, double P, const ShearRecord& r,
     return r.tracer_set[id] >= 0 && cfg.tracer_force_over_Pd2[r.tracer_set[id]] * P == cfg.tracer_force_over_Pd2.front() * P;
 }
 
-/// The response of the picked tracers pooled over the replicas, errors widened to the between-replica
-/// spread where it is larger (estimate_replica_response; ReplicaError.hpp). The replicas of a scene
+/// The response of the picked tracers pooled over the replicas, errors the between-replica spread where
+/// an F test finds the replicas to differ, else the within error pooled with it (estimate_replica_response;
+/// ReplicaError.hpp). The replicas of a scene
 /// without common_phi keep the volumes their pre-shears reached, and the values follow the volume
 /// (measured at N = 200: chi of a run against its phi, correlation -0.7); a bootstrap whose units are
 /// time blocks of 2 replicas does not see that spread (chi: reported/actual 0.59 over 40 reruns).
@@ -285,8 +286,8 @@ void estimate(const ShearScene& cfg, double P, const std::vector<const Job*>& js
     }
 }
 
-/// Energy, pressure, stress, Z: blocking over time within each replica, the replicas' spread where it
-/// is larger (replica_blocking); the energy histogram of all replicas.
+/// Energy, pressure, stress, Z: blocking over time within each replica, the replicas' spread where an
+/// F test finds them to differ (replica_blocking); the energy histogram of all replicas.
 void state_averages(int energy_bins, const std::vector<const Job*>& js, ShearSummary::Run& run) {
     const std::vector<double> E = pooled(js, &ShearRecord::energy);
     run.energy = replica_blocking(per_replica(js, &ShearRecord::energy));
@@ -305,7 +306,7 @@ void state_averages(int energy_bins, const std::vector<const Job*>& js, ShearSum
 
 /// Statistics of the quenched copies of the sheared states (ShearConfig::quench_every), pooled over
 /// replicas; blocking errors (consecutive quenches of one replica may be correlated), the replicas'
-/// spread where it is larger (replica_blocking). None below 2.
+/// spread where an F test finds them to differ (replica_blocking). None below 2.
 std::optional<ShearSummary::InherentStructures> inherent_structures(const std::vector<const Job*>& js) {
     std::vector<double> E;
     int converged = 0;

@@ -17,11 +17,12 @@
 //     else:       error^2 = (nu W^2 + (R - 1) B) / (nu + R - 1) (no evidence that they differ: both
 //                                                                estimate one variance, pooled by dof)
 // c = F^{-1}_{R-1, nu}(0.95). The rule before, max(B, W^2), is biased up where the replicas do not
-// differ: with R = 2, B / W^2 ~ chi^2_1 and E[max(chi^2_1, 1)] = 1.48, so errors 1.2x too large (at a
-// common volume, shear_200 at phi = 0.647: <E> and P 1.2-1.3x over 80+ rerun pairs; AR(1) pairs
-// 1.20x, test_replica_error.cpp). The test keeps the spread wherever it is clearly larger, so where
-// the replicas' volumes differ the error is the spread as before (worst case over sigma_b measured on
-// AR(1) pairs: 0.96 of the truth; the old rule 1.00). With R = 1 it is the within error. With few
+// differ: with R = 2, B / W^2 ~ chi^2_1 and E[max(chi^2_1, 1)] = 1.48, so errors 1.2x too large (AR(1)
+// pairs without offsets: 1.20, now 1.08; shear_200 at a fixed phi = 0.647, 40 reruns: T_eff 1.24 ->
+// 1.00, D 1.16 -> 1.02; test_replica_error.cpp, README "Error bars, calibrated against reruns"). The
+// test keeps the spread wherever it is clearly larger, so where the replicas' volumes differ the error
+// stays the spread (AR(1) pairs with offsets of 2.3x and 20x the within variance: 0.97 and 1.00 of the
+// truth; the rule before 1.04 and 1.00). With R = 1 it is the within error. With few
 // replicas s^2 is itself uncertain (R - 1 degrees of freedom): a 95% interval is +- t_quantile_95(R)
 // errors (t_{R-1, 0.975}; 12.7 for R = 2, 3.18 for R = 4), as in the Hartung-Knapp interval of a
 // random-effects meta-analysis; with 1.96 instead, 4 replicas whose spread dominates cover only ~87%

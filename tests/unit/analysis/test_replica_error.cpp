@@ -149,10 +149,10 @@ TEST_CASE("replica_blocking: the error of <E> over replicas with different means
 // 1500 seeds of 2 x 800 AR(1) samples (a = 0.9, the tau_int of <E> at N = 200) against the exact
 // variance of the pooled mean; the Monte Carlo error of each ratio is about 0.013 (0.018 with offsets).
 // Without offsets the rule before, max(s^2/2, within^2), is biased up (E[max(chi^2_1, 1)] = 1.48 in
-// variance if the within error were exact): measured 1.19; the F test pools and gives 1.07 (its 5% of
+// variance if the within error were exact): measured 1.20; the F test pools and gives 1.08 (its 5% of
 // false "the replicas differ" keep it above 1). With offsets of 2.3x and 20x the within variance of a
 // replica mean (<E> at own volumes: 2.3) neither rule underestimates by more than 5%.
-// Measured (Python model of the same estimators): before 1.193, 1.031, 0.972; now 1.072, 0.956, 0.965.
+// Measured: before 1.200, 1.036, 1.005; now 1.081, 0.966, 0.998.
 TEST_CASE("replica_blocking: no bias up when the replicas share their mean, none down when they do not") {
     const int seeds = 1500;
     const PairCalibration same = ar1_pairs(seeds, 2, 800, 0.9, 0.0);
