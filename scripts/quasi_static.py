@@ -134,11 +134,11 @@ def main(argv):
         for i, name, r in fp:
             print(f"| {i:g} | {r['pressure'] / 1e6:.2f} +- {r['pressure_err'] / 1e6:.2f} | ({r['E_mean'] * 1e4:.2f} +- "
                   f"{r['E_mean_err'] * 1e4:.2f}) e-4 | {r['phi_mean']:.4f} | {cpu_seconds(a.study, name):.0f} |")
-        P = [r["pressure"] for _, _, r in fp]
-        Pe = [r["pressure_err"] for _, _, r in fp]
-        for k in sorted({2, 3, len(P)}):
-            if 2 <= k <= len(P):
-                m, me, chi2, dof, p = consistency(P[-k:], Pe[-k:])
+        Pf = [r["pressure"] for _, _, r in fp]
+        Pfe = [r["pressure_err"] for _, _, r in fp]
+        for k in sorted({2, 3, len(Pf)}):
+            if 2 <= k <= len(Pf):
+                m, me, chi2, dof, p = consistency(Pf[-k:], Pfe[-k:])
                 print(f"P over the lowest {k} rates: {m / 1e6:.2f} +- {me / 1e6:.2f} MPa, chi2 = {chi2:.2f} / {dof}, p = {p:.3f}")
     if a.figure and series:
         import matplotlib
@@ -159,7 +159,7 @@ def main(argv):
         ax[1].set(xscale="log", yscale="log", xlabel="I", ylabel="<E> [G d^3]", title="<E> sheared and quenched")
         ax[1].legend(fontsize=7)
         if fp:
-            ax[2].errorbar([i for i, _, _ in fp], [p / 1e6 for p in P], [e / 1e6 for e in Pe], fmt="o-", capsize=3)
+            ax[2].errorbar([i for i, _, _ in fp], [p / 1e6 for p in Pf], [e / 1e6 for e in Pfe], fmt="o-", capsize=3)
             ax[2].set(xscale="log", xlabel="I", ylabel="P [MPa]", title=f"P at phi = {fp[0][2]['phi_mean']:.4f}")
         fig.tight_layout()
         fig.savefig(a.figure, dpi=110)
