@@ -403,9 +403,7 @@ ShearSummary measure_shear(const ShearScene& cfg, bool quiet) {
 
 ShearSummary run_shear_protocol(const ShearScene& cfg, RunContext& ctx) {
     ShearSummary s = measure_shear(cfg, ctx.quiet);
-    s.write_h5(ctx.h5);
-    s.write_end_states(ctx.out_dir);
-    s.write_xyz_trajectories(ctx.out_dir);
+    s.write_outputs(ctx.h5, ctx.out_dir);
     std::fputs(s.table().c_str(), stdout);
     return s;
 }

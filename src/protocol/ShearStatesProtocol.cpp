@@ -5,7 +5,6 @@
 #include <cstdio>
 
 #include "edwards/core/Ranks.hpp"
-#include "edwards/io/H5Output.hpp"
 
 namespace edwards {
 
@@ -52,11 +51,7 @@ ShearStatesSummary measure_shear_states(const ShearStatesScene& cfg, bool quiet)
 
 ShearStatesSummary run_shear_states_protocol(const ShearStatesScene& cfg, RunContext& ctx) {
     ShearStatesSummary s = measure_shear_states(cfg, ctx.quiet);
-    for (const ShearSummary& st : s.summaries) {
-        st.write_h5(ctx.h5);
-        st.write_end_states(ctx.out_dir);
-        st.write_xyz_trajectories(ctx.out_dir);
-    }
+    for (const ShearSummary& st : s.summaries) st.write_outputs(ctx.h5, ctx.out_dir);
     std::fputs(s.table().c_str(), stdout);
     return s;
 }

@@ -11,6 +11,7 @@
 #include "edwards/io/Summary.hpp"
 #include "edwards/io/XyzTrajectory.hpp"
 #include "edwards/protocol/PackingExport.hpp"
+#include "edwards/protocol/Run.hpp"
 
 namespace edwards {
 
@@ -154,11 +155,7 @@ nlohmann::json ShearSummary::run_json(const Run& r) const {
         run["phi_after_preshear"] = r.phi_after_preshear;
         // The shared volume is itself a mean of R pre-shears: its run-to-run error, which no error above
         // includes (they are conditional on it).
-        const std::size_t R = r.phi_after_preshear.size();
-        double m = 0, ss = 0;
-        for (double p : r.phi_after_preshear) m += p / static_cast<double>(R);
-        for (double p : r.phi_after_preshear) ss += (p - m) * (p - m);
-        run["phi_common_err"] = R > 1 ? std::sqrt(ss / static_cast<double>(R - 1) / static_cast<double>(R)) : NAN;
+        run["phi_common_err"] = mean_and_error(r.phi_after_preshear).second;
         run["errors_condition"] =
             "conditional on the shared volume fraction phi (common_phi): the errors leave out the run-to-run "
             "variation of phi (phi_common_err), which moves <E> and P by about 3 times their errors at N = 200 "
@@ -246,6 +243,12 @@ void ShearSummary::write_h5(H5Output& h5) const {
         h5.write_series(g, "msd_connected_dz", c.msd_connected, "d_L^2");
         h5.write_series(g, "msd_connected_dz_err", c.msd_connected_err, "d_L^2");
     }
+}
+
+void ShearSummary::write_outputs(H5Output& h5, const std::filesystem::path& dir) const {
+    write_h5(h5);
+    write_end_states(dir);
+    write_xyz_trajectories(dir);
 }
 
 void ShearSummary::write_end_states(const std::filesystem::path& dir) const {

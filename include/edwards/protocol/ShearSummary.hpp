@@ -91,6 +91,8 @@ struct ShearSummary {
     void write_xyz_trajectories(const std::filesystem::path& dir) const;
     /// <model>_I<I>, after "<label>_" when there is a label.
     std::string run_name(const Run& r) const;
+    /// write_h5, write_end_states and write_xyz_trajectories: every file a shear run writes.
+    void write_outputs(H5Output& h5, const std::filesystem::path& dir) const;
     /// The printed table: one line per run.
     std::string table() const;
 };
