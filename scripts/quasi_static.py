@@ -15,10 +15,11 @@ import argparse
 import json
 import math
 import os
-import re
 import sys
 
 sys.dont_write_bytecode = True
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from error_cost import linfit, user_seconds  # noqa: E402  (the study's job runner and fit, one directory)
 
 
 def chi2_q(chi2, dof):
@@ -58,14 +59,8 @@ def consistency(v, e):
 
 
 def cpu_seconds(study, name):
-    try:
-        for line in open(os.path.join(study, "logs", name + ".err")):
-            m = re.match(r"User time \(seconds\): ([0-9.]+)", line)
-            if m:
-                return float(m.group(1))
-    except OSError:
-        pass
-    return float("nan")
+    t = user_seconds(name, os.path.join(study, "logs"))
+    return float("nan") if t is None else t
 
 
 def load(study, prefix):
@@ -101,12 +96,9 @@ def pressure_series(study, pc):
     y = [math.log(g) for g in G if g > 0]
     w = [(g / e) ** 2 for g, e in zip(G, Ge) if g > 0]
     if len(x) >= 3:  # gap ~ I^b: weighted least squares of ln gap against ln I (errors e / gap)
-        sw, sx, sy = sum(w), sum(wi * xi for wi, xi in zip(w, x)), sum(wi * yi for wi, yi in zip(w, y))
-        sxx, sxy = sum(wi * xi * xi for wi, xi in zip(w, x)), sum(wi * xi * yi for wi, xi, yi in zip(w, x, y))
-        det = sw * sxx - sx * sx
-        b, a = (sw * sxy - sx * sy) / det, (sxx * sy - sx * sxy) / det
-        chi2 = sum(wi * (yi - a - b * xi) ** 2 for wi, xi, yi in zip(w, x, y))
-        print(f"gap ~ I^b: b = {b:.2f} +- {math.sqrt(sw / det):.2f} (chi2 {chi2:.2f} / {len(x) - 2} dof)")
+        a0, b, _, sb = linfit(x, y, w)
+        chi2 = sum(wi * (yi - a0 - b * xi) ** 2 for wi, xi, yi in zip(w, x, y))
+        print(f"gap ~ I^b: b = {b:.2f} +- {sb:.2f} (chi2 {chi2:.2f} / {len(x) - 2} dof)")
     for label, v, e in (("T_eff", T, Te), ("gap", G, Ge)):
         for k in sorted({2, 3, 4, len(v)}):
             if 2 <= k <= len(v):
