@@ -7,14 +7,13 @@
 
 #include "edwards/core/Error.hpp"
 #include "edwards/core/Distributed.hpp"
-#include "edwards/io/Archive.hpp"
-#include "edwards/io/FieldArchive.hpp"
 #include "edwards/core/Random.hpp"
 #include "edwards/enumerate/CubeSymmetry.hpp"
 #include "edwards/enumerate/EnumerationResult.hpp"
 #include "edwards/enumerate/Quench.hpp"
 #include "edwards/enumerate/RandomStart.hpp"
 #include "edwards/enumerate/StateCatalogue.hpp"
+#include "QuenchRecord.hpp"
 
 namespace edwards {
 
@@ -52,39 +51,6 @@ std::size_t EnumerationResult::last_discovery() const {
 
 namespace {
 
-struct QuenchRecord {
-    QuenchResult quench;
-    StateAnalysis analysis;
-    Particles p;
-};
-
-/// A quench's record through one field list (sent between ranks, bitwise).
-template <class R, class F>
-void record_fields(R& r, F&& f) {
-    f(r.quench.fire_iterations), f(r.quench.newton_iterations), f(r.quench.newton_residuals);
-    f(r.quench.residual), f(r.quench.converged), f(r.quench.no_contacts);
-    auto& a = r.analysis;
-    f(a.E), f(a.P), f(a.residual), f(a.max_force), f(a.mean_contact_force), f(a.contacts), f(a.Z_backbone);
-    f(a.rattlers), f(a.backbone), f(a.eigenvalues), f(a.lambda_max), f(a.zero_tol), f(a.negative), f(a.zero);
-    f(a.ln_det_H), f(a.nonzero);
-}
-
-void put_record(ArchiveWriter& a, const QuenchRecord& r) {
-    save_particles(a, r.p);
-    record_fields(r, FieldWriter{a});
-    a.put(static_cast<std::int64_t>(r.analysis.kind));
-    a.put(std::vector<int>(r.analysis.rattler.begin(), r.analysis.rattler.end()));
-}
-
-void get_record(ArchiveReader& a, QuenchRecord& r) {
-    load_particles(a, r.p);
-    record_fields(r, FieldReader{a});
-    StateAnalysis& an = r.analysis;
-    an.kind = static_cast<StateKind>(a.get_int());
-    const auto rattler = a.get_vector<int>();
-    an.rattler.assign(rattler.begin(), rattler.end());
-}
-
 void check_config(const EnumerationConfig& c) {
     if (c.n < 2 || c.n > enumeration_dense_limit)
         throw InputError(fmt::format("enumerate: n must be in [2, {}] (the dense-Hessian limit), got {}",
@@ -92,6 +58,63 @@ void check_config(const EnumerationConfig& c) {
     if (!(c.phi > 0 && c.phi < 1)) throw InputError(fmt::format("enumerate: phi must be in (0, 1), got {}", c.phi));
     if (c.quenches < 1) throw InputError("enumerate: quenches must be >= 1, got 0");
     if (c.batch < 1) throw InputError("enumerate: batch must be >= 1, got 0");
+}
+
+/// The outcome of a quench that did not reach a rigid state (outcome_* codes of EnumerationResult).
+std::int32_t outcome_not_rigid(const QuenchRecord& r) {
+    const StateAnalysis& a = r.analysis;
+    if (a.kind == StateKind::unjammed && (r.quench.no_contacts || r.quench.converged)) return outcome_unjammed;
+    if (!r.quench.converged) return outcome_not_converged;
+    if (a.kind == StateKind::saddle) return outcome_saddle;
+    if (a.kind == StateKind::floppy) return outcome_floppy;
+    return outcome_not_converged;
+}
+
+/// A rigid state into the catalogue: counted against the state it matches, else added as a new
+/// state (positions wrapped into the box, its automorphisms counted). Returns its index.
+std::int32_t catalogue_rigid(const EnumerationConfig& cfg, const QuenchRecord& r, std::size_t quench,
+                             StateCatalogue& catalogue, EnumerationResult& res) {
+    const StateAnalysis& a = r.analysis;
+    ++res.rigid;
+    res.rigid_with_rattlers += a.has_rattlers();
+    double dE = 0, dl = 0;
+    const std::ptrdiff_t k = catalogue.find(a, &dE, &dl);
+    if (k >= 0) {
+        EnumeratedState& s = res.states[static_cast<std::size_t>(k)];
+        ++s.count;
+        s.max_dE_rel = std::max(s.max_dE_rel, dE);
+        s.max_dlambda_rel = std::max(s.max_dlambda_rel, dl);
+        s.max_residual = std::max(s.max_residual, a.residual);
+        return static_cast<std::int32_t>(k);
+    }
+    EnumeratedState s;
+    s.analysis = a;
+    s.x = r.p.x;
+    for (Vec3& x : s.x)
+        for (int d = 0; d < 3; ++d) x[d] -= res.L * std::floor(x[d] / res.L);
+    s.radius = r.p.radius;
+    s.species = r.p.species;
+    s.automorphisms = automorphism_count(s.x, s.species, a.rattler, res.L, cfg.symmetry_tol);
+    s.count = 1;
+    s.first_quench = quench;
+    s.max_residual = a.residual;
+    const auto index = static_cast<std::int32_t>(catalogue.add(a));
+    res.states.push_back(std::move(s));
+    return index;
+}
+
+/// One quench's outcome into the result: its state catalogued if rigid, the counts, the residual.
+void record_outcome(const EnumerationConfig& cfg, const QuenchRecord& r, std::size_t quench,
+                    StateCatalogue& catalogue, EnumerationResult& res) {
+    const bool rigid = r.quench.converged && r.analysis.kind == StateKind::rigid;
+    const std::int32_t out = rigid ? catalogue_rigid(cfg, r, quench, catalogue, res) : outcome_not_rigid(r);
+    if (out == outcome_saddle) ++res.saddle;
+    if (out == outcome_floppy) ++res.floppy;
+    if (out == outcome_unjammed) ++res.unjammed;
+    if (out == outcome_not_converged) ++res.not_converged;
+    if (out != outcome_not_converged && !r.quench.no_contacts)
+        res.max_residual = std::max(res.max_residual, r.quench.residual);
+    res.outcome.push_back(out);
 }
 
 }  // namespace
@@ -122,60 +145,13 @@ EnumerationResult run_enumeration(const EnumerationConfig& cfg, const std::funct
                 r.quench = quench_to_balance(r.p, box, law, cfg.quench);
                 r.analysis = analyse_state(r.p, box, law, cfg.zero_tol, cfg.quench.skin);
             },
-            [&](std::size_t j) { return sealed_bytes("quench", [&](ArchiveWriter& a) { put_record(a, batch[j]); }); },
-            [&](std::size_t j, const std::string& b) {
-                read_sealed(b, "quench", [&](ArchiveReader& a) { get_record(a, batch[j]); });
-            },
+            [&](std::size_t j) { return quench_record_bytes(batch[j]); },
+            [&](std::size_t j, const std::string& b) { batch[j] = quench_record_from_bytes(b); },
             nullptr, [&](std::size_t j) { return job_rank(first + j); });
         for (std::size_t j = 0; j < m; ++j) {
-            const QuenchRecord& r = batch[j];
-            fire_sum += double(r.quench.fire_iterations);
-            newton_sum += double(r.quench.newton_iterations);
-            const StateAnalysis& a = r.analysis;
-            std::int32_t out = outcome_not_converged;
-            if (a.kind == StateKind::unjammed && (r.quench.no_contacts || r.quench.converged))
-                out = outcome_unjammed;
-            else if (!r.quench.converged)
-                out = outcome_not_converged;
-            else if (a.kind == StateKind::saddle)
-                out = outcome_saddle;
-            else if (a.kind == StateKind::floppy)
-                out = outcome_floppy;
-            else if (a.kind == StateKind::rigid) {
-                double dE = 0, dl = 0;
-                const std::ptrdiff_t k = catalogue.find(a, &dE, &dl);
-                if (k >= 0) {
-                    EnumeratedState& s = res.states[static_cast<std::size_t>(k)];
-                    ++s.count;
-                    s.max_dE_rel = std::max(s.max_dE_rel, dE);
-                    s.max_dlambda_rel = std::max(s.max_dlambda_rel, dl);
-                    s.max_residual = std::max(s.max_residual, a.residual);
-                    out = static_cast<std::int32_t>(k);
-                } else {
-                    EnumeratedState s;
-                    s.analysis = a;
-                    s.x = r.p.x;
-                    for (Vec3& x : s.x)
-                        for (int d = 0; d < 3; ++d) x[d] -= res.L * std::floor(x[d] / res.L);
-                    s.radius = r.p.radius;
-                    s.species = r.p.species;
-                    s.automorphisms = automorphism_count(s.x, s.species, a.rattler, res.L, cfg.symmetry_tol);
-                    s.count = 1;
-                    s.first_quench = first + j;
-                    s.max_residual = a.residual;
-                    out = static_cast<std::int32_t>(catalogue.add(a));
-                    res.states.push_back(std::move(s));
-                }
-                ++res.rigid;
-                res.rigid_with_rattlers += a.has_rattlers();
-            }
-            if (out == outcome_saddle) ++res.saddle;
-            if (out == outcome_floppy) ++res.floppy;
-            if (out == outcome_unjammed) ++res.unjammed;
-            if (out == outcome_not_converged) ++res.not_converged;
-            if (out != outcome_not_converged && !r.quench.no_contacts)
-                res.max_residual = std::max(res.max_residual, r.quench.residual);
-            res.outcome.push_back(out);
+            fire_sum += double(batch[j].quench.fire_iterations);
+            newton_sum += double(batch[j].quench.newton_iterations);
+            record_outcome(cfg, batch[j], first + j, catalogue, res);
         }
         if (progress) progress(first + m);
     }

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <optional>
 
 #include "edwards/core/Error.hpp"
@@ -145,78 +146,91 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-}  // namespace
-
-AnnealResult run_anneal(const AnnealConfig& cfg, const std::function<void(long, long)>& progress,
-                        const CheckpointOptions* checkpoint) {
-    const auto t_start = std::chrono::steady_clock::now();
-    AnnealResult res;
-    const AnnealSetup setup = prepare_run(cfg, res);
-    const Schedule& trunk = res.schedule.trunk;
-    const auto& branches = res.schedule.branches;
-    const std::size_t R = static_cast<std::size_t>(cfg.replicas), B = branches.size();
-
-    std::atomic<long> steps_done{0}, steps_resumed{0};
-    auto poll = [&] {
-        if (progress) progress(steps_done.load(), res.total_steps);
-    };
-    // A job's first report is where it starts: its checkpoint's step on a resume, else 0.
-    auto counter = [&steps_done, &steps_resumed](long& last) {
-        return [&steps_done, &steps_resumed, &last, first = true](long step) mutable {
-            if (first) steps_resumed += step;
+/// The steps of every job of the run, for its progress and for steps_resumed.
+struct StepCount {
+    std::atomic<long> done{0}, resumed{0};
+    /// A job's step reporter: its first report is where it starts (its checkpoint's step on a
+    /// resume, else 0); `last` is the job's own last report.
+    std::function<void(long)> job(long& last) {
+        return [this, &last, first = true](long step) mutable {
+            if (first) resumed += step;
             first = false;
-            steps_done += step - last;
+            done += step - last;
             last = step;
         };
-    };
+    }
+};
 
-    // Phase 1: the trunk of every replica.
+using AnnealSampler = EdwardsSampler<PeriodicBox>;
+
+/// What both phases read: the scene, the shared constants, the checkpoints, the step count.
+struct AnnealPhase {
+    const AnnealConfig& cfg;
+    const AnnealSetup& setup;
+    const CheckpointOptions* checkpoint;
+    StepCount& steps;
+    std::function<void()> poll;
+};
+
+/// Phase 1: the trunk of every replica into res.replicas; each replica's sampler at the trunk's end
+/// into `at_trunk_end`. Each job on its rank (Distributed.hpp); the others receive its result and
+/// its sampler.
+void run_trunks(const AnnealPhase& ph, AnnealResult& res, std::vector<std::optional<AnnealSampler>>& at_trunk_end) {
+    const AnnealConfig& cfg = ph.cfg;
+    const Schedule& trunk = res.schedule.trunk;
+    const std::size_t R = static_cast<std::size_t>(cfg.replicas);
     res.replicas.resize(R);
-    std::vector<std::optional<EdwardsSampler<PeriodicBox>>> at_trunk_end(R);
+    at_trunk_end.resize(R);
     auto replica_sampler = [&](std::size_t r) {
         AnnealReplicaResult& rr = res.replicas[r];
         rr.replica = static_cast<int>(r);
         rr.noise_seed = stream_seed(cfg.prepare.seed, static_cast<int>(r), -1);
-        return EdwardsSampler<PeriodicBox>(res.packing.particles, res.packing.box, setup.law, res.c, cfg.skin,
-                                           setup.sampler, rr.noise_seed);
+        return AnnealSampler(res.packing.particles, res.packing.box, ph.setup.law, res.c, cfg.skin,
+                             ph.setup.sampler, rr.noise_seed);
     };
-    // Each job on its rank (Distributed.hpp); the others receive its result and, after the trunk, its sampler.
     run_distributed(
         R, cfg.threads,
         [&](std::size_t r) {
             const auto t0 = std::chrono::steady_clock::now();
             AnnealReplicaResult& rr = res.replicas[r];
-            EdwardsSampler<PeriodicBox> s = replica_sampler(r);
+            AnnealSampler s = replica_sampler(r);
             long last = 0;
             // The saved end state is where every branch of the replica starts.
-            JobCheckpoint(checkpoint, fmt::format("trunk_r{}", r))
-                .run_path(s, trunk, rr.trunk, counter(last), [&] { s.thermalize(trunk.start().T_aux); });
+            JobCheckpoint(ph.checkpoint, fmt::format("trunk_r{}", r))
+                .run_path(s, trunk, rr.trunk, ph.steps.job(last), [&] { s.thermalize(trunk.start().T_aux); });
             rr.trunk_positions = wrapped_positions(s.particles(), s.box());
             rr.trunk_wall_seconds = seconds_since(t0);
             at_trunk_end[r].emplace(std::move(s));
         },
         [&](std::size_t r) { return anneal_trunk_bytes(res.replicas[r], *at_trunk_end[r]); },
         [&](std::size_t r, const std::string& bytes) {
-            EdwardsSampler<PeriodicBox> s = replica_sampler(r);
+            AnnealSampler s = replica_sampler(r);
             read_anneal_trunk(bytes, res.replicas[r], s);
             at_trunk_end[r].emplace(std::move(s));
         },
-        poll);
+        ph.poll);
+}
 
-    // Phase 2: every (replica, branch) from its replica's trunk end state, with its own noise stream.
+/// Phase 2: every (replica, branch) from its replica's trunk end state, with its own noise stream;
+/// the descent and Hessian of its end state.
+void run_branches(const AnnealPhase& ph, AnnealResult& res,
+                  const std::vector<std::optional<AnnealSampler>>& at_trunk_end) {
+    const AnnealConfig& cfg = ph.cfg;
+    const auto& branches = res.schedule.branches;
+    const std::size_t R = res.replicas.size(), B = branches.size();
     for (auto& rr : res.replicas) rr.branches.resize(B);
     run_distributed(
         R * B, cfg.threads,
         [&](std::size_t k) {
             const std::size_t r = k / B, b = k % B;
             const auto t0 = std::chrono::steady_clock::now();
-            EdwardsSampler<PeriodicBox> s = *at_trunk_end[r];
+            AnnealSampler s = *at_trunk_end[r];
             AnnealBranchResult& br = res.replicas[r].branches[b];
             br.name = branches[b].name;
             long last = 0;
             // Saved before the descent, which is deterministic and redone on a resume.
-            JobCheckpoint(checkpoint, fmt::format("r{}_{}", r, br.name))
-                .run_path(s, branches[b].path, br.series, counter(last), [&] {
+            JobCheckpoint(ph.checkpoint, fmt::format("r{}_{}", r, br.name))
+                .run_path(s, branches[b].path, br.series, ph.steps.job(last), [&] {
                     s.reseed(stream_seed(cfg.prepare.seed, static_cast<int>(r), static_cast<int>(b)));
                 });
             br.E_annealed = s.totals().energy;
@@ -233,9 +247,25 @@ AnnealResult run_anneal(const AnnealConfig& cfg, const std::function<void(long, 
         [&](std::size_t k, const std::string& bytes) {
             res.replicas[k / B].branches[k % B] = anneal_branch_from_bytes(bytes);
         },
-        poll);
-    poll();
-    res.steps_resumed = steps_resumed.load();
+        ph.poll);
+}
+
+}  // namespace
+
+AnnealResult run_anneal(const AnnealConfig& cfg, const std::function<void(long, long)>& progress,
+                        const CheckpointOptions* checkpoint) {
+    const auto t_start = std::chrono::steady_clock::now();
+    AnnealResult res;
+    const AnnealSetup setup = prepare_run(cfg, res);
+    StepCount steps;
+    const AnnealPhase phase{cfg, setup, checkpoint, steps, [&] {
+                                if (progress) progress(steps.done.load(), res.total_steps);
+                            }};
+    std::vector<std::optional<AnnealSampler>> at_trunk_end;
+    run_trunks(phase, res, at_trunk_end);
+    run_branches(phase, res, at_trunk_end);
+    phase.poll();
+    res.steps_resumed = steps.resumed.load();
     res.wall_seconds = seconds_since(t_start);
     return res;
 }
