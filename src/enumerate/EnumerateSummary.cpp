@@ -37,11 +37,17 @@ EnumerateSummary summarise_enumeration(EnumerationResult result, const EnsembleP
 }
 
 namespace {
-nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
-}  // namespace
 
-nlohmann::json EnumerateSummary::json() const {
-    const EnumerationResult& r = result;
+nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+
+nlohmann::json nums(const std::vector<double>& v) {
+    nlohmann::json a = nlohmann::json::array();
+    for (double x : v) a.push_back(num(x));
+    return a;
+}
+
+/// Every state found: its invariants, frequency among the quenches and the deduplication's spread.
+nlohmann::json states_json(const EnumerationResult& r) {
     const double K = double(r.outcome.size());
     nlohmann::json states = nlohmann::json::array();
     for (std::size_t k = 0; k < r.states.size(); ++k) {
@@ -69,6 +75,10 @@ nlohmann::json EnumerateSummary::json() const {
                           {"max_dE_rel", s.max_dE_rel},
                           {"max_dlambda_rel", s.max_dlambda_rel}});
     }
+    return states;
+}
+
+nlohmann::json canonical_json(const std::vector<CanonicalPoint>& canonical) {
     nlohmann::json canon = nlohmann::json::array();
     for (const CanonicalPoint& p : canonical)
         canon.push_back({{"X", p.X},
@@ -78,8 +88,12 @@ nlohmann::json EnumerateSummary::json() const {
                          {"E_basin_err", num(p.E_basin_err)},
                          {"E_detH", num(p.E_detH)},
                          {"E_detH_err", num(p.E_detH_err)}});
+    return canon;
+}
+
+/// The discovery curve at about 200 log-spaced quench counts (every count is in run.h5).
+nlohmann::json discovery_json(const EnumerationResult& r) {
     const std::vector<std::size_t> curve = r.discovery_curve();
-    // The discovery curve at about 200 log-spaced quench counts (every count is in run.h5).
     nlohmann::json disc = nlohmann::json::array();
     std::size_t last = 0;
     for (int k = 0; k <= 200 && !curve.empty(); ++k) {
@@ -89,6 +103,12 @@ nlohmann::json EnumerateSummary::json() const {
         last = q;
         disc.push_back({q, curve[q - 1]});
     }
+    return disc;
+}
+
+/// The quenches' convergence and the deduplication's resolution: spreads within states against the
+/// smallest energy gap between them.
+nlohmann::json convergence_json(const EnumerationResult& r) {
     double max_dE = 0, max_dl = 0, min_gap = INFINITY;
     std::vector<double> E;
     for (const auto& s : r.states) {
@@ -98,19 +118,43 @@ nlohmann::json EnumerateSummary::json() const {
     }
     std::sort(E.begin(), E.end());
     for (std::size_t k = 0; k + 1 < E.size(); ++k) min_gap = std::min(min_gap, (E[k + 1] - E[k]) / E[k]);
+    const EnumerationConfig& c = r.config;
+    return {{"force_tol", c.quench.force_tol},
+            {"max_residual", r.max_residual},
+            {"max_dE_rel_within_states", max_dE},
+            {"max_dlambda_rel_within_states", max_dl},
+            {"min_dE_rel_between_states", num(min_gap)},
+            {"energy_tol", c.energy_tol},
+            {"spectrum_tol", c.spectrum_tol},
+            {"zero_tol", c.zero_tol},
+            {"mean_fire_iterations", r.mean_fire_iterations},
+            {"mean_newton_iterations", r.mean_newton_iterations}};
+}
+
+nlohmann::json entropy_json(const EntropyCurve& entropy) {
     nlohmann::json sparse = nlohmann::json::array();
     for (std::size_t b : entropy.sparse_bins) sparse.push_back({entropy.edges[b], entropy.edges[b + 1]});
-    nlohmann::json S = nlohmann::json::array();
-    for (double v : entropy.S) S.push_back(num(v));
-    auto nums = [](const std::vector<double>& v) {
-        nlohmann::json a = nlohmann::json::array();
-        for (double x : v) a.push_back(num(x));
-        return a;
-    };
-    const EnumerationConfig& c = r.config;
+    return {{"bin_edges", entropy.edges},
+            {"states_per_bin", entropy.states},
+            {"Sigma", entropy.sigma},
+            {"S", nums(entropy.S)},
+            {"sparse_bins", sparse},
+            {"fitted", entropy.fitted},
+            {"fit_degree", entropy.degree},
+            {"fit_E_range", {entropy.fit_E_lo, entropy.fit_E_hi}},
+            {"E", entropy.E_grid},
+            {"X_E", nums(entropy.X_E)},
+            {"X_E_lo", nums(entropy.X_E_lo)},
+            {"X_E_hi", nums(entropy.X_E_hi)}};
+}
+
+}  // namespace
+
+nlohmann::json EnumerateSummary::json() const {
+    const EnumerationResult& r = result;
     return {
-        {"n", c.n},
-        {"phi", c.phi},
+        {"n", r.config.n},
+        {"phi", r.config.phi},
         {"box_length", r.L},
         {"quenches", r.outcome.size()},
         {"n_states", r.states.size()},
@@ -129,34 +173,12 @@ nlohmann::json EnumerateSummary::json() const {
         {"chao1_ci", {richness.chao1_lo, richness.chao1_hi}},
         {"last_new_state_quench", r.last_discovery()},
         {"no_new_state_in_last_half", 2 * r.last_discovery() <= r.outcome.size()},
-        {"discovery_curve", disc},
-        {"convergence",
-         {{"force_tol", c.quench.force_tol},
-          {"max_residual", r.max_residual},
-          {"max_dE_rel_within_states", max_dE},
-          {"max_dlambda_rel_within_states", max_dl},
-          {"min_dE_rel_between_states", num(min_gap)},
-          {"energy_tol", c.energy_tol},
-          {"spectrum_tol", c.spectrum_tol},
-          {"zero_tol", c.zero_tol},
-          {"mean_fire_iterations", r.mean_fire_iterations},
-          {"mean_newton_iterations", r.mean_newton_iterations}}},
-        {"states", states},
+        {"discovery_curve", discovery_json(r)},
+        {"convergence", convergence_json(r)},
+        {"states", states_json(r)},
         {"E_spread", E_spread},
-        {"canonical", canon},
-        {"entropy",
-         {{"bin_edges", entropy.edges},
-          {"states_per_bin", entropy.states},
-          {"Sigma", entropy.sigma},
-          {"S", S},
-          {"sparse_bins", sparse},
-          {"fitted", entropy.fitted},
-          {"fit_degree", entropy.degree},
-          {"fit_E_range", {entropy.fit_E_lo, entropy.fit_E_hi}},
-          {"E", entropy.E_grid},
-          {"X_E", nums(entropy.X_E)},
-          {"X_E_lo", nums(entropy.X_E_lo)},
-          {"X_E_hi", nums(entropy.X_E_hi)}}},
+        {"canonical", canonical_json(canonical)},
+        {"entropy", entropy_json(entropy)},
         {"quench_seconds", r.seconds},
         {"quenches_per_second", r.seconds > 0 ? double(r.outcome.size()) / r.seconds : 0.0},
         {"units",
