@@ -78,6 +78,58 @@ DescentMethod read_descent_method(Scene& s) {
     return DescentMethod::automatic;
 }
 
+/// [anneal.descent]: how the end states are brought to force balance.
+DescentParams read_descent(Scene& s) {
+    DescentParams d;
+    d.method = read_descent_method(s);
+    d.fire_max_iterations = s.get_int("anneal.descent.fire_iterations", 2000, IntRange::non_negative());
+    d.newton = s.get_bool("anneal.descent.newton", true);
+    d.floor_factor = s.get_double("anneal.descent.floor_factor", 100, Range::at_least(1));
+    d.quench_force_tol = s.get_double("anneal.descent.quench_force_tol", 1e-10, Range::left_open(0, 1e-3));
+    return d;
+}
+
+/// The schedule, in the scene's energy unit: [anneal.trunk] (its start point and segments) and
+/// [anneal.branches.*]; every path validated; the sample interval from the longest segment when the
+/// scene gives none (samples_per_leg samples on it).
+void read_schedule(Scene& s, AnnealScene& c, std::int64_t sample_interval, std::int64_t samples_per_leg) {
+    AnnealConfig& a = c.config;
+    if (!s.has("anneal.trunk"))
+        throw InputError(fmt::format(
+            "scene file '{}': table [anneal.trunk] (start point and segments) is missing", s.source()));
+    if (!s.has("anneal.trunk.T_star") && !s.has("anneal.trunk.T_star_over_T_eff"))
+        throw InputError(
+            fmt::format("scene file '{}': [anneal.trunk] needs the start point: T_star (or "
+                        "T_star_over_T_eff) and T_aux (or T_aux_over_T_star)",
+                        s.source()));
+    a.trunk_start = read_point(s, "anneal.trunk", TemperaturePoint{1.0, 0.0}, c.T_eff);
+    a.trunk = read_segments(s, "anneal.trunk", a.trunk_start, c.T_eff, c.steps_scale);
+    const Schedule trunk(a.trunk_start, a.trunk);
+    std::vector<ScheduleBranch> branches;
+    for (const auto& name : s.table_keys("anneal.branches")) {
+        const std::string t = "anneal.branches." + name;
+        AnnealBranchSpec b;
+        b.name = name;
+        b.descent = s.get_bool(t + ".descent", true);
+        b.segments = read_segments(s, t, trunk.end(), c.T_eff, c.steps_scale);
+        branches.push_back({b.name, Schedule(trunk.end(), b.segments), b.descent});
+        a.branches.push_back(std::move(b));
+    }
+    if (a.branches.empty())
+        throw InputError(
+            fmt::format("scene file '{}': [anneal.branches] has no branch (e.g. [anneal.branches.path1] "
+                        "with a segment [anneal.branches.path1.cool])",
+                        s.source()));
+    const ScheduleTree tree(trunk, branches);  // validates every path
+    long longest = 0;
+    for (const auto& g : a.trunk) longest = std::max(longest, g.steps);
+    for (const auto& b : a.branches)
+        for (const auto& g : b.segments) longest = std::max(longest, g.steps);
+    a.sampler.sample_interval = sample_interval > 0
+                                    ? sample_interval
+                                    : std::max<long>(1, longest / static_cast<long>(samples_per_leg));
+}
+
 }  // namespace
 
 AnnealScene read_anneal_scene(Scene& s) {
@@ -117,49 +169,9 @@ AnnealScene read_anneal_scene(Scene& s) {
     c.checkpoint_seconds = s.get_double("anneal.checkpoint_seconds", 300, Range::positive());
     s.mark_execution_only("anneal.checkpoint_seconds");
     a.hessian_zero_tol = s.get_double("anneal.hessian_zero_tol", 1e-9, Range::open(0, 1e-3));
-    a.descent.method = read_descent_method(s);
-    a.descent.fire_max_iterations =
-        s.get_int("anneal.descent.fire_iterations", 2000, IntRange::non_negative());
-    a.descent.newton = s.get_bool("anneal.descent.newton", true);
-    a.descent.floor_factor = s.get_double("anneal.descent.floor_factor", 100, Range::at_least(1));
-    a.descent.quench_force_tol =
-        s.get_double("anneal.descent.quench_force_tol", 1e-10, Range::left_open(0, 1e-3));
+    a.descent = read_descent(s);
 
-    // The schedule, in the scene's energy unit.
-    if (!s.has("anneal.trunk"))
-        throw InputError(fmt::format(
-            "scene file '{}': table [anneal.trunk] (start point and segments) is missing", s.source()));
-    if (!s.has("anneal.trunk.T_star") && !s.has("anneal.trunk.T_star_over_T_eff"))
-        throw InputError(
-            fmt::format("scene file '{}': [anneal.trunk] needs the start point: T_star (or "
-                        "T_star_over_T_eff) and T_aux (or T_aux_over_T_star)",
-                        s.source()));
-    a.trunk_start = read_point(s, "anneal.trunk", TemperaturePoint{1.0, 0.0}, c.T_eff);
-    a.trunk = read_segments(s, "anneal.trunk", a.trunk_start, c.T_eff, c.steps_scale);
-    const Schedule trunk(a.trunk_start, a.trunk);
-    std::vector<ScheduleBranch> branches;
-    for (const auto& name : s.table_keys("anneal.branches")) {
-        const std::string t = "anneal.branches." + name;
-        AnnealBranchSpec b;
-        b.name = name;
-        b.descent = s.get_bool(t + ".descent", true);
-        b.segments = read_segments(s, t, trunk.end(), c.T_eff, c.steps_scale);
-        branches.push_back({b.name, Schedule(trunk.end(), b.segments), b.descent});
-        a.branches.push_back(std::move(b));
-    }
-    if (a.branches.empty())
-        throw InputError(
-            fmt::format("scene file '{}': [anneal.branches] has no branch (e.g. [anneal.branches.path1] "
-                        "with a segment [anneal.branches.path1.cool])",
-                        s.source()));
-    const ScheduleTree tree(trunk, branches);  // validates every path
-    long longest = 0;
-    for (const auto& g : a.trunk) longest = std::max(longest, g.steps);
-    for (const auto& b : a.branches)
-        for (const auto& g : b.segments) longest = std::max(longest, g.steps);
-    a.sampler.sample_interval = sample_interval > 0
-                                    ? sample_interval
-                                    : std::max<long>(1, longest / static_cast<long>(samples_per_leg));
+    read_schedule(s, c, sample_interval, samples_per_leg);
     return c;
 }
 
