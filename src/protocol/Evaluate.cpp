@@ -76,6 +76,29 @@ ForceTotals contact_forces(Particles& p, const Box& box, double skin, double E_s
     return ff.compute(p, box, 0.0, /*virial=*/true);
 }
 
+/// The Lees-Edwards box of sides L whose image above is shifted by the tilt xy (equivalently by xy
+/// modulo Lx). set_strain computes offset = fmod(gamma Ly, Lx); the gamma picked (within a few
+/// ulps) makes it exactly that.
+LeesEdwardsBox box_with_tilt(const Vec3& L, double xy) {
+    double offset = std::fmod(xy, L.x());
+    if (offset < 0) offset += L.x();
+    if (offset >= L.x()) offset = 0;
+    LeesEdwardsBox box(L, 0.0);
+    double gamma = offset / L.y();
+    double best_gamma = gamma, best_err = std::numeric_limits<double>::infinity();
+    for (int step = 0; step < 16 && best_err > 0; ++step) {
+        box.set_strain(gamma);
+        const double err = std::abs(box.offset() - offset);
+        if (err < best_err) {
+            best_err = err;
+            best_gamma = gamma;
+        }
+        gamma = std::nextafter(gamma, box.offset() < offset ? std::numeric_limits<double>::infinity() : 0.0);
+    }
+    box.set_strain(best_gamma);
+    return box;
+}
+
 }  // namespace
 
 EvaluationResult evaluate_configuration(const Configuration& config, const Material& material) {
@@ -124,26 +147,7 @@ EvaluationResult evaluate_configuration(const Configuration& config, const Mater
     if (xy == 0) {
         t = contact_forces(p, PeriodicBox(L), skin, el.E_star, d);
     } else {
-        // The image above is shifted by xy, equivalently by xy modulo Lx. set_strain computes
-        // offset = fmod(gamma Ly, Lx); pick the gamma (within a few ulps) that makes it exactly that.
-        double offset = std::fmod(xy, L.x());
-        if (offset < 0) offset += L.x();
-        if (offset >= L.x()) offset = 0;
-        LeesEdwardsBox box(L, 0.0);
-        double gamma = offset / L.y();
-        double best_gamma = gamma, best_err = std::numeric_limits<double>::infinity();
-        for (int step = 0; step < 16 && best_err > 0; ++step) {
-            box.set_strain(gamma);
-            const double err = std::abs(box.offset() - offset);
-            if (err < best_err) {
-                best_err = err;
-                best_gamma = gamma;
-            }
-            gamma =
-                std::nextafter(gamma, box.offset() < offset ? std::numeric_limits<double>::infinity() : 0.0);
-        }
-        box.set_strain(best_gamma);
-        t = contact_forces(p, box, skin, el.E_star, d);
+        t = contact_forces(p, box_with_tilt(L, xy), skin, el.E_star, d);
     }
 
     const double f0 = G * d * d;
