@@ -2,7 +2,7 @@
 """calibrate_errors.py: are the engine's error bars right? Independent reruns against reported errors.
 
 Usage:
-  calibrate_errors.py shear    [--edwards BIN] [--runs 20] [--n 200] [--strain 4] [--replicas 2] [--work DIR]
+  calibrate_errors.py shear    [--edwards BIN] [--runs 20] [--n 200] [--strain 4] [--replicas 2] [--first-run 0] [--work DIR]
   calibrate_errors.py exchange [--edwards BIN] [--runs 20] [--work DIR]
   calibrate_errors.py table DIR [DIR ...]          (the table again, from finished campaigns)
 
@@ -145,7 +145,7 @@ def run_campaign(args, scene, sets, seed_step, keys):
     with open(os.path.join(args.work, "campaign.json"), "w") as f:
         json.dump({"scene": scene, "settings": dict(s.split("=", 1) for s in sets), "edwards": args.edwards}, f)
     for k in range(args.runs):
-        seed = 1 + seed_step * k
+        seed = 1 + seed_step * (args.first_run + k)
         out = os.path.join(args.work, f"seed_{seed:05d}")
         if os.path.exists(os.path.join(out, "summary.json")):
             continue
@@ -170,6 +170,9 @@ def main(argv):
         q = sub.add_parser(name)
         q.add_argument("--edwards", default=os.path.join(REPO, "build", "edwards"))
         q.add_argument("--runs", type=int, default=20)
+        q.add_argument("--first-run", type=int, default=0,
+                       help="the campaign's runs are k = FIRST_RUN .. FIRST_RUN + RUNS - 1 (seed 1 + step k): "
+                            "fresh seeds for a repeat of an earlier campaign")
         q.add_argument("--work", default=None)
         q.add_argument("--set", action="append", default=[], help="extra scene overrides KEY=VALUE")
         if name == "shear":

@@ -19,7 +19,8 @@ import sys
 
 sys.dont_write_bytecode = True
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from error_cost import linfit, user_seconds  # noqa: E402  (the study's job runner and fit, one directory)
+from study_jobs import user_seconds  # noqa: E402  (the studies' job runner and fit, one directory)
+from study_stats import linfit  # noqa: E402
 
 
 def chi2_q(chi2, dof):
