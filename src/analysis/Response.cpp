@@ -220,7 +220,20 @@ void fit_response(ResponseEstimate& r, const LagCurves& curves, std::size_t a, s
     r.drift_velocity = make_value(summarize_replicates(est.v, v_rep, n_units, o.bootstrap));
     if (forced) {
         r.chi = make_value(summarize_replicates(est.v / F, chi_rep, n_units, o.bootstrap));
-        r.T_eff = make_value(summarize_replicates(est.D * F / est.v, T_rep, n_units, o.bootstrap));
+        // T_eff's error by the delta method over the replicates, T (1 + dD_k / D - dv_k / v): the SD of
+        // the replicates' own ratios has the heavy tail of 1 / v_k where v is known to ~30% (a replicate
+        // 3 sigma from v = 0 sends it far out; synthetic walks with chi_err / chi = 0.4: rms error 44x
+        // the spread of the values). The percentile interval stays that of the ratios (they have no
+        // such tail in their quantiles, and keep the ratio's asymmetry).
+        const double T = est.D * F / est.v;
+        std::vector<double> T_lin(B);
+        for (std::size_t k = 0; k < B; ++k)
+            T_lin[k] = T * (1.0 + (D_rep[k] - est.D) / est.D - (v_rep[k] - est.v) / est.v);
+        const BootstrapResult ratios = summarize_replicates(T, T_rep, n_units, o.bootstrap);
+        BootstrapResult delta = summarize_replicates(T, T_lin, n_units, o.bootstrap);
+        delta.ci_low = ratios.ci_low;
+        delta.ci_high = ratios.ci_high;
+        r.T_eff = make_value(delta);
         r.T_eff_parametric = make_value(summarize_replicates(est.Tp, Tp_rep, n_units, o.bootstrap));
     }
 }

@@ -1,6 +1,7 @@
 // The D / chi / T_eff estimator on synthetic drift-diffusion with known D and chi F: coverage, F = 0, window,
 // kurtosis.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -299,4 +300,45 @@ TEST_CASE("a TrajectorySet of views estimates as the trajectories it views, bit 
     // One kind only: a set holding trajectories and views is refused.
     view.z.push_back(owned.z[0]);
     CHECK_THROWS_WITH(estimate_response(view, 2.0), Catch::Contains("give one kind"));
+}
+
+// A weak drift, chi known to 17% (the shear runs' chi_err / chi at N = 200, strain 4: 0.15-0.35).
+// T_eff = D F / v then has the heavy tail of 1 / v over the bootstrap's replicates: one replicate near
+// v = 0 sends its ratio far out, and the SD of the replicates' ratios with it. In 40 shear reruns at
+// phi = 0.6470 (K = 100..139, README "Error bars") two runs reported 1.8x and 5.3x the error of
+// T_eff_parametric for nearly the same value, and sqrt(<err^2>) / spread was 3.2 +- 1.3. The delta
+// method over the same replicates, T (1 + dD_k / D - dv_k / v), has no such tail. Over 300 seeds the
+// spread of the values is their true error (to 1/sqrt(2 x 299) = 4%), so sqrt(<err^2>) / spread must
+// lie in [0.8, 1.25]; and T_eff's error may not exceed 1.5x that of T_eff_parametric (the same
+// quantity by a slope, which has no ratio) in any seed. Measured with these seeds: the SD of the
+// ratios 5.7 and 3.7x; the delta method 1.00 and 1.00x (mean 0.87x). At chi_err / chi = 0.20 (v =
+// 0.025): 278 and 135x before, 1.15 and 0.99x now.
+TEST_CASE("T_eff's error has no heavy tail where chi is known to 17%") {
+    WalkParams p;
+    p.v = 0.03;
+    const double F = 2.0;
+    const int seeds = 300;
+    std::vector<double> T, e, chi_rel;
+    double worst = 0;  // T_eff's error over T_eff_parametric's
+    for (int s = 0; s < seeds; ++s) {
+        const ResponseEstimate r = estimate_response(drift_diffusion(p, 20000 + s), F);
+        T.push_back(r.T_eff.value);
+        e.push_back(r.T_eff.error);
+        chi_rel.push_back(r.chi.error / r.chi.value);
+        worst = std::max(worst, r.T_eff.error / r.T_eff_parametric.error);
+    }
+    std::vector<double> sorted = chi_rel;
+    std::sort(sorted.begin(), sorted.end());
+    const double median_chi_rel = sorted[sorted.size() / 2];
+    double m = 0, s2 = 0, e2 = 0;
+    for (double v : T) m += v;
+    m /= seeds;
+    for (int k = 0; k < seeds; ++k) s2 += (T[k] - m) * (T[k] - m), e2 += e[k] * e[k];
+    const double ratio = std::sqrt(e2 / seeds / (s2 / (seeds - 1)));
+    INFO("median chi_err / chi " << median_chi_rel << "; sqrt(<err^2>) / spread " << ratio
+                                 << "; largest T_eff_err / T_eff_parametric_err " << worst);
+    CHECK(median_chi_rel > 0.15);  // the regime meant
+    CHECK(ratio > 0.8);
+    CHECK(ratio < 1.25);
+    CHECK(worst < 1.5);
 }
