@@ -25,6 +25,16 @@ struct Job {
     const ShearRecord& record() const { return run ? run->record() : rec; }
 };
 
+/// The shear rate of inertial number I: I sqrt(P_I) with d = rho = 1, P_I the reduced
+/// ShearScene::rate_pressure_Pa, or the shear's pressure P without one.
+double shear_rate_of(const ShearScene& cfg, double I, double P);
+
+/// Every (model, rate, replica) job sheared, on cfg.threads. With common_phi every job's pre-shear
+/// runs alone first (the stage its full run repeats bitwise), and every job of a (model, rate) then
+/// shears at the mean volume fraction of its group. With a target (ShearScene::target) each job keeps
+/// its ShearRun for the extensions.
+std::vector<Job> run_jobs(const ShearScene& cfg, bool common_phi, bool quiet);
+
 /// The jobs of one (model, rate).
 std::vector<const Job*> group(const std::vector<Job>& jobs, const std::string& model, double I);
 /// Whether tracer `id` of `r` is forced like the first set (those make the overall estimate).
