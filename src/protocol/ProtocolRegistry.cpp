@@ -15,8 +15,8 @@ namespace edwards {
 const std::vector<ProtocolEntry>& protocols() {
     static const std::vector<ProtocolEntry> table = {
         make_protocol("prepare", false, read_prepare_scene, run_prepare_protocol),
-        make_protocol("shear", false, read_shear_scene, run_shear_protocol),
-        make_protocol("shear_states", false, read_shear_states_scene, run_shear_states_protocol),
+        make_protocol("shear", true, read_shear_scene, run_shear_protocol),
+        make_protocol("shear_states", true, read_shear_states_scene, run_shear_states_protocol),
         make_protocol("anneal", true, read_anneal_scene, run_anneal_protocol),
         make_protocol("verify", true, read_verify_scene, run_verify_protocol),
         make_protocol("enumerate", false, read_enumerate_scene, run_enumerate_protocol),

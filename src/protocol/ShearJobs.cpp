@@ -7,11 +7,13 @@
 #include <memory>
 #include <mutex>
 #include <stdexcept>
+#include <string>
 
 #include "edwards/core/Distributed.hpp"
 #include "edwards/core/Progress.hpp"
 #include "edwards/io/Archive.hpp"
 #include "edwards/protocol/Prepare.hpp"
+#include "ShearCheckpoint.hpp"
 #include "ShearJobs.hpp"
 #include "ShearRecordArchive.hpp"
 
@@ -94,28 +96,42 @@ double shear_rate_of(const ShearScene& cfg, double I, double P) {
     return I * std::sqrt(P_I);
 }
 
-std::vector<Job> run_jobs(const ShearScene& cfg, bool common_phi, bool quiet) {
+std::vector<Job> run_jobs(const ShearScene& cfg, bool common_phi, bool quiet, const CheckpointOptions* ck,
+                          const std::string& prefix) {
     const double P = cfg.base.pressure_Pa / Units(cfg.base.material).stress;
     std::vector<Job> jobs;
     for (const auto& m : cfg.models)
         for (double I : cfg.inertial_numbers)
             for (int r = 0; r < cfg.replicas; ++r) jobs.push_back({m, I, r, {}, 0.0, nullptr});
+    auto name = [&](const Job& j) { return job_checkpoint_name(prefix, j); };
+    auto phi_name = [&](const Job& j) { return name(j) + "_preshear"; };
 
     // Packings: one per (model, replica), shared by the rates (prepared once, on the worker threads).
-    // Each is used by this rank's jobs of it (twice each with common_phi: the pre-shear, then the run).
+    // Each is used by this rank's jobs of it (twice each with common_phi: the pre-shear, then the run),
+    // but for the stages a resume loads from their checkpoints.
     std::map<std::pair<std::string, int>, std::size_t> uses;
     for (std::size_t k = 0; k < jobs.size(); ++k)
-        if (job_rank(k) == rank_index()) uses[{jobs[k].model, jobs[k].replica}] += common_phi ? 2 : 1;
+        if (job_rank(k) == rank_index())
+            uses[{jobs[k].model, jobs[k].replica}] +=
+                (common_phi && !will_load(ck, phi_name(jobs[k]))) + !will_load(ck, name(jobs[k]));
     PackingCache packings(cfg, std::move(uses));
     auto packing = [&](const Job& j) { return packings.take(j.model, j.replica); };
+    RunControl stop_only;
+    if (ck) stop_only.stop = ck->stop;
 
+    // With checkpoints, each pre-shear's volume fraction is kept (a resume does not repeat the stage).
     std::map<std::pair<std::string, double>, double> group_phi;
     if (common_phi) {
         run_distributed(
             jobs.size(), cfg.threads,
             [&](std::size_t k) {
+                const JobCheckpoint c(ck, phi_name(jobs[k]));
+                if (load_phi(c, jobs[k].preshear_phi)) return;
+                if (c.stop_requested()) throw Interrupted("stopped before a job started");
                 PreparedPacking pk = packing(jobs[k]);
-                jobs[k].preshear_phi = run_preshear(job_config(cfg, jobs[k], P), std::move(pk.particles), pk.box).phi;
+                jobs[k].preshear_phi =
+                    run_preshear(job_config(cfg, jobs[k], P), std::move(pk.particles), pk.box, &stop_only).phi;
+                save_phi(c, jobs[k].preshear_phi);
             },
             [&](std::size_t k) { return sealed_bytes("phi", [&](ArchiveWriter& a) { a.put(jobs[k].preshear_phi); }); },
             [&](std::size_t k, const std::string& b) {
@@ -129,17 +145,34 @@ std::vector<Job> run_jobs(const ShearScene& cfg, bool common_phi, bool quiet) {
     std::atomic<long> done{0};
     Progress progress("shear", static_cast<long>(jobs.size()), !quiet);
     // Each job on its rank; the others receive its record (a run to a target error stays on its rank).
+    // A job is resumed from its checkpoint (its record, or its run between two samples) or started; its
+    // measurement checkpoints every ck->interval_seconds and on a stop request; a finished job keeps its
+    // record (with a target: its run, which the extensions continue).
     run_distributed(
         jobs.size(), cfg.threads,
         [&](std::size_t k) {
             Job& j = jobs[k];
-            PreparedPacking pk = packing(j);
             ShearConfig sc = job_config(cfg, j, P);
             if (common_phi) sc.phi = group_phi.at({j.model, j.I});
-            if (cfg.target.active())
-                j.run = std::make_unique<ShearRun>(sc, std::move(pk.particles), pk.box);  // kept for its extensions
-            else
-                j.rec = run_shear(sc, std::move(pk.particles), pk.box);
+            const JobCheckpoint c(ck, name(j));
+            bool ran = false;
+            if (!load_job(c, sc, j)) {
+                if (c.stop_requested()) throw Interrupted("stopped before a job started");
+                PreparedPacking pk = packing(j);
+                j.run = std::make_unique<ShearRun>(sc, std::move(pk.particles), pk.box, stop_only);
+                ran = true;
+            }
+            if (j.run) {
+                ran = ran || j.run->samples_due() > 0;
+                if (!j.run->finish(c.control([&] { save_run(c, *j.run); }))) interrupt_run(c, *j.run);
+                if (!cfg.target.active()) {
+                    j.rec = j.run->take_record();
+                    j.run.reset();
+                    save_record(c, j.rec);
+                } else if (ran) {
+                    save_run(c, *j.run);  // kept for its extensions (ShearTargetLoop.cpp)
+                }
+            }
             ++done;
         },
         [&](std::size_t k) { return shear_record_bytes(jobs[k].record()); },

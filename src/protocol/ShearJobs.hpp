@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "edwards/analysis/Response.hpp"
+#include "edwards/protocol/Checkpoint.hpp"
 #include "edwards/protocol/Shear.hpp"
 #include "edwards/protocol/ShearProtocol.hpp"
 #include "edwards/protocol/ShearTarget.hpp"
@@ -32,8 +33,10 @@ double shear_rate_of(const ShearScene& cfg, double I, double P);
 /// Every (model, rate, replica) job sheared, on cfg.threads. With common_phi every job's pre-shear
 /// runs alone first (the stage its full run repeats bitwise), and every job of a (model, rate) then
 /// shears at the mean volume fraction of its group. With a target (ShearScene::target) each job keeps
-/// its ShearRun for the extensions.
-std::vector<Job> run_jobs(const ShearScene& cfg, bool common_phi, bool quiet);
+/// its ShearRun for the extensions. With checkpoints (`ck` enabled) every job and pre-shear is
+/// resumed or checkpointed (ShearCheckpoint.hpp), under names starting with `prefix`.
+std::vector<Job> run_jobs(const ShearScene& cfg, bool common_phi, bool quiet, const CheckpointOptions* ck,
+                          const std::string& prefix);
 
 /// The jobs of one (model, rate).
 std::vector<const Job*> group(const std::vector<Job>& jobs, const std::string& model, double I);
@@ -52,7 +55,12 @@ std::vector<double> pooled(const std::vector<const Job*>& js, std::vector<double
 /// parallel, on cfg.threads) until its targets are met or its budget runs out; then each job's record
 /// is moved out of its run. The outcomes (cost, strain, blocks, why it stopped, the pinned lag) by
 /// (model, rate); their errors are filled from the summary's estimates (with_errors).
+/// With checkpoints, every run is checkpointed after each block (and within it, as run_jobs does),
+/// and the loop's own state (each group's blocks and outcome so far, the block in progress) before
+/// each block, so that a resume continues the loop where it stopped.
 std::map<std::pair<std::string, double>, ShearTargetOutcome> extend_to_target(const ShearScene& cfg, double P,
-                                                                             std::vector<Job>& jobs, bool quiet);
+                                                                             std::vector<Job>& jobs, bool quiet,
+                                                                             const CheckpointOptions* ck,
+                                                                             const std::string& prefix);
 
 }  // namespace edwards::shear_jobs

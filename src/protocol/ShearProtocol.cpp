@@ -222,7 +222,8 @@ std::vector<ShearSummary::RateSweep> rate_sweep(const std::vector<std::string>& 
 
 }  // namespace
 
-ShearSummary measure_shear(const ShearScene& cfg, bool quiet) {
+ShearSummary measure_shear(const ShearScene& cfg, bool quiet, const CheckpointOptions* checkpoint,
+                           const std::string& name) {
     ShearSummary out;
     out.material = cfg.base.material;
     out.pressure = cfg.base.pressure_Pa / Units(cfg.base.material).stress;
@@ -232,9 +233,9 @@ ShearSummary measure_shear(const ShearScene& cfg, bool quiet) {
             std::fprintf(stderr, "edwards run: warning: inertial number %g is above the quasi-static range the "
                          "scene declares (shear.quasi_static_max_I = %g)\n", I, cfg.quasi_static_max_I);
     const bool common_phi = cfg.common_phi && cfg.replicas > 1;  // one replica keeps its own volume
-    std::vector<Job> jobs = run_jobs(cfg, common_phi, quiet);
+    std::vector<Job> jobs = run_jobs(cfg, common_phi, quiet, checkpoint, name);
     std::map<std::pair<std::string, double>, ShearTargetOutcome> outcomes;
-    if (cfg.target.active()) outcomes = extend_to_target(cfg, P, jobs, quiet);
+    if (cfg.target.active()) outcomes = extend_to_target(cfg, P, jobs, quiet, checkpoint, name);
     for (const auto& model : cfg.models)
         for (double I : cfg.inertial_numbers) {
             const std::vector<const Job*> js = group(jobs, model, I);
@@ -260,7 +261,12 @@ ShearSummary measure_shear(const ShearScene& cfg, bool quiet) {
 }
 
 ShearSummary run_shear_protocol(const ShearScene& cfg, RunContext& ctx) {
-    ShearSummary s = measure_shear(cfg, ctx.quiet);
+    std::optional<CheckpointOptions> ck;
+    if (ctx.checkpoint) {
+        ck = *ctx.checkpoint;
+        ck->interval_seconds = cfg.checkpoint_seconds;
+    }
+    ShearSummary s = measure_shear(cfg, ctx.quiet, ck ? &*ck : nullptr);
     s.write_outputs(ctx.h5, ctx.out_dir);
     std::fputs(s.table().c_str(), stdout);
     return s;

@@ -29,6 +29,10 @@ std::string shear_record_bytes(const ShearRecord& r) {
     return sealed_bytes(kind, [&](ArchiveWriter& a) { fields(r, FieldWriter{a}); });
 }
 
+void save_shear_record(ArchiveWriter& a, const ShearRecord& r) { fields(r, FieldWriter{a}); }
+
+void load_shear_record(ArchiveReader& a, ShearRecord& r) { fields(r, FieldReader{a}); }
+
 ShearRecord shear_record_from_bytes(const std::string& bytes) {
     ShearRecord r;
     read_sealed(bytes, kind, [&](ArchiveReader& a) { fields(r, FieldReader{a}); });

@@ -80,6 +80,10 @@ ShearScene read_shear_scene(Scene& s) {
     read_target_keys(s, c);
     c.threads = static_cast<int>(s.get_int("shear.threads", c.threads, IntRange::between(0, 1024)));
     s.mark_execution_only("shear.threads");
+    if (s.has("shear.checkpoint_seconds")) {  // read only when given: scenes without it resolve as before
+        c.checkpoint_seconds = s.get_double("shear.checkpoint_seconds", std::nullopt, Range::positive());
+        s.mark_execution_only("shear.checkpoint_seconds");
+    }
     c.energy_bins = static_cast<int>(s.get_int("shear.energy_bins", c.energy_bins, IntRange::between(2, 100000)));
     b.trajectory_every =
         static_cast<int>(s.get_int("output.trajectory_every", b.trajectory_every, IntRange::non_negative()));

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <optional>
 
 #include "edwards/core/Ranks.hpp"
 
@@ -34,12 +35,12 @@ ShearStatesSummary::PhiTrend phi_trend(const std::vector<ShearSummary>& summarie
 
 }  // namespace
 
-ShearStatesSummary measure_shear_states(const ShearStatesScene& cfg, bool quiet) {
+ShearStatesSummary measure_shear_states(const ShearStatesScene& cfg, bool quiet, const CheckpointOptions* checkpoint) {
     ShearStatesSummary out;
     out.states = cfg.states;
     for (const ShearState& st : cfg.states) {
         if (!quiet && is_root_rank()) std::fprintf(stderr, "shear_states: state %s\n", st.name.c_str());
-        ShearSummary s = measure_shear(cfg.state_scene(st), quiet);
+        ShearSummary s = measure_shear(cfg.state_scene(st), quiet, checkpoint, st.name + "_");
         s.label = st.name;
         out.summaries.push_back(std::move(s));
     }
@@ -50,7 +51,12 @@ ShearStatesSummary measure_shear_states(const ShearStatesScene& cfg, bool quiet)
 }
 
 ShearStatesSummary run_shear_states_protocol(const ShearStatesScene& cfg, RunContext& ctx) {
-    ShearStatesSummary s = measure_shear_states(cfg, ctx.quiet);
+    std::optional<CheckpointOptions> ck;
+    if (ctx.checkpoint) {
+        ck = *ctx.checkpoint;
+        ck->interval_seconds = cfg.shear.checkpoint_seconds;
+    }
+    ShearStatesSummary s = measure_shear_states(cfg, ctx.quiet, ck ? &*ck : nullptr);
     for (const ShearSummary& st : s.summaries) st.write_outputs(ctx.h5, ctx.out_dir);
     std::fputs(s.table().c_str(), stdout);
     return s;

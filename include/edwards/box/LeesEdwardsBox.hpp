@@ -42,6 +42,12 @@ public:
         m_offset = std::fmod(gamma * m_L.y(), m_L.x());
         if (m_offset < 0) m_offset += m_L.x();
     }
+    /// Restore a state exactly as strain() and offset() returned it (a checkpoint: set_strain would
+    /// recompute the offset, which after many steps differs from the advanced one in its last bits).
+    void restore(double gamma, double offset) {
+        m_strain = gamma;
+        m_offset = offset;
+    }
     /// Advance the shear by a time dt.
     void advance(double dt) {
         const double d_gamma = m_rate * dt;

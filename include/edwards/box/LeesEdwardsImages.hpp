@@ -1,12 +1,15 @@
 // Integer image counts that unwrap Lees-Edwards positions with the box vectors of each frame (H5MD image).
 #pragma once
 #include <cmath>
+#include <cstdint>
 #include <cstddef>
 #include <vector>
 
 #include <Eigen/Core>
+#include <fmt/format.h>
 
 #include "edwards/box/LeesEdwardsBox.hpp"
+#include "edwards/core/Error.hpp"
 #include "edwards/core/Particles.hpp"
 
 namespace edwards {
@@ -70,6 +73,32 @@ public:
             out[id].x() += static_cast<int>(static_cast<long>(k.y()) * m_wraps - m_c[id]);
         }
         return out;
+    }
+
+    /// Checkpoint: every member, bitwise (`Archive`: ArchiveWriter / ArchiveReader, io/Archive.hpp).
+    template <class Archive>
+    void save(Archive& a) const {
+        a.put(m_start);
+        a.put(m_last_y);
+        a.put(std::vector<std::int64_t>(m_c.begin(), m_c.end()));
+        a.put(static_cast<std::int64_t>(m_wraps));
+        a.put(m_offset);
+        a.put(static_cast<std::int64_t>(m_builds));
+    }
+    /// Restore what save() wrote for `n` particles (InputError naming the file when the sizes differ).
+    template <class Archive>
+    void load(Archive& a, std::size_t n) {
+        a.get(m_start);
+        a.get(m_last_y);
+        const auto c = a.template get_vector<std::int64_t>();
+        m_c.assign(c.begin(), c.end());
+        m_wraps = static_cast<long>(a.get_int());
+        a.get(m_offset);
+        m_builds = static_cast<std::size_t>(a.get_int());
+        const bool empty = m_start.empty() && m_last_y.empty() && m_c.empty();  // never started
+        if (!empty && (m_start.size() != n || m_last_y.size() != n || m_c.size() != n))
+            throw InputError(fmt::format("checkpoint '{}': trajectory-image record: {} entries for N = {}",
+                                         a.path().string(), m_start.size(), n));
     }
 
 private:

@@ -9,8 +9,12 @@
 #include "edwards/box/PeriodicBox.hpp"
 #include "edwards/core/Material.hpp"
 #include "edwards/core/Particles.hpp"
+#include "edwards/sampler/SamplerTypes.hpp"
 
 namespace edwards {
+
+class ArchiveReader;
+class ArchiveWriter;
 
 /// A set of tracers pulled along +z by a constant force (reduced units G d_L^2).
 /// Members: species (-1 = any) and a random fraction of them, or explicit ids.
@@ -109,9 +113,22 @@ struct ShearRecord {
 /// cfg.samples samples over cfg.measure_strain) into record(); extend() then continues the
 /// measurement at the same sample spacing, bitwise as one longer loop would have. Used by the
 /// shear protocol's stop at a target error (ShearTarget); run_shear is ShearRun(...).take_record().
+///
+/// Checkpoints. With a RunControl the measurement looks at the control at every sample boundary:
+/// after `checkpoint_seconds` of wall time it calls `checkpoint` (where save() captures the run
+/// exactly), and on a stop request it returns with the measurement unfinished (samples_due() > 0;
+/// finish() continues it). A run saved, loaded into a ShearRun built from the archive and continued
+/// is bitwise the uninterrupted one. The pre-shear and the transient are not checkpointed: a stop
+/// there throws Interrupted (the job starts again).
 class ShearRun {
 public:
     ShearRun(const ShearConfig& cfg, Particles p, const PeriodicBox& box);
+    /// The pre-shear and the transient under `control` (a stop request throws Interrupted); the first
+    /// cfg.samples samples are then due: finish() measures them.
+    ShearRun(const ShearConfig& cfg, Particles p, const PeriodicBox& box, const RunControl& control);
+    /// The run save() wrote, for the same cfg (InputError naming the archive and the record when the
+    /// state does not fit: another contact model, sizes, counters out of range).
+    ShearRun(const ShearConfig& cfg, ArchiveReader& a);
     ~ShearRun();
     ShearRun(const ShearRun&) = delete;
     ShearRun& operator=(const ShearRun&) = delete;
@@ -119,6 +136,16 @@ public:
     /// `samples` (>= 1) more samples appended to record(): its series, frames, quenches, end state,
     /// steps and wall_seconds follow.
     void extend(long samples);
+    /// As extend(samples), under `control`: false when a stop request left samples due.
+    bool extend(long samples, const RunControl& control);
+    /// The samples still due of the measurement in progress (one a stop interrupted, or the first
+    /// of a run built with a control; 0: none).
+    long samples_due() const;
+    /// Continue the measurement in progress to its end (none: nothing to do); false when stopped again.
+    bool finish(const RunControl& control);
+    /// The whole state between two samples (particles, box, neighbour list, contact histories,
+    /// counters, images, the record so far), bitwise.
+    void save(ArchiveWriter& a) const;
     const ShearRecord& record() const;
     /// The record, moved out: the run is spent.
     ShearRecord take_record();
@@ -133,8 +160,10 @@ private:
 ShearRecord run_shear(const ShearConfig& cfg, Particles p, const PeriodicBox& box);
 
 /// Only the pressure-controlled pre-shear of run_shear (bitwise the same stage): a record with phi
-/// (the volume fraction it reached), volume, preshear_phi_start, preshear_pressure_end, steps.
-ShearRecord run_preshear(const ShearConfig& cfg, Particles p, const PeriodicBox& box);
+/// (the volume fraction it reached), volume, preshear_phi_start, preshear_pressure_end, steps. With a
+/// control, a stop request throws Interrupted.
+ShearRecord run_preshear(const ShearConfig& cfg, Particles p, const PeriodicBox& box,
+                         const RunControl* control = nullptr);
 
 /// Members of each tracer set (ids), drawn reproducibly from cfg.seed; sets are disjoint.
 std::vector<std::vector<std::int64_t>> assign_tracers(const ShearConfig& cfg, const Particles& p);

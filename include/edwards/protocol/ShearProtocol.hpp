@@ -29,6 +29,9 @@ struct ShearScene {
     bool common_phi = false;
     int threads = 0;
     int energy_bins = 50;
+    /// Wall time between checkpoints of a running job [s] (scene key shear.checkpoint_seconds, read
+    /// only when given; it does not change results).
+    double checkpoint_seconds = 300;
     /// Measure each (model, rate) until T_eff (and/or <E>) reaches a relative error, within a budget.
     ShearTarget target;
 };
@@ -43,8 +46,12 @@ void read_volume_keys(Scene& scene, const std::string& prefix, ShearScene& c);
 /// The target keys (shear.target_rel_error, shear.target_rel_error_E, shear.max_measure_strain,
 /// shear.max_wall_seconds), read only when given; c.base.measure_strain must already be read.
 void read_target_keys(Scene& scene, ShearScene& c);
-/// The sweep's runs and estimates (nothing written; progress on stderr unless quiet).
-ShearSummary measure_shear(const ShearScene& cfg, bool quiet);
+/// The sweep's runs and estimates (nothing written; progress on stderr unless quiet). With
+/// `checkpoint` (enabled) every job checkpoints into its directory, under names starting with `name`
+/// (a state of shear_states; empty for the shear protocol), and a resume continues them: the result
+/// is bitwise that of an uninterrupted run.
+ShearSummary measure_shear(const ShearScene& cfg, bool quiet, const CheckpointOptions* checkpoint = nullptr,
+                           const std::string& name = "");
 /// The protocol: measure_shear, its series into run.h5 and its table on stdout.
 ShearSummary run_shear_protocol(const ShearScene& cfg, RunContext& ctx);
 

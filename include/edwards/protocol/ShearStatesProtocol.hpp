@@ -24,7 +24,8 @@ struct ShearStatesScene {
 /// [states.<name>] with pressure_MPa or phi.
 ShearStatesScene read_shear_states_scene(Scene& scene);
 /// Every state's measure_shear, then the trends (nothing written).
-ShearStatesSummary measure_shear_states(const ShearStatesScene& cfg, bool quiet);
+ShearStatesSummary measure_shear_states(const ShearStatesScene& cfg, bool quiet,
+                                        const CheckpointOptions* checkpoint = nullptr);
 /// The protocol: measure_shear_states; each state's series into run.h5 and its files under the state's
 /// name; the table on stdout.
 ShearStatesSummary run_shear_states_protocol(const ShearStatesScene& cfg, RunContext& ctx);

@@ -35,7 +35,7 @@ int shipped_scenes_of(const std::string& name) {
 }
 }  // namespace
 
-TEST_CASE("ProtocolRegistry: names are unique, found by name, and the checkpointed ones are anneal and verify") {
+TEST_CASE("ProtocolRegistry: names are unique, found by name, and the checkpointed ones are anneal, verify, exchange, entropy, shear and shear_states") {
     std::set<std::string> names;
     for (const ProtocolEntry& p : protocols()) {
         CHECK(names.insert(p.name).second);
@@ -48,7 +48,9 @@ TEST_CASE("ProtocolRegistry: names are unique, found by name, and the checkpoint
     CHECK(find_protocol("anneal")->checkpointed);
     CHECK(find_protocol("verify")->checkpointed);
     CHECK_FALSE(find_protocol("prepare")->checkpointed);
-    CHECK_FALSE(find_protocol("shear")->checkpointed);
+    CHECK(find_protocol("shear")->checkpointed);
+    CHECK(find_protocol("shear_states")->checkpointed);
+    CHECK_FALSE(find_protocol("enumerate")->checkpointed);
 }
 
 TEST_CASE("ProtocolRegistry: every registered protocol has a shipped scene in protocols/ that reads and validates") {
