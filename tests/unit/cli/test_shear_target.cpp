@@ -106,8 +106,8 @@ TEST_CASE("edwards run: shear.target_rel_error extends the measurement until T_e
         CHECK(pinned == rb.at("estimate").at("fit_window").at("lag_last").get<long>());
         CHECK(res.at("estimate").at("fit_window").at("lag_last").get<long>() == pinned);
         CHECK_THAT(r.out, Catch::Contains("target met") && Catch::Contains("T_eff rel. error"));
-        // The shear has no checkpoints: an interrupted run starts again, and the run to a target is
-        // deterministic, on any thread count, so it ends with the same summary (clocks aside).
+        // The run to a target is deterministic, on any thread count, so a rerun ends with the same
+        // summary (clocks aside); an interrupted one resumes to it (test_shear_resume.cpp).
         const fs::path again = work / "again";
         const CliResult r2 = run_cli(small_shear(again, {"shear.target_rel_error=" + std::to_string(target),
                                                          "shear.max_measure_strain=20", "shear.threads=1"}),
