@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <fmt/format.h>
+
 #include "edwards/core/Distributed.hpp"
 #include "edwards/core/Progress.hpp"
 #include "edwards/io/Archive.hpp"
@@ -156,7 +158,12 @@ std::vector<Job> run_jobs(const ShearScene& cfg, bool common_phi, bool quiet, co
             if (common_phi) sc.phi = group_phi.at({j.model, j.I});
             const JobCheckpoint c(ck, name(j));
             bool ran = false;
-            if (!load_job(c, sc, j)) {
+            if (load_job(c, sc, j)) {
+                if (cfg.target.active() && !j.run)  // a finished record cannot be extended
+                    throw InputError(fmt::format("--resume: checkpoint '{}.ckpt' holds a finished record where a run "
+                                                 "to a target error was expected",
+                                                 name(j)));
+            } else {
                 if (c.stop_requested()) throw Interrupted("stopped before a job started");
                 PreparedPacking pk = packing(j);
                 j.run = std::make_unique<ShearRun>(sc, std::move(pk.particles), pk.box, stop_only);
