@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 
 #include "edwards/core/Error.hpp"
 #include "edwards/io/AtomicFile.hpp"
@@ -38,31 +39,59 @@ ArchiveWriter::ArchiveWriter(std::string kind) {
     put(kind);
 }
 
+ArchiveWriter ArchiveWriter::sizing(std::string kind) {
+    ArchiveWriter a(std::move(kind));
+    a.m_counting = true;
+    a.m_count = a.m_buf.size();
+    a.m_buf.clear();
+    a.m_buf.shrink_to_fit();
+    return a;
+}
+
 void ArchiveWriter::put(const std::string& s) { vec('S', s.data(), s.size(), 1); }
 
 void ArchiveWriter::raw(char tag, const void* p, std::size_t n) {
+    if (m_counting) {
+        m_count += 1 + n;
+        return;
+    }
     m_buf.push_back(tag);
     m_buf.append(static_cast<const char*>(p), n);
 }
 
 void ArchiveWriter::vec(char tag, const void* p, std::size_t count, std::size_t elem) {
+    if (m_counting) {
+        m_count += 1 + sizeof(std::uint64_t) + count * elem;
+        return;
+    }
     m_buf.push_back(tag);
     const std::uint64_t c = count;
     m_buf.append(reinterpret_cast<const char*>(&c), sizeof c);
     if (count) m_buf.append(static_cast<const char*>(p), count * elem);
 }
 
+namespace {
+/// The trailer of `payload`: 'Z', its length, its CRC-32.
+std::string trailer(const std::string& payload) {
+    std::string t;
+    const std::uint64_t len = payload.size();
+    const std::uint32_t crc = archive_crc32(payload.data(), payload.size());
+    t.push_back('Z');
+    t.append(reinterpret_cast<const char*>(&len), sizeof len);
+    t.append(reinterpret_cast<const char*>(&crc), sizeof crc);
+    return t;
+}
+}  // namespace
+
 std::string ArchiveWriter::sealed() const {
-    std::string out = m_buf;
-    const std::uint64_t len = m_buf.size();
-    const std::uint32_t crc = archive_crc32(m_buf.data(), m_buf.size());
-    out.push_back('Z');
-    out.append(reinterpret_cast<const char*>(&len), sizeof len);
-    out.append(reinterpret_cast<const char*>(&crc), sizeof crc);
-    return out;
+    if (m_counting) throw std::logic_error("ArchiveWriter::sealed: a sizing writer holds no bytes");
+    return m_buf + trailer(m_buf);
 }
 
-void ArchiveWriter::save(const std::filesystem::path& path) const { write_file_atomic(path, sealed()); }
+void ArchiveWriter::save(const std::filesystem::path& path) const {
+    if (m_counting) throw std::logic_error("ArchiveWriter::save: a sizing writer holds no bytes");
+    write_file_atomic(path, {m_buf, trailer(m_buf)});  // no joined copy of a large archive
+}
 
 ArchiveReader::ArchiveReader(const std::filesystem::path& path, const std::string& kind) : m_path(path) {
     std::ifstream in(path, std::ios::binary);

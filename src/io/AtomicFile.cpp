@@ -95,24 +95,30 @@ void TempPath::commit() {
 }
 
 void write_file_atomic(const std::filesystem::path& path, std::string_view content) {
+    write_file_atomic(path, {content});
+}
+
+void write_file_atomic(const std::filesystem::path& path, std::initializer_list<std::string_view> parts) {
     TempPath temp(path);
     const int fd = open_retry(temp.temp(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
     if (fd < 0)
         throw_errno(errno,
                     fmt::format("write_file_atomic: cannot create '{}'", temp.temp().string()));
-    const char* data = content.data();
-    std::size_t left = content.size();
-    while (left > 0) {
-        const ssize_t n = ::write(fd, data, left);
-        if (n < 0) {
-            if (errno == EINTR) continue;
-            const int error = errno;
-            ::close(fd);
-            throw_errno(error, fmt::format("write_file_atomic: write to '{}' failed",
-                                           temp.temp().string()));
+    for (std::string_view content : parts) {
+        const char* data = content.data();
+        std::size_t left = content.size();
+        while (left > 0) {
+            const ssize_t n = ::write(fd, data, left);
+            if (n < 0) {
+                if (errno == EINTR) continue;
+                const int error = errno;
+                ::close(fd);
+                throw_errno(error, fmt::format("write_file_atomic: write to '{}' failed",
+                                               temp.temp().string()));
+            }
+            data += n;
+            left -= static_cast<std::size_t>(n);
         }
-        data += n;
-        left -= static_cast<std::size_t>(n);
     }
     // close() can report a deferred write error (NFS, quota): check it.
     if (::close(fd) != 0)

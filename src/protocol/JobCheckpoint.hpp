@@ -54,10 +54,16 @@ public:
     template <class Sampler>
     void save(const Sampler& s, const std::vector<SamplerSample>& series) const {
         if (!enabled()) return;
+        auto write = [&](ArchiveWriter& a) {
+            a.put(m_opt->fingerprint);
+            s.save(a);
+            save_series(a, series);
+        };
+        ArchiveWriter sizing = ArchiveWriter::sizing(job_checkpoint_kind);
+        write(sizing);  // the size first, so that the archive's buffer is allocated once
         ArchiveWriter a(job_checkpoint_kind);
-        a.put(m_opt->fingerprint);
-        s.save(a);
-        save_series(a, series);
+        a.reserve(sizing.size());
+        write(a);
         keep_previous_file(m_path, previous_checkpoint(m_path));  // a damaged NAME.ckpt has a fallback
         a.save(m_path);
     }

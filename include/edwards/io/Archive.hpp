@@ -25,6 +25,14 @@ namespace edwards {
 class ArchiveWriter {
 public:
     explicit ArchiveWriter(std::string kind);
+    /// A writer that only counts: every put adds its record's size to size() and stores nothing.
+    /// Write an archive into it first, then reserve(size()) in the real writer, and the buffer
+    /// holds exactly the archive (no growth by doubling: a checkpoint of a 10^6-sphere record
+    /// would otherwise peak near 3x its bytes).
+    static ArchiveWriter sizing(std::string kind);
+    /// The bytes written so far (a sizing writer's count).
+    std::size_t size() const { return m_counting ? m_count : m_buf.size(); }
+    void reserve(std::size_t bytes) { m_buf.reserve(bytes); }
 
     void put(double v) { raw('d', &v, sizeof v); }
     void put(std::int64_t v) { raw('i', &v, sizeof v); }
@@ -55,6 +63,8 @@ private:
     void raw(char tag, const void* p, std::size_t n);
     void vec(char tag, const void* p, std::size_t count, std::size_t elem);
     std::string m_buf;
+    bool m_counting = false;
+    std::size_t m_count = 0;
 };
 
 /// Reads an ArchiveWriter's records back in the same order. Errors (InputError) name the file,

@@ -1,6 +1,7 @@
 // Crash-safe output: write under a temporary sibling name, then rename over the final name.
 #pragma once
 #include <filesystem>
+#include <initializer_list>
 #include <string_view>
 
 namespace edwards {
@@ -11,6 +12,8 @@ namespace edwards {
 /// existing `path` is replaced. The parent directory must exist.
 /// Throws std::system_error if a step fails; the temporary is removed then.
 void write_file_atomic(const std::filesystem::path& path, std::string_view content);
+/// The same with the content given as consecutive parts (written in order, not joined in memory first).
+void write_file_atomic(const std::filesystem::path& path, std::initializer_list<std::string_view> parts);
 
 /// Keep the file at `path` as `previous` before `path` is replaced: `previous` becomes a hard link
 /// to it (a copy where the file system refuses links), through a temporary and a rename, so

@@ -1,7 +1,10 @@
 // Checkpoint archives: round trip, and refusal of truncated, foreign, bit-flipped or inconsistent files.
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <cstring>
+#include <iterator>
+#include <stdexcept>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -100,4 +103,36 @@ TEST_CASE("Archive: a huge vector length under a valid checksum is refused befor
     std::ofstream(dir.path / "h.ckpt", std::ios::binary).write(payload.data(), long(payload.size()));
     ArchiveReader r(dir.path / "h.ckpt", "kind-a");
     CHECK_THROWS_WITH(r.get_vector<double>(), Catch::Contains("h.ckpt") && Catch::Contains("truncated vector"));
+}
+
+TEST_CASE("Archive: a sizing writer counts exactly the bytes, and a saved file is the sealed bytes") {
+    auto write = [](ArchiveWriter& a) {
+        a.put(1.5);
+        a.put(std::int64_t{-3});
+        a.put(std::uint64_t{7});
+        a.put(true);
+        a.put(std::string("fingerprint"));
+        a.put(std::vector<double>{1, 2, 3});
+        a.put(std::vector<int>{});
+        a.put(std::vector<Vec3>{Vec3(1, 2, 3), Vec3(4, 5, 6)});
+        a.put(Vec3(7, 8, 9));
+        a.put(std::array<std::uint64_t, 2>{11, 12});
+    };
+    ArchiveWriter sizing = ArchiveWriter::sizing("kind");
+    write(sizing);
+    ArchiveWriter a("kind");
+    a.reserve(sizing.size());
+    write(a);
+    CHECK(sizing.size() == a.bytes().size());
+    CHECK(sizing.bytes().empty());  // it stores nothing
+    CHECK_THROWS_AS(sizing.sealed(), std::logic_error);
+    // save() writes the records and the trailer as two parts: the file is sealed()'s bytes.
+    test::ScratchDir dir("archive_parts");
+    const auto path = dir.path / "a.ckpt";
+    a.save(path);
+    std::ifstream in(path, std::ios::binary);
+    const std::string file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    CHECK(file == a.sealed());
+    ArchiveReader r(path, "kind");
+    CHECK(r.get_double() == 1.5);
 }
