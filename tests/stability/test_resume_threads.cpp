@@ -116,9 +116,18 @@ void check_resume(const std::string& text, const std::string& key, int threads_a
     const std::string proto = key.substr(0, key.find('.'));
     // checkpoint_seconds is execution-only (like threads): the stopped run checkpoints often, so that
     // the stop comes early in it, and the resumed run may differ in it too.
-    // The stop comes a third of the reference run's wall time after the first checkpoint: mid-run.
-    REQUIRE(run_and_stop(scene, out, {key + "=" + std::to_string(threads_a), proto + ".checkpoint_seconds=0.01"},
-                         t_ref / 3));
+    // The stop comes a third of the reference run's wall time after the first checkpoint: mid-run. On
+    // a loaded machine the stopped run can be slower to its first checkpoint than the reference run
+    // was overall, and end before the stop (seen once in 7 runs): then it is run again with the stop
+    // 4x sooner, up to 4 times.
+    bool stopped = false;
+    double delay = t_ref / 3;
+    for (int attempt = 0; attempt < 4 && !stopped; ++attempt, delay /= 4) {
+        fs::remove_all(out);
+        stopped = run_and_stop(scene, out, {key + "=" + std::to_string(threads_a), proto + ".checkpoint_seconds=0.01"},
+                               delay);
+    }
+    REQUIRE(stopped);
     REQUIRE_FALSE(fs::exists(out / "summary.json"));
     REQUIRE(has_checkpoint(out));
     RunOptions again;
