@@ -47,6 +47,8 @@ SHEAR_KEYS = [
 
 
 def get(d, path):
+    if callable(path):
+        return path(d)
     for k in path:
         if isinstance(k, int):
             if not isinstance(d, list) or k >= len(d):
@@ -202,6 +204,25 @@ def main(argv):
 # (and the count's exact value, a truth the 95% intervals are also checked against: "cov exact")
 EXCHANGE_KEYS = [(f"<E>_{kind} T*[{m}]", ("exact_test", m, f"E_{kind}"), ("exact_test", m, f"E_{kind}_err"),
                   ("exact_test", m, f"E_{kind}_exact")) for m in range(2) for kind in ("raw", "flat")]
+# the MBAR curve <E>(T*) at its 9 points (T* = 1.0e-3 .. 1.4e-3, log-spaced), raw and flat, against the count
+EXCHANGE_KEYS += [(f"curve {kind} [{i}]", ("curve", i, f"E_{kind}"), ("curve", i, f"E_{kind}_err"),
+                   ("curve", i, f"E_{kind}_exact")) for kind in ("raw", "flat") for i in range(9)]
+
+
+def state_key(E, field):
+    """A visited state's field in results.states, found by its energy (the states are numbered in the
+    order a run first visited them, which differs between runs): within 1e-6 relative of E, else None."""
+    def look(res):
+        for st in res.get("states", []):
+            if abs(st.get("E", math.inf) - E) <= 1e-6 * abs(E):
+                return st.get(field)
+        return None
+    return look
+
+
+# the flat weights ln g of the five lowest states of exchange_quick.toml (E in G d_L^3; README "Flat weights
+# state by state"), against the count's
+EXCHANGE_STATES = [0.017829, 0.017991, 0.018170, 0.018568, 0.019091]
 
 if __name__ == "__main__":
     sys.exit(main(sys.argv[1:]))

@@ -501,6 +501,35 @@ const std::vector<std::size_t>& MbarBlockResampler::next() {
     return m_count;
 }
 
+MbarClusterResampler::MbarClusterResampler(std::vector<std::size_t> cluster_of_sample, std::uint64_t seed)
+    : m_random(seed), m_cluster(std::move(cluster_of_sample)) {
+    if (m_cluster.empty()) throw InputError("MbarClusterResampler: no samples (cluster_of_sample is empty)");
+    const std::size_t U = *std::max_element(m_cluster.begin(), m_cluster.end()) + 1;
+    std::vector<std::size_t> size(U, 0);
+    for (std::size_t c : m_cluster) ++size[c];
+    for (std::size_t u = 0; u < U; ++u)
+        if (size[u] == 0)
+            throw InputError(fmt::format("MbarClusterResampler: cluster {} has no samples (indices must be 0 to "
+                                         "U - 1 = {}, each used)",
+                                         u, U - 1));
+    if (U < 2) throw InputError("MbarClusterResampler: needs at least 2 clusters, got 1");
+    m_drawn.assign(U, 0);
+    m_count.assign(m_cluster.size(), 0);
+}
+
+const std::vector<std::size_t>& MbarClusterResampler::next() {
+    const std::size_t U = m_drawn.size();
+    std::fill(m_drawn.begin(), m_drawn.end(), std::size_t{0});
+    for (std::size_t k = 0; k < U; ++k) {
+        // floor(u U) as in Resampler::next(): portable.
+        std::size_t i = static_cast<std::size_t>(m_random.uniform() * static_cast<double>(U));
+        if (i >= U) i = U - 1;
+        ++m_drawn[i];
+    }
+    for (std::size_t n = 0; n < m_cluster.size(); ++n) m_count[n] = m_drawn[m_cluster[n]];
+    return m_count;
+}
+
 BootstrapVectorResult bootstrap_expectations(const Mbar& mbar, std::span<const MbarExpectation> targets,
                                              const MbarBootstrapOptions& options) {
     return mbar_bootstrap(

@@ -329,6 +329,10 @@ ExchangeAnalysis analyse_exchange(const ExchangeResult& r, const EnumerationResu
         a.columns.push_back(std::move(c));
     }
     a.curve = mbar_curve(r, a.columns, prm);
+    if (ladder.columns() >= 2) {
+        const std::size_t units = bottom_replicas(bottom_samples(r));
+        a.curve_error_replicas = units >= std::max<std::size_t>(prm.min_error_replicas, 2) ? units : 0;
+    }
     a.state_weights = state_weights(r, a.columns, prm);
     if (reference && !a.state_weights.empty()) {  // ln(48/|Aut|), normalised over the visited states
         double top = -std::numeric_limits<double>::infinity(), z = 0;

@@ -41,8 +41,8 @@ std::vector<CompactivityEstimate> invert_exchange(const ExchangeResult& r, const
         for (const CompactivityEstimate& e : out) x.push_back(bracketed_root(curve(m, e), e.E_target, e.X_min, e.X_max));
         return x;
     };
-    const BootstrapVectorResult res =
-        mbar_bootstrap(mbar, roots, bottom_bootstrap(a.columns, prm.curve_bootstrap, prm.seed + 2));
+    const BootstrapVectorResult res = mbar_bootstrap(
+        mbar, roots, bottom_bootstrap(a.columns, b, prm.min_error_replicas, prm.curve_bootstrap, prm.seed + 2));
     for (std::size_t i = 0; i < out.size(); ++i) {
         CompactivityEstimate& e = out[i];
         e.replicates = res.replicates.size();

@@ -1,6 +1,7 @@
 // The MBAR views of an exchange run: the bottom rungs' samples as MBAR input, <E>(T*) curves, flat weights.
 #include "ExchangeMbar.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -13,6 +14,7 @@ BottomSamples bottom_samples(const ExchangeResult& r) {
     BottomSamples b;
     for (std::size_t m = 0; m < l.columns(); ++m) {
         const RungSeries& s = r.series[l.rung(m, 0)];
+        const bool has_replica = s.replica.size() == s.E.size();
         b.n_k.push_back(s.E.size());
         for (std::size_t t = 0; t < s.E.size(); ++t) {
             const std::int32_t v = r.visits[m][t];
@@ -20,6 +22,7 @@ BottomSamples bottom_samples(const ExchangeResult& r) {
             b.E.push_back(s.E[t]);
             b.Ej.push_back(s.E_jammed[t]);
             b.code.push_back(v);
+            b.replica.push_back(has_replica ? s.replica[t] : -1);
             b.Es.push_back(rigid ? r.states[std::size_t(v)].analysis.E : 0.0);
             b.lg_raw.push_back(rigid ? 0.0 : -std::numeric_limits<double>::infinity());
             b.lg_flat.push_back(rigid ? r.states[std::size_t(v)].analysis.ln_det_H
@@ -46,13 +49,38 @@ std::vector<double> target_potential(const BottomSamples& b, double T_star, doub
     return u;
 }
 
-MbarBootstrapOptions bottom_bootstrap(const std::vector<ColumnEstimate>& cols, std::size_t replicates,
-                                      std::uint64_t seed) {
+std::size_t bottom_replicas(const BottomSamples& b) {
+    std::int32_t top = -1;
+    for (std::int32_t x : b.replica) {
+        if (x < 0) return 0;
+        top = std::max(top, x);
+    }
+    std::vector<std::uint8_t> seen(std::size_t(top + 1), 0);
+    for (std::int32_t x : b.replica) seen[std::size_t(x)] = 1;
+    std::size_t units = 0;
+    for (auto x : seen) units += x;
+    return units;
+}
+
+MbarBootstrapOptions bottom_bootstrap(const std::vector<ColumnEstimate>& cols, const BottomSamples& b,
+                                      std::size_t min_replicas, std::size_t replicates, std::uint64_t seed) {
     MbarBootstrapOptions bo;
-    bo.block_lengths.clear();
-    for (const auto& c : cols) bo.block_lengths.push_back(c.block);
     bo.bootstrap.n_replicates = replicates;
     bo.bootstrap.seed = seed;
+    if (bottom_replicas(b) >= std::max<std::size_t>(min_replicas, 2)) {
+        // Replica ids compacted to 0..U-1 in order of first appearance.
+        std::vector<std::ptrdiff_t> id;
+        bo.clusters.reserve(b.replica.size());
+        std::size_t next = 0;
+        for (std::int32_t x : b.replica) {
+            if (std::size_t(x) >= id.size()) id.resize(std::size_t(x) + 1, -1);
+            if (id[std::size_t(x)] < 0) id[std::size_t(x)] = std::ptrdiff_t(next++);
+            bo.clusters.push_back(std::size_t(id[std::size_t(x)]));
+        }
+        return bo;
+    }
+    bo.block_lengths.clear();
+    for (const auto& c : cols) bo.block_lengths.push_back(c.block);
     return bo;
 }
 
@@ -109,7 +137,8 @@ std::vector<CurvePoint> mbar_curve(const ExchangeResult& r, const std::vector<Co
     for (std::size_t i = 0; i < prm.curve_points; ++i) targets.push_back({u_t[i], b.Es, b.lg_raw});
     for (std::size_t i = 0; i < prm.curve_points; ++i) targets.push_back({u_t[i], b.Es, b.lg_flat});
     const BootstrapVectorResult e =
-        bootstrap_expectations(mbar, targets, bottom_bootstrap(cols, prm.curve_bootstrap, prm.seed));
+        bootstrap_expectations(mbar, targets,
+                               bottom_bootstrap(cols, b, prm.min_error_replicas, prm.curve_bootstrap, prm.seed));
     for (std::size_t i = 0; i < prm.curve_points; ++i) {
         out[i].E_raw = e.estimate[i];
         out[i].E_raw_err = e.error[i];
@@ -119,7 +148,7 @@ std::vector<CurvePoint> mbar_curve(const ExchangeResult& r, const std::vector<Co
     return out;
 }
 
-/// StateWeight of every visited state, with block-bootstrap errors (blocks as for the columns).
+/// StateWeight of every visited state, errors by bottom_bootstrap.
 std::vector<StateWeight> state_weights(const ExchangeResult& r, const std::vector<ColumnEstimate>& cols,
                                        const ExchangeAnalysisParams& prm) {
     const ExchangeLadder& l = r.params.ladder;
@@ -135,7 +164,7 @@ std::vector<StateWeight> state_weights(const ExchangeResult& r, const std::vecto
     for (const auto& st : r.states) E_state.push_back(st.analysis.E);
     const BootstrapVectorResult res = mbar_bootstrap(
         mbar, [&](const Mbar& m) { return state_log_weights(m, b, grid, l.ratio.front(), E_state, modes); },
-        bottom_bootstrap(cols, prm.curve_bootstrap, prm.seed + 1));
+        bottom_bootstrap(cols, b, prm.min_error_replicas, prm.curve_bootstrap, prm.seed + 1));
     std::vector<StateWeight> out;
     for (std::size_t s = 0; s < r.states.size(); ++s)
         out.push_back({s, r.states[s].analysis.E, res.estimate[s], res.error[s], NAN});

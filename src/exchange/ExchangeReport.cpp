@@ -158,6 +158,7 @@ nlohmann::json exchange_json(const ExchangeResult& r, const ExchangeAnalysis& a,
           {"wall_seconds", r.wall_seconds}}},
         {"columns", columns},
         {"curve", curve},
+        {"curve_error_replicas", a.curve_error_replicas},
         {"states", states},
         {"verdict", a.verdict},
         {"units", {{"E", "G d_L^3"}, {"T", "G d_L^3"}, {"dt", "t0"}, {"ln_det_H", "ln of the product of the non-zero "

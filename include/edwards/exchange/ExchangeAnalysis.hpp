@@ -37,7 +37,15 @@ struct ExchangeAnalysisParams {
     double chi2_p_min = 0.01;           ///< the frequency test passes above this p-value
     double sigma_tolerance = 2;         ///< the exact test: |estimate - exact| <= this many sigma
     std::size_t curve_points = 9;       ///< MBAR curve points (0: none)
-    std::size_t curve_bootstrap = 100;  ///< its block-bootstrap resamples
+    /// Bootstrap resamples of the MBAR curve, the state weights and X_E (ExchangeInverse.hpp). Their
+    /// units are the replicas, each with all its samples on every column's bottom rung, where at least
+    /// min_error_replicas replicas visited the bottom rungs; else time blocks within each rung (the
+    /// columns' blocks). Why: the columns' bottoms swap replicas, and a replica brings its basin from one
+    /// column's bottom to the other's and back, so the rungs' time blocks are correlated with each other
+    /// and the within-rung block bootstrap, which resamples them independently, misses that covariance.
+    /// Over 20 reruns of exchange_quick.toml the raw curve's block-bootstrap errors were 0.70-0.76 of the
+    /// spread between the reruns (README "Error bars, calibrated against reruns"; test_exchange_mbar_errors.cpp).
+    std::size_t curve_bootstrap = 100;
 };
 
 /// What the bottom rung of one T* column reports (energies in G d_L^3).
@@ -72,8 +80,8 @@ struct ColumnEstimate {
 /// One point of the continuous curves: MBAR over the bottom rungs of every column (reduced potentials
 /// u_k = E / T*_k + E_jammed / T_aux_k of each sample; target u = E / T* + E_jammed / (r_0 T*), r_0 the
 /// bottom's T_aux / T*), rigid samples only (log g = -inf for the others), their state's E as the
-/// observable, and for the flat curve log g = ln |det' H| of the state. Errors: block bootstrap within
-/// each rung, blocks as for the column estimates.
+/// observable, and for the flat curve log g = ln |det' H| of the state. Errors: bootstrap over the
+/// replicas (ExchangeAnalysisParams::curve_bootstrap; ExchangeAnalysis::curve_error_replicas).
 struct CurvePoint {
     double T_star = 0;
     double E_raw = NAN, E_raw_err = NAN, E_flat = NAN, E_flat_err = NAN;
@@ -97,6 +105,8 @@ struct ExchangeAnalysis {
     std::vector<ColumnEstimate> columns;
     std::vector<StateWeight> state_weights;  ///< per visited rigid state (needs >= 2 columns)
     std::vector<CurvePoint> curve;  ///< log-spaced over [T*_min, T*_max] (empty with one column)
+    /// The replicas behind the errors of curve, state_weights and X_E (0: block bootstrap within each rung).
+    std::size_t curve_error_replicas = 0;
     std::int64_t min_round_trips = 0;
     double mean_round_trips = 0;
     bool equilibrated = false;        ///< every replica made at least min_round_trips round trips

@@ -16,9 +16,9 @@ struct EnergyTarget {
 
 /// X_E for one target on one measure, searched in [X_min, X_max] [G d_L^3].
 /// X_err_method is the spread of the root over the method's own bootstrap replicates (the count:
-/// resampled quenches; the exchange: block-resampled bottom rungs), X_err_target the target's error
-/// through the slope, E_target_err / |d<E>/dX|, and X_err their quadrature sum (the shear and the
-/// count or sampler are independent).
+/// resampled quenches; the exchange: resampled replicas of the bottom rungs), X_err_target the
+/// target's error through the slope, E_target_err / |d<E>/dX|, and X_err their quadrature sum (the
+/// shear and the count or sampler are independent).
 struct CompactivityEstimate {
     std::string target, measure;        ///< EnergyTarget::name; "flat", "raw" (1/|det' H|) or "basin"
     double E_target = 0, E_target_err = 0;

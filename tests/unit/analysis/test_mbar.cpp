@@ -320,6 +320,44 @@ TEST_CASE("MBAR block resampler keeps N_k, wraps blocks, and the bootstrap is de
     CHECK(c.replicates != a.replicates);
 }
 
+TEST_CASE("MBAR cluster resampler: a cluster's samples share its count in every state, U draws per replicate") {
+    // 3 clusters over two states of 4 samples each: cluster 0 in both states, 1 and 2 in one each.
+    const std::vector<std::size_t> cluster{0, 0, 1, 1, 2, 0, 2, 0};
+    edwards::MbarClusterResampler resampler(cluster, 42);
+    CHECK(resampler.n_clusters() == 3);
+    bool varied = false;
+    for (int b = 0; b < 50; ++b) {
+        const auto& c = resampler.next();
+        REQUIRE(c.size() == 8);
+        CHECK(c[0] == c[1]);
+        CHECK(c[0] == c[5]);
+        CHECK(c[0] == c[7]);
+        CHECK(c[2] == c[3]);
+        CHECK(c[4] == c[6]);
+        CHECK(c[0] + c[2] + c[4] == 3);  // three clusters drawn
+        varied = varied || c[0] != 1;
+    }
+    CHECK(varied);
+    CHECK_THROWS_AS(edwards::MbarClusterResampler({}, 1), edwards::InputError);
+    CHECK_THROWS_AS(edwards::MbarClusterResampler({0, 0, 0}, 1), edwards::InputError);     // one cluster
+    CHECK_THROWS_WITH(edwards::MbarClusterResampler({0, 2, 2}, 1), Catch::Contains("cluster 1"));
+
+    // Through mbar_bootstrap: deterministic for a seed, one unit per cluster, a wrong length refused.
+    const Harmonic h({1.0, 2.0}, {300, 300}, 8);
+    const Mbar mbar(h.matrix(), {300, 300});
+    edwards::MbarBootstrapOptions o;
+    o.bootstrap.n_replicates = 20;
+    for (std::size_t n = 0; n < 600; ++n) o.clusters.push_back(n % 30);
+    const auto stat = [](const Mbar& m) { return m.free_energies(); };
+    const auto a = edwards::mbar_bootstrap(mbar, stat, o);
+    const auto b = edwards::mbar_bootstrap(mbar, stat, o);
+    CHECK(a.replicates == b.replicates);
+    CHECK(a.n_units == 30);
+    CHECK(std::isfinite(a.error[1]));
+    o.clusters.pop_back();
+    CHECK_THROWS_AS(edwards::mbar_bootstrap(mbar, stat, o), edwards::InputError);
+}
+
 TEST_CASE("MBAR refuses bad input and reports a solve that does not converge") {
     const Harmonic h({1.0, 4.0, 16.0}, {200, 200, 200}, 2);
     Eigen::MatrixXd u = h.matrix();
