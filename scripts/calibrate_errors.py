@@ -4,7 +4,11 @@
 Usage:
   calibrate_errors.py shear    [--edwards BIN] [--runs 20] [--n 200] [--strain 4] [--replicas 2] [--work DIR]
   calibrate_errors.py exchange [--edwards BIN] [--runs 20] [--work DIR]
-  calibrate_errors.py table DIR [DIR ...]          (the table again, from finished campaigns)
+  calibrate_errors.py table DIR [DIR ...] [--keys exchange]   (the table again, from finished campaigns)
+
+exchange reports the two columns' <E> (raw and flat), the MBAR curve at its 9 points ("curve raw [i]", T* =
+1.0e-3 to 1.4e-3 log-spaced) and the flat weights ln g of the five visited states (found by their energy),
+each against the count's exact value too.
 
 Each campaign runs `nice -n 19 edwards run SCENE --set seed=S ...` once per seed, one process at a time,
 one thread (shear.threads = 1, exchange.threads = 1), into DIR/seed_S (a run whose summary.json exists is not repeated, so an
@@ -220,9 +224,11 @@ def state_key(E, field):
     return look
 
 
-# the flat weights ln g of the five lowest states of exchange_quick.toml (E in G d_L^3; README "Flat weights
-# state by state"), against the count's
-EXCHANGE_STATES = [0.017829, 0.017991, 0.018170, 0.018568, 0.019091]
+# the flat weights ln g of the five states exchange_quick.toml weighs (E in G d_L^3; README "Flat weights state
+# by state"), against the count's (normalised over the states a run visited)
+EXCHANGE_KEYS += [(f"ln g E={E:.6g}", state_key(E, "ln_flat_weight"), state_key(E, "ln_flat_weight_err"),
+                   state_key(E, "ln_flat_weight_exact"))
+                  for E in (0.01859771, 0.01862638, 0.01867523, 0.01936346, 0.01954890)]
 
 if __name__ == "__main__":
     sys.exit(main(sys.argv[1:]))

@@ -108,6 +108,7 @@ double ratio(const std::vector<double>& x, const std::vector<double>& e) {
 // bottoms) and that of a replica's repeated visits: it must fall below 0.8. Measured: over the replicas
 // raw 1.03 and 1.09, flat 1.02 and 1.07, X_E 0.94; blocks raw 0.53 and 0.54, flat 0.53 and 0.53, X_E 0.60.
 // Mean curve 0.867 and 1.263 (flat), 0.948 and 1.105 (raw) against the exact 0.871, 1.265, 0.950, 1.106.
+// Another 100 seeds (55100 on): replicas 1.01-1.04, X_E 0.88 (91 runs); blocks 0.51-0.55, X_E 0.59.
 TEST_CASE("analyse_exchange: MBAR curve and X_E errors over the replicas match the spread; blocks do not") {
     const int seeds = 100;
     ExchangeAnalysisParams by_replica, by_time;
