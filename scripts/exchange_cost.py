@@ -2,7 +2,8 @@
 """exchange_cost.py: the exchange sampler's error against its cost, over rung counts and run lengths.
 
 Usage:
-  exchange_cost.py run   [--edwards BIN] [--work DIR] [--rows 18 28] [--rounds 7500 15000] [--runs 6] [--set K=V]
+  exchange_cost.py run   [--edwards BIN] [--work DIR] [--rows 18 28] [--rounds 30000 60000] [--cells R:N ...]
+                         [--runs 6] [--set K=V]
   exchange_cost.py table [--work DIR] [--reuse ROWS:ROUNDS:DIR ...]
 
 run: for every (rows, rounds) cell, `--runs` reruns of protocols/exchange_quick.toml (seeds 1 + 1000 k, as
@@ -207,7 +208,8 @@ def main(argv):
     r.add_argument("--edwards", default=os.path.join(REPO, "build", "edwards"))
     r.add_argument("--work", default="out/exchange_cost")
     r.add_argument("--rows", type=int, nargs="+", default=[18, 28])
-    r.add_argument("--rounds", type=int, nargs="+", default=[7500, 15000])
+    r.add_argument("--rounds", type=int, nargs="+", default=[30000, 60000])
+    r.add_argument("--cells", nargs="+", default=None, help="ROWS:ROUNDS ... instead of every --rows x --rounds")
     r.add_argument("--runs", type=int, default=6)
     r.add_argument("--set", action="append", default=[], help="extra scene overrides KEY=VALUE")
     t = sub.add_parser("table")
@@ -215,10 +217,11 @@ def main(argv):
     t.add_argument("--reuse", action="append", default=[], help="ROWS:ROUNDS:DIR of a calibrate_errors.py campaign")
     a = p.parse_args(argv)
     if a.what == "run":
+        cells = ([tuple(int(v) for v in c.split(":")) for c in a.cells] if a.cells else
+                 [(rows, rounds) for rows in a.rows for rounds in a.rounds])
         for k in range(a.runs):  # rerun k of every cell before rerun k + 1: a campaign cut short stays balanced
-            for rows in a.rows:
-                for rounds in a.rounds:
-                    run_one(a.edwards, a.work, rows, rounds, k, a.runs, a.set)
+            for rows, rounds in cells:
+                run_one(a.edwards, a.work, rows, rounds, k, a.runs, a.set)
         table(a.work, [])
     else:
         table(a.work, a.reuse)
