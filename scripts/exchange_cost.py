@@ -122,12 +122,15 @@ def fit(cells, kind, which, cost):
         x.append(math.log(cost(c)))
         y.append(math.log(q[which]))
         w.append(1 / q[which + "_rel_err"] ** 2)
-    if len(x) < 3 or len(set(x)) < 2:
+    if len(x) < 2 or len(set(x)) < 2:  # two cells: the slope between them, its error from their weights
         return None
     b, a, sb, sa = linfit(x, y, w)
     chi2 = sum(wi * (yi - b - a * xi) ** 2 for xi, yi, wi in zip(x, y, w))
     dof = len(x) - 2
     scale = math.sqrt(chi2 / dof) if dof > 0 and chi2 > dof else 1.0
+    if len(x) == 2:
+        b, a = y[0] - (y[1] - y[0]) / (x[1] - x[0]) * x[0], (y[1] - y[0]) / (x[1] - x[0])
+        sa = math.sqrt(1 / w[0] + 1 / w[1]) / abs(x[1] - x[0])
     return a, sa * scale, chi2, dof
 
 
