@@ -17,10 +17,13 @@ table: per cell, for the MBAR curve's middle point (T* = 1.18e-3 in exchange_qui
   cost          CPU seconds per run (mean +- SD), atom-steps (rungs x (equilibration + rounds) x
                 steps_per_round x N), round trips per replica (min over the runs of the run's minimum)
 and the fits log sigma = b + a log cost (weighted by the relative errors above; a +- its standard error,
-scaled by sqrt(chi2/dof) where that exceeds 1), over all cells and per rung count.
---reuse ROWS:ROUNDS:DIR adds a finished campaign of calibrate_errors.py exchange (same scene and seeds, but
-with the count: its CPU seconds are not recorded, so that cell enters the atom-step fits only, and the CPU
-fits through the CPU seconds per atom-step of the cells with the same ROWS measured here, if any).
+scaled by sqrt(chi2/dof) where that exceeds 1; two cells: the slope between them), over all cells and per
+rung count. Runs in which a replica made no round trip carry no curve: a cell says how many were withheld,
+and a cell with fewer than 3 usable runs is left out.
+--reuse ROWS:ROUNDS:DIR takes a finished campaign of calibrate_errors.py exchange (same scene and seeds, with
+the count, which does not change the curve) as the cell ROWS:ROUNDS, replacing a measured one; its CPU
+seconds are those of the measured cell, else estimated from the CPU per atom-step of the cells with the
+same ROWS.
 """
 import argparse
 import json

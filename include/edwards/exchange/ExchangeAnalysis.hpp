@@ -43,8 +43,10 @@ struct ExchangeAnalysisParams {
     /// columns' blocks). Why: the columns' bottoms swap replicas, and a replica brings its basin from one
     /// column's bottom to the other's and back, so the rungs' time blocks are correlated with each other
     /// and the within-rung block bootstrap, which resamples them independently, misses that covariance.
-    /// Over 20 reruns of exchange_quick.toml the raw curve's block-bootstrap errors were 0.70-0.76 of the
-    /// spread between the reruns (README "Error bars, calibrated against reruns"; test_exchange_mbar_errors.cpp).
+    /// Over 20 reruns of exchange_quick.toml the curve's block-bootstrap errors were 0.70-0.76 (raw) and
+    /// 0.89-0.93 (flat) of the spread between the reruns, over the replicas 0.84-0.93 and 1.12-1.16 (README
+    /// "Error bars, calibrated against reruns"; test_exchange_mbar_errors.cpp). The state weights' errors
+    /// stay low (0.61-0.85, from 0.47-0.60): a state is carried by only a few replicas.
     std::size_t curve_bootstrap = 100;
 };
 
