@@ -4,7 +4,11 @@
 Usage:
   calibrate_errors.py shear    [--edwards BIN] [--runs 20] [--n 200] [--strain 4] [--replicas 2] [--first-run 0] [--work DIR]
   calibrate_errors.py exchange [--edwards BIN] [--runs 20] [--work DIR]
-  calibrate_errors.py table DIR [DIR ...]          (the table again, from finished campaigns)
+  calibrate_errors.py table DIR [DIR ...] [--keys exchange]   (the table again, from finished campaigns)
+
+exchange reports the two columns' <E> (raw and flat), the MBAR curve at its 9 points ("curve raw [i]", T* =
+1.0e-3 to 1.4e-3 log-spaced) and the flat weights ln g of the five visited states (found by their energy),
+each against the count's exact value too.
 
 Each campaign runs `nice -n 19 edwards run SCENE --set seed=S ...` once per seed, one process at a time,
 one thread (shear.threads = 1, exchange.threads = 1), into DIR/seed_S (a run whose summary.json exists is not repeated, so an
@@ -47,6 +51,8 @@ SHEAR_KEYS = [
 
 
 def get(d, path):
+    if callable(path):
+        return path(d)
     for k in path:
         if isinstance(k, int):
             if not isinstance(d, list) or k >= len(d):
@@ -205,6 +211,27 @@ def main(argv):
 # (and the count's exact value, a truth the 95% intervals are also checked against: "cov exact")
 EXCHANGE_KEYS = [(f"<E>_{kind} T*[{m}]", ("exact_test", m, f"E_{kind}"), ("exact_test", m, f"E_{kind}_err"),
                   ("exact_test", m, f"E_{kind}_exact")) for m in range(2) for kind in ("raw", "flat")]
+# the MBAR curve <E>(T*) at its 9 points (T* = 1.0e-3 .. 1.4e-3, log-spaced), raw and flat, against the count
+EXCHANGE_KEYS += [(f"curve {kind} [{i}]", ("curve", i, f"E_{kind}"), ("curve", i, f"E_{kind}_err"),
+                   ("curve", i, f"E_{kind}_exact")) for kind in ("raw", "flat") for i in range(9)]
+
+
+def state_key(E, field):
+    """A visited state's field in results.states, found by its energy (the states are numbered in the
+    order a run first visited them, which differs between runs): within 1e-6 relative of E, else None."""
+    def look(res):
+        for st in res.get("states", []):
+            if abs(st.get("E", math.inf) - E) <= 1e-6 * abs(E):
+                return st.get(field)
+        return None
+    return look
+
+
+# the flat weights ln g of the five states exchange_quick.toml weighs (E in G d_L^3; README "Flat weights state
+# by state"), against the count's (normalised over the states a run visited)
+EXCHANGE_KEYS += [(f"ln g E={E:.6g}", state_key(E, "ln_flat_weight"), state_key(E, "ln_flat_weight_err"),
+                   state_key(E, "ln_flat_weight_exact"))
+                  for E in (0.01859771, 0.01862638, 0.01867523, 0.01936346, 0.01954890)]
 
 if __name__ == "__main__":
     sys.exit(main(sys.argv[1:]))
