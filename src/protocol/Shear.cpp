@@ -17,13 +17,13 @@
 #include "edwards/contact/WithContactModel.hpp"
 #include "edwards/core/Error.hpp"
 #include "edwards/core/Packing.hpp"
-#include "edwards/core/Random.hpp"
-#include "edwards/integrate/Fire.hpp"
 #include "edwards/integrate/Sllod.hpp"
 #include "edwards/integrate/TimeStep.hpp"
 #include "edwards/io/Archive.hpp"
+#include "ShearQuench.hpp"
 #include "ShearRecordArchive.hpp"
 #include "ShearSamples.hpp"
+#include "ShearTracers.hpp"
 
 namespace edwards {
 
@@ -43,111 +43,10 @@ struct ShearRun::Impl {
     ShearRecord rec;
 };
 
-std::vector<std::vector<std::int64_t>> assign_tracers(const ShearConfig& cfg, const Particles& p) {
-    Random rng(cfg.seed ^ 0x7472616365727321ULL);
-    std::vector<char> taken(p.size(), 0);
-    std::vector<std::size_t> by_id(p.size());
-    for (std::size_t i = 0; i < p.size(); ++i) by_id[static_cast<std::size_t>(p.id[i])] = i;
-    std::vector<std::vector<std::int64_t>> sets;
-    for (const TracerSet& ts : cfg.tracers) {
-        std::vector<std::int64_t> members;
-        if (!ts.ids.empty()) {
-            for (auto id : ts.ids) {
-                if (id < 0 || id >= static_cast<std::int64_t>(p.size()))
-                    throw InputError(fmt::format("TracerSet '{}': id {} outside [0, {})", ts.name, id, p.size()));
-                if (taken[id]) throw InputError(fmt::format("TracerSet '{}': id {} is already a tracer", ts.name, id));
-                members.push_back(id);
-            }
-        } else {
-            std::vector<std::int64_t> pool;
-            for (std::size_t id = 0; id < p.size(); ++id)
-                if (!taken[id] && (ts.species < 0 || p.species[by_id[id]] == ts.species))
-                    pool.push_back(static_cast<std::int64_t>(id));
-            // Partial Fisher-Yates with the engine's portable generator.
-            const std::size_t k = static_cast<std::size_t>(std::llround(ts.fraction * pool.size()));
-            for (std::size_t a = 0; a < k; ++a) {
-                const std::size_t b = a + static_cast<std::size_t>(rng.uniform() * (pool.size() - a));
-                std::swap(pool[a], pool[std::min(b, pool.size() - 1)]);
-                members.push_back(pool[a]);
-            }
-            std::sort(members.begin(), members.end());
-        }
-        if (members.empty()) throw InputError(fmt::format("TracerSet '{}': no particle selected", ts.name));
-        for (auto id : members) taken[id] = 1;
-        sets.push_back(members);
-    }
-    return sets;
-}
-
 namespace {
 
 using namespace shear_samples;
-
-/// Whether sample `index` is quenched: every quench_every-th sample in the sheared box; in the cubic
-/// box (quench_unstrained) the first sample after each passage of the offset through 0 (it wrapped
-/// below its previous value), where the affine unstraining is at most one sample's strain.
-bool quench_due(const ShearConfig& cfg, std::size_t index, double offset, double last_offset) {
-    if (cfg.quench_unstrained) return offset < last_offset;
-    return index % static_cast<std::size_t>(cfg.quench_every) == 0;
-}
-
-/// ShearConfig::quench_unstrained: the affine map x -= (s / Ly) y with s the offset in [-Lx/2, Lx/2)
-/// takes the sheared lattice's images onto the cubic one's; then the box has offset 0 and the
-/// positions are wrapped into it (their image counts follow).
-void unstrain_to_cubic(Particles& q, LeesEdwardsBox& b) {
-    const Vec3 L = b.lengths();
-    const double s = b.offset() - L.x() * std::round(b.offset() / L.x());
-    for (std::size_t i = 0; i < q.size(); ++i) q.x[i].x() -= (s / L.y()) * q.x[i].y();
-    b.set_strain(0.0);
-    for (std::size_t i = 0; i < q.size(); ++i) b.wrap(q.x[i], q.image[i]);
-}
-
-/// The inherent structure of the current sheared state: FIRE on the frictionless Hertz energy of a
-/// copy at the same box and strain, no tracer forces, no spins (ShearConfig::quench_every).
-void quench_copy(const ShearConfig& cfg, const Particles& p, const LeesEdwardsBox& box, ShearRecord& rec) {
-    Particles q;
-    for (std::size_t i = 0; i < p.size(); ++i) q.add(p.x[i], p.radius[i], p.mass[i], p.species[i]);
-    q.id = p.id;
-    q.image = p.image;
-    LeesEdwardsBox b = box;
-    b.set_shear_rate(0.0);
-    if (cfg.quench_unstrained) unstrain_to_cubic(q, b);
-    const ReducedElastic el(cfg.material.poisson_ratio);
-    ForceField<FrictionlessContact, LeesEdwardsBox> ff(FrictionlessContact{HertzNormal{el.E_star}}, cfg.skin);
-    const double P = cfg.pressure_Pa / cfg.material.shear_modulus;
-    FireParams fp = fire_params_for_pressure(P, el.E_star, cfg.quench_force_tol);
-    const FireResult fr = fire_minimize(q, b, ff, fp);
-    const Mat3 sigma = fr.totals.virial / b.volume();
-    rec.quenched_energy.push_back(fr.totals.energy);
-    rec.quenched_pressure.push_back(sigma.trace() / 3.0);
-    rec.quenched_shear_stress.push_back(-sigma(0, 1));
-    rec.quenched_sample.push_back(static_cast<long>(rec.t.size()) - 1);
-    rec.quenched_converged.push_back(fr.converged ? 1 : 0);
-    rec.quench_iterations += fr.iterations;
-}
-
-/// External forces on the tracers along z; the others carry the compensating force (total zero).
-/// Fills rec.tracer_set (by particle id).
-void apply_tracer_forces(const ShearConfig& cfg, Particles& p, ShearRecord& rec) {
-    const auto sets = assign_tracers(cfg, p);
-    rec.tracer_set.assign(p.size(), -1);
-    double total = 0;
-    std::size_t n_tr = 0;
-    for (std::size_t s = 0; s < sets.size(); ++s)
-        for (auto id : sets[s]) {
-            rec.tracer_set[id] = static_cast<int>(s);
-            total += cfg.tracers[s].force;
-            ++n_tr;
-        }
-    if (n_tr == 0 || total == 0.0) return;
-    if (n_tr == p.size()) throw InputError("ShearConfig: every particle is a tracer; nothing can compensate the force");
-    p.f_ext.assign(p.size(), Vec3::Zero());
-    const double comp = -total / static_cast<double>(p.size() - n_tr);
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        const int s = rec.tracer_set[p.id[i]];
-        p.f_ext[i].z() = s >= 0 ? cfg.tracers[s].force : comp;
-    }
-}
+using namespace shear_stages;
 
 /// A stop request before the measurement: nothing of the job is kept (it starts again on resume).
 void throw_if_stopped(const RunControl* control) {
