@@ -56,23 +56,20 @@ void save_record(const JobCheckpoint& c, const ShearRecord& r) {
            no_series);
 }
 
-void save_run(const JobCheckpoint& c, const ShearRun& run) {
-    c.save(ShearArchived{[&](ArchiveWriter& a) {
-                             a.put(std::string("shear-run"));
-                             run.save(a);
-                         },
-                         nullptr},
-           no_series);
+namespace {
+/// The run between two samples, tagged (read back by load_job).
+ShearArchived run_archive(const ShearRun& run) {
+    return {[&run](ArchiveWriter& a) {
+                a.put(std::string("shear-run"));
+                run.save(a);
+            },
+            nullptr};
 }
+}  // namespace
 
-void interrupt_run(const JobCheckpoint& c, const ShearRun& run) {
-    c.interrupt(ShearArchived{[&](ArchiveWriter& a) {
-                                  a.put(std::string("shear-run"));
-                                  run.save(a);
-                              },
-                              nullptr},
-                no_series);
-}
+void save_run(const JobCheckpoint& c, const ShearRun& run) { c.save(run_archive(run), no_series); }
+
+void interrupt_run(const JobCheckpoint& c, const ShearRun& run) { c.interrupt(run_archive(run), no_series); }
 
 bool load_phi(const JobCheckpoint& c, double& phi) {
     std::vector<SamplerSample> series;

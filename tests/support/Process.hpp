@@ -4,11 +4,15 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <catch2/catch.hpp>
+
 #include <chrono>
 #include <fcntl.h>
 #include <string>
 #include <thread>
 #include <vector>
+
+#include "support/ScratchDir.hpp"  // slurp
 
 namespace edwards::test {
 
@@ -75,5 +79,15 @@ private:
     bool m_reaped = false;
     bool m_exited = false;
 };
+
+/// Run `argv` to its end with stdout and stderr in `log`; the exit code (128 + signal if killed). The
+/// output goes into the test's report (UNSCOPED_INFO), where a failing check shows it.
+inline int run_logged(const std::vector<std::string>& argv, const std::filesystem::path& log) {
+    Child c(argv, log.string());
+    REQUIRE(c.started());
+    const int code = c.wait();
+    UNSCOPED_INFO("exit " << code << ", output:\n" << slurp(log));
+    return code;
+}
 
 }  // namespace edwards::test

@@ -62,12 +62,7 @@ std::vector<std::string> temporaries(const fs::path& dir) {
 int run_cli(const std::vector<std::string>& args, const fs::path& log) {
     std::vector<std::string> argv{EDWARDS_CLI};
     argv.insert(argv.end(), args.begin(), args.end());
-    Child c(argv, log.string());
-    REQUIRE(c.started());
-    const int code = c.wait();
-    std::ifstream in(log);
-    UNSCOPED_INFO("exit " << code << ", output:\n" << std::string((std::istreambuf_iterator<char>(in)), {}));
-    return code;
+    return edwards::test::run_logged(argv, log);
 }
 
 }  // namespace

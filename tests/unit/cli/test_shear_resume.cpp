@@ -38,14 +38,7 @@ std::vector<std::string> small_shear(const std::string& mode, const fs::path& di
     return args;
 }
 
-int run(const std::vector<std::string>& argv, const fs::path& log) {
-    Child c(argv, log.string());
-    REQUIRE(c.started());
-    const int code = c.wait();
-    std::ifstream in(log);
-    UNSCOPED_INFO("exit " << code << ", output:\n" << std::string((std::istreambuf_iterator<char>(in)), {}));
-    return code;
-}
+int run(const std::vector<std::string>& argv, const fs::path& log) { return edwards::test::run_logged(argv, log); }
 
 /// `argv` started, and stopped with SIGTERM once `file` exists (plus `delay` seconds): it must exit
 /// by itself with 128 + SIGTERM.

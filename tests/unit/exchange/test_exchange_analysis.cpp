@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "edwards/exchange/ExchangeAnalysis.hpp"
+#include "SyntheticStates.hpp"
 
 using namespace edwards;
 
@@ -15,14 +16,7 @@ ExchangeResult two_state_run(long trips) {
     r.params.ladder = geometric_ladder({1.0}, 0.1, 1.0, 2);
     r.series.resize(2);
     r.visits.resize(1);
-    for (int k = 0; k < 2; ++k) {
-        EnumeratedState s;
-        s.analysis.E = 1.0 + k;
-        s.analysis.ln_det_H = k == 0 ? 0.0 : std::log(3.0);
-        s.analysis.kind = StateKind::rigid;
-        s.x.assign(2, Vec3::Zero());
-        r.states.push_back(s);
-    }
+    for (int k = 0; k < 2; ++k) r.states.push_back(test::synthetic_state(1.0 + k, k == 0 ? 0.0 : std::log(3.0)));
     for (int t = 0; t < 400; ++t) {
         const int code = t % 4 == 3 ? visit_saddle : (t / 4) % 2;  // a saddle every 4th sample
         r.visits[0].push_back(code);

@@ -8,6 +8,7 @@
 
 #include "edwards/core/Random.hpp"
 #include "edwards/exchange/ExchangeAnalysis.hpp"
+#include "SyntheticStates.hpp"
 
 using namespace edwards;
 
@@ -25,14 +26,7 @@ ExchangeResult ladder_run(std::size_t U, long rounds, std::uint64_t seed) {
     r.params.ladder = geometric_ladder({1.0}, 1e-3, 1.0, U);
     r.series.resize(U);
     r.visits.resize(1);
-    for (int k = 0; k < 4; ++k) {
-        EnumeratedState s;
-        s.analysis.E = E[k];
-        s.analysis.ln_det_H = std::log(det[k]);
-        s.analysis.kind = StateKind::rigid;
-        s.x.assign(2, Vec3::Zero());
-        r.states.push_back(s);
-    }
+    for (int k = 0; k < 4; ++k) r.states.push_back(test::synthetic_state(E[k], std::log(det[k])));
     Random rng(seed);
     auto draw = [&] {
         double u = rng.uniform();

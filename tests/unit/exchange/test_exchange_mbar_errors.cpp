@@ -8,6 +8,7 @@
 
 #include "edwards/core/Random.hpp"
 #include "edwards/exchange/ExchangeAnalysis.hpp"
+#include "SyntheticStates.hpp"
 #include "edwards/exchange/ExchangeInverse.hpp"
 
 using namespace edwards;
@@ -31,14 +32,7 @@ ExchangeResult two_column_run(std::size_t U, long rounds, std::uint64_t seed) {
     const ExchangeLadder& l = r.params.ladder;
     r.series.resize(2 * U);
     r.visits.resize(2);
-    for (int k = 0; k < 4; ++k) {
-        EnumeratedState s;
-        s.analysis.E = E[k];
-        s.analysis.ln_det_H = std::log(det[k]);
-        s.analysis.kind = StateKind::rigid;
-        s.x.assign(2, Vec3::Zero());
-        r.states.push_back(s);
-    }
+    for (int k = 0; k < 4; ++k) r.states.push_back(test::synthetic_state(E[k], std::log(det[k])));
     double p[2][4];
     for (int m = 0; m < 2; ++m) {
         double z = 0;

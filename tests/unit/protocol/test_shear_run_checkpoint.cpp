@@ -9,18 +9,11 @@
 #include "edwards/io/Archive.hpp"
 #include "edwards/protocol/Prepare.hpp"
 #include "edwards/protocol/Shear.hpp"
+#include "support/Packings.hpp"
 
 using namespace edwards;
 
 namespace {
-
-PreparedPacking packing(std::size_t n, std::uint64_t seed) {
-    PrepareConfig c;
-    c.n = n;
-    c.pressures_Pa = {10e6};
-    c.seed = seed;
-    return run_prepare(c)[0];
-}
 
 /// 64 grains at I = 1e-2, short pre-shear and transient, several steps per sample (stops fall between
 /// list builds and between the steps of a sample), frames and quenches across the stop.
@@ -78,7 +71,7 @@ TEST_CASE("ShearRun saved after k samples and loaded into a fresh ShearRun, then
           "uninterrupted run") {
     const bool frictional = GENERATE(false, true);
     INFO((frictional ? "frictional (Hertz-Mindlin, contact history)" : "frictionless (damped Hertz)"));
-    const PreparedPacking pk = packing(64, 5);
+    const PreparedPacking& pk = test::jammed_packing(64, 5);
     const ShearConfig c = small_shear(frictional);
 
     ShearRun whole(c, pk.particles, pk.box);
