@@ -1,5 +1,4 @@
-// MBAR free energies (self-consistent warm-up, Newton with an exact line search), reweighting, block
-// bootstrap.
+// MBAR free energies (self-consistent warm-up, Newton with an exact line search), reweighting.
 #include "edwards/analysis/Mbar.hpp"
 
 #include <fmt/format.h>
@@ -156,6 +155,114 @@ double self_consistent(const Problem& p, const std::vector<double>& ld, std::siz
     return -lse.value();
 }
 
+
+/// The weighted count N_k of every state: the multiplicities of its samples summed.
+std::vector<double> state_counts(const std::vector<std::size_t>& multiplicity, const std::vector<std::size_t>& first) {
+    const std::size_t K = first.size() - 1;
+    std::vector<double> state_count(K, 0.0);
+    for (std::size_t k = 0; k < K; ++k)
+        for (std::size_t n = first[k]; n < first[k + 1]; ++n) state_count[k] += static_cast<double>(multiplicity[n]);
+    return state_count;
+}
+
+/// The sampled states (N_k > 0) into p.rows, p.count and p.log_count; InputError if there is none.
+void sample_states(Problem& p, const std::vector<double>& state_count) {
+    for (std::size_t k = 0; k < state_count.size(); ++k)
+        if (state_count[k] > 0.0) p.rows.push_back(static_cast<Eigen::Index>(k));
+    if (p.rows.empty()) throw InputError("Mbar: no state has samples (every N_k is 0)");
+    const auto S = static_cast<Eigen::Index>(p.rows.size());
+    p.count.resize(S);
+    for (Eigen::Index s = 0; s < S; ++s) p.count[s] = state_count[static_cast<std::size_t>(p.rows[s])];
+    p.log_count = p.count.array().log();
+}
+
+/// The start of the sampled states' f: warm (`initial`, one per state) or, if empty, the mean own
+/// reduced potential of each state; the first sampled state is the gauge (f = 0 while solving).
+Eigen::VectorXd starting_free_energies(const Problem& p, const std::vector<std::size_t>& first,
+                                       const std::vector<double>& state_count, const std::vector<double>& initial) {
+    const auto S = static_cast<Eigen::Index>(p.rows.size());
+    Eigen::VectorXd f(S);
+    for (Eigen::Index s = 0; s < S; ++s) {
+        const auto k = static_cast<std::size_t>(p.rows[s]);
+        if (!initial.empty()) {
+            f[s] = initial[k];
+        } else {
+            double sum = 0.0;
+            for (std::size_t n = first[k]; n < first[k + 1]; ++n)
+                sum += p.c(static_cast<Eigen::Index>(n)) * p.u(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(n));
+            f[s] = sum / state_count[k];
+        }
+    }
+    if (!f.allFinite()) throw InputError("Mbar: initial_free_energies must be finite for the sampled states");
+    f.array() -= f[0];
+    return f;
+}
+
+/// Newton's step from a = f + ln N (gradient and Hessian of this pass), with f of the first sampled
+/// state held (its row and column dropped) and a backtracking (Armijo) line search on F; empty if the
+/// Hessian is not positive definite or no decrease is found down to a step of 1e-3 tolerance.
+Eigen::VectorXd newton_step(const Problem& p, const Eigen::VectorXd& a, const std::vector<double>& ld,
+                            const Eigen::VectorXd& gradient, const Eigen::MatrixXd& hessian, double tolerance) {
+    const Eigen::Index S = a.size();
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(hessian.bottomRightCorner(S - 1, S - 1));
+    if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) return {};
+    Eigen::VectorXd d = Eigen::VectorXd::Zero(S);
+    d.tail(S - 1) = -ldlt.solve(gradient.tail(S - 1));
+    const double slope = gradient.dot(d);
+    if (d.allFinite() && slope < 0.0) {
+        // A full step below 1e-4 is taken unchecked: there the quadratic model is exact to ~1e-12 of
+        // the step (F is smooth), and the check costs a pass.
+        const double full = d.cwiseAbs().maxCoeff();
+        for (double t = 1.0; t * full >= 1e-3 * tolerance; t *= 0.5)
+            if ((t == 1.0 && full < 1e-4) || objective_change(p, a, ld, t * d) <= 1e-4 * t * slope) return t * d;
+    } else if (d.allFinite() && d.cwiseAbs().maxCoeff() < tolerance) {
+        return d;  // at the minimum to round-off: the gradient is noise
+    }
+    return {};
+}
+
+/// The self-consistent step: exp(-f_s^new) = sum_n c_n exp(-u_s - ld_n) = exp(-f_s) sum_n c_n P_sn / N_s,
+/// from the column sums of this pass (gradient + N); in log space where they underflow. Gauge kept.
+Eigen::VectorXd self_consistent_step(const Problem& p, const Eigen::VectorXd& f, const std::vector<double>& ld,
+                                     const Eigen::VectorXd& gradient) {
+    Eigen::VectorXd step = -((gradient + p.count).array() / p.count.array()).log().matrix();
+    if (!step.allFinite())
+        for (Eigen::Index s = 0; s < f.size(); ++s) step[s] = self_consistent(p, ld, static_cast<std::size_t>(p.rows[s])) - f[s];
+    step.array() -= step[0];
+    return step;
+}
+
+/// The K free energies from the sampled states' f: the denominators ld of every sample (multiplicity 0
+/// included) recomputed, the unsampled states' f from the self-consistent map, then the gauge f_0 = 0
+/// applied to f and ld.
+std::vector<double> final_free_energies(const Problem& p, const Eigen::VectorXd& f, std::vector<double>& ld,
+                                        std::size_t K) {
+    const auto S = f.size();
+    const Eigen::VectorXd a = f + p.log_count;
+    {
+        Eigen::ArrayXXd P(S, chunk_size);
+        Eigen::Map<Eigen::ArrayXd> ld_all(ld.data(), p.size());
+        for (Eigen::Index n0 = 0; n0 < p.size(); n0 += chunk_size) {
+            const Eigen::Index B = std::min(chunk_size, p.size() - n0);
+            posteriors(p, a, n0, B, P, ld_all.segment(n0, B));
+        }
+    }
+    std::vector<double> out(K, 0.0);
+    for (std::size_t k = 0, s = 0; k < K; ++k) {
+        if (s < p.rows.size() && static_cast<std::size_t>(p.rows[s]) == k)
+            out[k] = f[static_cast<Eigen::Index>(s++)];
+        else
+            out[k] = self_consistent(p, ld, k);
+    }
+    const double f0 = out[0];
+    if (!std::isfinite(f0))
+        throw InputError(
+            "Mbar: state 0 gives every sample zero weight (u_0 = +inf); its f cannot be the reference");
+    for (double& v : out) v -= f0;
+    for (double& v : ld) v -= f0;
+    return out;
+}
+
 }  // namespace
 
 double MbarReweighting::expectation(std::span<const double> observable) const {
@@ -228,7 +335,6 @@ void Mbar::solve(const MbarOptions& options) {
         throw InputError(fmt::format("Mbar: tolerance must be > 0, got {}", options.tolerance));
     if (options.max_iterations < 1) throw InputError("Mbar: max_iterations must be >= 1, got 0");
     const std::size_t K = n_states();
-    const std::size_t N = n_samples();
     const bool warm = !options.initial_free_energies.empty();
     if (warm && options.initial_free_energies.size() != K)
         throw InputError(
@@ -238,40 +344,14 @@ void Mbar::solve(const MbarOptions& options) {
     m_options.initial_free_energies.clear();
 
     Problem p{*m_u, m_count, {}, {}, {}};
-    std::vector<double> state_count(K, 0.0);
-    for (std::size_t k = 0; k < K; ++k)
-        for (std::size_t n = m_first[k]; n < m_first[k + 1]; ++n)
-            state_count[k] += static_cast<double>(m_count[n]);
-    for (std::size_t k = 0; k < K; ++k)
-        if (state_count[k] > 0.0) p.rows.push_back(static_cast<Eigen::Index>(k));
-    m_state_count = state_count;
-    if (p.rows.empty()) throw InputError("Mbar: no state has samples (every N_k is 0)");
-    const auto S = static_cast<Eigen::Index>(p.rows.size());
-    p.count.resize(S);
-    for (Eigen::Index s = 0; s < S; ++s) p.count[s] = state_count[static_cast<std::size_t>(p.rows[s])];
-    p.log_count = p.count.array().log();
-
-    // Start: warm, or the mean own reduced potential of each state; the first sampled state is the
-    // gauge (f = 0 while solving).
-    Eigen::VectorXd f(S);
-    for (Eigen::Index s = 0; s < S; ++s) {
-        const auto k = static_cast<std::size_t>(p.rows[s]);
-        if (warm) {
-            f[s] = options.initial_free_energies[k];
-        } else {
-            double sum = 0.0;
-            for (std::size_t n = m_first[k]; n < m_first[k + 1]; ++n)
-                sum += static_cast<double>(m_count[n]) *
-                       (*m_u)(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(n));
-            f[s] = sum / state_count[k];
-        }
-    }
-    if (!f.allFinite()) throw InputError("Mbar: initial_free_energies must be finite for the sampled states");
-    f.array() -= f[0];
+    m_state_count = state_counts(m_count, m_first);
+    sample_states(p, m_state_count);
+    Eigen::VectorXd f = starting_free_energies(p, m_first, m_state_count, options.initial_free_energies);
 
     // ld_n lives in m_log_denominator: the working denominators, then the final ones.
     std::vector<double>& ld = m_log_denominator;
-    ld.assign(N, 0.0);
+    ld.assign(n_samples(), 0.0);
+    const auto S = f.size();
     Eigen::VectorXd gradient(S);
     Eigen::MatrixXd hessian(S, S);
     m_iterations = 0;
@@ -289,38 +369,8 @@ void Mbar::solve(const MbarOptions& options) {
         const bool try_newton = options.newton && (warm || m_iterations > options.self_consistent_warmup);
         evaluate(p, a, ld, gradient, try_newton ? &hessian : nullptr);
         Eigen::VectorXd step;
-        if (try_newton) {
-            const Eigen::LDLT<Eigen::MatrixXd> ldlt(hessian.bottomRightCorner(S - 1, S - 1));
-            if (ldlt.info() == Eigen::Success && ldlt.isPositive()) {
-                Eigen::VectorXd d = Eigen::VectorXd::Zero(S);
-                d.tail(S - 1) = -ldlt.solve(gradient.tail(S - 1));
-                const double slope = gradient.dot(d);
-                if (d.allFinite() && slope < 0.0) {
-                    // Backtracking (Armijo). A full step below 1e-4 is taken unchecked: there the
-                    // quadratic model is exact to ~1e-12 of the step (F is smooth), and the check
-                    // costs a pass. No decrease down to a step of 1e-3 tolerance: self-consistent step.
-                    const double full = d.cwiseAbs().maxCoeff();
-                    for (double t = 1.0; t * full >= 1e-3 * options.tolerance; t *= 0.5) {
-                        if ((t == 1.0 && full < 1e-4) ||
-                            objective_change(p, a, ld, t * d) <= 1e-4 * t * slope) {
-                            step = t * d;
-                            break;
-                        }
-                    }
-                } else if (d.allFinite() && d.cwiseAbs().maxCoeff() < options.tolerance) {
-                    step = d;  // at the minimum to round-off: the gradient is noise
-                }
-            }
-        }
-        if (step.size() == 0) {
-            // Self-consistent: exp(-f_s^new) = sum_n c_n exp(-u_s - ld_n) = exp(-f_s) sum_n c_n P_sn / N_s,
-            // from the column sums of this pass; in log space where they underflow.
-            step = -((gradient + p.count).array() / p.count.array()).log().matrix();
-            if (!step.allFinite())
-                for (Eigen::Index s = 0; s < S; ++s)
-                    step[s] = self_consistent(p, ld, static_cast<std::size_t>(p.rows[s])) - f[s];
-            step.array() -= step[0];
-        }
+        if (try_newton) step = newton_step(p, a, ld, gradient, hessian, options.tolerance);
+        if (step.size() == 0) step = self_consistent_step(p, f, ld, gradient);
         f += step;
         last_change = step.cwiseAbs().maxCoeff();
         if (!std::isfinite(last_change))
@@ -328,31 +378,7 @@ void Mbar::solve(const MbarOptions& options) {
                 fmt::format("Mbar: a free energy became non-finite at iteration {}", m_iterations));
         converged = last_change < options.tolerance;
     }
-
-    // Denominators of every sample (multiplicity 0 included), unsampled states from the
-    // self-consistent map, then the gauge f_0 = 0.
-    const Eigen::VectorXd a = f + p.log_count;
-    {
-        Eigen::ArrayXXd P(S, chunk_size);
-        Eigen::Map<Eigen::ArrayXd> ld_all(ld.data(), p.size());
-        for (Eigen::Index n0 = 0; n0 < p.size(); n0 += chunk_size) {
-            const Eigen::Index B = std::min(chunk_size, p.size() - n0);
-            posteriors(p, a, n0, B, P, ld_all.segment(n0, B));
-        }
-    }
-    m_f.assign(K, 0.0);
-    for (std::size_t k = 0, s = 0; k < K; ++k) {
-        if (s < p.rows.size() && static_cast<std::size_t>(p.rows[s]) == k)
-            m_f[k] = f[static_cast<Eigen::Index>(s++)];
-        else
-            m_f[k] = self_consistent(p, ld, k);
-    }
-    const double f0 = m_f[0];
-    if (!std::isfinite(f0))
-        throw InputError(
-            "Mbar: state 0 gives every sample zero weight (u_0 = +inf); its f cannot be the reference");
-    for (double& v : m_f) v -= f0;
-    for (double& v : m_log_denominator) v -= f0;
+    m_f = final_free_energies(p, f, ld, K);
 }
 
 Eigen::MatrixXd Mbar::overlap_matrix() const {
@@ -458,90 +484,6 @@ double Mbar::expectation(std::span<const double> u_target, std::span<const doubl
     }
     if (largest == -inf) throw InputError("Mbar::expectation: every sample has weight zero in the target");
     return sum_wa / sum_w;
-}
-
-MbarBlockResampler::MbarBlockResampler(std::vector<std::size_t> n_per_state,
-                                       std::span<const std::size_t> block_lengths, std::uint64_t seed)
-    : m_random(seed), m_n_per_state(std::move(n_per_state)) {
-    const std::size_t K = m_n_per_state.size();
-    if (block_lengths.size() != 1 && block_lengths.size() != K)
-        throw InputError(
-            fmt::format("MbarBlockResampler: block_lengths has {} entries, expected 1 or one per "
-                        "state ({})",
-                        block_lengths.size(), K));
-    m_block.resize(K);
-    std::size_t N = 0;
-    for (std::size_t k = 0; k < K; ++k) {
-        const std::size_t L = block_lengths.size() == 1 ? block_lengths[0] : block_lengths[k];
-        if (L < 1)
-            throw InputError(
-                fmt::format("MbarBlockResampler: block length of state {} must be >= 1, got 0", k));
-        m_block[k] = std::min(L, m_n_per_state[k]);
-        if (m_n_per_state[k] > 0) m_n_blocks += (m_n_per_state[k] + m_block[k] - 1) / m_block[k];
-        N += m_n_per_state[k];
-    }
-    m_count.assign(N, 0);
-}
-
-const std::vector<std::size_t>& MbarBlockResampler::next() {
-    std::fill(m_count.begin(), m_count.end(), std::size_t{0});
-    std::size_t first = 0;
-    for (std::size_t k = 0; k < m_n_per_state.size(); ++k) {
-        const std::size_t n_k = m_n_per_state[k];
-        for (std::size_t drawn = 0; drawn < n_k;) {
-            // floor(u n_k) as in Resampler::next(): portable.
-            std::size_t start = static_cast<std::size_t>(m_random.uniform() * static_cast<double>(n_k));
-            if (start >= n_k) start = n_k - 1;
-            const std::size_t length = std::min(m_block[k], n_k - drawn);
-            for (std::size_t j = 0; j < length; ++j) ++m_count[first + (start + j) % n_k];
-            drawn += length;
-        }
-        first += n_k;
-    }
-    return m_count;
-}
-
-MbarClusterResampler::MbarClusterResampler(std::vector<std::size_t> cluster_of_sample, std::uint64_t seed)
-    : m_random(seed), m_cluster(std::move(cluster_of_sample)) {
-    if (m_cluster.empty()) throw InputError("MbarClusterResampler: no samples (cluster_of_sample is empty)");
-    const std::size_t U = *std::max_element(m_cluster.begin(), m_cluster.end()) + 1;
-    std::vector<std::size_t> size(U, 0);
-    for (std::size_t c : m_cluster) ++size[c];
-    for (std::size_t u = 0; u < U; ++u)
-        if (size[u] == 0)
-            throw InputError(fmt::format("MbarClusterResampler: cluster {} has no samples (indices must be 0 to "
-                                         "U - 1 = {}, each used)",
-                                         u, U - 1));
-    if (U < 2) throw InputError("MbarClusterResampler: needs at least 2 clusters, got 1");
-    m_drawn.assign(U, 0);
-    m_count.assign(m_cluster.size(), 0);
-}
-
-const std::vector<std::size_t>& MbarClusterResampler::next() {
-    const std::size_t U = m_drawn.size();
-    std::fill(m_drawn.begin(), m_drawn.end(), std::size_t{0});
-    for (std::size_t k = 0; k < U; ++k) {
-        // floor(u U) as in Resampler::next(): portable.
-        std::size_t i = static_cast<std::size_t>(m_random.uniform() * static_cast<double>(U));
-        if (i >= U) i = U - 1;
-        ++m_drawn[i];
-    }
-    for (std::size_t n = 0; n < m_cluster.size(); ++n) m_count[n] = m_drawn[m_cluster[n]];
-    return m_count;
-}
-
-BootstrapVectorResult bootstrap_expectations(const Mbar& mbar, std::span<const MbarExpectation> targets,
-                                             const MbarBootstrapOptions& options) {
-    return mbar_bootstrap(
-        mbar,
-        [&](const Mbar& m) {
-            std::vector<double> values;
-            values.reserve(targets.size());
-            for (const MbarExpectation& t : targets)
-                values.push_back(m.expectation(t.u_target, t.observable, t.log_g));
-            return values;
-        },
-        options);
 }
 
 }  // namespace edwards

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "ExchangeMbar.hpp"
-#include "edwards/analysis/Mbar.hpp"
+#include "edwards/analysis/MbarBootstrap.hpp"
 
 namespace edwards {
 

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "edwards/analysis/Mbar.hpp"
+#include "edwards/analysis/MbarBootstrap.hpp"
 
 namespace edwards {
 
