@@ -38,6 +38,10 @@ SamplerParams sampler_params(const ExchangeParams& prm) {
     s.friction = prm.friction;
     s.dt_safety = prm.dt_safety;
     s.configurational_temperature = false;
+    // Upper rungs sample exp(-E/T*) nearly canonically, and T* ~ E per mode is hot: overlaps beyond
+    // the shear runs' safety limit are states of the measure here, not a failure (and so may a
+    // balanced start's be, at phi = 0.80).
+    s.overlap_limit = std::numeric_limits<double>::infinity();
     return s;
 }
 
@@ -190,7 +194,6 @@ std::vector<double> rung_time_steps(const ExchangeParams& prm, const Particles& 
                                     const HertzNormal& law) {
     const SamplerParams sp = sampler_params(prm);
     Sampler probe(start, box, law, prm.c, prm.skin, sp, 0);
-    probe.energy().set_overlap_limit(std::numeric_limits<double>::infinity());
     std::vector<double> dt;
     for (std::size_t k = 0; k < prm.ladder.rungs(); ++k) {
         const TemperaturePoint pt = prm.ladder.point(k);
@@ -322,9 +325,6 @@ ExchangeResult run_exchange(const ExchangeParams& prm, const std::vector<Particl
     const SamplerParams sp = sampler_params(prm);
     for (std::size_t r = 0; r < R; ++r) {
         st.samplers.emplace_back(starts[r % starts.size()], box, law, prm.c, prm.skin, sp, replica_seed(prm.seed, r));
-        // Upper rungs sample exp(-E/T*) nearly canonically, and T* ~ E per mode is hot: overlaps beyond
-        // the shear runs' safety limit are states of the measure here, not a failure.
-        st.samplers.back().energy().set_overlap_limit(std::numeric_limits<double>::infinity());
         st.samplers.back().thermalize(ladder.point(r).T_aux);
     }
     const ExchangeCheckpoint ck(checkpoint);

@@ -42,6 +42,9 @@ public:
         if (prm.sample_interval < 1 || prm.dt_interval < 1)
             throw InputError("EdwardsSampler: sample_interval and dt_interval must be >= 1");
         if (m_p.size() < 2) throw InputError("EdwardsSampler: needs at least 2 particles");
+        if (!(prm.overlap_limit > 0))
+            throw InputError(fmt::format("EdwardsSampler: overlap_limit must be > 0, got {}", prm.overlap_limit));
+        m_energy.set_overlap_limit(prm.overlap_limit);
         m_energy.update(m_p, m_box);
         m_totals = m_energy.compute(m_p, m_w);
         m_prev_x = m_p.x;

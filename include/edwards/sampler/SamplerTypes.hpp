@@ -30,6 +30,9 @@ struct SamplerParams {
     long sample_interval = 1000;     ///< steps between samples
     double moving_threshold = 1e-3;  ///< displacement between samples that makes a particle "moving" [d_L]
     bool configurational_temperature = true;  ///< compute lap U at samples (one more contact pass)
+    /// Overlaps beyond this fraction of the smaller radius stop the run (PhysicsError naming the pair),
+    /// from the first force pass on; infinity where large overlaps are states of the measure.
+    double overlap_limit = 0.5;
 };
 
 /// One sample of the observables (reduced units; energies and temperatures [G d^3]).

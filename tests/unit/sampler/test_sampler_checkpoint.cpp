@@ -114,3 +114,23 @@ TEST_CASE("EdwardsSampler: a state without contacts moves freely with dt = dt_ma
     EdwardsSampler<PeriodicBox> t(p, PeriodicBox(5.0), hertz, 1.0, 0.2, prm, 3);
     CHECK_THROWS_WITH(t.run(path, out), Catch::Contains("no contacts"));
 }
+
+TEST_CASE("EdwardsSampler: SamplerParams::overlap_limit holds from the first force pass") {
+    // Two unit spheres (R = 0.5) 0.7 apart: delta = 0.3 = 0.6 R, beyond the default limit 0.5 R. The
+    // exchange sampler's balanced starts can be like this at phi = 0.80, and its limit is infinite.
+    Particles p;
+    p.add(Vec3(1.0, 1.0, 1.0), 0.5, 1.0, 0);
+    p.add(Vec3(1.7, 1.0, 1.0), 0.5, 1.0, 0);
+    SamplerParams prm;
+    CHECK_THROWS_AS(EdwardsSampler<PeriodicBox>(p, PeriodicBox(5.0), hertz, 1.0, 0.2, prm, 3), PhysicsError);
+    prm.overlap_limit = 0.61;
+    CHECK_NOTHROW(EdwardsSampler<PeriodicBox>(p, PeriodicBox(5.0), hertz, 1.0, 0.2, prm, 3));
+    prm.overlap_limit = std::numeric_limits<double>::infinity();
+    EdwardsSampler<PeriodicBox> s(p, PeriodicBox(5.0), hertz, 1.0, 0.2, prm, 3);
+    s.thermalize(1e-6);
+    std::vector<SamplerSample> out;
+    CHECK_NOTHROW(s.run(Schedule({1e-3, 1e-6}, {{"hold", 50, {1e-3, 1e-6}}}), out));
+    prm.overlap_limit = 0;
+    CHECK_THROWS_WITH(EdwardsSampler<PeriodicBox>(p, PeriodicBox(5.0), hertz, 1.0, 0.2, prm, 3),
+                      Catch::Contains("overlap_limit"));
+}
