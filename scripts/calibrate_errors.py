@@ -4,11 +4,13 @@
 Usage:
   calibrate_errors.py shear    [--edwards BIN] [--runs 20] [--n 200] [--strain 4] [--replicas 2] [--first-run 0] [--work DIR]
   calibrate_errors.py exchange [--edwards BIN] [--runs 20] [--work DIR]
+  calibrate_errors.py xe       [--edwards BIN] [--runs 20] [--work DIR]
   calibrate_errors.py table DIR [DIR ...] [--keys exchange]   (the table again, from finished campaigns)
 
 exchange reports the two columns' <E> (raw and flat), the MBAR curve at its 9 points ("curve raw [i]", T* =
 1.0e-3 to 1.4e-3 log-spaced) and the flat weights ln g of the five visited states (found by their energy),
-each against the count's exact value too.
+each against the count's exact value too. xe runs protocols/exchange_xe.toml and reports X_E at its three
+energies on the flat and raw measures ("X_E flat E[k]"), each against the count's X_E for the same energy.
 
 Each campaign runs `nice -n 19 edwards run SCENE --set seed=S ...` once per seed, one process at a time,
 one thread (shear.threads = 1, exchange.threads = 1), into DIR/seed_S (a run whose summary.json exists is not repeated, so an
@@ -172,7 +174,7 @@ def run_campaign(args, scene, sets, seed_step, keys):
 def main(argv):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = p.add_subparsers(dest="what", required=True)
-    for name in ("shear", "exchange"):
+    for name in ("shear", "exchange", "xe"):
         q = sub.add_parser(name)
         q.add_argument("--edwards", default=os.path.join(REPO, "build", "edwards"))
         q.add_argument("--runs", type=int, default=20)
@@ -188,11 +190,11 @@ def main(argv):
             q.add_argument("--replicas", type=int, default=2)
     t = sub.add_parser("table")
     t.add_argument("dirs", nargs="+")
-    t.add_argument("--keys", choices=("shear", "exchange"), default="shear")
+    t.add_argument("--keys", choices=("shear", "exchange", "xe"), default="shear")
     a = p.parse_args(argv)
     if a.what == "table":
         for d in a.dirs:
-            print(table(d, SHEAR_KEYS if a.keys == "shear" else EXCHANGE_KEYS))
+            print(table(d, {"shear": SHEAR_KEYS, "exchange": EXCHANGE_KEYS, "xe": XE_KEYS}[a.keys]))
         return 0
     if a.what == "shear":
         samples = a.samples or int(round(200 * a.strain))
@@ -200,6 +202,10 @@ def main(argv):
         sets = [f"shear.n={a.n}", f"shear.measure_strain={a.strain:g}", f"shear.samples={samples}",
                 f"shear.replicas={a.replicas}", "shear.threads=1"] + a.set
         run_campaign(a, os.path.join(REPO, "protocols", "shear_200.toml"), sets, max(a.replicas, 1) * 1000, SHEAR_KEYS)
+    elif a.what == "xe":
+        a.work = a.work or "out/calibration/exchange_xe"
+        run_campaign(a, os.path.join(REPO, "protocols", "exchange_xe.toml"), ["exchange.threads=1"] + a.set, 1000,
+                     XE_KEYS)
     else:
         a.work = a.work or "out/calibration/exchange_quick"
         run_campaign(a, os.path.join(REPO, "protocols", "exchange_quick.toml"), ["exchange.threads=1"] + a.set, 1000,
@@ -232,6 +238,10 @@ def state_key(E, field):
 EXCHANGE_KEYS += [(f"ln g E={E:.6g}", state_key(E, "ln_flat_weight"), state_key(E, "ln_flat_weight_err"),
                    state_key(E, "ln_flat_weight_exact"))
                   for E in (0.01859771, 0.01862638, 0.01867523, 0.01936346, 0.01954890)]
+
+# X_E at exchange_xe.toml's three energies (results.compactivity: per energy flat, then raw), against the count's
+XE_KEYS = [(f"X_E {kind} E[{k}]", ("compactivity", 2 * k + j, "X_E"), ("compactivity", 2 * k + j, "X_E_err"),
+            ("compactivity", 2 * k + j, "exact", "X_E")) for k in range(3) for j, kind in enumerate(("flat", "raw"))]
 
 if __name__ == "__main__":
     sys.exit(main(sys.argv[1:]))

@@ -67,4 +67,12 @@ void finish_estimate(CompactivityEstimate& e, const std::function<double(double)
     e.outcome = "found";
 }
 
+nlohmann::json estimate_fields_json(const CompactivityEstimate& e) {
+    return {{"target", e.target}, {"measure", e.measure}, {"E_target", e.E_target}, {"E_target_err", e.E_target_err},
+            {"X_E", e.X}, {"X_E_err", e.X_err}, {"X_E_err_method", e.X_err_method},
+            {"X_E_err_target", e.X_err_target}, {"dE_dX", e.slope}, {"X_min", e.X_min}, {"X_max", e.X_max},
+            {"E_at_min", e.E_at_min}, {"E_at_max", e.E_at_max}, {"replicates", e.replicates},
+            {"failed_replicates", e.failed_replicates}, {"outcome", e.outcome}};
+}
+
 }  // namespace edwards

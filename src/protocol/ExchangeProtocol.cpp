@@ -9,6 +9,7 @@
 #include "edwards/core/Progress.hpp"
 #include "edwards/enumerate/Quench.hpp"
 #include "edwards/enumerate/RandomStart.hpp"
+#include "edwards/exchange/ExchangeCompactivity.hpp"
 #include "edwards/exchange/ExchangeReport.hpp"
 #include "edwards/protocol/CountStage.hpp"
 
@@ -68,9 +69,15 @@ nlohmann::json exchange_stage_json(const ExchangeOutcome& o) {
 
 nlohmann::json run_exchange_protocol(const ExchangeScene& cfg, RunContext& ctx) {
     const ExchangeOutcome o = run_exchange_stage(cfg, ctx);
-    const std::string text = exchange_table(o.run, o.analysis);
-    std::fputs(text.c_str(), stdout);
+    std::string text = exchange_table(o.run, o.analysis);
     nlohmann::json results = exchange_stage_json(o);
+    if (!cfg.E_target.empty()) {
+        const std::vector<TargetCompactivity> c = compactivity_at(
+            o.run, o.analysis, cfg.analysis, o.reference ? &*o.reference : nullptr, cfg.E_target);
+        results["compactivity"] = compactivity_json(c);
+        text += compactivity_table(c);
+    }
+    std::fputs(text.c_str(), stdout);
     results["table"] = text;
     return results;
 }

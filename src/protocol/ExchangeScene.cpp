@@ -92,6 +92,7 @@ ExchangeScene read_exchange_scene(Scene& s) {
     e.phi = s.get_double("exchange.phi", 0.8, Range::open(0, 1));
     const std::vector<double> T_star = read_ascending_list(s, "exchange.T_star", 1);
     read_exchange_keys(s, "exchange.", c);
+    if (s.has("exchange.E_target")) c.E_target = s.get_double_list("exchange.E_target", std::nullopt, Range::positive());
     c.exchange.ladder = c.ladder_for(T_star);
     return c;
 }

@@ -16,11 +16,10 @@ VerifySummary::Comparison ratio_to(const CompactivityEstimate& e, double T_eff, 
 
 nlohmann::json estimate_json(const CompactivityEstimate& e, double T_eff, double T_eff_err) {
     const VerifySummary::Comparison r = ratio_to(e, T_eff, T_eff_err);
-    return {{"target", e.target}, {"measure", e.measure}, {"E_target", e.E_target}, {"E_target_err", e.E_target_err},
-            {"X_E", e.X}, {"X_E_err", e.X_err}, {"X_E_err_method", e.X_err_method},
-            {"X_E_err_target", e.X_err_target}, {"ratio", r.ratio}, {"ratio_err", r.ratio_err}, {"dE_dX", e.slope},
-            {"X_min", e.X_min}, {"X_max", e.X_max}, {"E_at_min", e.E_at_min}, {"E_at_max", e.E_at_max},
-            {"replicates", e.replicates}, {"failed_replicates", e.failed_replicates}, {"outcome", e.outcome}};
+    nlohmann::json j = estimate_fields_json(e);
+    j["ratio"] = r.ratio;
+    j["ratio_err"] = r.ratio_err;
+    return j;
 }
 
 std::string estimate_line(const CompactivityEstimate& e, double T_eff, double T_eff_err) {

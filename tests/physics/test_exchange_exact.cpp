@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
@@ -15,11 +16,55 @@
 namespace fs = std::filesystem;
 using namespace edwards;
 
+namespace {
+
+// exchange.E_target for the run below: the count's flat and raw <E> at the curve's middle point, T* =
+// 1.1832e-3 (results.curve[4], printed to 17 digits from a run of the scene). The flat one lies below the
+// raw curve's range and the raw one above the flat curve's, so each target is found on one measure only.
+constexpr double E_flat_mid = 0.018901199405668614, E_raw_mid = 0.019360756834368265;
+
+/// results.compactivity's entry for target k on `measure`.
+const nlohmann::json& compactivity(const nlohmann::json& r, std::size_t k, const std::string& measure) {
+    for (const auto& c : r.at("compactivity"))
+        if (c.at("target") == fmt::format("E_target[{}]", k) && c.at("measure") == measure) return c;
+    FAIL("no compactivity entry for target " << k << " on " << measure);
+    return r;
+}
+
+/// X_E of given energies: the count's root lies between the curve points whose exact <E> bracket the
+/// energy (and at the middle point itself while the count reproduces it to round-off); an energy outside
+/// a measure's range is reported as such; the sampler's root, where found, is within 3 sigma of the count's.
+void check_compactivity(const nlohmann::json& r) {
+    const nlohmann::json& curve = r.at("curve");
+    const double T_mid = curve.at(4).at("T_star");
+    for (const auto& [k, measure, other, E] : {std::tuple{0, "flat", "raw", E_flat_mid}, {1, "raw", "flat", E_raw_mid}}) {
+        const nlohmann::json& c = compactivity(r, k, measure);
+        INFO("target " << k << " on " << measure);
+        REQUIRE(c.at("exact").at("outcome") == "found");
+        const double X = c.at("exact").at("X_E");
+        const std::string key = fmt::format("E_{}_exact", measure);
+        CHECK(curve.at(3).at(key).get<double>() <= E);
+        CHECK(curve.at(5).at(key).get<double>() >= E);
+        CHECK(X >= curve.at(3).at("T_star").get<double>());
+        CHECK(X <= curve.at(5).at("T_star").get<double>());
+        if (curve.at(4).at(key).get<double>() == E) CHECK(X == Approx(T_mid).epsilon(1e-8));
+        // (No z where some bootstrap replicates have no root in the range: the error is then not defined.)
+        if (c.at("outcome") == "found" && !c.at("z").is_null()) CHECK(std::abs(c.at("z").get<double>()) <= 3);
+        const nlohmann::json& o = compactivity(r, k, other);
+        CHECK(o.at("exact").at("outcome").get<std::string>().rfind(k == 0 ? "target below" : "target above", 0) == 0);
+        CHECK(o.at("X_E").is_null());
+    }
+}
+
+}  // namespace
+
 TEST_CASE("exchange_quick.toml: raw and corrected <E>(T*) agree with the count, and the two measures differ") {
     test::ScratchDir dir("exchange_quick");
     const fs::path out = dir.path / "run";
-    const std::string cmd = fmt::format("{} run {}/protocols/exchange_quick.toml --out {} --quiet > {} 2>&1", EDWARDS_CLI,
-                                        EDWARDS_SOURCE_DIR, out.string(), (dir.path / "log").string());
+    const std::string cmd = fmt::format("{} run {}/protocols/exchange_quick.toml --out {} --quiet --set "
+                                        "'exchange.E_target=[{:.17g}, {:.17g}]' > {} 2>&1",
+                                        EDWARDS_CLI, EDWARDS_SOURCE_DIR, out.string(), E_flat_mid, E_raw_mid,
+                                        (dir.path / "log").string());
     REQUIRE(std::system(cmd.c_str()) == 0);
     std::ifstream in(out / "summary.json");
     const nlohmann::json r = nlohmann::json::parse(in).at("results");
@@ -66,6 +111,7 @@ TEST_CASE("exchange_quick.toml: raw and corrected <E>(T*) agree with the count, 
         CHECK(c.at("rigid_with_rattlers").get<long>() == 0);
         CHECK(c.at("unjammed").get<long>() == 0);
     }
+    check_compactivity(r);
     CHECK(fs::exists(out / "states.xyz"));
     CHECK(fs::exists(out / "run.h5"));
 }

@@ -6,6 +6,8 @@
 #include <functional>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 namespace edwards {
 
 /// An energy to match [G d_L^3]: its name ("quenched", "sheared"), mean and standard error.
@@ -40,5 +42,8 @@ double bracketed_root(const std::function<double(double)>& curve, double E, doub
 /// below / above the range, with the curve's values there).
 void finish_estimate(CompactivityEstimate& e, const std::function<double(double)>& curve, double X,
                      double X_err_method);
+
+/// The estimate's fields as summary.json writes them (X as "X_E", the slope as "dE_dX").
+nlohmann::json estimate_fields_json(const CompactivityEstimate& e);
 
 }  // namespace edwards

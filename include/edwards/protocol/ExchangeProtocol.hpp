@@ -30,6 +30,9 @@ struct ExchangeScene {
     ExchangeParams exchange;
     ExchangeAnalysisParams analysis;
     double checkpoint_seconds = 300;
+    /// exchange.E_target (exchange protocol only, read only when given): energies [G d_L^3] whose X_E
+    /// the run reports on both measures, with the reference count's beside them (results.compactivity).
+    std::vector<double> E_target;
     /// The ladder's rows: explicit (rows > 0) or from a target harmonic acceptance.
     double target_acceptance = 0;
     std::array<double, 2> T_aux_over_T_star{1e-5, 10.0};  ///< bottom and top
