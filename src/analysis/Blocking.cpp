@@ -3,9 +3,58 @@
 
 #include <fmt/format.h>
 
+#include <utility>
+#include <vector>
+
 #include "edwards/core/Error.hpp"
 
 namespace edwards {
+
+namespace {
+
+/// The blocking levels of the deviations `block` (overwritten): block sizes 1, 2, 4, ... while at least
+/// 2 blocks remain, each with the standard error of the mean it implies and that error's own error.
+std::vector<BlockingLevel> blocking_levels(std::vector<double>& block) {
+    std::vector<BlockingLevel> levels;
+    std::size_t size = 1;
+    std::size_t m = block.size();
+    while (m >= 2) {
+        double bm = 0;
+        for (std::size_t i = 0; i < m; ++i) bm += block[i];
+        bm /= static_cast<double>(m);
+        double s2 = 0;
+        for (std::size_t i = 0; i < m; ++i) s2 += (block[i] - bm) * (block[i] - bm);
+        BlockingLevel level;
+        level.block_size = size;
+        level.n_blocks = m;
+        level.standard_error = std::sqrt(s2 / static_cast<double>(m - 1) / static_cast<double>(m));
+        level.standard_error_error = level.standard_error / std::sqrt(2.0 * static_cast<double>(m - 1));
+        levels.push_back(level);
+        const std::size_t half = m / 2;  // an odd trailing block is dropped
+        for (std::size_t i = 0; i < half; ++i) block[i] = 0.5 * (block[2 * i] + block[2 * i + 1]);
+        m = half;
+        size *= 2;
+    }
+    return levels;
+}
+
+/// The plateau level (Wolff / Lee et al.): the first with B^3 > 2 n (se_B / se_1)^4 among those with at
+/// least 4 blocks, and whether one was found (else the deepest such level).
+std::pair<std::size_t, bool> plateau_level(const std::vector<BlockingLevel>& levels, std::size_t n) {
+    const double se0 = levels.front().standard_error;
+    std::size_t deepest = 0;
+    for (std::size_t k = 0; k < levels.size(); ++k) {
+        const BlockingLevel& l = levels[k];
+        if (l.n_blocks < 4) break;
+        deepest = k;
+        const double B = static_cast<double>(l.block_size);
+        const double ratio = se0 > 0 ? l.standard_error / se0 : 1.0;
+        if (B * B * B > 2.0 * static_cast<double>(n) * ratio * ratio * ratio * ratio) return {k, true};
+    }
+    return {deepest, false};
+}
+
+}  // namespace
 
 BlockingResult blocking_analysis(std::span<const double> x, const BlockingOptions& options) {
     const std::size_t n = x.size();
@@ -30,43 +79,9 @@ BlockingResult blocking_analysis(std::span<const double> x, const BlockingOption
         ss += block[i] * block[i];
     }
     r.variance = ss / static_cast<double>(n - 1);
+    r.levels = blocking_levels(block);
 
-    std::size_t size = 1;
-    std::size_t m = n;
-    while (m >= 2) {
-        double bm = 0;
-        for (std::size_t i = 0; i < m; ++i) bm += block[i];
-        bm /= static_cast<double>(m);
-        double s2 = 0;
-        for (std::size_t i = 0; i < m; ++i) s2 += (block[i] - bm) * (block[i] - bm);
-        BlockingLevel level;
-        level.block_size = size;
-        level.n_blocks = m;
-        level.standard_error = std::sqrt(s2 / static_cast<double>(m - 1) / static_cast<double>(m));
-        level.standard_error_error = level.standard_error / std::sqrt(2.0 * static_cast<double>(m - 1));
-        r.levels.push_back(level);
-        const std::size_t half = m / 2;  // an odd trailing block is dropped
-        for (std::size_t i = 0; i < half; ++i) block[i] = 0.5 * (block[2 * i] + block[2 * i + 1]);
-        m = half;
-        size *= 2;
-    }
-
-    const double se0 = r.levels.front().standard_error;
-    std::size_t chosen = 0;
-    bool found = false;
-    std::size_t deepest = 0;
-    for (std::size_t k = 0; k < r.levels.size(); ++k) {
-        const BlockingLevel& l = r.levels[k];
-        if (l.n_blocks < 4) break;
-        deepest = k;
-        const double B = static_cast<double>(l.block_size);
-        const double ratio = se0 > 0 ? l.standard_error / se0 : 1.0;
-        if (!found && B * B * B > 2.0 * static_cast<double>(n) * ratio * ratio * ratio * ratio) {
-            chosen = k;
-            found = true;
-        }
-    }
-    if (!found) chosen = deepest;
+    const auto [chosen, found] = plateau_level(r.levels, n);
     const BlockingLevel& c = r.levels[chosen];
     r.level = chosen;
     r.block_size = c.block_size;

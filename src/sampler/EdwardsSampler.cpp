@@ -119,79 +119,84 @@ template <class Box>
 void EdwardsSampler<Box>::minimise_jammed(const DescentParams& prm, DescentResult& res) {
     m_energy.update(m_p, m_box);
     m_totals = m_energy.compute(m_p, 0.0);
-    if (prm.fire_max_iterations > 0 && residual_of(m_totals) >= prm.fire_force_tol) {
-        const double w2 = omega_max_squared(0.0, 2.0 * m_energy.c(), m_prm.power_iterations);
-        // force_tol 0: the stop criterion below decides.
-        const FireParams fp = descent_fire_params(w2, 1e-3, prm.fire_max_iterations, 0.0);
-        JammedDescentField<Box> field{m_energy};
-        const double tol = prm.fire_force_tol;
-        auto stop = [&](const ForceTotals&) { return residual_of(field.last) < tol; };
-        const FireResult fr = fire_minimize(m_p, m_box, field, fp, stop);
-        res.fire_iterations += fr.iterations;
-    }
-
-    const std::size_t dof = 3 * m_p.size();
-    if (prm.newton && dof <= prm.newton_max_dof) {
-        // Levenberg-Marquardt on the residual F (Jacobian -H): (H^2 + mu I) dx = H F, solved in the
-        // eigenbasis of H (one dense decomposition per iteration, any number of mu trials). mu -> 0 is
-        // Gauss-Newton, dx = H^+ F, quadratic near a balanced state; a large mu is a short gradient
-        // step on E_jammed (-grad E_jammed = 2c H F). Zero modes of H (translations, rattlers) get no
-        // step. Steps longer than newton_max_step are scaled down; a trial that overlaps beyond the
-        // limit counts as a failure.
-        double mu_rel = 1e-6;
-        std::vector<double> history;
-        for (int it = 0; it < prm.newton_max_iterations; ++it) {
-            m_energy.update(m_p, m_box);
-            m_totals = m_energy.forces(m_p);
-            const double Ej = m_totals.jammed_energy;
-            if (Ej == 0) break;
-            // Stagnation (a minimum of |F|^2 with F != 0): less than 10% gained over 5 iterations.
-            history.push_back(Ej);
-            if (history.size() > 5 && Ej > 0.9 * history[history.size() - 6]) break;
-            const Eigen::MatrixXd H = m_energy.dense_hessian(m_p.size());
-            Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(H);
-            const Eigen::VectorXd& ev = es.eigenvalues();
-            const double lmax = ev.cwiseAbs().maxCoeff();
-            const double tol = prm.newton_zero_tol * lmax;
-            Eigen::VectorXd F(dof);
-            const auto& Fa = m_energy.hertz_forces();
-            for (std::size_t a = 0; a < m_p.size(); ++a) F.segment<3>(3 * a) = Fa[a];
-            const Eigen::VectorXd proj = es.eigenvectors().transpose() * F;
-            const std::vector<Vec3> x0 = m_p.x;
-            bool improved = false;
-            for (int trial = 0; trial < 40 && !improved; ++trial) {
-                const double mu = mu_rel * lmax * lmax;
-                Eigen::VectorXd y(ev.size());
-                for (Eigen::Index k = 0; k < ev.size(); ++k)
-                    y[k] = std::abs(ev[k]) > tol ? ev[k] * proj[k] / (ev[k] * ev[k] + mu) : 0.0;
-                Eigen::VectorXd dx = es.eigenvectors() * y;
-                double dmax = 0;
-                for (std::size_t a = 0; a < m_p.size(); ++a)
-                    dmax = std::max(dmax, dx.segment<3>(3 * a).norm());
-                if (dmax > prm.newton_max_step) dx *= prm.newton_max_step / dmax;
-                for (std::size_t a = 0; a < m_p.size(); ++a) m_p.x[a] = x0[a] + dx.segment<3>(3 * a);
-                try {
-                    m_energy.update(m_p, m_box);
-                    improved = m_energy.forces(m_p).jammed_energy < Ej;
-                } catch (const PhysicsError&) {
-                    improved = false;
-                }
-                if (improved)
-                    mu_rel = std::max(mu_rel * 0.1, 1e-30);
-                else
-                    mu_rel *= 10;
-            }
-            ++res.newton_iterations;
-            if (!improved) {
-                m_p.x = x0;  // no step lowers E_jammed: at the round-off floor (or stuck)
-                m_energy.list().invalidate();
-                m_energy.update(m_p, m_box);
-                break;
-            }
-        }
-    }
+    if (prm.fire_max_iterations > 0 && residual_of(m_totals) >= prm.fire_force_tol) fire_jammed(prm, res);
+    if (prm.newton && 3 * m_p.size() <= prm.newton_max_dof) newton_jammed(prm, res);
     m_energy.update(m_p, m_box);
     m_totals = m_energy.compute(m_p, 0.0);
+}
+
+template <class Box>
+void EdwardsSampler<Box>::fire_jammed(const DescentParams& prm, DescentResult& res) {
+    const double w2 = omega_max_squared(0.0, 2.0 * m_energy.c(), m_prm.power_iterations);
+    // force_tol 0: the stop criterion below decides.
+    const FireParams fp = descent_fire_params(w2, 1e-3, prm.fire_max_iterations, 0.0);
+    JammedDescentField<Box> field{m_energy};
+    const double tol = prm.fire_force_tol;
+    auto stop = [&](const ForceTotals&) { return residual_of(field.last) < tol; };
+    const FireResult fr = fire_minimize(m_p, m_box, field, fp, stop);
+    res.fire_iterations += fr.iterations;
+}
+
+template <class Box>
+void EdwardsSampler<Box>::newton_jammed(const DescentParams& prm, DescentResult& res) {
+    const std::size_t dof = 3 * m_p.size();
+    // Levenberg-Marquardt on the residual F (Jacobian -H): (H^2 + mu I) dx = H F, solved in the
+    // eigenbasis of H (one dense decomposition per iteration, any number of mu trials). mu -> 0 is
+    // Gauss-Newton, dx = H^+ F, quadratic near a balanced state; a large mu is a short gradient
+    // step on E_jammed (-grad E_jammed = 2c H F). Zero modes of H (translations, rattlers) get no
+    // step. Steps longer than newton_max_step are scaled down; a trial that overlaps beyond the
+    // limit counts as a failure.
+    double mu_rel = 1e-6;
+    std::vector<double> history;
+    for (int it = 0; it < prm.newton_max_iterations; ++it) {
+        m_energy.update(m_p, m_box);
+        m_totals = m_energy.forces(m_p);
+        const double Ej = m_totals.jammed_energy;
+        if (Ej == 0) break;
+        // Stagnation (a minimum of |F|^2 with F != 0): less than 10% gained over 5 iterations.
+        history.push_back(Ej);
+        if (history.size() > 5 && Ej > 0.9 * history[history.size() - 6]) break;
+        const Eigen::MatrixXd H = m_energy.dense_hessian(m_p.size());
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(H);
+        const Eigen::VectorXd& ev = es.eigenvalues();
+        const double lmax = ev.cwiseAbs().maxCoeff();
+        const double tol = prm.newton_zero_tol * lmax;
+        Eigen::VectorXd F(dof);
+        const auto& Fa = m_energy.hertz_forces();
+        for (std::size_t a = 0; a < m_p.size(); ++a) F.segment<3>(3 * a) = Fa[a];
+        const Eigen::VectorXd proj = es.eigenvectors().transpose() * F;
+        const std::vector<Vec3> x0 = m_p.x;
+        bool improved = false;
+        for (int trial = 0; trial < 40 && !improved; ++trial) {
+            const double mu = mu_rel * lmax * lmax;
+            Eigen::VectorXd y(ev.size());
+            for (Eigen::Index k = 0; k < ev.size(); ++k)
+                y[k] = std::abs(ev[k]) > tol ? ev[k] * proj[k] / (ev[k] * ev[k] + mu) : 0.0;
+            Eigen::VectorXd dx = es.eigenvectors() * y;
+            double dmax = 0;
+            for (std::size_t a = 0; a < m_p.size(); ++a)
+                dmax = std::max(dmax, dx.segment<3>(3 * a).norm());
+            if (dmax > prm.newton_max_step) dx *= prm.newton_max_step / dmax;
+            for (std::size_t a = 0; a < m_p.size(); ++a) m_p.x[a] = x0[a] + dx.segment<3>(3 * a);
+            try {
+                m_energy.update(m_p, m_box);
+                improved = m_energy.forces(m_p).jammed_energy < Ej;
+            } catch (const PhysicsError&) {
+                improved = false;
+            }
+            if (improved)
+                mu_rel = std::max(mu_rel * 0.1, 1e-30);
+            else
+                mu_rel *= 10;
+        }
+        ++res.newton_iterations;
+        if (!improved) {
+            m_p.x = x0;  // no step lowers E_jammed: at the round-off floor (or stuck)
+            m_energy.list().invalidate();
+            m_energy.update(m_p, m_box);
+            break;
+        }
+    }
 }
 
 template <class Box>
@@ -281,6 +286,8 @@ HessianReport EdwardsSampler<Box>::hessian(double zero_tol) {
     template double EdwardsSampler<Box>::omega_max_squared(double, double, int);                      \
     template double EdwardsSampler<Box>::choose_time_step();                                          \
     template void EdwardsSampler<Box>::minimise_jammed(const DescentParams&, DescentResult&);         \
+    template void EdwardsSampler<Box>::fire_jammed(const DescentParams&, DescentResult&);             \
+    template void EdwardsSampler<Box>::newton_jammed(const DescentParams&, DescentResult&);           \
     template void EdwardsSampler<Box>::quench_energy(const DescentParams&, DescentResult&);           \
     template DescentResult EdwardsSampler<Box>::descend(const DescentParams&);                        \
     template HessianReport EdwardsSampler<Box>::hessian(double);

@@ -276,6 +276,9 @@ private:
         return fbar > 0 ? t.max_force / fbar : t.max_force;
     }
     void minimise_jammed(const DescentParams& prm, DescentResult& res);
+    /// minimise_jammed's stages: FIRE on E_jammed to prm.fire_force_tol, then Levenberg-Marquardt on F.
+    void fire_jammed(const DescentParams& prm, DescentResult& res);
+    void newton_jammed(const DescentParams& prm, DescentResult& res);
     void quench_energy(const DescentParams& prm, DescentResult& res);
 
     Particles m_p;
