@@ -145,3 +145,45 @@ TEST_CASE("ShearRun saved after k samples and loaded into a fresh ShearRun, then
         CHECK_THROWS_AS(ShearRun(c, pk.particles, pk.box, early), Interrupted);
     }
 }
+
+TEST_CASE("ShearRun with quenches in the cubic box resumes their schedule (the last offset) bitwise") {
+    // quench_unstrained: a copy is quenched at the first sample after each wrap of the Lees-Edwards
+    // offset, found by comparing the offset with the last sample's. A run stopped at the sample just
+    // before a wrap must resume with that sample's offset, or it misses the wrap's quench.
+    const PreparedPacking& pk = test::jammed_packing(64, 5);
+    ShearConfig c = small_shear(false);
+    c.measure_strain = 2.5;
+    c.samples = 100;
+    c.quench_unstrained = true;
+    c.quench_every = 1;
+    ShearRun whole(c, pk.particles, pk.box);
+    const std::vector<long>& wraps = whole.record().quenched_sample;  // the first sample after each wrap
+    REQUIRE(wraps.size() >= 2);
+    for (long q : wraps) {
+        if (q < 2) continue;
+        // The hook's request when the record holds q - 1 samples is seen at the next boundary: the run
+        // stops holding samples 0 .. q - 1, and the resumed run's first sample is q, the wrap's.
+        const auto stop_at = static_cast<std::size_t>(q);
+        INFO("wrap before sample " << q);
+        std::atomic<bool> stop{false};
+        RunControl ctl;
+        ctl.stop = &stop;
+        ShearRun* running = nullptr;
+        ctl.checkpoint = [&] {
+            if (running->record().t.size() + 1 == stop_at) stop = true;
+        };
+        ctl.checkpoint_seconds = 1e-300;
+        ShearRun first(c, pk.particles, pk.box, ctl);
+        running = &first;
+        REQUIRE_FALSE(first.finish(ctl));
+        REQUIRE(first.record().t.size() == stop_at);
+        ArchiveWriter w("shear-run test");
+        first.save(w);
+        ArchiveReader r = ArchiveReader::from_bytes(w.sealed(), "shear-run test", "the saved run");
+        ShearRun resumed(c, r);
+        const RunControl none;
+        REQUIRE(resumed.finish(none));
+        CHECK(resumed.record().quenched_sample == whole.record().quenched_sample);
+        check_same(resumed.record(), whole.record());
+    }
+}
