@@ -10,7 +10,8 @@ Usage:
 exchange reports the two columns' <E> (raw and flat), the MBAR curve at its 9 points ("curve raw [i]", T* =
 1.0e-3 to 1.4e-3 log-spaced) and the flat weights ln g of the five visited states (found by their energy),
 each against the count's exact value too. xe runs protocols/exchange_xe.toml and reports X_E at its three
-energies on the flat and raw measures ("X_E flat E[k]"), each against the count's X_E for the same energy.
+energies on the flat and raw measures ("X_E flat E[k]"), each against the count's X_E for the same energy, and
+its four columns' <E>, the curve and the states' ln g as exchange does.
 
 Each campaign runs `nice -n 19 edwards run SCENE --set seed=S ...` once per seed, one process at a time,
 one thread (shear.threads = 1, exchange.threads = 1), into DIR/seed_S (a run whose summary.json exists is not repeated, so an
@@ -25,6 +26,10 @@ For each reported quantity x with its error e over the K runs it prints
                of the e_i^2 (their standard error over K); the issue asks for ratio in [0.8, 1.25]
   cov 1.96     the fraction of runs whose interval x_i +- 1.96 e_i contains the pooled mean of all K
                (binomial: 95% of 20 is 19 +- 1 runs, so coverage alone is a weak test)
+  exact        where the count gives each run its exact value x_i*: the coverage of x_i*, the mean's bias in
+               standard errors, and sigma_rep / sqrt(mean (x_i - x_i*)^2), the ratio against the truth (its
+               uncertainty from K rather than K - 1 degrees of freedom); for ln g, normalised over the
+               states each run visited, the truth differs between runs and only this ratio is a fair test
   cov t        the same with the engine's 95% interval, x_i +- t_{R-1, 0.975} e_i for a run of R >= 2
                replicas (its error may be the replicas' spread, R - 1 degrees of freedom: ReplicaError.hpp)
 """
@@ -132,13 +137,23 @@ def table(work, keys):
         if len(exact) == len(vals):
             s["covered_exact"] = sum(1 for v, e, x in zip(vals, errs, exact) if abs(v - x) <= 1.96 * e)
             s["bias_over_sem"] = (s["mean"] - exact[0]) / (s["sigma_spread"] / math.sqrt(len(vals)))
+            # against each run's own exact value: rms deviation from the truth (K degrees of freedom),
+            # the test that survives a truth that differs between runs (ln g normalised over the
+            # states a run visited)
+            dev = math.sqrt(sum((v - x) ** 2 for v, x in zip(vals, exact)) / len(vals))
+            if dev > 0:
+                s["ratio_exact"] = s["sigma_rep"] / dev
+                s["ratio_exact_err"] = s["ratio_exact"] * math.sqrt(
+                    1.0 / (2 * len(vals)) + (s["ratio_err"] / s["ratio"]) ** 2 - 1.0 / (2 * (len(vals) - 1)))
         rows[name] = s
         flag = "" if 0.8 <= s["ratio"] <= 1.25 else "  <- outside [0.8, 1.25]"
         lines.append(f"  {name:<18} {s['K']:>3} {s['mean']:>11.4g} {s['rel_spread']:>10.3f} {s['sigma_rep']:>11.3g} "
                      f"{s['sigma_spread']:>12.3g} {s['ratio']:>6.2f} +- {s['ratio_err']:<5.2f} "
                      f"{s['covered']:>5}/{s['K']:<3} {s['covered_t']:>3}/{s['K']:<3}"
                      + (f" exact: cov {s['covered_exact']}/{s['K']}, (mean - exact)/sem {s['bias_over_sem']:+.1f}"
-                        if "covered_exact" in s else "") + flag)
+                        if "covered_exact" in s else "")
+                     + (f", rms e / rms(x - exact) {s['ratio_exact']:.2f} +- {s['ratio_exact_err']:.2f}"
+                        if "ratio_exact" in s else "") + flag)
     cpu = [get(r.get("results", r), ("wall_seconds_cpu",)) for r in runs]
     cpu = [c for c in cpu if isinstance(c, (int, float))]
     if cpu:
@@ -239,9 +254,13 @@ EXCHANGE_KEYS += [(f"ln g E={E:.6g}", state_key(E, "ln_flat_weight"), state_key(
                    state_key(E, "ln_flat_weight_exact"))
                   for E in (0.01859771, 0.01862638, 0.01867523, 0.01936346, 0.01954890)]
 
-# X_E at exchange_xe.toml's three energies (results.compactivity: per energy flat, then raw), against the count's
+# X_E at exchange_xe.toml's three energies (results.compactivity: per energy flat, then raw), against the count's,
+# then its four columns' <E>, the MBAR curve and the five states' ln g as for exchange_quick
 XE_KEYS = [(f"X_E {kind} E[{k}]", ("compactivity", 2 * k + j, "X_E"), ("compactivity", 2 * k + j, "X_E_err"),
             ("compactivity", 2 * k + j, "exact", "X_E")) for k in range(3) for j, kind in enumerate(("flat", "raw"))]
+XE_KEYS += [(f"<E>_{kind} T*[{m}]", ("exact_test", m, f"E_{kind}"), ("exact_test", m, f"E_{kind}_err"),
+             ("exact_test", m, f"E_{kind}_exact")) for m in range(4) for kind in ("raw", "flat")]
+XE_KEYS += [k for k in EXCHANGE_KEYS if k[0].startswith(("curve", "ln g"))]
 
 if __name__ == "__main__":
     sys.exit(main(sys.argv[1:]))
