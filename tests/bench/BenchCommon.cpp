@@ -2,6 +2,7 @@
 #include "BenchCommon.hpp"
 
 #include <sched.h>
+#include <time.h>
 
 #include <array>
 #include <cstdlib>
@@ -10,6 +11,8 @@
 #include "edwards/protocol/Prepare.hpp"
 
 namespace {
+bool g_cpu_clock = false;
+
 std::string fmt_double(double x) {
     char b[64];
     std::snprintf(b, sizeof b, "%.17g", x);
@@ -41,6 +44,20 @@ void tile_packing(const Particles& q, const PeriodicBox& box_q, int tiles, Parti
                     p.add(x + L * Vec3(a, b, d), q.radius[i], q.mass[i], q.species[i]);
                 }
     box = PeriodicBox(L * tiles);
+}
+
+double thread_seconds() {
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+void set_cpu_clock(bool on) { g_cpu_clock = on; }
+bool cpu_clock() { return g_cpu_clock; }
+
+double now_seconds() {
+    if (g_cpu_clock) return thread_seconds();
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 void pin_to_cpu(int cpu) {

@@ -38,4 +38,16 @@ inline double seconds_since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+/// CPU time of the calling thread [s]: the figure that a shared machine does not distort (much).
+double thread_seconds();
+
+/// The clock of the one-thread timings: wall (steady_clock, the default) or, after
+/// set_cpu_clock(true) (the benches' --cpu-clock), this thread's CPU time: on a shared machine the
+/// wall time of a step also counts the other jobs' time slices. Timings on several threads stay on
+/// the wall clock (the thread clock would count the calling thread only).
+void set_cpu_clock(bool on);
+bool cpu_clock();
+/// Seconds on the clock chosen by set_cpu_clock (an arbitrary origin: use differences).
+double now_seconds();
+
 }  // namespace edwards::bench

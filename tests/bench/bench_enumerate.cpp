@@ -17,13 +17,6 @@ namespace edwards::bench {
 
 namespace {
 
-/// CPU time of the calling thread [s]: the figure that a shared machine does not distort (much).
-double thread_seconds() {
-    timespec t{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
-}
-
 void run(const std::vector<long>& sizes, double phi, double seconds, int cpu) {
     pin_to_cpu(cpu);
     const HertzNormal law{1.0 / (1.0 - 0.2)};

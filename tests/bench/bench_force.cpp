@@ -21,6 +21,7 @@ struct Timing {
     double atom_steps_per_second;
     std::size_t builds;
     double pairs_per_atom;
+    double contacts_per_atom;  ///< pairs in contact after the last step
 };
 
 template <class Model>
@@ -34,11 +35,17 @@ Timing time_model(Particles p, const PeriodicBox& box0, const Model& model, doub
     ff.compute(p, box, 0.0);
     for (int k = 0; k < 100; ++k) verlet_step(p, box, ff, dt, false);  // warm-up (as LAMMPS)
     const std::size_t b0 = ff.list().builds();
-    const auto t0 = std::chrono::steady_clock::now();
-    for (long k = 0; k < steps; ++k) verlet_step(p, box, ff, dt, false);  // no virial, as LAMMPS between thermo steps
-    const double s = seconds_since(t0);
+    // The thread CPU clock (--cpu-clock) counts the calling thread only: the threaded runs use the wall clock.
+    const bool wall = threads > 1 || !cpu_clock();
+    const auto w0 = std::chrono::steady_clock::now();
+    const double c0 = now_seconds();
+    std::size_t contacts = 0;
+    for (long k = 0; k < steps; ++k)  // no virial, as LAMMPS between thermo steps
+        contacts = verlet_step(p, box, ff, dt, false).contacts;
+    const double s = wall ? seconds_since(w0) : now_seconds() - c0;
     set_system_threads(1);
-    return {double(steps) * p.size() / s, ff.list().builds() - b0, double(ff.list().pair_count()) / p.size()};
+    return {double(steps) * p.size() / s, ff.list().builds() - b0, double(ff.list().pair_count()) / p.size(),
+            double(contacts) / p.size()};
 }
 
 void run(const std::vector<long>& sizes, double atom_steps, bool lammps, int cpu, int threads) {
@@ -54,10 +61,11 @@ void run(const std::vector<long>& sizes, double atom_steps, bool lammps, int cpu
     const FrictionalContact frictional{HertzNormal{el.E_star}, ViscousDamping{gamma, gamma},
                                        MindlinTangential{el.G_star, 0.3}};
     fmt::print("force + integration step, N spheres jammed at 10 MPa, dt = 4% of the Hertz contact time "
-               "= {:.4g} t0 = {:.4g} s, skin = 0.1 d_L = {:.3g} m, one thread{}\n",
-               dt, dt * u.time(), skin * u.length, cpu >= 0 ? fmt::format(" on cpu {}", cpu) : "");
-    fmt::print("{:>7} {:>13} {:>14} {:>10} {:>8} {:>14} {:>10} {:>14} {:>16} {:>9}\n", "N", "model", "atom-steps/s",
-               "pairs/atom", "builds", "LAMMPS a-s/s", "ratio", "friction cost",
+               "= {:.4g} t0 = {:.4g} s, skin = 0.1 d_L = {:.3g} m, one thread{}, {} time\n",
+               dt, dt * u.time(), skin * u.length, cpu >= 0 ? fmt::format(" on cpu {}", cpu) : "",
+               cpu_clock() ? "thread CPU" : "wall");
+    fmt::print("{:>7} {:>13} {:>14} {:>10} {:>13} {:>8} {:>14} {:>10} {:>14} {:>16} {:>9}\n", "N", "model",
+               "atom-steps/s", "pairs/atom", "contacts/atom", "builds", "LAMMPS a-s/s", "ratio", "friction cost",
                fmt::format("{} threads a-s/s", threads), "speed-up");
 
     Particles base;
@@ -76,8 +84,9 @@ void run(const std::vector<long>& sizes, double atom_steps, bool lammps, int cpu
 
         const Timing a = time_model(p, box, frictionless, dt, skin, steps, 1);
         const Timing b = time_model(p, box, frictional, dt, skin, steps, 1);
-        const Timing at = threads > 1 ? time_model(p, box, frictionless, dt, skin, steps, threads) : Timing{NAN, 0, 0};
-        const Timing bt = threads > 1 ? time_model(p, box, frictional, dt, skin, steps, threads) : Timing{NAN, 0, 0};
+        const Timing none{NAN, 0, 0, 0};
+        const Timing at = threads > 1 ? time_model(p, box, frictionless, dt, skin, steps, threads) : none;
+        const Timing bt = threads > 1 ? time_model(p, box, frictional, dt, skin, steps, threads) : none;
         std::optional<nlohmann::json> la, lb;
         if (lammps) {
             const auto data = std::filesystem::temp_directory_path() / fmt::format("edwards_bench_{}.data", p.size());
@@ -89,8 +98,9 @@ void run(const std::vector<long>& sizes, double atom_steps, bool lammps, int cpu
         auto row = [&](const char* name, const Timing& t, const Timing& tt, const std::optional<nlohmann::json>& l,
                        double cost) {
             const double ls = l ? (*l)["atom_steps_per_second"].get<double>() : NAN;
-            fmt::print("{:>7} {:>13} {:>14.4g} {:>10.2f} {:>8} {:>14.4g} {:>10.2f} {:>14} {:>16.4g} {:>9.2f}\n", p.size(),
-                       name, t.atom_steps_per_second, t.pairs_per_atom, t.builds, ls, t.atom_steps_per_second / ls,
+            fmt::print("{:>7} {:>13} {:>14.4g} {:>10.2f} {:>13.2f} {:>8} {:>14.4g} {:>10.2f} {:>14} {:>16.4g} {:>9.2f}\n",
+                       p.size(), name, t.atom_steps_per_second, t.pairs_per_atom, t.contacts_per_atom, t.builds, ls,
+                       t.atom_steps_per_second / ls,
                        std::isnan(cost) ? std::string("") : fmt::format("{:.2f}x", cost), tt.atom_steps_per_second,
                        tt.atom_steps_per_second / t.atom_steps_per_second);
         };
@@ -116,7 +126,13 @@ void add_force_benchmark(CLI::App& app) {
     cmd->add_flag("--lammps", lammps, "Also time LAMMPS (needs lmp: apt-get install -y lammps)");
     cmd->add_option("--cpu", cpu, "Pin to this cpu (-1: no pinning; not pinned when --threads > 1)");
     cmd->add_option("--threads", threads, "Also time the step on this many system threads (speed-up column)");
-    cmd->callback([] { run(sizes, atom_steps, lammps, cpu, threads); });
+    static bool thread_clock = false;
+    cmd->add_flag("--cpu-clock", thread_clock,
+                  "Time the one-thread runs with the thread's CPU time instead of the wall clock");
+    cmd->callback([] {
+        set_cpu_clock(thread_clock);
+        run(sizes, atom_steps, lammps, cpu, threads);
+    });
 }
 
 }  // namespace edwards::bench

@@ -20,18 +20,6 @@ namespace edwards::bench {
 
 namespace {
 
-/// The clock of the timings: wall (steady_clock) or, with --cpu-clock, this thread's CPU time (on a
-/// shared machine the wall time of a step also counts the other jobs' time slices).
-bool g_cpu_clock = false;
-double now_seconds() {
-    if (g_cpu_clock) {
-        timespec ts{};
-        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-        return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
-    }
-    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
 struct SamplerTiming {
     double plain_us = 0, sampler_us = 0, compensated_us = 0;
     double force_pass_us = 0, hf_pass_us = 0;
@@ -124,7 +112,7 @@ void run(const std::vector<long>& sizes, double atom_steps, int cpu) {
     fmt::print(
         "flat sampler step vs plain frictionless Verlet step, N spheres jammed at 10 MPa, skin 0.1 d_L, "
         "T_aux = {:g} G d^3, one thread{}, {} time\n",
-        T_aux, cpu >= 0 ? fmt::format(" on cpu {}", cpu) : "", g_cpu_clock ? "thread CPU" : "wall");
+        T_aux, cpu >= 0 ? fmt::format(" on cpu {}", cpu) : "", cpu_clock() ? "thread CPU" : "wall");
     fmt::print("{:>6} {:>10} {:>11} {:>7} {:>14} {:>13} {:>11} {:>10} {:>10} {:>9} {:>10}\n", "N", "plain us",
                "sampler us", "ratio", "sampler a-s/s", "compens. us", "force pass", "H F pass", "builds",
                "dt [t0]", "40e6 steps");
@@ -163,8 +151,12 @@ void add_sampler_benchmark(CLI::App& app) {
     cmd->add_option("--sizes", sizes, "System sizes (prepared frictionless packings at 10 MPa)");
     cmd->add_option("--atom-steps", atom_steps, "Atom-steps per timing (steps = this / N)");
     cmd->add_option("--cpu", cpu, "Pin to this cpu (-1: no pinning)");
-    cmd->add_flag("--cpu-clock", g_cpu_clock, "Time with the thread's CPU time instead of the wall clock");
-    cmd->callback([] { run(sizes, atom_steps, cpu); });
+    static bool thread_clock = false;
+    cmd->add_flag("--cpu-clock", thread_clock, "Time with the thread's CPU time instead of the wall clock");
+    cmd->callback([] {
+        set_cpu_clock(thread_clock);
+        run(sizes, atom_steps, cpu);
+    });
 }
 
 }  // namespace edwards::bench

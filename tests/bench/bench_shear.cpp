@@ -28,9 +28,12 @@ double time_shear(Particles p, const PeriodicBox& box0, const Model& model, doub
     ff.update(p, box);
     ff.compute(p, box, 0.0);
     for (long k = 0; k < std::min(2000L, steps); ++k) sllod_step(p, box, ff, dt, false);  // leave the affine start
-    const auto t0 = std::chrono::steady_clock::now();
+    // The thread CPU clock (--cpu-clock) counts the calling thread only: the threaded runs use the wall clock.
+    const bool wall = threads > 1 || !cpu_clock();
+    const auto w0 = std::chrono::steady_clock::now();
+    const double c0 = now_seconds();
     for (long k = 0; k < steps; ++k) sllod_step(p, box, ff, dt, false);
-    return double(steps) * p.size() / seconds_since(t0);
+    return double(steps) * p.size() / (wall ? seconds_since(w0) : now_seconds() - c0);
 }
 
 void run(double I, const std::vector<long>& sizes, double atom_steps, bool lammps, int cpu, int threads,
@@ -50,8 +53,9 @@ void run(double I, const std::vector<long>& sizes, double atom_steps, bool lammp
     PeriodicBox box(1.0);
     jammed_packing(1000, 1, 10e6, 7, p, box);
     fmt::print("shear at I = {:g} (rate {:.4g}/t0 = {:.4g}/s), tilings of a 1000-sphere packing at 10 MPa, dt = {:.4g} s, "
-               "skin 0.1 d_L, min(steps, 2000) warm-up steps{}\n",
-               I, rate, rate / u.time(), dt * u.time(), threads <= 1 && cpu >= 0 ? fmt::format(", cpu {}", cpu) : "");
+               "skin 0.1 d_L, min(steps, 2000) warm-up steps{}, {} time\n",
+               I, rate, rate / u.time(), dt * u.time(), threads <= 1 && cpu >= 0 ? fmt::format(", cpu {}", cpu) : "",
+               cpu_clock() ? "thread CPU" : "wall");
     fmt::print("{:>8} {:>13} {:>7} {:>14} {:>14} {:>8} {:>16} {:>9}\n", "N", "model", "steps", "atom-steps/s",
                "LAMMPS a-s/s", "ratio", fmt::format("{} threads a-s/s", threads), "speed-up");
     for (long n : sizes) {
@@ -135,7 +139,13 @@ void add_shear_benchmark(CLI::App& app) {
     cmd->add_flag("--lammps", lammps, "Also time LAMMPS (fix deform xy erate, remap v)");
     cmd->add_option("--cpu", cpu, "Pin to this cpu (-1: none)");
     cmd->add_option("--teff-strain", strain, "Measured strain for the T_eff error projection (0: skip it)");
-    cmd->callback([] { run(I, sizes, atom_steps, lammps, cpu, threads, strain); });
+    static bool thread_clock = false;
+    cmd->add_flag("--cpu-clock", thread_clock,
+                  "Time the one-thread runs with the thread's CPU time instead of the wall clock");
+    cmd->callback([] {
+        set_cpu_clock(thread_clock);
+        run(I, sizes, atom_steps, lammps, cpu, threads, strain);
+    });
 }
 
 }  // namespace edwards::bench

@@ -118,7 +118,8 @@ private:
     /// The velocity-dependent part of one contact: damping (which may lower fn, passed in as the
     /// Hertz force) and the tangential spring (advanced by v_t dt_history; its energy into e_t,
     /// its torques into p.torque). Returns the total force on i.
-    Vec3 dissipative_force(const Particles& p, const Box& box, const PairContact& c, const HertzNormal::Result& hz,
+    Vec3 dissipative_force(const Model& model, const Particles& p, const Box& box, const PairContact& c,
+                                  const HertzNormal::Result& hz,
                            const LawConstants& k, double& fn, double& e_t, double dt_history, PairTorque& torque);
 
     Model m_model;
@@ -194,13 +195,20 @@ void ForceField<Model, Box>::row_pass(Particles& p, const Box& box, double dt_hi
         k.root_ratio = m_model.tangential.root_stiffness_ratio(m_model.normal);
     }
 
+    // The laws' parameters as a local copy: the loop's stores to double arrays would otherwise make the
+    // compiler reload each of them at every contact.
+    const Model model = m_model;
     const PairKernel kernel(m_list, p);
     for (std::size_t i = begin; i < end; ++i) {
         Vec3 fi = Vec3::Zero();
+        // The torque on i in a register over its row, as fi: the same subtractions in the same order as
+        // p.torque[i] -= ... at each contact (a self-image pair, j == i, subtracts both of its torques here).
+        [[maybe_unused]] Vec3 ti;
+        if constexpr (Model::needs_rotation) ti = p.torque[i];
         for_each_contact_of(
             kernel, p, i,
             [&](const PairContact& c) {
-                const auto hz = m_model.normal.evaluate(c.delta, reff[c.q]);
+                const auto hz = model.normal.evaluate(c.delta, reff[c.q]);
                 double fn = hz.force;
                 energy += hz.energy;
                 ++contacts;
@@ -211,17 +219,20 @@ void ForceField<Model, Box>::row_pass(Particles& p, const Box& box, double dt_hi
                 Vec3 F;
                 [[maybe_unused]] PairTorque tq;
                 if constexpr (Model::needs_velocity) {
-                    F = dissipative_force(p, box, c, hz, k, fn, e_t, dt_history, tq);
+                    F = dissipative_force(model, p, box, c, hz, k, fn, e_t, dt_history, tq);
                 } else {
                     F = fn * c.n;
                 }
                 fn_sum += fn;
                 f_check += F.x() + F.y() + F.z();  // cheap non-finite detector when the virial is off
                 fi += F;
-                if constexpr (Model::needs_rotation) p.torque[c.i] -= tq.i;
+                if constexpr (Model::needs_rotation) ti -= tq.i;
                 if (c.j < end) {  // j in this chunk (j >= i in a half list)
                     p.f[c.j] -= F;
-                    if constexpr (Model::needs_rotation) p.torque[c.j] -= tq.j;
+                    if constexpr (Model::needs_rotation) {
+                        if (c.j == i) ti -= tq.j;
+                        else p.torque[c.j] -= tq.j;
+                    }
                 } else {
                     m_pair_f[c.q] = F;
                     if constexpr (Model::needs_rotation) m_pair_tj[c.q] = tq.j;
@@ -238,6 +249,7 @@ void ForceField<Model, Box>::row_pass(Particles& p, const Box& box, double dt_hi
                 }
             });
         p.f[i] += fi;
+        if constexpr (Model::needs_rotation) p.torque[i] = ti;
     }
     s.energy = energy;
     s.e_t = e_t;
@@ -306,7 +318,8 @@ void ForceField<Model, Box>::build_reverse() {
 }
 
 template <class Model, class Box>
-Vec3 ForceField<Model, Box>::dissipative_force(const Particles& p, const Box& box, const PairContact& c,
+Vec3 ForceField<Model, Box>::dissipative_force(const Model& model, const Particles& p, const Box& box,
+                                               const PairContact& c,
                                                const HertzNormal::Result& hz, [[maybe_unused]] const LawConstants& k,
                                                double& fn, double& e_t, [[maybe_unused]] double dt_history,
                                                [[maybe_unused]] PairTorque& torque) {
@@ -317,12 +330,12 @@ Vec3 ForceField<Model, Box>::dissipative_force(const Particles& p, const Box& bo
     if constexpr (Model::damped) {
         root_mkn = ViscousDamping::root_mass_stiffness(m_meff[c.q], hz.stiffness);
         // Contacts never pull; written so that a NaN propagates (std::max would hide it).
-        const double total = fn + m_model.damping.normal_from_root(root_mkn, vn);
+        const double total = fn + model.damping.normal_from_root(root_mkn, vn);
         fn = total < 0.0 ? 0.0 : total;
     }
     Vec3 F = fn * c.n;
     if constexpr (Model::needs_history) {
-        const MindlinTangential& law = m_model.tangential;
+        const MindlinTangential& law = model.tangential;
         const double li = c.Ri - 0.5 * c.delta, lj = c.Rj - 0.5 * c.delta;
         const Vec3 vt = vrel - vn * c.n - (li * p.omega[i] + lj * p.omega[j]).cross(c.n);
         Vec3& xi = m_xi[c.q];
@@ -331,7 +344,7 @@ Vec3 ForceField<Model, Box>::dissipative_force(const Particles& p, const Box& bo
         const double kt = k.kt_ratio * hz.stiffness;
         Vec3 fd = Vec3::Zero();
         if constexpr (Model::damped) {
-            fd = -m_model.damping.tangential_coefficient_from_root(root_mkn, k.root_ratio) * vt;
+            fd = -model.damping.tangential_coefficient_from_root(root_mkn, k.root_ratio) * vt;
         }
         const Vec3 ft = law.force(xi, kt, fn, fd);
         e_t += 0.5 * kt * xi.squaredNorm();
