@@ -98,7 +98,8 @@ def stats(values, errors, replicas):
     covered = sum(1 for v, e in zip(values, errors) if abs(v - mean) <= 1.96 * e)
     covered_t = sum(1 for v, e, R in zip(values, errors, replicas) if abs(v - mean) <= t95(R) * e)
     return {"K": K, "mean": mean, "sigma_rep": rep, "sigma_spread": sd, "ratio": ratio,
-            "ratio_err": ratio * math.sqrt(rel_sd ** 2 + rel_rep ** 2), "covered": covered, "covered_t": covered_t,
+            "ratio_err": ratio * math.sqrt(rel_sd ** 2 + rel_rep ** 2), "rel_rep": rel_rep,
+            "covered": covered, "covered_t": covered_t,
             "rel_spread": sd / abs(mean) if mean else float("nan")}
 
 
@@ -143,8 +144,7 @@ def table(work, keys):
             dev = math.sqrt(sum((v - x) ** 2 for v, x in zip(vals, exact)) / len(vals))
             if dev > 0:
                 s["ratio_exact"] = s["sigma_rep"] / dev
-                s["ratio_exact_err"] = s["ratio_exact"] * math.sqrt(
-                    1.0 / (2 * len(vals)) + (s["ratio_err"] / s["ratio"]) ** 2 - 1.0 / (2 * (len(vals) - 1)))
+                s["ratio_exact_err"] = s["ratio_exact"] * math.sqrt(1.0 / (2 * len(vals)) + s["rel_rep"] ** 2)
         rows[name] = s
         flag = "" if 0.8 <= s["ratio"] <= 1.25 else "  <- outside [0.8, 1.25]"
         lines.append(f"  {name:<18} {s['K']:>3} {s['mean']:>11.4g} {s['rel_spread']:>10.3f} {s['sigma_rep']:>11.3g} "

@@ -12,8 +12,7 @@ namespace edwards {
 
 namespace {
 
-constexpr std::size_t count_bootstrap = 200;
-constexpr std::uint64_t count_bootstrap_seed = 23;
+constexpr std::size_t count_bootstrap = 200;  // as verify's count (VerifyScene::count_bootstrap)
 
 }  // namespace
 
@@ -25,7 +24,7 @@ std::vector<TargetCompactivity> compactivity_at(const ExchangeResult& r, const E
     const std::vector<double>& T_star = r.params.ladder.T_star;
     std::vector<CompactivityEstimate> exact;
     if (reference)
-        exact = invert_count(*reference, targets, T_star.front(), T_star.back(), count_bootstrap, count_bootstrap_seed);
+        exact = invert_count(*reference, targets, T_star.front(), T_star.back(), count_bootstrap, count_inverse_seed);
     std::vector<TargetCompactivity> out;
     for (const CompactivityEstimate& e : invert_exchange(r, a, prm, targets)) {
         TargetCompactivity t{e, std::nullopt, NAN};

@@ -13,7 +13,6 @@ namespace edwards {
 
 namespace {
 
-constexpr std::uint64_t count_bootstrap_seed = 23;
 
 /// Diagnostics of a count: it passes when Chao1 expects fewer than one state unfound, or at most 2% of
 /// them (each counts once in the flat measure, however small its basin).
@@ -47,7 +46,7 @@ void on_count(const VerifyScene& cfg, double T_eff, const std::vector<EnergyTarg
     ep.n_bootstrap = cfg.count_bootstrap;
     const EnumerateSummary s = summarise_enumeration(std::move(r), ep);
     out.estimates = invert_count(s.result, targets, cfg.search_min_over_T_eff * T_eff,
-                                 cfg.search_max_over_T_eff * T_eff, cfg.count_bootstrap, count_bootstrap_seed);
+                                 cfg.search_max_over_T_eff * T_eff, cfg.count_bootstrap, count_inverse_seed);
     canonical_fits(s.result, out, out.estimates);
     std::tie(out.diagnostics_pass, out.diagnostics) = count_diagnostics(s.richness);
     out.states_results = s.json();
@@ -64,7 +63,7 @@ void on_exchange(const VerifyScene& cfg, double T_eff, const std::vector<EnergyT
     out.estimates = invert_exchange(o.run, o.analysis, x.analysis, targets);
     if (o.reference) {
         out.reference_estimates = invert_count(*o.reference, targets, T_star.front(), T_star.back(),
-                                               cfg.count_bootstrap, count_bootstrap_seed);
+                                               cfg.count_bootstrap, count_inverse_seed);
         canonical_fits(*o.reference, out, out.reference_estimates);
     }
     out.diagnostics_pass = o.analysis.equilibrated;

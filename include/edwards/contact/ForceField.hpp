@@ -119,8 +119,8 @@ private:
     /// Hertz force) and the tangential spring (advanced by v_t dt_history; its energy into e_t,
     /// its torques into p.torque). Returns the total force on i.
     Vec3 dissipative_force(const Model& model, const Particles& p, const Box& box, const PairContact& c,
-                                  const HertzNormal::Result& hz,
-                           const LawConstants& k, double& fn, double& e_t, double dt_history, PairTorque& torque);
+                           const HertzNormal::Result& hz, const LawConstants& k, double& fn, double& e_t,
+                           double dt_history, PairTorque& torque);
 
     Model m_model;
     NeighborList m_list;
@@ -319,8 +319,8 @@ void ForceField<Model, Box>::build_reverse() {
 
 template <class Model, class Box>
 Vec3 ForceField<Model, Box>::dissipative_force(const Model& model, const Particles& p, const Box& box,
-                                               const PairContact& c,
-                                               const HertzNormal::Result& hz, [[maybe_unused]] const LawConstants& k,
+                                               const PairContact& c, const HertzNormal::Result& hz,
+                                               [[maybe_unused]] const LawConstants& k,
                                                double& fn, double& e_t, [[maybe_unused]] double dt_history,
                                                [[maybe_unused]] PairTorque& torque) {
     const std::size_t i = c.i, j = c.j;

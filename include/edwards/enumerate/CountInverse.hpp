@@ -10,6 +10,9 @@
 
 namespace edwards {
 
+/// The seed of invert_count's resamples that verify and the exchange protocol both use.
+inline constexpr std::uint64_t count_inverse_seed = 23;
+
 /// X_E for every target on the three measures of canonical_table (per target: flat, raw, basin),
 /// searched in [X_min, X_max]. X_err_method is the spread of the root over `n_bootstrap` resamples of
 /// the quenches (a state absent from a resample drops out, as in canonical_table): how much the
