@@ -328,12 +328,20 @@ ExchangeAnalysis analyse_exchange(const ExchangeResult& r, const EnumerationResu
         }
         a.columns.push_back(std::move(c));
     }
-    a.curve = mbar_curve(r, a.columns, prm);
-    if (ladder.columns() >= 2) {
-        const std::size_t units = bottom_replicas(bottom_samples(r));
-        a.curve_error_replicas = units >= std::max<std::size_t>(prm.min_error_replicas, 2) ? units : 0;
+    // The MBAR views need a rigid sample somewhere, and mean nothing before every replica's first round
+    // trip (diagnose withdraws them then): a short run, with its start memory removed, may have neither.
+    std::size_t rigid = 0;
+    for (const auto& c : a.columns) rigid += c.rigid;
+    const bool round_trip =
+        !r.round_trips.empty() && *std::min_element(r.round_trips.begin(), r.round_trips.end()) >= 1;
+    if (rigid > 0 && round_trip) {
+        a.curve = mbar_curve(r, a.columns, prm);
+        if (ladder.columns() >= 2) {
+            const std::size_t units = bottom_replicas(bottom_samples(r));
+            a.curve_error_replicas = units >= std::max<std::size_t>(prm.min_error_replicas, 2) ? units : 0;
+        }
+        a.state_weights = state_weights(r, a.columns, prm);
     }
-    a.state_weights = state_weights(r, a.columns, prm);
     if (reference && !a.state_weights.empty()) {  // ln(48/|Aut|), normalised over the visited states
         double top = -std::numeric_limits<double>::infinity(), z = 0;
         for (auto& w : a.state_weights)

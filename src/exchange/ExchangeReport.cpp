@@ -27,6 +27,7 @@ nlohmann::json column_json(const ColumnEstimate& c, const ExchangeResult& r, std
     const std::size_t bottom = r.params.ladder.rung(m, 0);
     return {{"T_star", c.T_star},
             {"samples", c.samples},
+            {"start_memory_samples", m < r.start_memory_samples.size() ? r.start_memory_samples[m] : 0},
             {"rigid", c.rigid},
             {"saddle", c.saddle},
             {"floppy", c.floppy},
@@ -145,6 +146,7 @@ nlohmann::json exchange_json(const ExchangeResult& r, const ExchangeAnalysis& a,
         {"diagnostics",
          {{"pairs", pairs},
           {"round_trips", r.round_trips},
+          {"first_top_round", r.first_top_round},
           {"min_round_trips", a.min_round_trips},
           {"mean_round_trips", a.mean_round_trips},
           {"equilibrated", a.equilibrated},
@@ -186,6 +188,13 @@ std::string exchange_table(const ExchangeResult& r, const ExchangeAnalysis& a) {
         r.states.empty() ? 0 : r.states[0].x.size(), r.L, l.columns(), l.rows(), l.ratio.front(), l.ratio.back(),
         r.rounds_done, r.params.steps_per_round, r.wall_seconds, acc_min, acc_max, a.min_round_trips,
         a.mean_round_trips, 100 * a.exchange_overhead, 100 * a.assign_fraction, a.atom_steps_per_second_per_rung);
+    std::size_t dropped = 0, kept = 0;
+    for (std::size_t x : r.start_memory_samples) dropped += x;
+    for (const auto& c : a.columns) kept += c.samples;
+    if (dropped > 0)
+        t += fmt::format("  start memory: {} of {} bottom samples left out (their replica had not yet been to the top "
+                         "row)\n",
+                         dropped, dropped + kept);
     t += "      T*     samples  rigid  saddle unbal.  states  tau_int        <E>_raw                 <E>_flat";
     t += a.has_reference ? "            exact raw    exact flat   chi2 p\n" : "\n";
     for (const auto& c : a.columns) {
@@ -226,6 +235,9 @@ void write_exchange_h5(H5Output& h5, const ExchangeResult& r) {
     for (std::size_t m = 0; m < r.visits.size(); ++m)
         h5.write_series(fmt::format("exchange/column_{}", m), "visit",
                         std::vector<double>(r.visits[m].begin(), r.visits[m].end()), "1");
+    if (!r.first_top_round.empty())
+        h5.write_series("exchange", "first_top_round",
+                        std::vector<double>(r.first_top_round.begin(), r.first_top_round.end()), "1");
 }
 
 }  // namespace edwards

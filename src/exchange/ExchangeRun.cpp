@@ -352,6 +352,7 @@ ExchangeResult run_exchange(const ExchangeParams& prm, const std::vector<Particl
     res.top_states = st.top_assigner.states();
     res.pairs = st.exchange.pairs();
     res.round_trips = st.exchange.round_trips();
+    res.first_top_round = st.exchange.first_top_rounds();
     res.wall_seconds = seconds_since(t_start);
     return std::move(st.res);
 }

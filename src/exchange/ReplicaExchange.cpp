@@ -39,6 +39,7 @@ ReplicaExchange::ReplicaExchange(ExchangeLadder ladder, std::uint64_t seed, int 
         if (!s.empty()) m_sets.push_back(std::move(s));
     m_trips.assign(R, 0);
     m_state.assign(R, 0);
+    m_first_top.assign(R, -1);
     for (std::size_t r = 0; r < R; ++r) track(r);
 }
 
@@ -46,6 +47,7 @@ void ReplicaExchange::track(std::size_t replica) {
     const std::size_t row = m_ladder.row_of(m_rung_of[replica]);
     const std::size_t top = m_ladder.rows() - 1;
     int& st = m_state[replica];
+    if (row == top && m_first_top[replica] < 0) m_first_top[replica] = m_round;
     if (top == 0) return;
     if (row == 0) {
         if (st == 2) ++m_trips[replica];
@@ -86,7 +88,7 @@ std::vector<Swap> ReplicaExchange::exchange(const std::vector<double>& E, const 
 }
 
 void ReplicaExchange::save(ArchiveWriter& a) const {
-    a.put(std::string("ReplicaExchange"));
+    a.put(std::string(archive_tag));
     a.put(m_ladder.T_star);
     a.put(m_ladder.ratio);
     a.put(m_seed);
@@ -95,6 +97,7 @@ void ReplicaExchange::save(ArchiveWriter& a) const {
     a.put(rung);
     a.put(st);
     a.put(m_trips);
+    a.put(m_first_top);
     std::vector<std::int64_t> counts;
     for (const auto& p : m_pairs) counts.push_back(p.attempts), counts.push_back(p.accepted);
     a.put(counts);
@@ -102,7 +105,11 @@ void ReplicaExchange::save(ArchiveWriter& a) const {
 
 void ReplicaExchange::load(ArchiveReader& a) {
     const std::string where = fmt::format("checkpoint '{}': exchange record", a.path().string());
-    if (a.get_string() != "ReplicaExchange") throw InputError(where + ": missing");
+    const std::string tag = a.get_string();
+    if (tag == "ReplicaExchange")
+        throw InputError(where + " written by an older edwards (without each replica's first round at the top "
+                                 "row); rerun without --resume");
+    if (tag != archive_tag) throw InputError(where + ": missing");
     const auto T_star = a.get_vector<double>();
     const auto ratio = a.get_vector<double>();
     if (T_star != m_ladder.T_star || ratio != m_ladder.ratio)
@@ -113,14 +120,16 @@ void ReplicaExchange::load(ArchiveReader& a) {
     const auto rung = a.get_vector<std::int64_t>();
     const auto st = a.get_vector<std::int64_t>();
     const auto trips = a.get_vector<std::int64_t>();
+    const auto first_top = a.get_vector<std::int64_t>();
     const auto counts = a.get_vector<std::int64_t>();
     const std::size_t R = replicas();
-    if (m_round < 0 || rung.size() != R || st.size() != R || trips.size() != R || counts.size() != 2 * m_pairs.size())
+    if (m_round < 0 || rung.size() != R || st.size() != R || trips.size() != R || first_top.size() != R ||
+        counts.size() != 2 * m_pairs.size())
         throw InputError(where + ": sizes do not match the ladder");
     std::vector<std::size_t> at(R, R);
     for (std::size_t r = 0; r < R; ++r) {
         if (rung[r] < 0 || static_cast<std::size_t>(rung[r]) >= R || at[static_cast<std::size_t>(rung[r])] != R ||
-            st[r] < 0 || st[r] > 2 || trips[r] < 0)
+            st[r] < 0 || st[r] > 2 || trips[r] < 0 || first_top[r] < -1 || first_top[r] > m_round)
             throw InputError(where + ": the rung assignment is not a permutation");
         at[static_cast<std::size_t>(rung[r])] = r;
     }
@@ -130,6 +139,7 @@ void ReplicaExchange::load(ArchiveReader& a) {
     }
     m_replica_at = at;
     m_trips = trips;
+    m_first_top = first_top;
     for (std::size_t q = 0; q < m_pairs.size(); ++q) {
         m_pairs[q].attempts = counts[2 * q];
         m_pairs[q].accepted = counts[2 * q + 1];

@@ -11,6 +11,7 @@
 #include "edwards/enumerate/RandomStart.hpp"
 #include "edwards/exchange/ExchangeCompactivity.hpp"
 #include "edwards/exchange/ExchangeReport.hpp"
+#include "edwards/exchange/StartMemory.hpp"
 #include "edwards/protocol/CountStage.hpp"
 
 namespace edwards {
@@ -56,8 +57,9 @@ ExchangeOutcome run_exchange_stage(const ExchangeScene& cfg, RunContext& ctx) {
         cfg.exchange, starts, box, law,
         [&](long done, long total) { progress.update(done, fmt::format("of {} rounds", total)); }, ck ? &*ck : nullptr);
     progress.finish();
+    write_exchange_h5(ctx.h5, o.run);  // every sample, with each replica's first round at the top
+    o.run = without_start_memory(o.run);
     o.analysis = analyse_exchange(o.run, o.reference ? &*o.reference : nullptr, cfg.analysis);
-    write_exchange_h5(ctx.h5, o.run);
     return o;
 }
 

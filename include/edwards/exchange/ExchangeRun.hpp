@@ -34,6 +34,12 @@ struct ExchangeResult {
     std::vector<EnumeratedState> top_states;
     std::vector<PairStatistics> pairs;
     std::vector<std::int64_t> round_trips;  ///< per replica
+    /// Per replica: the round at whose end it first sat on the top row (ReplicaExchange::first_top_rounds;
+    /// empty where the result was not made by run_exchange). Sample t is taken at the end of round
+    /// equilibration_rounds + (t + 1) sample_every.
+    std::vector<std::int64_t> first_top_round;
+    /// Per column: the bottom-rung samples removed by without_start_memory (empty before it).
+    std::vector<std::size_t> start_memory_samples;
     long rounds_done = 0, rounds_resumed = 0;
     double md_seconds = 0, exchange_seconds = 0, assign_seconds = 0, wall_seconds = 0;  ///< thread-summed MD
     double atom_steps = 0;  ///< N x steps, all replicas

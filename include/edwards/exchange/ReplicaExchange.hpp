@@ -55,6 +55,9 @@ public:
     const std::vector<PairStatistics>& pairs() const { return m_pairs; }
     /// Completed round trips bottom -> top -> bottom of each replica.
     const std::vector<std::int64_t>& round_trips() const { return m_trips; }
+    /// The round at whose end each replica first sat on the top row (0: it started there; -1: not yet).
+    /// Before it, a replica still carries its start state's basin (the bottom rows do not change basins).
+    const std::vector<std::int64_t>& first_top_rounds() const { return m_first_top; }
 
     void save(ArchiveWriter& a) const;
     /// Restores a state written by save() into an object built with the same ladder (checked).
@@ -72,6 +75,8 @@ private:
     std::vector<std::vector<std::size_t>> m_sets;  ///< indices into m_pairs, per pair set
     std::vector<std::int64_t> m_trips;
     std::vector<int> m_state;  ///< per replica: 0 not yet at the bottom, 1 bottom seen, 2 top seen after it
+    std::vector<std::int64_t> m_first_top;  ///< per replica (first_top_rounds)
+    static constexpr const char* archive_tag = "ReplicaExchange v2";
 };
 
 /// A uniform number in [0, 1) from (seed, a, b): splitmix64 of the combined key (53 bits).

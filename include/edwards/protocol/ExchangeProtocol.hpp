@@ -52,7 +52,7 @@ void read_exchange_keys(Scene& scene, const std::string& prefix, ExchangeScene& 
 /// What an exchange stage produced: the reference count (if one was asked), the run and its analysis.
 struct ExchangeOutcome {
     std::optional<EnumerationResult> reference;
-    ExchangeResult run;
+    ExchangeResult run;  ///< without_start_memory of the run (run.h5 holds every sample)
     ExchangeAnalysis analysis;
 };
 

@@ -58,6 +58,8 @@ TEST_CASE("ReplicaExchange: round trips count bottom -> top -> bottom, and the s
     CHECK(ex.round_trips()[0] == 3);
     CHECK(ex.round_trips()[1] == 2);  // top at 0 (before any bottom), bottom, top, bottom (trip 1), top, bottom (2), top
     CHECK(ex.pairs()[0].acceptance() == 1.0);
+    // First round at the top row: replica 1 started there (0), replica 0 arrived at the end of round 1.
+    CHECK(ex.first_top_rounds() == std::vector<std::int64_t>{1, 0});
 
     test::ScratchDir dir("exchange_archive");
     ArchiveWriter w("test");
@@ -68,11 +70,44 @@ TEST_CASE("ReplicaExchange: round trips count bottom -> top -> bottom, and the s
     back.load(r);
     CHECK(back.rounds() == ex.rounds());
     CHECK(back.round_trips() == ex.round_trips());
+    CHECK(back.first_top_rounds() == ex.first_top_rounds());
     CHECK(back.replica_at(0) == ex.replica_at(0));
     CHECK(back.pairs()[0].attempts == ex.pairs()[0].attempts);
     ReplicaExchange other(geometric_ladder({1.0}, 0.1, 20.0, 2), 1);
     ArchiveReader r2(dir.path / "a.bin", "test");
     CHECK_THROWS_AS(other.load(r2), InputError);
+    // A record of the format before first_top_rounds is refused by name, not misread.
+    ArchiveWriter old("test");
+    old.put(std::string("ReplicaExchange"));
+    old.save(dir.path / "old.bin");
+    ArchiveReader r3(dir.path / "old.bin", "test");
+    CHECK_THROWS_WITH(back.load(r3), Catch::Contains("older edwards"));
+}
+
+TEST_CASE("ReplicaExchange: first_top_rounds is the first round at whose end a replica sat on the top row") {
+    // 2 columns x 4 rows, energies that change every round: the bookkeeping against the test's own.
+    const ExchangeLadder l = geometric_ladder({1.0, 1.5}, 0.1, 10.0, 4);
+    ReplicaExchange ex(l, 9);
+    const std::size_t R = l.rungs();
+    std::vector<std::int64_t> mine(R, -1);
+    auto note = [&](std::int64_t round) {
+        for (std::size_t r = 0; r < R; ++r)
+            if (mine[r] < 0 && l.row_of(ex.rung_of(r)) == l.rows() - 1) mine[r] = round;
+    };
+    note(0);
+    std::vector<double> E(R), Ej(R);
+    std::int64_t later = 0;  ///< replicas that reached the top after round 0
+    for (std::int64_t t = 1; t <= 400; ++t) {
+        for (std::size_t r = 0; r < R; ++r) {
+            E[r] = 0.3 * keyed_uniform(3, std::uint64_t(t), r);
+            Ej[r] = 0.3 * keyed_uniform(4, std::uint64_t(t), r);
+        }
+        ex.exchange(E, Ej);
+        note(t);
+        REQUIRE(ex.first_top_rounds() == mine);
+    }
+    for (std::size_t r = 0; r < R; ++r) later += mine[r] > 0;
+    CHECK(later >= 4);  // the 6 replicas that started below the top got there (else the test tests nothing)
 }
 
 TEST_CASE("keyed_uniform: in [0, 1), uniform, and a function of its key only") {
