@@ -3,6 +3,8 @@
 
 #include <fmt/format.h>
 
+#include <gsl/gsl_sf_erf.h>
+
 #include <cmath>
 
 #include "edwards/core/Error.hpp"
@@ -31,8 +33,11 @@ double harmonic_swap_acceptance(double q, std::size_t modes) {
     const double mean = -h / q, sd = std::sqrt(h * (1 + 1 / (q * q)));
     if (!(sd > 0)) return 1.0;
     auto Phi = [](double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); };
-    // <min(1, e^x)> for x ~ N(mean, sd^2).
-    return Phi(mean / sd) + std::exp(mean + sd * sd / 2) * Phi(-(mean + sd * sd) / sd);
+    auto log_Phi = [](double x) { return std::log(0.5) + gsl_sf_log_erfc(-x / std::sqrt(2.0)); };
+    // <min(1, e^x)> for x ~ N(mean, sd^2). The second term is e^{mean + sd^2/2} Phi(-(mean + sd^2)/sd),
+    // taken in logarithms: for q >~ 10 its first factor overflows while the second underflows, and the
+    // product came out inf (a ladder of 6 rows with no swap accepted "reached" the target).
+    return Phi(mean / sd) + std::exp(mean + sd * sd / 2 + log_Phi(-(mean + sd * sd) / sd));
 }
 
 std::size_t rows_for_acceptance(double bottom, double top, double target, std::size_t modes) {

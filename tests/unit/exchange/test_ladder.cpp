@@ -53,3 +53,28 @@ TEST_CASE("harmonic_swap_acceptance agrees with a Monte Carlo of Gamma-distribut
     CHECK(harmonic_swap_acceptance(std::pow(1e5, 1.0 / double(rows - 2)), modes) < 0.4);
     CHECK_THROWS_AS(rows_for_acceptance(1e-5, 1.0, 1.5, modes), InputError);
 }
+
+TEST_CASE("harmonic_swap_acceptance: in [0, 1], falling with q to its limit at q = 1e6; wide ladders get more rows") {
+    // Its closed form multiplies a factor that overflows by one that underflows for q >~ 10: the product
+    // was inf there, so rows_for_acceptance(1e-6, 1) returned 6 rows (q = 15.8, no swap accepted).
+    for (std::size_t modes : {3, 15, 60}) {
+        double last = 1.0;
+        for (double q = 1.01; q < 1e6; q *= 1.1) {
+            const double a = harmonic_swap_acceptance(q, modes);
+            INFO("q " << q << " modes " << modes);
+            REQUIRE(std::isfinite(a));
+            REQUIRE(a >= 0.0);
+            REQUIRE(a <= last * (1 + 1e-12));
+            last = a;
+        }
+        // For q -> infinity the Gaussian exponent's mean/sd tends to -sqrt(modes/2) and the second term to
+        // 0, so the closed form tends to Phi(-sqrt(modes/2)) (the Gaussian limit's floor; the Gamma result
+        // falls to 0): 0.110, 0.0031 and 2e-8 at 3, 15 and 60 modes.
+        CHECK(last == Approx(0.5 * std::erfc(std::sqrt(double(modes)) / 2)).epsilon(1e-3));
+    }
+    const std::size_t modes = 15;
+    const std::size_t five = rows_for_acceptance(1e-5, 1.0, 0.4, modes), six = rows_for_acceptance(1e-6, 1.0, 0.4, modes);
+    CHECK(six > five);
+    CHECK(harmonic_swap_acceptance(std::pow(1e6, 1.0 / double(six - 1)), modes) >= 0.4);
+    CHECK(harmonic_swap_acceptance(std::pow(1e6, 1.0 / double(six - 2)), modes) < 0.4);
+}
