@@ -44,6 +44,13 @@ std::size_t rows_for_acceptance(double bottom, double top, double target, std::s
     if (!(target > 0 && target < 1))
         throw InputError(fmt::format("rows_for_acceptance: the target acceptance must be in (0, 1), got {}", target));
     if (!(bottom > 0 && top > bottom)) throw InputError("rows_for_acceptance: need 0 < bottom < top");
+    // The Gaussian form falls with q only to Phi(-sqrt(modes/2)) (harmonic_swap_acceptance); a target at
+    // or below that floor would be met by 2 rows over any range.
+    const double floor = 0.5 * std::erfc(std::sqrt(double(modes)) / 2);
+    if (target <= floor)
+        throw InputError(fmt::format("rows_for_acceptance: a target acceptance of {} is at or below {:.3g}, the "
+                                     "floor of the harmonic estimate at {} modes; give the rows instead",
+                                     target, floor, modes));
     for (std::size_t rows = 2; rows < 100000; ++rows) {
         const double q = std::pow(top / bottom, 1.0 / double(rows - 1));
         if (harmonic_swap_acceptance(q, modes) >= target) return rows;

@@ -24,8 +24,16 @@ void read_ladder_rows(Scene& s, const std::string& prefix, ExchangeScene& c) {
     const auto rows = s.get_int(prefix + "rows", 0, IntRange::between(0, 10000));
     c.target_acceptance = s.get_double(prefix + "target_acceptance", 0.4, Range::open(0, 1));
     const std::size_t modes = 3 * c.system.n - 3;
-    const std::size_t k = rows > 0 ? static_cast<std::size_t>(rows)
-                                   : rows_for_acceptance(ends[0], ends[1], c.target_acceptance, modes);
+    std::size_t k = static_cast<std::size_t>(rows);
+    if (rows == 0) {
+        try {
+            k = rows_for_acceptance(ends[0], ends[1], c.target_acceptance, modes);
+        } catch (const InputError& e) {
+            throw InputError(fmt::format("scene file '{}': keys '{}target_acceptance' and '{}T_aux_over_T_star': {} "
+                                         "(key '{}rows')",
+                                         s.source(), prefix, prefix, e.what(), prefix));
+        }
+    }
     if (k < 2)
         throw InputError(fmt::format("scene file '{}': key '{}rows' must be 0 (from target_acceptance) or "
                                      "at least 2, got {}",

@@ -40,7 +40,9 @@ double harmonic_swap_acceptance(double q, std::size_t modes);
 
 /// The fewest rows from `bottom` to `top` whose harmonic acceptance (above) is at least `target`
 /// (in (0, 1)), with `modes` = 3 N - 3 backbone modes. A prediction: the measured acceptance is
-/// reported, and above the harmonic range (large T_aux, where E dominates U) it differs.
+/// reported, and above the harmonic range (large T_aux, where E dominates U) it differs. Refused
+/// (InputError) for a target at or below the estimate's floor Phi(-sqrt(modes/2)) (0.11 at 3 modes,
+/// N = 2; 0.042 at 6), which any two rows would meet.
 std::size_t rows_for_acceptance(double bottom, double top, double target, std::size_t modes);
 
 }  // namespace edwards

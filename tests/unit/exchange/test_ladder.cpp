@@ -77,4 +77,7 @@ TEST_CASE("harmonic_swap_acceptance: in [0, 1], falling with q to its limit at q
     CHECK(six > five);
     CHECK(harmonic_swap_acceptance(std::pow(1e6, 1.0 / double(six - 1)), modes) >= 0.4);
     CHECK(harmonic_swap_acceptance(std::pow(1e6, 1.0 / double(six - 2)), modes) < 0.4);
+    // Below the floor (N = 2: 3 modes, 0.110) any two rows would "reach" the target: refused.
+    CHECK_THROWS_WITH(rows_for_acceptance(1e-5, 1.0, 0.1, 3), Catch::Contains("floor"));
+    CHECK(rows_for_acceptance(1e-5, 1.0, 0.2, 3) > 2);
 }

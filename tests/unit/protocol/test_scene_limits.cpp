@@ -63,6 +63,13 @@ TEST_CASE("exchange: a bad ladder or too few samples is refused when the scene i
     CHECK_THAT(msg_for("exchange.sample_every=10000"),
                Catch::Contains("exchange.rounds") && Catch::Contains("exchange.sample_every") && Catch::Contains("16"));
     CHECK_THAT(msg_for("exchange.n=300"), Catch::Contains("exchange.n") && Catch::Contains("[2, 256]"));
+    // N = 2 has 3 modes, whose harmonic estimate cannot fall below 0.11: a target of 0.05 is refused.
+    Scene two = Scene::from_file(shipped("exchange_quick.toml"));
+    two.set_override("exchange.n=2");
+    two.set_override("exchange.target_acceptance=0.05");
+    CHECK_THAT(error_of([&] { read_exchange_scene(two); }),
+               Catch::Contains("exchange_quick.toml") && Catch::Contains("exchange.target_acceptance") &&
+                   Catch::Contains("floor") && Catch::Contains("exchange.rows"));
     Scene ok = Scene::from_file(shipped("exchange_quick.toml"));
     const ExchangeScene c = read_exchange_scene(ok);
     CHECK(c.exchange.ladder.rows() == 28);  // from target_acceptance 0.4 over 15 modes and 5 decades
