@@ -106,6 +106,15 @@ TEST_CASE("exchange_quick.toml: raw and corrected <E>(T*) agree with the count, 
     CHECK(weighed >= 4);
     // phi = 0.80 was chosen so that no state has rattlers (their cage volume would enter the T_aux -> 0
     // weight instead of a Gaussian) and no overlap-free region exists: neither may be visited.
+    // Start memory: every replica reached the top row (it made a round trip), and what was left out plus
+    // what was kept is every bottom sample, 30000 rounds / 4; a few per cent at most in this scene.
+    const auto first_top = r.at("diagnostics").at("first_top_round");
+    REQUIRE(first_top.size() == 56);
+    for (const auto& f : first_top) CHECK(f.get<long>() >= 0);
+    for (const auto& c : r.at("columns")) {
+        CHECK(c.at("samples").get<long>() + c.at("start_memory_samples").get<long>() == 7500);
+        CHECK(c.at("start_memory_samples").get<long>() < 750);
+    }
     for (const auto& c : r.at("columns")) {
         CHECK(c.at("E_jammed_over_T_aux_bottom").get<double>() == Approx(7.5).epsilon(0.05));
         CHECK(c.at("rigid_with_rattlers").get<long>() == 0);
