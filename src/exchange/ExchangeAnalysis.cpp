@@ -299,7 +299,7 @@ void diagnose(const ExchangeResult& r, const ExchangeAnalysisParams& prm, Exchan
     a.verdict = a.equilibrated ? fmt::format("equilibrated: every replica made >= {} round trips (min {}, mean {:.1f})",
                                              prm.min_round_trips, a.min_round_trips, a.mean_round_trips)
                                : fmt::format("short: the fewest round trips of a replica is {} (< {}): the errors are "
-                                             "lower bounds",
+                                             "not calibrated (0.6-1.5x the scatter over reruns of such a run)",
                                              a.min_round_trips, prm.min_round_trips);
     if (a.has_reference)
         a.verdict += a.exact_passed ? "; exact test passed" : "; exact test FAILED (see the columns)";
