@@ -37,6 +37,11 @@ ExchangeResult without_start_memory(const ExchangeResult& r) {
             visits.push_back(r.visits[m][t]);
         }
     }
+    // A state's visits are those kept (a state seen only before its replica's first top visit has none).
+    for (auto& st : out.states) st.count = 0;
+    for (const auto& column : out.visits)
+        for (std::int32_t v : column)
+            if (v >= 0 && std::size_t(v) < out.states.size()) ++out.states[std::size_t(v)].count;
     return out;
 }
 

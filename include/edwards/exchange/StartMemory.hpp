@@ -14,7 +14,9 @@ namespace edwards {
 /// low. One such replica in 20 reruns of exchange_xe.toml (seed 17001, replica 129) held a state at
 /// E = 0.0295 G d^3, e^-77 at the top T* against the ground state, for 37 bottom samples before its first
 /// visit to the top, and took all the flat weight. Other rungs, the top-basin diagnostic and the run's
-/// counters are left as they are; start_memory_samples[m] counts the samples removed in column m. A
+/// counters are left as they are; each state's count becomes its kept visits (a state seen only in removed
+/// samples keeps its place with 0, and no flat weight); start_memory_samples[m] counts the samples
+/// removed in column m. A
 /// result without first_top_round (not made by run_exchange) is returned unchanged. A ladder of one row
 /// removes nothing (every replica starts on the top row).
 ExchangeResult without_start_memory(const ExchangeResult& r);

@@ -21,6 +21,8 @@ ExchangeResult two_replica_run(std::vector<std::int64_t> first_top) {
     r.params.sample_every = 10;
     r.series.resize(2);
     r.visits.resize(1);
+    r.states = {test::synthetic_state(0.0, 0.0), test::synthetic_state(1.0, 0.0)};
+    r.states[0].count = r.states[1].count = 5;
     for (int t = 0; t < 10; ++t) {
         r.series[0].E.push_back(t);
         r.series[0].E_jammed.push_back(0.5 * t);
@@ -46,6 +48,10 @@ TEST_CASE("without_start_memory: a bottom sample stays only if its replica was a
     CHECK(r.series[0].replica == std::vector<std::int32_t>{0, 0, 1, 1, 1, 1, 1});
     CHECK(r.visits[0] == std::vector<std::int32_t>{1, 0, 1, 0, 1, 0, 1});
     CHECK(r.series[1].E.size() == 10);  // the other rows are left as they are
+    // The states' counts are the kept visits: 4 of state 0 and 3 of state 1 (codes 1, 0, 1, 0, 1, 0, 1).
+    REQUIRE(r.states.size() == 2);
+    CHECK(r.states[0].count == 3);
+    CHECK(r.states[1].count == 4);
     // A replica that never reached the top (-1) loses every sample; one at round 34 keeps sample 2.
     CHECK(without_start_memory(two_replica_run({34, -1})).series[0].E == std::vector<double>{2, 3, 4});
     // No first-top record (a result not made by run_exchange): unchanged.
