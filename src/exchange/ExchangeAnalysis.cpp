@@ -272,14 +272,19 @@ void compare_with_count(const ExchangeResult& r, std::size_t m, const Reference&
     frequency_test(c, visit_inefficiency(r.visits[m], r.states.size()), prm.chi2_p_min);
 }
 
-/// Round-trip statistics, costs and the verdict; without a round trip every equilibrium number is withdrawn.
-void diagnose(const ExchangeResult& r, const ExchangeAnalysisParams& prm, ExchangeAnalysis& a) {
+/// The round-trip statistics: fewest and mean per replica, and the two verdicts made of them.
+void round_trip_statistics(const ExchangeResult& r, const ExchangeAnalysisParams& prm, ExchangeAnalysis& a) {
     a.min_round_trips = r.round_trips.empty() ? 0 : *std::min_element(r.round_trips.begin(), r.round_trips.end());
     double sum = 0;
     for (auto t : r.round_trips) sum += double(t);
     a.mean_round_trips = r.round_trips.empty() ? 0 : sum / double(r.round_trips.size());
     a.any_round_trip = a.min_round_trips >= 1;
     a.equilibrated = a.min_round_trips >= prm.min_round_trips;
+}
+
+/// Costs and the verdict (after round_trip_statistics); without a round trip every equilibrium number is
+/// withdrawn.
+void diagnose(const ExchangeResult& r, const ExchangeAnalysisParams& prm, ExchangeAnalysis& a) {
     a.exchange_overhead = r.md_seconds > 0 ? r.exchange_seconds / r.md_seconds : NAN;
     a.assign_fraction = r.wall_seconds > 0 ? r.assign_seconds / r.wall_seconds : NAN;
     a.atom_steps_per_second_per_rung =
@@ -312,6 +317,7 @@ ExchangeAnalysis analyse_exchange(const ExchangeResult& r, const EnumerationResu
     ExchangeAnalysis a;
     const ExchangeLadder& ladder = r.params.ladder;
     a.has_reference = reference != nullptr;
+    round_trip_statistics(r, prm, a);
     const Reference ref(r, reference);
     double mean_trips = 0;
     for (auto t : r.round_trips) mean_trips += double(t) / double(r.round_trips.size());
@@ -332,9 +338,7 @@ ExchangeAnalysis analyse_exchange(const ExchangeResult& r, const EnumerationResu
     // trip (diagnose withdraws them then): a short run, with its start memory removed, may have neither.
     std::size_t rigid = 0;
     for (const auto& c : a.columns) rigid += c.rigid;
-    const bool round_trip =
-        !r.round_trips.empty() && *std::min_element(r.round_trips.begin(), r.round_trips.end()) >= 1;
-    if (rigid > 0 && round_trip) {
+    if (rigid > 0 && a.any_round_trip) {
         a.curve = mbar_curve(r, a.columns, prm);
         if (ladder.columns() >= 2) {
             const std::size_t units = bottom_replicas(bottom_samples(r));

@@ -11,16 +11,22 @@ using namespace edwards;
 
 namespace {
 
+/// One column of two rows, no samples yet: the frame both tests fill.
+ExchangeResult one_column(long equilibration_rounds, long sample_every) {
+    ExchangeResult r;
+    r.params.ladder = geometric_ladder({1.0}, 0.1, 10.0, 2);
+    r.params.equilibration_rounds = equilibration_rounds;
+    r.params.sample_every = sample_every;
+    r.series.resize(2);
+    r.visits.resize(1);
+    return r;
+}
+
 /// One column of two rows (replicas 0 and 1), 10 samples every 10 rounds after 5 equilibration rounds:
 /// sample t is taken at the end of round 15 + 10 t. The bottom holds replica 0 for samples 0-4 and
 /// replica 1 for 5-9; sample t is in state t % 2.
 ExchangeResult two_replica_run(std::vector<std::int64_t> first_top) {
-    ExchangeResult r;
-    r.params.ladder = geometric_ladder({1.0}, 0.1, 10.0, 2);
-    r.params.equilibration_rounds = 5;
-    r.params.sample_every = 10;
-    r.series.resize(2);
-    r.visits.resize(1);
+    ExchangeResult r = one_column(5, 10);
     r.states = {test::synthetic_state(0.0, 0.0), test::synthetic_state(1.0, 0.0)};
     r.states[0].count = r.states[1].count = 5;
     for (int t = 0; t < 10; ++t) {
@@ -65,12 +71,7 @@ TEST_CASE("without_start_memory: the column's average is the equilibrium one onc
     // One column of 2 rows; two states of equal flat weight at E = 0 and 1. Replica 0 starts in a third
     // state at E = 5 and keeps it for its first 40 bottom samples (before it reaches the top); afterwards
     // both replicas alternate between the two states. The raw mean must be 0.5 without the start state.
-    ExchangeResult r;
-    r.params.ladder = geometric_ladder({1.0}, 0.1, 10.0, 2);
-    r.params.equilibration_rounds = 0;
-    r.params.sample_every = 1;
-    r.series.resize(2);
-    r.visits.resize(1);
+    ExchangeResult r = one_column(0, 1);
     r.states = {test::synthetic_state(0.0, 0.0), test::synthetic_state(1.0, 0.0), test::synthetic_state(5.0, 0.0)};
     const int n = 400;
     for (int t = 0; t < n; ++t) {
