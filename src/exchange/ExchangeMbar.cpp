@@ -148,7 +148,16 @@ std::vector<CurvePoint> mbar_curve(const ExchangeResult& r, const std::vector<Co
     return out;
 }
 
-/// StateWeight of every visited state, errors by bottom_bootstrap.
+/// StateWeight of every visited state, errors by bottom_bootstrap. The bootstrap's statistic is each
+/// state's ln g and its g (0 where a replicate drew none of the replicas that visited the state). The
+/// error of ln g is the spread of its replicates while every replicate keeps the state; where some lose
+/// it (a state held by a few replicas: each is undrawn with probability (1 - 1/U)^U ~ e^-1), the log of
+/// those is -inf and leaving them out shrinks the spread (one holder: the drawn copies are 1, 2, 3, ...,
+/// whose log spreads about 0.5 where the count's relative error is 1). Then the error is sd(g) / g over
+/// every replicate, the delta method on the linear weight, the lost ones counted as 0. The 20 exchange_xe
+/// reruns, re-analysed (README, "state weights"): the two states held by 1-2 replicas had errors 0.62 and
+/// 0.63 of their scatter about the count with the log's spread, 1.11 and 0.95 with this; sd(g) / g for
+/// every state would give the common ones 1.4-1.7, where the log's spread gives 0.95-1.16.
 std::vector<StateWeight> state_weights(const ExchangeResult& r, const std::vector<ColumnEstimate>& cols,
                                        const ExchangeAnalysisParams& prm) {
     const ExchangeLadder& l = r.params.ladder;
@@ -159,15 +168,25 @@ std::vector<StateWeight> state_weights(const ExchangeResult& r, const std::vecto
     const std::size_t points = std::max<std::size_t>(prm.curve_points, 2);
     for (std::size_t i = 0; i < points; ++i)
         grid.push_back(l.T_star.front() * std::pow(l.T_star.back() / l.T_star.front(), double(i) / double(points - 1)));
-    const std::size_t modes = 3 * r.states[0].x.size() - 3;
+    const std::size_t modes = 3 * r.states[0].x.size() - 3, S = r.states.size();
     std::vector<double> E_state;
     for (const auto& st : r.states) E_state.push_back(st.analysis.E);
     const BootstrapVectorResult res = mbar_bootstrap(
-        mbar, [&](const Mbar& m) { return state_log_weights(m, b, grid, l.ratio.front(), E_state, modes); },
+        mbar,
+        [&](const Mbar& m) {
+            std::vector<double> v = state_log_weights(m, b, grid, l.ratio.front(), E_state, modes);
+            for (std::size_t s = 0; s < S; ++s) v.push_back(std::isnan(v[s]) ? 0.0 : std::exp(v[s]));
+            return v;
+        },
         bottom_bootstrap(cols, b, prm.min_error_replicas, prm.curve_bootstrap, prm.seed + 1));
     std::vector<StateWeight> out;
-    for (std::size_t s = 0; s < r.states.size(); ++s)
-        out.push_back({s, r.states[s].analysis.E, res.estimate[s], res.error[s], NAN});
+    for (std::size_t s = 0; s < S; ++s) {
+        double err = res.error[s];
+        const bool lost = std::any_of(res.replicates.begin(), res.replicates.end(),
+                                      [&](const std::vector<double>& x) { return x.size() == 2 * S && x[S + s] == 0.0; });
+        if (lost && std::isfinite(res.estimate[s])) err = res.error[S + s] / std::exp(res.estimate[s]);
+        out.push_back({s, r.states[s].analysis.E, res.estimate[s], err, NAN});
+    }
     return out;
 }
 

@@ -40,7 +40,8 @@ MbarBootstrapOptions bottom_bootstrap(const std::vector<ColumnEstimate>& cols, c
 std::vector<CurvePoint> mbar_curve(const ExchangeResult& r, const std::vector<ColumnEstimate>& cols,
                                    const ExchangeAnalysisParams& prm);
 
-/// StateWeight of every visited state, errors by bottom_bootstrap.
+/// StateWeight of every visited state, errors by bottom_bootstrap: the spread of ln g over the replicates,
+/// or sd(g) / g where some replicates lose the state (ExchangeMbar.cpp says why).
 std::vector<StateWeight> state_weights(const ExchangeResult& r, const std::vector<ColumnEstimate>& cols,
                                        const ExchangeAnalysisParams& prm);
 

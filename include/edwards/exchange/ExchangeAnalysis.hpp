@@ -96,6 +96,8 @@ struct CurvePoint {
 /// f(T*) - ((3N-3)/2) ln T* (f the MBAR free energy of the flat target: the normalisations of different
 /// T* made consistent; the last term is the Gaussian volume (pi T_aux / c)^{(3N-3)/2}, T_aux = r_0 T*),
 /// normalised so that the visited states' weights sum to 1. S(E) = ln sum over a bin of g_s follows.
+/// ln_g_err: the bootstrap over the replicas, on ln g, or on g (sd(g) / g) for a state that some
+/// bootstrap replicates lose (held by a few replicas; the log's spread over the rest is too small).
 struct StateWeight {
     std::size_t state = 0;      ///< index into ExchangeResult::states
     double E = 0;               ///< [G d_L^3]

@@ -2,6 +2,7 @@
 // replicas swap along rows and between the columns and keep their basin until it changes at a top; the
 // bootstrap over the replicas against the block bootstrap within each rung that the curve used before.
 #include <catch2/catch.hpp>
+#include <array>
 #include <cmath>
 #include <numeric>
 #include <vector>
@@ -25,8 +26,10 @@ constexpr double T_cols[2] = {1.0, 3.0};
 /// column's p_s with probability 0.03 per round. A replica keeps its basin below the tops and carries it
 /// between the two columns' bottoms: the bottom rungs' time series are correlated with each other. Both
 /// bottoms are sampled every round; round trips counted as the sampler counts them (any bottom, any top).
-ExchangeResult two_column_run(std::size_t U, long rounds, std::uint64_t seed) {
-    const double E[4] = {1.0, 0.0, 0.5, 2.0}, det[4] = {1.0, 8.0, 8.0, 8.0}, p1[4] = {0.7, 0.1, 0.1, 0.1};
+/// `p1` replaces the occupations at T* = 1 (the state weights' test makes one state rare).
+ExchangeResult two_column_run(std::size_t U, long rounds, std::uint64_t seed,
+                              std::array<double, 4> p1 = {0.7, 0.1, 0.1, 0.1}, double redraw = 0.1) {
+    const double E[4] = {1.0, 0.0, 0.5, 2.0}, det[4] = {1.0, 8.0, 8.0, 8.0};
     ExchangeResult r;
     r.params.ladder = geometric_ladder({T_cols[0], T_cols[1]}, 1e-3, 1.0, U);
     const ExchangeLadder& l = r.params.ladder;
@@ -65,7 +68,7 @@ ExchangeResult two_column_run(std::size_t U, long rounds, std::uint64_t seed) {
             if (rng.uniform() < std::exp(std::min(0.0, dbeta * (E[basin[x]] - E[basin[y]])))) std::swap(x, y);
         }
         for (std::size_t m = 0; m < 2; ++m)
-            if (rng.uniform() < 0.1) basin[pos[l.rung(m, U - 1)]] = draw(int(m));
+            if (rng.uniform() < redraw) basin[pos[l.rung(m, U - 1)]] = draw(int(m));
         for (std::size_t m = 0; m < 2; ++m) {
             const std::size_t b = pos[l.rung(m, 0)], top = pos[l.rung(m, U - 1)];
             if (end[b] == 1) ++r.round_trips[b];
@@ -153,4 +156,38 @@ TEST_CASE("analyse_exchange: MBAR curve and X_E errors over the replicas match t
     REQUIRE(X.size() >= 80);
     CHECK(xn == Approx(1.0).margin(0.2));
     CHECK(xo < 0.8);
+}
+
+// The state weights' errors where a state is held by one or two replicas, as exchange_xe's rare states
+// are. p = 0.75, 0.15, 0.08, 0.02 at T* = 1 over 2 x 8 replicas, and a top draws a new basin with
+// probability 0.01 per round (0.1 above): over 2500 rounds the rare state (E = 2) passes through one or
+// two replicas' basins and is visited in 82 of the 100 runs. 50 bootstrap replicates a run; the truth is
+// the spread of ln g over the runs that visited the state, as in the exchange_xe calibration (its
+// relative error about 1/sqrt(2 * 81) = 8%, with the errors' scatter about 10%). Both the common state's
+// error (the log's spread; no replicate loses it) and the rare state's (sd(g) / g, some replicates
+// losing it) must lie within [0.75, 1.25] of it. Measured: common 0.94, rare 0.82; the log's spread over
+// the replicates that keep the rare state (the engine before) gives 0.61 and fails.
+TEST_CASE("analyse_exchange: a rarely held state's ln g error counts the bootstrap replicates that lose it") {
+    ExchangeAnalysisParams prm;
+    prm.curve_points = 2;
+    prm.curve_bootstrap = 50;
+    std::vector<double> common, common_e, rare, rare_e;
+    for (int s = 0; s < 100; ++s) {
+        const ExchangeResult r = two_column_run(8, 2500, 71000 + std::uint64_t(s), {0.75, 0.15, 0.08, 0.02}, 0.01);
+        const ExchangeAnalysis a = analyse_exchange(r, nullptr, prm);
+        REQUIRE(a.state_weights.size() == 4);
+        const StateWeight& c = a.state_weights[0];
+        const StateWeight& w = a.state_weights[3];
+        REQUIRE(std::isfinite(c.ln_g));
+        common.push_back(c.ln_g);
+        common_e.push_back(c.ln_g_err);
+        if (!std::isfinite(w.ln_g)) continue;
+        rare.push_back(w.ln_g);
+        rare_e.push_back(w.ln_g_err);
+    }
+    const double rc = ratio(common, common_e), rr = ratio(rare, rare_e);
+    INFO("common state " << rc << "; rare state " << rr << " over " << rare.size() << " runs");
+    REQUIRE(rare.size() >= 30);
+    CHECK(rc == Approx(1.0).margin(0.25));
+    CHECK(rr == Approx(1.0).margin(0.25));
 }
