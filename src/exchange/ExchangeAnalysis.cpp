@@ -319,13 +319,11 @@ ExchangeAnalysis analyse_exchange(const ExchangeResult& r, const EnumerationResu
     a.has_reference = reference != nullptr;
     round_trip_statistics(r, prm, a);
     const Reference ref(r, reference);
-    double mean_trips = 0;
-    for (auto t : r.round_trips) mean_trips += double(t) / double(r.round_trips.size());
     for (std::size_t m = 0; m < ladder.columns(); ++m) {
         ColumnEstimate c;
         c.T_star = ladder.T_star[m];
         const ColumnSeries cs = count_visits(r, m, ref, c);
-        averages(cs, prm, r.series[ladder.rung(m, 0)].E, mean_trips, c);
+        averages(cs, prm, r.series[ladder.rung(m, 0)].E, a.mean_round_trips, c);
         top_mobility(r, m, c);
         if (reference) {
             compare_with_count(r, m, ref, prm, c);
