@@ -65,21 +65,28 @@ public:
         const double c1 = std::exp(-m_gamma * dt);
         const double c2 = std::sqrt(std::max(0.0, -std::expm1(-2.0 * m_gamma * dt)) * temperature);
         const PerParticle& k = coefficients(p, h, c2);
-        for (std::size_t i = 0; i < n; ++i) {
-            p.v[i] += k.kick_first[i] * p.f[i];
-            p.x[i] += h * p.v[i];
-        }
+        // B, A, O, A in one pass over the particles (each particle's operations in the order of the
+        // splitting, so the same bits as one pass per stage, with x, v and f loaded once).
         if (c2 > 0) {
             m_xi.resize(3 * n);
             m_noise.fill(m_xi.data(), 3 * n);  // the draws of fill3 per particle, in the same order
             for (std::size_t i = 0; i < n; ++i) {
+                Vec3 v = p.v[i] + k.kick_first[i] * p.f[i];
+                Vec3 x = p.x[i] + h * v;
                 const Vec3 xi(m_xi[3 * i], m_xi[3 * i + 1], m_xi[3 * i + 2]);
-                p.v[i] = c1 * p.v[i] + k.noise[i] * xi;
+                v = c1 * v + k.noise[i] * xi;
+                p.x[i] = x + h * v;
+                p.v[i] = v;
             }
-        } else if (c1 != 1.0) {
-            for (std::size_t i = 0; i < n; ++i) p.v[i] *= c1;
+        } else {
+            for (std::size_t i = 0; i < n; ++i) {
+                Vec3 v = p.v[i] + k.kick_first[i] * p.f[i];
+                Vec3 x = p.x[i] + h * v;
+                if (c1 != 1.0) v *= c1;
+                p.x[i] = x + h * v;
+                p.v[i] = v;
+            }
         }
-        for (std::size_t i = 0; i < n; ++i) p.x[i] += h * p.v[i];
         auto result = force(p);
         for (std::size_t i = 0; i < n; ++i) p.v[i] += k.kick_last[i] * p.f[i];
         return result;
