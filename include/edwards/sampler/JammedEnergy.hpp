@@ -123,18 +123,29 @@ public:
 
     /// Force pass and H F pass at the current positions (list up to date). Writes
     /// p.f = -grad U = w F + 2c H F for U = w E + E_jammed (w = T_aux / T*, >= 0).
+    /// The force pass leaves sum_a |F_a|^2 and max |F_a| to the H F pass, which reads every F_a in
+    /// particle order anyway, and p.f is written there as soon as a particle's (H F)_a is complete
+    /// (the same expressions and order as separate passes, so the same bits, with two passes over
+    /// the particles saved).
     JammedTotals compute(Particles& p, double w) {
-        JammedTotals t = forces(p);
-        hessian_product(m_F, m_HF);
+        JammedTotals t = m_compensated ? force_pass<true>(p) : force_pass<false>(p);
         const double two_c = 2.0 * m_c;
-        for (std::size_t a = 0; a < p.size(); ++a) p.f[a] = w * m_F[a] + two_c * m_HF[a];
+        Vec3* f = p.f.data();
+        const ForceNorms s = hessian_rows(m_F, m_HF, [&](std::size_t a, const Vec3& Fa, const Vec3& HFa) {
+            f[a] = w * Fa + two_c * HFa;
+        });
+        finish(t, s, p);
         t.potential = w * t.energy + t.jammed_energy;
         return t;
     }
 
     /// Force pass only: F_a (hertz_forces()), E, E_jammed and the contact store; p is not written.
     JammedTotals forces(const Particles& p) {
-        return m_compensated ? force_pass<true>(p) : force_pass<false>(p);
+        JammedTotals t = m_compensated ? force_pass<true>(p) : force_pass<false>(p);
+        ForceNorms s;
+        for (const Vec3& Fa : m_F) s.add(Fa);
+        finish(t, s, p);
+        return t;
     }
 
     /// out = H v using the contacts of the last force pass (v, out: one Vec3 per particle).
@@ -142,25 +153,7 @@ public:
     /// row (out[i] += g, then out[j] -= g per contact, in that order, as a loop over the contacts
     /// through memory would do: the same bits, without a store and reload of out[i] per contact).
     void hessian_product(const std::vector<Vec3>& v, std::vector<Vec3>& out) const {
-        out.assign(v.size(), Vec3::Zero());
-        const JammedContact* k = m_contacts.data();
-        const JammedContact* const end = k + m_contacts.size();
-        while (k != end) {
-            const std::uint32_t i = k->i;
-            const Vec3 vi = v[i];
-            Vec3 oi = out[i];
-            for (; k != end && k->i == i; ++k) {
-                const Vec3 d = vi - v[k->j];
-                const double dn = k->n.dot(d);
-                const Vec3 g = (k->kn_plus_f_over_r * dn) * k->n - k->f_over_r * d;
-                oi += g;
-                if (k->j == i)
-                    oi -= g;  // a particle touching its own image
-                else
-                    out[k->j] -= g;
-            }
-            out[i] = oi;
-        }
+        hessian_rows(v, out, [](std::size_t, const Vec3&, const Vec3&) {});
     }
 
     /// Net Hertz forces F_a of the last force pass [G d^2].
@@ -201,9 +194,34 @@ public:
     double round_off_floor(const Particles& p, Random& rng, int samples = 4);
 
 private:
-    /// Flattened like ForceField::compute_impl, so that the pair kernel's visitor is inlined.
+    /// sum_a |F_a|^2 and max_a |F_a|^2, accumulated in particle order.
+    struct ForceNorms {
+        double sum2 = 0, max2 = 0;
+        void add(const Vec3& F) {
+            const double f2 = F.squaredNorm();
+            sum2 += f2;
+            max2 = std::max(max2, f2);
+        }
+    };
+
+    /// out = H v over the contacts of the last force pass, row by row (the list is a half list with
+    /// j >= i, so out[a] is complete once row a is done: done(a, v[a], out[a]) is called then).
+    /// Also returns the norms of v (E_jammed's sums when v = F).
+    template <class Done>
+    ForceNorms hessian_rows(const std::vector<Vec3>& v, std::vector<Vec3>& out, Done&& done) const;
+
+    /// Flattened like ForceField::compute_impl, so that the pair kernel's visitor is inlined. Leaves
+    /// E_jammed and max_force to finish().
     template <bool Compensated>
     [[gnu::flatten]] JammedTotals force_pass(const Particles& p);
+    /// E_jammed and max |F_a| from the norms of F; stops the run on a bad pair or a non-finite sum.
+    void finish(JammedTotals& t, const ForceNorms& s, const Particles& p) const {
+        t.jammed_energy = m_c * s.sum2;
+        t.potential = t.jammed_energy;
+        t.max_force = std::sqrt(s.max2);
+        if (!(t.max_overlap_ratio <= m_overlap_limit) || !std::isfinite(s.sum2) || !std::isfinite(t.energy))
+            throw_bad_pair("JammedEnergy", m_list, p, m_overlap_limit, nullptr);
+    }
     /// R* of every listed pair, for this list build (as ForceField: the expression of
     /// PairContact::R_eff, once per build instead of per contact, so the same bits).
     void build_pair_constants(const Particles& p);
@@ -215,6 +233,7 @@ private:
     bool m_compensated = false;
     std::vector<Vec3> m_F, m_comp, m_HF;
     std::vector<JammedContact> m_contacts;
+    std::vector<std::uint32_t> m_row_end;  // contacts of particle i: [m_row_end[i-1], m_row_end[i]) (0 for i = 0)
     std::vector<double> m_reff;
     std::uint64_t m_const_stamp = 0;  // the list stamp m_reff belongs to (0: none)
 };
@@ -241,6 +260,7 @@ JammedTotals JammedEnergy<Box>::force_pass(const Particles& p) {
     m_F.assign(n, Vec3::Zero());
     if constexpr (Compensated) m_comp.assign(n, Vec3::Zero());
     m_contacts.clear();
+    m_row_end.resize(n);
     build_pair_constants(p);
     const double* reff = m_reff.data();
     double energy = 0, fn_sum = 0, worst = 0;
@@ -277,25 +297,44 @@ JammedTotals JammedEnergy<Box>::force_pass(const Particles& p) {
         } else {
             m_F[i] += fi;
         }
+        m_row_end[i] = static_cast<std::uint32_t>(m_contacts.size());
     }
+    if constexpr (Compensated)
+        for (std::size_t a = 0; a < n; ++a) m_F[a] += m_comp[a];
     JammedTotals t;
-    double sum2 = 0, fmax2 = 0;
-    for (std::size_t a = 0; a < n; ++a) {
-        if constexpr (Compensated) m_F[a] += m_comp[a];
-        const double f2 = m_F[a].squaredNorm();
-        sum2 += f2;
-        fmax2 = std::max(fmax2, f2);
-    }
     t.energy = energy;
-    t.jammed_energy = m_c * sum2;
-    t.potential = t.jammed_energy;
     t.contacts = m_contacts.size();
     t.normal_force_sum = fn_sum;
-    t.max_force = std::sqrt(fmax2);
     t.max_overlap_ratio = worst;
-    if (!(worst <= m_overlap_limit) || !std::isfinite(sum2) || !std::isfinite(energy))
-        throw_bad_pair("JammedEnergy", m_list, p, m_overlap_limit, nullptr);
     return t;
+}
+
+template <class Box>
+template <class Done>
+auto JammedEnergy<Box>::hessian_rows(const std::vector<Vec3>& v, std::vector<Vec3>& out, Done&& done) const
+    -> ForceNorms {
+    const std::size_t n = m_row_end.size();  // the particles of the last force pass
+    out.assign(v.size(), Vec3::Zero());
+    ForceNorms s;
+    const JammedContact* k = m_contacts.data();
+    for (std::size_t i = 0; i < n; ++i) {
+        const Vec3 vi = v[i];
+        s.add(vi);
+        Vec3 oi = out[i];
+        for (const JammedContact* const end = m_contacts.data() + m_row_end[i]; k != end; ++k) {
+            const Vec3 d = vi - v[k->j];
+            const double dn = k->n.dot(d);
+            const Vec3 g = (k->kn_plus_f_over_r * dn) * k->n - k->f_over_r * d;
+            oi += g;
+            if (k->j == i)
+                oi -= g;  // a particle touching its own image
+            else
+                out[k->j] -= g;
+        }
+        out[i] = oi;
+        done(i, vi, oi);
+    }
+    return s;
 }
 
 template <class Box>
@@ -357,6 +396,7 @@ template <class Box>
 double JammedEnergy<Box>::round_off_floor(const Particles& p, Random& rng, int samples) {
     const std::vector<Vec3> F0 = m_F;
     const std::vector<JammedContact> c0 = m_contacts;
+    const std::vector<std::uint32_t> rows0 = m_row_end;
     Particles q = p;
     double acc = 0;
     for (int s = 0; s < samples; ++s) {
@@ -374,6 +414,7 @@ double JammedEnergy<Box>::round_off_floor(const Particles& p, Random& rng, int s
     }
     m_F = F0;
     m_contacts = c0;
+    m_row_end = rows0;
     return acc / samples;
 }
 
