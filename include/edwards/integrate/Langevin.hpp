@@ -60,6 +60,19 @@ public:
     /// may rebuild neighbour lists, i.e. wrap positions) and its result is returned.
     template <class Force>
     auto step(Particles& p, double dt, double temperature, Force&& force) -> decltype(force(p)) {
+        return step_kicking(p, dt, temperature, [&](Particles& q, const auto& kick) {
+            auto result = force(q);
+            for (std::size_t i = 0; i < q.size(); ++i) kick(i);
+            return result;
+        });
+    }
+
+    /// step() with the last half kick left to the force pass: `force(p, kick)` computes p.f for p.x
+    /// and calls kick(i) once for every particle i as soon as p.f[i] is final (kick(i) is
+    /// v_i += (dt/2) f_i / m_i, the expression of step(), so the same bits), which saves a pass
+    /// over v and f when the force's last pass runs over the particles anyway.
+    template <class Force>
+    auto step_kicking(Particles& p, double dt, double temperature, Force&& force) {
         const std::size_t n = p.size();
         const double h = 0.5 * dt;
         const double c1 = std::exp(-m_gamma * dt);
@@ -87,9 +100,8 @@ public:
                 p.v[i] = v;
             }
         }
-        auto result = force(p);
-        for (std::size_t i = 0; i < n; ++i) p.v[i] += k.kick_last[i] * p.f[i];
-        return result;
+        const double* kick_last = k.kick_last.data();
+        return force(p, [&p, kick_last](std::size_t i) { p.v[i] += kick_last[i] * p.f[i]; });
     }
 
 private:

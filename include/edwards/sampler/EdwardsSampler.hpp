@@ -266,9 +266,9 @@ private:
     /// One BAOAB step of U = w E + E_jammed at the current weight (the step of advance() and run_at()).
     void baoab_step(double dt, double T_aux) {
         const double w = m_w;
-        m_totals = m_thermo.step(m_p, dt, T_aux, [&](Particles& q) {
+        m_totals = m_thermo.step_kicking(m_p, dt, T_aux, [&](Particles& q, const auto& kick) {
             m_energy.update(q, m_box);
-            return m_energy.compute(q, w);
+            return m_energy.compute(q, w, kick);
         });
     }
     double residual_of(const JammedTotals& t) const {

@@ -128,11 +128,18 @@ public:
     /// (the same expressions and order as separate passes, so the same bits, with two passes over
     /// the particles saved).
     JammedTotals compute(Particles& p, double w) {
+        return compute(p, w, [](std::size_t) {});
+    }
+    /// compute() that calls done(a) once for every particle a as soon as p.f[a] is written (an
+    /// integrator's last half kick, LangevinBAOAB::step_kicking).
+    template <class Done>
+    JammedTotals compute(Particles& p, double w, const Done& done) {
         JammedTotals t = m_compensated ? force_pass<true>(p) : force_pass<false>(p);
         const double two_c = 2.0 * m_c;
         Vec3* f = p.f.data();
         const ForceNorms s = hessian_rows(m_F, m_HF, [&](std::size_t a, const Vec3& Fa, const Vec3& HFa) {
             f[a] = w * Fa + two_c * HFa;
+            done(a);
         });
         finish(t, s, p);
         t.potential = w * t.energy + t.jammed_energy;
