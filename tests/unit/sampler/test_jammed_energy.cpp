@@ -1,5 +1,5 @@
 // E_jammed: forces as the force loop, exact gradient -2c H F against central differences, H products,
-// Laplacians, the round-off floor at a FIRE-balanced state.
+// Laplacians, the round-off floor at a FIRE-balanced state, the fused H F pass against the separate ones.
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -11,6 +11,7 @@
 #include "edwards/core/Packing.hpp"
 #include "edwards/core/Random.hpp"
 #include "edwards/integrate/Fire.hpp"
+#include "edwards/integrate/Langevin.hpp"
 #include "edwards/protocol/Prepare.hpp"
 #include "edwards/sampler/JammedEnergy.hpp"
 #include "support/Packings.hpp"
@@ -258,4 +259,53 @@ TEST_CASE("JammedEnergy: reaches its round-off floor at a FIRE-balanced state") 
     Particles q = perturbed(1e-4, 23);
     je.update(q, box);
     CHECK(je.forces(q).jammed_energy > 1e10 * floor);
+}
+
+TEST_CASE("JammedEnergy: the fused H F pass (force, sums, integrator's kick) gives the separate passes' bits") {
+    const PeriodicBox box = jammed32().box;
+    const double c = jammed_energy_constant(pressure, elastic.E_star);
+    const double w = 1e-3;
+    Particles p = perturbed(2e-3, 5);
+    JammedEnergy<PeriodicBox> je(hertz, c, 0.2);
+    je.update(p, box);
+    // compute(): p.f = w F + 2c H F and the |F|^2 sums in the H pass, against forces() + hessian_product.
+    const JammedTotals fused = je.compute(p, w);
+    const JammedTotals alone = je.forces(p);
+    std::vector<Vec3> hf;
+    je.hessian_product(je.hertz_forces(), hf);
+    REQUIRE(fused.contacts > 10);
+    CHECK(fused.jammed_energy == alone.jammed_energy);
+    CHECK(fused.max_force == alone.max_force);
+    std::size_t same = 0;
+    for (std::size_t a = 0; a < p.size(); ++a)
+        if (p.f[a] == Vec3(w * je.hertz_forces()[a] + 2.0 * c * hf[a])) ++same;
+    CHECK(same == p.size());
+    // step_kicking with the kick in the H pass against step() with the kick loop after the force.
+    Particles q = p;
+    JammedEnergy<PeriodicBox> je2(hertz, c, 0.2);
+    je2.update(q, box);
+    je2.compute(q, w);
+    LangevinBAOAB a(0.5, 99), b(0.5, 99);
+    PeriodicBox box_a = box, box_b = box;
+    const double dt = 0.05, T = 1e-9;
+    for (int s = 0; s < 50; ++s) {
+        a.step(p, dt, T, [&](Particles& x) {
+            je.update(x, box_a);
+            return je.compute(x, w);
+        });
+        b.step_kicking(q, dt, T, [&](Particles& x, const auto& kick) {
+            je2.update(x, box_b);
+            return je2.compute(x, w, kick);
+        });
+    }
+    std::size_t same_x = 0, same_v = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        same_x += p.x[i] == q.x[i];
+        same_v += p.v[i] == q.v[i];
+    }
+    CHECK(same_x == p.size());
+    CHECK(same_v == p.size());
+    double vmax = 0;
+    for (const auto& v : q.v) vmax = std::max(vmax, v.norm());
+    CHECK(vmax > 0);  // the particles moved: the comparison is not of two resting states
 }
