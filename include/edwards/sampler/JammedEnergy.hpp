@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <vector>
 
 #include "edwards/contact/HertzNormal.hpp"
@@ -168,14 +169,14 @@ public:
     /// (H F)_a of the last compute() [G^2 d^3].
     const std::vector<Vec3>& hf() const { return m_HF; }
     /// Contacts of the last force pass.
-    const std::vector<JammedContact>& contacts() const { return m_contacts; }
+    std::span<const JammedContact> contacts() const { return {m_contacts.data(), m_ncontacts}; }
 
     /// The dense Hessian H of E (3N x 3N, coordinates x0,y0,z0,x1,...) from the last force pass.
     /// With `skip` (one flag per particle), contacts that touch a flagged particle are left out: the
     /// Hessian of the rest of the network (rattlers removed keeps the translations exact zero modes).
     Eigen::MatrixXd dense_hessian(std::size_t n, const std::vector<std::uint8_t>* skip = nullptr) const {
         Eigen::MatrixXd H = Eigen::MatrixXd::Zero(3 * n, 3 * n);
-        for (const JammedContact& k : m_contacts) {
+        for (const JammedContact& k : contacts()) {
             if (k.i == k.j) continue;  // a particle touching its own image: blocks cancel
             if (skip && ((*skip)[k.i] || (*skip)[k.j])) continue;
             const Mat3 nn = k.n * k.n.transpose();
@@ -239,7 +240,8 @@ private:
     double m_overlap_limit = 0.5;
     bool m_compensated = false;
     std::vector<Vec3> m_F, m_comp, m_HF;
-    std::vector<JammedContact> m_contacts;
+    std::vector<JammedContact> m_contacts;  // the store: its first m_ncontacts entries are the contacts
+    std::size_t m_ncontacts = 0;
     std::vector<std::uint32_t> m_row_end;  // contacts of particle i: [m_row_end[i-1], m_row_end[i]) (0 for i = 0)
     std::vector<double> m_reff;
     std::uint64_t m_const_stamp = 0;  // the list stamp m_reff belongs to (0: none)
@@ -266,9 +268,18 @@ JammedTotals JammedEnergy<Box>::force_pass(const Particles& p) {
     const std::size_t n = p.size();
     m_F.assign(n, Vec3::Zero());
     if constexpr (Compensated) m_comp.assign(n, Vec3::Zero());
-    m_contacts.clear();
     m_row_end.resize(n);
     build_pair_constants(p);
+    // The pass writes through local pointers: stores through the members' vectors (a push_back's end
+    // pointer, m_F's doubles) would make the compiler reload every member pointer and the law's
+    // modulus per contact. The store has room for every listed pair (grown only, so not zeroed per pass).
+    if (m_contacts.size() < m_list.pair_count()) m_contacts.resize(m_list.pair_count());
+    JammedContact* const store = m_contacts.data();
+    JammedContact* out = store;
+    Vec3* const F_of = m_F.data();
+    Vec3* const comp_of = m_comp.data();
+    std::uint32_t* const row_end = m_row_end.data();
+    const HertzNormal law = m_law;
     const double* reff = m_reff.data();
     double energy = 0, fn_sum = 0, worst = 0;
     // The overlap ratio delta / min(R_i, R_j) is divided out only for a contact that may exceed the
@@ -279,7 +290,7 @@ JammedTotals JammedEnergy<Box>::force_pass(const Particles& p) {
     for (std::size_t i = 0; i < n; ++i) {
         Vec3 fi = Vec3::Zero(), ci = Vec3::Zero();
         for_each_contact_of(kernel, p, i, [&](const PairContact& c) {
-            const auto hz = m_law.evaluate(c.delta, reff[c.q]);
+            const auto hz = law.evaluate(c.delta, reff[c.q]);
             energy += hz.energy;
             fn_sum += hz.force;
             if (const double min_r = std::min(c.Ri, c.Rj); c.delta >= worst_guard * min_r) {
@@ -289,28 +300,28 @@ JammedTotals JammedEnergy<Box>::force_pass(const Particles& p) {
             const Vec3 F = hz.force * c.n;
             if constexpr (Compensated) {
                 jammed_detail::two_sum_add(fi, ci, F);
-                jammed_detail::two_sum_add(m_F[c.j], m_comp[c.j], Vec3(-F));
+                jammed_detail::two_sum_add(F_of[c.j], comp_of[c.j], Vec3(-F));
             } else {
                 fi += F;
-                m_F[c.j] -= F;
+                F_of[c.j] -= F;
             }
             const double f_over_r = hz.force / c.r;
-            m_contacts.push_back(
-                {static_cast<std::uint32_t>(i), c.j, c.n, hz.stiffness, f_over_r, hz.stiffness + f_over_r});
+            *out++ = {static_cast<std::uint32_t>(i), c.j, c.n, hz.stiffness, f_over_r, hz.stiffness + f_over_r};
         });
         if constexpr (Compensated) {
-            jammed_detail::two_sum_add(m_F[i], m_comp[i], fi);
-            m_comp[i] += ci;
+            jammed_detail::two_sum_add(F_of[i], comp_of[i], fi);
+            comp_of[i] += ci;
         } else {
-            m_F[i] += fi;
+            F_of[i] += fi;
         }
-        m_row_end[i] = static_cast<std::uint32_t>(m_contacts.size());
+        row_end[i] = static_cast<std::uint32_t>(out - store);
     }
     if constexpr (Compensated)
         for (std::size_t a = 0; a < n; ++a) m_F[a] += m_comp[a];
+    m_ncontacts = static_cast<std::size_t>(out - store);
     JammedTotals t;
     t.energy = energy;
-    t.contacts = m_contacts.size();
+    t.contacts = m_ncontacts;
     t.normal_force_sum = fn_sum;
     t.max_overlap_ratio = worst;
     return t;
@@ -323,12 +334,14 @@ auto JammedEnergy<Box>::hessian_rows(const std::vector<Vec3>& v, std::vector<Vec
     const std::size_t n = m_row_end.size();  // the particles of the last force pass
     out.assign(v.size(), Vec3::Zero());
     ForceNorms s;
-    const JammedContact* k = m_contacts.data();
+    const JammedContact* const store = m_contacts.data();
+    const std::uint32_t* const row_end = m_row_end.data();
+    const JammedContact* k = store;
     for (std::size_t i = 0; i < n; ++i) {
         const Vec3 vi = v[i];
         s.add(vi);
         Vec3 oi = out[i];
-        for (const JammedContact* const end = m_contacts.data() + m_row_end[i]; k != end; ++k) {
+        for (const JammedContact* const end = store + row_end[i]; k != end; ++k) {
             const Vec3 d = vi - v[k->j];
             const double dn = k->n.dot(d);
             const Vec3 g = (k->kn_plus_f_over_r * dn) * k->n - k->f_over_r * d;
@@ -403,6 +416,7 @@ template <class Box>
 double JammedEnergy<Box>::round_off_floor(const Particles& p, Random& rng, int samples) {
     const std::vector<Vec3> F0 = m_F;
     const std::vector<JammedContact> c0 = m_contacts;
+    const std::size_t n0 = m_ncontacts;
     const std::vector<std::uint32_t> rows0 = m_row_end;
     Particles q = p;
     double acc = 0;
@@ -421,6 +435,7 @@ double JammedEnergy<Box>::round_off_floor(const Particles& p, Random& rng, int s
     }
     m_F = F0;
     m_contacts = c0;
+    m_ncontacts = n0;
     m_row_end = rows0;
     return acc / samples;
 }
