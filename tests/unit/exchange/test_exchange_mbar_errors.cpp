@@ -167,6 +167,11 @@ TEST_CASE("analyse_exchange: MBAR curve and X_E errors over the replicas match t
 // error (the log's spread; no replicate loses it) and the rare state's (sd(g) / g, some replicates
 // losing it) must lie within [0.75, 1.25] of it. Measured: common 0.94, rare 0.82; the log's spread over
 // the replicates that keep the rare state (the engine before) gives 0.61 and fails.
+// Not a test of the common states in general: with p = 0.73, 0.15, 0.08, 0.04 and a redraw of 0.1 the
+// common state's error came out 1.49 of its spread (0.04 -> 0.02: 1.18). There its occupation is nearly
+// as large at T* = 3 as at 1, ln g is read where it is largest, and these synthetic states lack the
+// harmonic E_jammed that the Gaussian-volume term assumes, so ln g jumps when that choice flips (a
+// guess, not checked).
 TEST_CASE("analyse_exchange: a rarely held state's ln g error counts the bootstrap replicates that lose it") {
     ExchangeAnalysisParams prm;
     prm.curve_points = 2;
