@@ -154,7 +154,8 @@ std::vector<CurvePoint> mbar_curve(const ExchangeResult& r, const std::vector<Co
 /// it (a state held by a few replicas: each is undrawn with probability (1 - 1/U)^U ~ e^-1), the log of
 /// those is -inf and leaving them out shrinks the spread (one holder: the drawn copies are 1, 2, 3, ...,
 /// whose log spreads about 0.5 where the count's relative error is 1). Then the error is sd(g) / g over
-/// every replicate, the delta method on the linear weight, the lost ones counted as 0. The 20 exchange_xe
+/// every replicate, the delta method on the linear weight, the lost ones counted as 0, where at least
+/// ExchangeAnalysisParams::lost_state_fraction of the replicates lose it. The 20 exchange_xe
 /// reruns, re-analysed (README, "state weights"): the two states held by 1-2 replicas had errors 0.62 and
 /// 0.63 of their scatter about the count with the log's spread, 1.11 and 0.95 with this; sd(g) / g for
 /// every state would give the common ones 1.4-1.7, where the log's spread gives 0.95-1.16.
@@ -182,9 +183,12 @@ std::vector<StateWeight> state_weights(const ExchangeResult& r, const std::vecto
     std::vector<StateWeight> out;
     for (std::size_t s = 0; s < S; ++s) {
         double err = res.error[s];
-        const bool lost = std::any_of(res.replicates.begin(), res.replicates.end(),
-                                      [&](const std::vector<double>& x) { return x.size() == 2 * S && x[S + s] == 0.0; });
-        if (lost && std::isfinite(res.estimate[s])) err = res.error[S + s] / std::exp(res.estimate[s]);
+        std::size_t valid = 0, lost = 0;  // failed solves (NaN) are neither
+        for (const std::vector<double>& x : res.replicates)
+            if (x.size() == 2 * S && std::isfinite(x[S + s])) ++valid, lost += x[S + s] == 0.0;
+        if (valid > 0 && double(lost) >= prm.lost_state_fraction * double(valid) && lost > 0 &&
+            std::isfinite(res.estimate[s]))
+            err = res.error[S + s] / std::exp(res.estimate[s]);
         out.push_back({s, r.states[s].analysis.E, res.estimate[s], err, NAN});
     }
     return out;

@@ -48,6 +48,14 @@ struct ExchangeAnalysisParams {
     /// "Error bars, calibrated against reruns"; test_exchange_mbar_errors.cpp). The state weights' errors
     /// stay low (0.61-0.85, from 0.47-0.60): a state is carried by only a few replicas.
     std::size_t curve_bootstrap = 100;
+    /// A state's ln g error is sd(g) / g over every bootstrap replicate, the lost ones as g = 0, where at
+    /// least this fraction of the replicates lose it (drew none of the replicas that visited it: about
+    /// three or fewer holders, e^-3 = 5%); below, the spread of ln g over the rest, whose downward bias is
+    /// then small. A fraction, so the rule does not depend on curve_bootstrap. Re-analysing the 20
+    /// exchange_xe reruns offline, 0.05 and "any replicate" give the same calibration (0.95-1.16);
+    /// exchange_quick's states that lose 0.5-2% of the replicates get 0.79 and 0.87 with 0.05, 1.06 and
+    /// 0.77 with "any" (sd(g) / g is heavy-tailed there).
+    double lost_state_fraction = 0.05;
 };
 
 /// What the bottom rung of one T* column reports (energies in G d_L^3).
@@ -96,8 +104,9 @@ struct CurvePoint {
 /// f(T*) - ((3N-3)/2) ln T* (f the MBAR free energy of the flat target: the normalisations of different
 /// T* made consistent; the last term is the Gaussian volume (pi T_aux / c)^{(3N-3)/2}, T_aux = r_0 T*),
 /// normalised so that the visited states' weights sum to 1. S(E) = ln sum over a bin of g_s follows.
-/// ln_g_err: the bootstrap over the replicas, on ln g, or on g (sd(g) / g) for a state that some
-/// bootstrap replicates lose (held by a few replicas; the log's spread over the rest is too small).
+/// ln_g_err: the bootstrap over the replicas, on ln g, or on g (sd(g) / g) for a state that at least
+/// ExchangeAnalysisParams::lost_state_fraction of the bootstrap replicates lose (held by a few
+/// replicas; the log's spread over the rest is then too small).
 struct StateWeight {
     std::size_t state = 0;      ///< index into ExchangeResult::states
     double E = 0;               ///< [G d_L^3]

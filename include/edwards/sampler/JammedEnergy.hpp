@@ -268,12 +268,12 @@ JammedTotals JammedEnergy<Box>::force_pass(const Particles& p) {
     const std::size_t n = p.size();
     m_F.assign(n, Vec3::Zero());
     if constexpr (Compensated) m_comp.assign(n, Vec3::Zero());
-    m_row_end.resize(n);
     build_pair_constants(p);
     // The pass writes through local pointers: stores through the members' vectors (a push_back's end
     // pointer, m_F's doubles) would make the compiler reload every member pointer and the law's
     // modulus per contact. The store has room for every listed pair (grown only, so not zeroed per pass).
     if (m_contacts.size() < m_list.pair_count()) m_contacts.resize(m_list.pair_count());
+    m_row_end.resize(n);  // after the store: a failed allocation leaves the last pass's rows whole
     JammedContact* const store = m_contacts.data();
     JammedContact* out = store;
     Vec3* const F_of = m_F.data();
