@@ -18,15 +18,15 @@ namespace {
 
 constexpr double T_cols[2] = {1.0, 3.0};
 
-/// Two T* columns (1.0 and 1.4) of `U` rows each, `rounds` rounds, everything in equilibrium with the
+/// Two T* columns (1.0 and 3.0) of `U` rows each, `rounds` rounds, everything in equilibrium with the
 /// product measure p_s(T*) ~ a_s e^{-E_s/T*} (four rigid states, E = 1, 0, 0.5, 2, |det' H| = 1, 8, 8,
-/// 8; a_s makes p = 0.7, 0.1, 0.1, 0.1 at T* = 1): neighbouring rows of a column swap with probability
-/// 1/2 (even pairs on even rounds, odd on odd ones); on every row the two columns swap with the
-/// Metropolis probability of their T*; the replica on a column's top rung draws a new basin from that
-/// column's p_s with probability 0.03 per round. A replica keeps its basin below the tops and carries it
-/// between the two columns' bottoms: the bottom rungs' time series are correlated with each other. Both
-/// bottoms are sampled every round; round trips counted as the sampler counts them (any bottom, any top).
-/// `p1` replaces the occupations at T* = 1 (the state weights' test makes one state rare).
+/// 8; a_s makes p = p1 at T* = 1, by default 0.7, 0.1, 0.1, 0.1): neighbouring rows of a column swap
+/// with probability 1/2 (even pairs on even rounds, odd on odd ones); on every row the two columns swap
+/// with the Metropolis probability of their T*; the replica on a column's top rung draws a new basin
+/// from that column's p_s with probability `redraw` (by default 0.1) per round. A replica keeps its
+/// basin below the tops and carries it between the two columns' bottoms: the bottom rungs' time series
+/// are correlated with each other. Both bottoms are sampled every round; round trips counted as the
+/// sampler counts them (any bottom, any top). The state weights' test makes one state rare with p1.
 ExchangeResult two_column_run(std::size_t U, long rounds, std::uint64_t seed,
                               std::array<double, 4> p1 = {0.7, 0.1, 0.1, 0.1}, double redraw = 0.1) {
     const double E[4] = {1.0, 0.0, 0.5, 2.0}, det[4] = {1.0, 8.0, 8.0, 8.0};
