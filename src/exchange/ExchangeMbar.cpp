@@ -114,6 +114,18 @@ std::vector<double> state_log_weights(const Mbar& mbar, const BottomSamples& b, 
     return ln_g;
 }
 
+/// The error of state s's ln g from a bootstrap whose components are the S states' ln g, then their g:
+/// the log's spread, or sd(g) / g where at least `lost_fraction` of the solved replicates lost the state
+/// (g = 0; a failed solve is NaN and counts as neither). state_weights says why.
+double ln_g_error(const BootstrapVectorResult& res, std::size_t s, double lost_fraction) {
+    const std::size_t S = res.estimate.size() / 2;
+    std::size_t valid = 0, lost = 0;
+    for (const std::vector<double>& x : res.replicates)
+        if (x.size() == 2 * S && std::isfinite(x[S + s])) ++valid, lost += x[S + s] == 0.0;
+    const bool switch_to_g = lost > 0 && double(lost) >= lost_fraction * double(valid);
+    return switch_to_g && std::isfinite(res.estimate[s]) ? res.error[S + s] / std::exp(res.estimate[s]) : res.error[s];
+}
+
 }  // namespace
 
 /// <E>(T*) raw and flat by MBAR over the bottom rungs (CurvePoint).
@@ -181,16 +193,8 @@ std::vector<StateWeight> state_weights(const ExchangeResult& r, const std::vecto
         },
         bottom_bootstrap(cols, b, prm.min_error_replicas, prm.curve_bootstrap, prm.seed + 1));
     std::vector<StateWeight> out;
-    for (std::size_t s = 0; s < S; ++s) {
-        double err = res.error[s];
-        std::size_t valid = 0, lost = 0;  // failed solves (NaN) are neither
-        for (const std::vector<double>& x : res.replicates)
-            if (x.size() == 2 * S && std::isfinite(x[S + s])) ++valid, lost += x[S + s] == 0.0;
-        if (valid > 0 && double(lost) >= prm.lost_state_fraction * double(valid) && lost > 0 &&
-            std::isfinite(res.estimate[s]))
-            err = res.error[S + s] / std::exp(res.estimate[s]);
-        out.push_back({s, r.states[s].analysis.E, res.estimate[s], err, NAN});
-    }
+    for (std::size_t s = 0; s < S; ++s)
+        out.push_back({s, r.states[s].analysis.E, res.estimate[s], ln_g_error(res, s, prm.lost_state_fraction), NAN});
     return out;
 }
 
