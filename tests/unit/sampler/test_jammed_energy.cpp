@@ -273,6 +273,19 @@ TEST_CASE("JammedEnergy: the fused H F pass (force, sums, integrator's kick) giv
     const JammedTotals alone = je.forces(p);
     std::vector<Vec3> hf;
     je.hessian_product(je.hertz_forces(), hf);
+    // An independent H F: the contacts in store order, added through memory as the product was written
+    // before the row-by-row pass (out[i] += g, then out[j] -= g), which must give the same bits.
+    const std::vector<Vec3>& F = je.hertz_forces();
+    std::vector<Vec3> hf_ref(p.size(), Vec3::Zero());
+    for (const JammedContact& k : je.contacts()) {
+        const Vec3 d = F[k.i] - F[k.j];
+        const Vec3 g = (k.kn_plus_f_over_r * k.n.dot(d)) * k.n - k.f_over_r * d;
+        hf_ref[k.i] += g;
+        hf_ref[k.j] -= g;  // a particle touching its own image: the two cancel, as there
+    }
+    std::size_t same_hf = 0;
+    for (std::size_t a = 0; a < p.size(); ++a) same_hf += hf[a] == hf_ref[a];
+    CHECK(same_hf == p.size());
     REQUIRE(fused.contacts > 10);
     CHECK(fused.jammed_energy == alone.jammed_energy);
     CHECK(fused.max_force == alone.max_force);
