@@ -18,9 +18,9 @@
 
 namespace edwards {
 
-/// Verlet half list in CSR form: the partners of i are j[start[i] .. start[i+1]),
-/// each with the index of the periodic image of j it interacts with. A pair is
-/// listed when r < R_i + R_j + skin at build time.
+/// Verlet half list in CSR form: the partners of i are j[start[i] .. start[i+1]), all with
+/// j >= i (j == i: a particle and one of its own images), each with the index of the periodic
+/// image of j it interacts with. A pair is listed when r < R_i + R_j + skin at build time.
 ///
 /// Rebuild criterion. Between builds positions are not wrapped, so images are
 /// fixed. Write x_i(t) = s x_i(b) + s d_gamma y_i(b) e_x + a_i, with s the isotropic
@@ -161,10 +161,14 @@ private:
             return fmt::format("rows end at {} for {} pairs and {} images", m_start.back(), m_j.size(), m_img.size());
         for (std::size_t i = 0; i < n; ++i)
             if (m_start[i] > m_start[i + 1]) return fmt::format("row {} starts after row {}", i, i + 1);
-        for (std::size_t q = 0; q < m_j.size(); ++q) {
-            if (m_j[q] >= n) return fmt::format("pair {} names particle {} of {}", q, m_j[q], n);
-            if (m_img[q] >= ImageTable::count) return fmt::format("pair {} has image index {}", q, m_img[q]);
-        }
+        for (std::size_t i = 0; i < n; ++i)
+            for (std::size_t q = m_start[i]; q < m_start[i + 1]; ++q) {
+                if (m_j[q] >= n) return fmt::format("pair {} names particle {} of {}", q, m_j[q], n);
+                // A half list: JammedEnergy::hessian_rows takes (H v)_i as complete after row i.
+                if (m_j[q] < i)
+                    return fmt::format("pair {} of row {} names particle {} (a half list has j >= i)", q, i, m_j[q]);
+                if (m_img[q] >= ImageTable::count) return fmt::format("pair {} has image index {}", q, m_img[q]);
+            }
         return "";
     }
     /// The cells of one build: nc[d] cells of width w[d] >= rc = 2 R_max + skin along each axis, so

@@ -1,4 +1,5 @@
-// A loaded neighbour list whose indices do not fit the system is refused before any force pass.
+// A loaded neighbour list whose indices do not fit the system, or that is not a half list (j >= i), is
+// refused before any force pass.
 #include <catch2/catch.hpp>
 
 #include <cstdint>
@@ -61,4 +62,15 @@ TEST_CASE("NeighborList::load: a pair index, image index, row start or size out 
     bad_end.start.back() = 5;
     CHECK_THAT(bad_end.load_error(dir), Catch::Contains("rows end at 5 for 3 pairs"));
     CHECK_THAT(good.load_error(dir, 4), Catch::Contains("for N = 4"));  // a list of another system
+}
+
+TEST_CASE("NeighborList::load: a pair below the diagonal (j < i) is refused, since the H F pass needs a half list") {
+    test::ScratchDir dir("list_load_half");
+    ListRecords lower;
+    lower.j[2] = 0;  // row 1 names particle 0: in range, but the row-by-row H F pass would misplace its term
+    CHECK_THAT(lower.load_error(dir),
+               Catch::Contains("list.ckpt") && Catch::Contains("pair 2 of row 1 names particle 0"));
+    ListRecords self;
+    self.j[2] = 1;  // j == i: a particle and one of its own images, allowed
+    CHECK(self.load_error(dir).empty());
 }
