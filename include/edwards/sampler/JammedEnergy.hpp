@@ -136,6 +136,7 @@ public:
     template <class Done>
     JammedTotals compute(Particles& p, double w, const Done& done) {
         JammedTotals t = m_compensated ? force_pass<true>(p) : force_pass<false>(p);
+        check_pairs(t, p);  // a bad pair stops the run before p.f is written or any particle kicked
         const double two_c = 2.0 * m_c;
         Vec3* f = p.f.data();
         const ForceNorms s = hessian_rows(m_F, m_HF, [&](std::size_t a, const Vec3& Fa, const Vec3& HFa) {
@@ -222,13 +223,20 @@ private:
     /// E_jammed and max_force to finish().
     template <bool Compensated>
     [[gnu::flatten]] JammedTotals force_pass(const Particles& p);
+    /// Stops the run on an overlap beyond the limit or a non-finite E (from the force pass alone).
+    void check_pairs(const JammedTotals& t, const Particles& p) const {
+        if (!(t.max_overlap_ratio <= m_overlap_limit) || !std::isfinite(t.energy))
+            throw_bad_pair("JammedEnergy", m_list, p, m_overlap_limit, nullptr);
+    }
     /// E_jammed and max |F_a| from the norms of F; stops the run on a bad pair or a non-finite sum.
+    /// In compute() the pairs were checked before p.f was written, so only a sum of |F_a|^2 that
+    /// overflows with every pair finite (|F| beyond 1e154 G d^2) throws after p.f and the kicks.
     void finish(JammedTotals& t, const ForceNorms& s, const Particles& p) const {
         t.jammed_energy = m_c * s.sum2;
         t.potential = t.jammed_energy;
         t.max_force = std::sqrt(s.max2);
-        if (!(t.max_overlap_ratio <= m_overlap_limit) || !std::isfinite(s.sum2) || !std::isfinite(t.energy))
-            throw_bad_pair("JammedEnergy", m_list, p, m_overlap_limit, nullptr);
+        check_pairs(t, p);
+        if (!std::isfinite(s.sum2)) throw_bad_pair("JammedEnergy", m_list, p, m_overlap_limit, nullptr);
     }
     /// R* of every listed pair, for this list build (as ForceField: the expression of
     /// PairContact::R_eff, once per build instead of per contact, so the same bits).

@@ -322,3 +322,21 @@ TEST_CASE("JammedEnergy: the fused H F pass (force, sums, integrator's kick) giv
     for (const auto& v : q.v) vmax = std::max(vmax, v.norm());
     CHECK(vmax > 0);  // the particles moved: the comparison is not of two resting states
 }
+
+TEST_CASE("JammedEnergy: compute() refuses an overlap beyond its limit before p.f is written or a particle kicked") {
+    PeriodicBox box(Vec3::Ones());
+    Particles p = random_overlapping(box);  // centres down to 0.85 (R_i + R_j): overlaps up to 0.15
+    JammedEnergy<PeriodicBox> je(hertz, jammed_energy_constant(pressure, elastic.E_star), 0.2);
+    je.set_overlap_limit(0.05);
+    je.update(p, box);
+    for (std::size_t a = 0; a < p.size(); ++a) p.f[a] = Vec3(1.0 + a, 2.0, 3.0);
+    const std::vector<Vec3> f0 = p.f;
+    std::size_t kicks = 0;
+    CHECK_THROWS_AS(je.compute(p, 1e-3, [&](std::size_t) { ++kicks; }), PhysicsError);
+    CHECK(kicks == 0);
+    CHECK(p.f == f0);
+    je.set_overlap_limit(1.0);  // the same state within the limit: written, every particle kicked once
+    CHECK_NOTHROW(je.compute(p, 1e-3, [&](std::size_t) { ++kicks; }));
+    CHECK(kicks == p.size());
+    CHECK(p.f != f0);
+}
