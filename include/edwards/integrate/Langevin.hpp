@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -79,26 +80,28 @@ public:
         const double c2 = std::sqrt(std::max(0.0, -std::expm1(-2.0 * m_gamma * dt)) * temperature);
         const PerParticle& k = coefficients(p, h, c2);
         // B, A, O, A in one pass over the particles (each particle's operations in the order of the
-        // splitting, so the same bits as one pass per stage, with x, v and f loaded once).
+        // splitting, so the same bits as one pass per stage, with x, v and f loaded once). The O
+        // stage without noise (T = 0 or gamma = 0) is the friction alone, skipped at c1 = 1.
+        const auto baoa = [&](auto with_noise) {
+            for (std::size_t i = 0; i < n; ++i) {
+                Vec3 v = p.v[i] + k.kick_first[i] * p.f[i];
+                Vec3 x = p.x[i] + h * v;
+                if constexpr (decltype(with_noise)::value) {
+                    const Vec3 xi(m_xi[3 * i], m_xi[3 * i + 1], m_xi[3 * i + 2]);
+                    v = c1 * v + k.noise[i] * xi;
+                } else if (c1 != 1.0) {
+                    v *= c1;
+                }
+                p.x[i] = x + h * v;
+                p.v[i] = v;
+            }
+        };
         if (c2 > 0) {
             m_xi.resize(3 * n);
             m_noise.fill(m_xi.data(), 3 * n);  // the draws of fill3 per particle, in the same order
-            for (std::size_t i = 0; i < n; ++i) {
-                Vec3 v = p.v[i] + k.kick_first[i] * p.f[i];
-                Vec3 x = p.x[i] + h * v;
-                const Vec3 xi(m_xi[3 * i], m_xi[3 * i + 1], m_xi[3 * i + 2]);
-                v = c1 * v + k.noise[i] * xi;
-                p.x[i] = x + h * v;
-                p.v[i] = v;
-            }
+            baoa(std::true_type{});
         } else {
-            for (std::size_t i = 0; i < n; ++i) {
-                Vec3 v = p.v[i] + k.kick_first[i] * p.f[i];
-                Vec3 x = p.x[i] + h * v;
-                if (c1 != 1.0) v *= c1;
-                p.x[i] = x + h * v;
-                p.v[i] = v;
-            }
+            baoa(std::false_type{});
         }
         const double* kick_last = k.kick_last.data();
         return force(p, [&p, kick_last](std::size_t i) { p.v[i] += kick_last[i] * p.f[i]; });
