@@ -61,21 +61,25 @@ if(NOT EDWARDS_MPI STREQUAL "OFF")
 endif()
 message(STATUS "edwards: MPI ${EDWARDS_WITH_MPI}")
 
-# Engine version and git hash, recorded in every summary.json.
-execute_process(COMMAND git rev-parse --short=12 HEAD
-  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
-  OUTPUT_VARIABLE EDWARDS_GIT_HASH OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT EDWARDS_GIT_HASH)
-  set(EDWARDS_GIT_HASH "unknown")
-endif()
-configure_file(include/edwards/core/Version.hpp.in
-  ${CMAKE_CURRENT_BINARY_DIR}/generated/edwards/core/Version.hpp @ONLY)
+# Engine version and git hash, recorded in every summary.json: the header is rewritten at every build
+# (cmake/GitHash.cmake; only when the hash changes), so it names the commit the binary was built from,
+# not the one the build tree was configured at.
+set(EDWARDS_VERSION_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/edwards/core/Version.hpp)
+set(EDWARDS_GIT_HASH_ARGS -DSRC=${CMAKE_CURRENT_SOURCE_DIR}
+  -DIN=${CMAKE_CURRENT_SOURCE_DIR}/include/edwards/core/Version.hpp.in
+  -DOUT=${EDWARDS_VERSION_HEADER} -DPROJECT_VERSION=${PROJECT_VERSION})
+execute_process(COMMAND ${CMAKE_COMMAND} ${EDWARDS_GIT_HASH_ARGS} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/GitHash.cmake)
+add_custom_target(edwards_version
+  COMMAND ${CMAKE_COMMAND} ${EDWARDS_GIT_HASH_ARGS} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/GitHash.cmake
+  BYPRODUCTS ${EDWARDS_VERSION_HEADER}
+  COMMENT "edwards: git hash into Version.hpp" VERBATIM)
 
 # The library: everything under src/ except the command-line front end.
 file(GLOB_RECURSE EDWARDS_LIB_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 list(FILTER EDWARDS_LIB_SOURCES EXCLUDE REGEX "/src/cli/")
 add_library(edwards STATIC ${EDWARDS_LIB_SOURCES})
 add_library(edwards::edwards ALIAS edwards)
+add_dependencies(edwards edwards_version)
 target_compile_features(edwards PUBLIC cxx_std_20)  # the headers are C++20, for consumers too
 target_include_directories(edwards PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
