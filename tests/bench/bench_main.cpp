@@ -9,6 +9,7 @@ void add_enumerate_benchmark(CLI::App& app);
 void add_tile_command(CLI::App& app);
 void add_accuracy_benchmarks(CLI::App& app);
 void add_checkpoint_benchmark(CLI::App& app);
+void add_options_benchmark(CLI::App& app);
 }
 
 int main(int argc, char** argv) {
@@ -21,6 +22,7 @@ int main(int argc, char** argv) {
     edwards::bench::add_tile_command(app);
     edwards::bench::add_accuracy_benchmarks(app);
     edwards::bench::add_checkpoint_benchmark(app);
+    edwards::bench::add_options_benchmark(app);
     CLI11_PARSE(app, argc, argv);
     return 0;
 }
