@@ -7,6 +7,8 @@
 #include <cmath>
 #include <numeric>
 
+#include "edwards/io/Summary.hpp"
+
 namespace edwards {
 
 EnumerateSummary summarise_enumeration(EnumerationResult result, const EnsembleParams& prm) {
@@ -37,14 +39,6 @@ EnumerateSummary summarise_enumeration(EnumerationResult result, const EnsembleP
 }
 
 namespace {
-
-nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
-
-nlohmann::json nums(const std::vector<double>& v) {
-    nlohmann::json a = nlohmann::json::array();
-    for (double x : v) a.push_back(num(x));
-    return a;
-}
 
 /// Every state found: its invariants, frequency among the quenches and the deduplication's spread.
 nlohmann::json states_json(const EnumerationResult& r) {
@@ -82,12 +76,12 @@ nlohmann::json canonical_json(const std::vector<CanonicalPoint>& canonical) {
     nlohmann::json canon = nlohmann::json::array();
     for (const CanonicalPoint& p : canonical)
         canon.push_back({{"X", p.X},
-                         {"E_flat", num(p.E_flat)},
-                         {"E_flat_err", num(p.E_flat_err)},
-                         {"E_basin", num(p.E_basin)},
-                         {"E_basin_err", num(p.E_basin_err)},
-                         {"E_detH", num(p.E_detH)},
-                         {"E_detH_err", num(p.E_detH_err)}});
+                         {"E_flat", finite_or_null(p.E_flat)},
+                         {"E_flat_err", finite_or_null(p.E_flat_err)},
+                         {"E_basin", finite_or_null(p.E_basin)},
+                         {"E_basin_err", finite_or_null(p.E_basin_err)},
+                         {"E_detH", finite_or_null(p.E_detH)},
+                         {"E_detH_err", finite_or_null(p.E_detH_err)}});
     return canon;
 }
 
@@ -123,7 +117,7 @@ nlohmann::json convergence_json(const EnumerationResult& r) {
             {"max_residual", r.max_residual},
             {"max_dE_rel_within_states", max_dE},
             {"max_dlambda_rel_within_states", max_dl},
-            {"min_dE_rel_between_states", num(min_gap)},
+            {"min_dE_rel_between_states", finite_or_null(min_gap)},
             {"energy_tol", c.energy_tol},
             {"spectrum_tol", c.spectrum_tol},
             {"zero_tol", c.zero_tol},
@@ -137,15 +131,15 @@ nlohmann::json entropy_json(const EntropyCurve& entropy) {
     return {{"bin_edges", entropy.edges},
             {"states_per_bin", entropy.states},
             {"Sigma", entropy.sigma},
-            {"S", nums(entropy.S)},
+            {"S", finite_or_null(entropy.S)},
             {"sparse_bins", sparse},
             {"fitted", entropy.fitted},
             {"fit_degree", entropy.degree},
             {"fit_E_range", {entropy.fit_E_lo, entropy.fit_E_hi}},
             {"E", entropy.E_grid},
-            {"X_E", nums(entropy.X_E)},
-            {"X_E_lo", nums(entropy.X_E_lo)},
-            {"X_E_hi", nums(entropy.X_E_hi)}};
+            {"X_E", finite_or_null(entropy.X_E)},
+            {"X_E_lo", finite_or_null(entropy.X_E_lo)},
+            {"X_E_hi", finite_or_null(entropy.X_E_hi)}};
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 
 #include "edwards/enumerate/CountInverse.hpp"
 #include "edwards/exchange/ExchangeInverse.hpp"
+#include "edwards/io/Summary.hpp"
 
 namespace edwards {
 
@@ -42,7 +43,7 @@ nlohmann::json compactivity_json(const std::vector<TargetCompactivity>& c) {
     for (const TargetCompactivity& t : c) {
         nlohmann::json j = estimate_fields_json(t.sampler);
         j["exact"] = t.exact ? estimate_fields_json(*t.exact) : nlohmann::json(nullptr);
-        j["z"] = std::isfinite(t.z) ? nlohmann::json(t.z) : nlohmann::json(nullptr);
+        j["z"] = finite_or_null(t.z);
         out.push_back(std::move(j));
     }
     return out;

@@ -6,12 +6,11 @@
 #include <cmath>
 
 #include "edwards/io/H5Output.hpp"
+#include "edwards/io/Summary.hpp"
 
 namespace edwards {
 
 namespace {
-
-nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
 /// <E_jammed> / T_aux on each bottom row of column m (the harmonic value is (3N - 3) / 2 when every
 /// visited balanced state is rattler-free and non-degenerate).
@@ -36,18 +35,18 @@ nlohmann::json column_json(const ColumnEstimate& c, const ExchangeResult& r, std
             {"rigid_with_rattlers", c.rattlers},
             {"rigid_fraction", c.samples ? double(c.rigid) / double(c.samples) : 0.0},
             {"distinct_states", c.distinct_states},
-            {"E_raw", num(c.E_raw)},
-            {"E_raw_err", num(c.E_raw_err)},
-            {"E_flat", num(c.E_flat)},
-            {"E_flat_err", num(c.E_flat_err)},
-            {"tau_int_samples", num(c.tau_int)},
-            {"n_effective", num(c.n_effective)},
+            {"E_raw", finite_or_null(c.E_raw)},
+            {"E_raw_err", finite_or_null(c.E_raw_err)},
+            {"E_flat", finite_or_null(c.E_flat)},
+            {"E_flat_err", finite_or_null(c.E_flat_err)},
+            {"tau_int_samples", finite_or_null(c.tau_int)},
+            {"n_effective", finite_or_null(c.n_effective)},
             {"bootstrap_block", c.block},
             {"error_replicas", c.error_replicas},
             {"top_quenched_samples", c.top_samples},
             {"top_distinct_basins", c.top_basins},
-            {"top_basin_change_fraction", num(c.top_change_fraction)},
-            {"E_jammed_over_T_aux_bottom", num(equipartition(r, bottom))},
+            {"top_basin_change_fraction", finite_or_null(c.top_change_fraction)},
+            {"E_jammed_over_T_aux_bottom", finite_or_null(equipartition(r, bottom))},
             {"E_jammed_over_T_aux_harmonic", 0.5 * double(3 * (r.states.empty() ? 0 : r.states[0].x.size()) - 3)}};
 }
 
@@ -76,17 +75,17 @@ std::pair<nlohmann::json, nlohmann::json> columns_json(const ExchangeResult& r, 
         columns.push_back(column_json(c, r, m));
         if (a.has_reference)
             exact.push_back({{"T_star", c.T_star},
-                             {"E_raw", num(c.E_raw)},
-                             {"E_raw_err", num(c.E_raw_err)},
-                             {"E_raw_exact", num(c.E_raw_exact)},
-                             {"E_flat", num(c.E_flat)},
-                             {"E_flat_err", num(c.E_flat_err)},
-                             {"E_flat_exact", num(c.E_flat_exact)},
+                             {"E_raw", finite_or_null(c.E_raw)},
+                             {"E_raw_err", finite_or_null(c.E_raw_err)},
+                             {"E_raw_exact", finite_or_null(c.E_raw_exact)},
+                             {"E_flat", finite_or_null(c.E_flat)},
+                             {"E_flat_err", finite_or_null(c.E_flat_err)},
+                             {"E_flat_exact", finite_or_null(c.E_flat_exact)},
                              {"raw_ok", c.raw_ok},
                              {"flat_ok", c.flat_ok},
-                             {"chi2", num(c.chi2)},
+                             {"chi2", finite_or_null(c.chi2)},
                              {"chi2_dof", c.chi2_dof},
-                             {"chi2_p", num(c.chi2_p)},
+                             {"chi2_p", finite_or_null(c.chi2_p)},
                              {"frequencies_ok", c.frequencies_ok},
                              {"unknown_state_samples", c.unknown},
                              {"visits", c.reference_visits},
@@ -99,13 +98,13 @@ nlohmann::json curve_json(const ExchangeAnalysis& a) {
     nlohmann::json curve = nlohmann::json::array();
     for (const auto& p : a.curve)
         curve.push_back({{"T_star", p.T_star},
-                         {"E_raw", num(p.E_raw)},
-                         {"E_raw_err", num(p.E_raw_err)},
-                         {"E_flat", num(p.E_flat)},
-                         {"E_flat_err", num(p.E_flat_err)},
-                         {"effective_samples", num(p.effective_samples)},
-                         {"E_raw_exact", num(p.E_raw_exact)},
-                         {"E_flat_exact", num(p.E_flat_exact)}});
+                         {"E_raw", finite_or_null(p.E_raw)},
+                         {"E_raw_err", finite_or_null(p.E_raw_err)},
+                         {"E_flat", finite_or_null(p.E_flat)},
+                         {"E_flat_err", finite_or_null(p.E_flat_err)},
+                         {"effective_samples", finite_or_null(p.effective_samples)},
+                         {"E_raw_exact", finite_or_null(p.E_raw_exact)},
+                         {"E_flat_exact", finite_or_null(p.E_flat_exact)}});
     return curve;
 }
 
@@ -116,9 +115,9 @@ nlohmann::json states_json(const ExchangeResult& r, const ExchangeAnalysis& a) {
         const auto& s = r.states[k];
         const StateWeight* w = k < a.state_weights.size() ? &a.state_weights[k] : nullptr;
         states.push_back({{"index", k},
-                          {"ln_flat_weight", num(w ? w->ln_g : NAN)},
-                          {"ln_flat_weight_err", num(w ? w->ln_g_err : NAN)},
-                          {"ln_flat_weight_exact", num(w ? w->ln_g_exact : NAN)},
+                          {"ln_flat_weight", finite_or_null(w ? w->ln_g : NAN)},
+                          {"ln_flat_weight_err", finite_or_null(w ? w->ln_g_err : NAN)},
+                          {"ln_flat_weight_exact", finite_or_null(w ? w->ln_g_exact : NAN)},
                           {"E", s.analysis.E},
                           {"P", s.analysis.P},
                           {"ln_det_H", s.analysis.ln_det_H},
@@ -150,10 +149,10 @@ nlohmann::json exchange_json(const ExchangeResult& r, const ExchangeAnalysis& a,
           {"min_round_trips", a.min_round_trips},
           {"mean_round_trips", a.mean_round_trips},
           {"equilibrated", a.equilibrated},
-          {"exchange_overhead", num(a.exchange_overhead)},
-          {"assign_fraction", num(a.assign_fraction)},
-          {"atom_steps_per_second_per_rung", num(a.atom_steps_per_second_per_rung)},
-          {"seconds_to_5_round_trips", num(a.seconds_to_5_round_trips)},
+          {"exchange_overhead", finite_or_null(a.exchange_overhead)},
+          {"assign_fraction", finite_or_null(a.assign_fraction)},
+          {"atom_steps_per_second_per_rung", finite_or_null(a.atom_steps_per_second_per_rung)},
+          {"seconds_to_5_round_trips", finite_or_null(a.seconds_to_5_round_trips)},
           {"md_seconds", r.md_seconds},
           {"exchange_seconds", r.exchange_seconds},
           {"assign_seconds", r.assign_seconds},

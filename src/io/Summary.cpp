@@ -1,6 +1,7 @@
 // Writing summary.json and the small value/unit helpers it is built from.
 #include "edwards/io/Summary.hpp"
 
+#include <cmath>
 #include <system_error>
 #include <utility>
 
@@ -27,6 +28,14 @@ nlohmann::json value_with_error(double value, double error, std::string unit) {
 
 nlohmann::json value_with_unit(double value, std::string unit) {
     return {{"value", value}, {"unit", std::move(unit)}};
+}
+
+nlohmann::json finite_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+
+nlohmann::json finite_or_null(const std::vector<double>& v) {
+    nlohmann::json a = nlohmann::json::array();
+    for (double x : v) a.push_back(finite_or_null(x));
+    return a;
 }
 
 }  // namespace edwards

@@ -10,17 +10,11 @@
 
 #include "edwards/protocol/CountStage.hpp"
 #include "edwards/enumerate/EntropyDensity.hpp"
+#include "edwards/io/Summary.hpp"
 
 namespace edwards {
 
 namespace {
-
-nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
-nlohmann::json nums(const std::vector<double>& v) {
-    nlohmann::json a = nlohmann::json::array();
-    for (double x : v) a.push_back(num(x));
-    return a;
-}
 
 /// `bins` equal bins over [E_min, E_max] of the states.
 std::vector<double> equal_edges(const std::vector<double>& E, std::size_t bins) {
@@ -32,8 +26,8 @@ std::vector<double> equal_edges(const std::vector<double>& E, std::size_t bins) 
 }
 
 nlohmann::json binned_json(const BinnedEntropy& b) {
-    return {{"edges", b.edges}, {"e", b.e_center}, {"states", b.states}, {"Sigma", b.sigma}, {"S", nums(b.S)},
-            {"s", nums(b.s)}};
+    return {{"edges", b.edges}, {"e", b.e_center}, {"states", b.states}, {"Sigma", b.sigma}, {"S", finite_or_null(b.S)},
+            {"s", finite_or_null(b.s)}};
 }
 
 struct CountAtN {
@@ -67,9 +61,9 @@ nlohmann::json sampler_beside(const EntropyScene& cfg, const CountAtN& count, Ru
     const BinnedEntropy b = binned_entropy(E, g, count.binned.edges, cfg.exchange->system.n);
     const EntropyAlignment al = align_entropy(b, count.binned);
     j["binned"] = binned_json(b);
-    j["offset"] = num(al.offset);
-    j["residual"] = nums(al.residual);
-    j["rms_residual"] = num(al.rms);
+    j["offset"] = finite_or_null(al.offset);
+    j["residual"] = finite_or_null(al.residual);
+    j["rms_residual"] = finite_or_null(al.rms);
     j["bins_in_common"] = al.bins;
     j["exchange"] = exchange_stage_json(o);
     text += fmt::format("sampler at N = {} ({} of {} counted states visited; {}):\n", cfg.exchange->system.n, E.size(),

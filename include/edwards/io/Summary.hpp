@@ -2,6 +2,7 @@
 #pragma once
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -20,5 +21,11 @@ nlohmann::json value_with_error(double value, double error, std::string unit);
 
 /// `{"value": value, "unit": unit}`; `value` in `unit`.
 nlohmann::json value_with_unit(double value, std::string unit);
+
+/// x, or null where x is not finite (NaN: not measured or undefined), already in the json built in
+/// memory (write_summary nulls the rest only as it writes).
+nlohmann::json finite_or_null(double x);
+/// An array of finite_or_null(x) over v.
+nlohmann::json finite_or_null(const std::vector<double>& v);
 
 }  // namespace edwards
