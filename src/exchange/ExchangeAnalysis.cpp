@@ -186,6 +186,49 @@ void top_mobility(const ExchangeResult& r, std::size_t m, ColumnEstimate& c) {
     c.top_change_fraction = pairs > 0 ? double(changes) / double(pairs) : NAN;
 }
 
+/// ln of the raw T_aux -> 0 weight of a state at T* if it weighs as each labelled state does.
+double flat_prior_raw_log_weight(const EnumeratedState& s, double T_star) {
+    return std::log(s.flat_weight()) - s.analysis.ln_det_H - s.analysis.E / T_star;
+}
+
+/// The top row's basins of column m that its bottom never weighed, with their predicted shares and
+/// shifts of <E>_raw (ColumnEstimate::top_unseen; after averages and top_mobility).
+void unseen_top_basins(const ExchangeResult& r, std::size_t m, ColumnEstimate& c) {
+    if (m >= r.top_basins.size() || !std::isfinite(c.E_raw)) return;
+    std::vector<std::uint8_t> bottom_seen(r.states.size(), 0), top_seen(r.top_states.size(), 0);
+    for (std::int32_t code : r.visits[m])
+        if (code >= 0) bottom_seen[std::size_t(code)] = 1;
+    for (std::int32_t x : r.top_basins[m])
+        if (x >= 0) top_seen[std::size_t(x)] = 1;
+    StateCatalogue cat(r.params.energy_tol, r.params.spectrum_tol);
+    for (const auto& s : r.states) cat.add(s.analysis);
+    std::vector<double> lw;  // the bottom's visited states, then the unseen top basins
+    for (std::size_t k = 0; k < r.states.size(); ++k)
+        if (bottom_seen[k]) lw.push_back(flat_prior_raw_log_weight(r.states[k], c.T_star));
+    const std::size_t n_seen = lw.size();
+    std::vector<const EnumeratedState*> unseen;
+    for (std::size_t k = 0; k < r.top_states.size(); ++k) {
+        if (!top_seen[k]) continue;
+        const std::ptrdiff_t j = cat.find(r.top_states[k].analysis);
+        if (j >= 0 && bottom_seen[std::size_t(j)]) continue;
+        unseen.push_back(&r.top_states[k]);
+        lw.push_back(flat_prior_raw_log_weight(r.top_states[k], c.T_star));
+    }
+    if (unseen.empty() || n_seen == 0) return;
+    const double top = *std::max_element(lw.begin(), lw.end());
+    double z = 0;
+    for (double x : lw) z += std::exp(x - top);
+    for (std::size_t u = 0; u < unseen.size(); ++u) {
+        ColumnEstimate::UnseenBasin b;
+        b.E = unseen[u]->analysis.E;
+        b.ln_det_H = unseen[u]->analysis.ln_det_H;
+        b.predicted_share = std::exp(lw[n_seen + u] - top) / z;
+        b.predicted_shift = b.predicted_share * (b.E - c.E_raw);
+        c.top_unseen_shift += b.predicted_shift;
+        c.top_unseen.push_back(b);
+    }
+}
+
 /// The statistical inefficiency g = 2 tau_int of the visit counts: the largest over the states holding
 /// at least 5% of the rigid visits of their occupation indicator (blocking_analysis), at least 1.
 double visit_inefficiency(const std::vector<std::int32_t>& visits, std::size_t states) {
@@ -306,6 +349,13 @@ void diagnose(const ExchangeResult& r, const ExchangeAnalysisParams& prm, Exchan
                                : fmt::format("short: the fewest round trips of a replica is {} (< {}): the errors are "
                                              "not calibrated (0.6-1.5x the scatter over reruns of such a run)",
                                              a.min_round_trips, prm.min_round_trips);
+    for (const auto& c : a.columns)
+        if (!c.top_unseen.empty() && std::abs(c.top_unseen_shift) >= prm.unseen_shift_sigmas * c.E_raw_err)
+            a.verdict += fmt::format("; T* {:.3g}: its top row found {} basin(s) its bottom never weighed, worth a "
+                                     "shift of {:+.2e} ({:+.1f} errors) of <E>_raw at the flat measure's weights: "
+                                     "its errors do not cover them (more round trips)",
+                                     c.T_star, c.top_unseen.size(), c.top_unseen_shift,
+                                     c.top_unseen_shift / c.E_raw_err);
     if (a.has_reference)
         a.verdict += a.exact_passed ? "; exact test passed" : "; exact test FAILED (see the columns)";
 }
@@ -325,6 +375,7 @@ ExchangeAnalysis analyse_exchange(const ExchangeResult& r, const EnumerationResu
         const ColumnSeries cs = count_visits(r, m, ref, c);
         averages(cs, prm, r.series[ladder.rung(m, 0)].E, a.mean_round_trips, c);
         top_mobility(r, m, c);
+        unseen_top_basins(r, m, c);
         if (reference) {
             compare_with_count(r, m, ref, prm, c);
             if (std::abs(c.E_raw_exact - c.E_flat_exact) > 3 * std::max(c.E_raw_err, c.E_flat_err))

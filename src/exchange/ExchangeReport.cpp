@@ -22,6 +22,17 @@ double equipartition(const ExchangeResult& r, std::size_t rung) {
     return sum / double(s.size()) / r.params.ladder.point(rung).T_aux;
 }
 
+/// The top row's basins the column's bottom never weighed (ColumnEstimate::top_unseen).
+nlohmann::json unseen_json(const ColumnEstimate& c) {
+    nlohmann::json a = nlohmann::json::array();
+    for (const auto& b : c.top_unseen)
+        a.push_back({{"E", b.E},
+                     {"ln_det_H", b.ln_det_H},
+                     {"predicted_share", finite_or_null(b.predicted_share)},
+                     {"predicted_shift", finite_or_null(b.predicted_shift)}});
+    return a;
+}
+
 nlohmann::json column_json(const ColumnEstimate& c, const ExchangeResult& r, std::size_t m) {
     const std::size_t bottom = r.params.ladder.rung(m, 0);
     return {{"T_star", c.T_star},
@@ -46,6 +57,8 @@ nlohmann::json column_json(const ColumnEstimate& c, const ExchangeResult& r, std
             {"top_quenched_samples", c.top_samples},
             {"top_distinct_basins", c.top_basins},
             {"top_basin_change_fraction", finite_or_null(c.top_change_fraction)},
+            {"top_unseen", unseen_json(c)},
+            {"top_unseen_shift", c.top_unseen_shift},
             {"E_jammed_over_T_aux_bottom", finite_or_null(equipartition(r, bottom))},
             {"E_jammed_over_T_aux_harmonic", 0.5 * double(3 * (r.states.empty() ? 0 : r.states[0].x.size()) - 3)}};
 }
@@ -219,7 +232,9 @@ std::string exchange_table(const ExchangeResult& r, const ExchangeAnalysis& a) {
     }
     t += "  top rung (quenched every few samples): ";
     for (const auto& c : a.columns)
-        t += fmt::format("T* {:.3g}: {} basins, changes {:.3f};  ", c.T_star, c.top_basins, c.top_change_fraction);
+        t += fmt::format("T* {:.3g}: {} basins{}, changes {:.3f};  ", c.T_star, c.top_basins,
+                         c.top_unseen.empty() ? "" : fmt::format(" ({} never at its bottom)", c.top_unseen.size()),
+                         c.top_change_fraction);
     t += "\n  " + a.verdict + "\n";
     return t;
 }

@@ -56,6 +56,9 @@ struct ExchangeAnalysisParams {
     /// exchange_quick's states that lose 0.5-2% of the replicates get 0.79 and 0.87 with 0.05, 1.06 and
     /// 0.77 with "any" (sd(g) / g is heavy-tailed there).
     double lost_state_fraction = 0.05;
+    /// The verdict says a column's <E>_raw misses basins its top row found where their predicted shift
+    /// (ColumnEstimate::top_unseen_shift) is at least this many of its errors.
+    double unseen_shift_sigmas = 1;
 };
 
 /// What the bottom rung of one T* column reports (energies in G d_L^3).
@@ -76,6 +79,17 @@ struct ColumnEstimate {
     /// quenched samples) whose basins differ; 0 means the top does not change basins.
     std::size_t top_samples = 0, top_basins = 0;
     double top_change_fraction = NAN;
+    /// The top row's basins that this column's bottom never weighed (no kept rigid sample there), each
+    /// with the share of the bottom the raw measure would give it at this T* if it weighed as each
+    /// labelled state does (the flat hypothesis, exact for the counts: (48 / |Aut|) e^{-E/T*} / |det' H|,
+    /// normalised with the states the bottom did visit), and the shift of <E>_raw that share would bring,
+    /// p (E - <E>_raw). A run cannot put a state it never weighed into its error; this is where it can
+    /// at least tell that it missed one (exchange_xe's top column: README "Error bars").
+    struct UnseenBasin {
+        double E = NAN, ln_det_H = NAN, predicted_share = NAN, predicted_shift = NAN;
+    };
+    std::vector<UnseenBasin> top_unseen;
+    double top_unseen_shift = 0;  ///< the sum of their predicted shifts [G d^3]
     // Against a reference count (NaN / 0 without one):
     double E_raw_exact = NAN, E_flat_exact = NAN;
     std::size_t unknown = 0;    ///< rigid samples in states the reference does not hold

@@ -69,3 +69,39 @@ TEST_CASE("analyse_exchange: exact values from the reference count's weights") {
     CHECK(c.reference_visits == std::vector<std::size_t>{150, 150});
     CHECK(c.unknown == 0);
 }
+
+TEST_CASE("analyse_exchange: the top row's basins that the bottom never weighed, with their predicted share and shift") {
+    ExchangeResult r = two_state_run(10);
+    for (std::size_t t = 0; t < r.visits[0].size(); ++t)  // irregular visits, so that <E>_raw has an error
+        if (r.visits[0][t] >= 0) {
+            r.visits[0][t] = ((t * 2654435761u) >> 9) % 3 == 0 ? 1 : 0;
+            r.series[0].E[t] = 1.0 + r.visits[0][t];
+        }
+    // The top row found the bottom's first state again and a third one, E = 3, that the bottom never
+    // visited (ln|det' H| = ln 2, |Aut| = 2: flat weight 24).
+    r.top_states = {r.states[0], test::synthetic_state(3.0, std::log(2.0))};
+    r.top_states[1].automorphisms = 2;
+    r.top_basins = {{0, 1, 0, 1, visit_saddle}};
+    r.top_replicas = {{0, 0, 0, 0, 0}};
+    ExchangeAnalysisParams prm;
+    const ExchangeAnalysis a = analyse_exchange(r, nullptr, prm);
+    const ColumnEstimate& c = a.columns[0];
+    REQUIRE(c.top_unseen.size() == 1);
+    // T* = 1, raw weights (48 / |Aut|) e^{-E} / |det' H|: 48 e^-1, 48 e^-2 / 3 seen, 24 e^-3 / 2 unseen.
+    const double w0 = 48 * std::exp(-1.0), w1 = 16 * std::exp(-2.0), wx = 12 * std::exp(-3.0);
+    const double p = wx / (w0 + w1 + wx);
+    CHECK(c.top_unseen[0].E == 3.0);
+    CHECK(c.top_unseen[0].predicted_share == Approx(p).epsilon(1e-12));
+    CHECK(c.top_unseen[0].predicted_shift == Approx(p * (3.0 - c.E_raw)).epsilon(1e-12));
+    CHECK(c.top_unseen_shift == c.top_unseen[0].predicted_shift);
+    // The verdict names the column where the shift reaches the threshold (in errors of <E>_raw), only there.
+    const double z = c.top_unseen_shift / c.E_raw_err;
+    REQUIRE(z > 0);
+    prm.unseen_shift_sigmas = 0.5 * z;
+    CHECK(analyse_exchange(r, nullptr, prm).verdict.find("basin(s) its bottom never weighed") != std::string::npos);
+    prm.unseen_shift_sigmas = 2 * z;
+    CHECK(analyse_exchange(r, nullptr, prm).verdict.find("never weighed") == std::string::npos);
+    // A top row that found only what the bottom weighed reports nothing.
+    r.top_basins = {{0, 0, 0, 0, 0}};
+    CHECK(analyse_exchange(r, nullptr, prm).columns[0].top_unseen.empty());
+}
