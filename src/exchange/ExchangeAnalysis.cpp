@@ -301,7 +301,7 @@ ColumnSeries count_visits(const ExchangeResult& r, std::size_t m, const Referenc
 }
 
 /// The exact values of column c and the tests against them.
-void compare_with_count(const ExchangeResult& r, std::size_t m, const Reference& ref, const ExchangeAnalysisParams& prm,
+void compare_with_count(const ExchangeResult& r, std::size_t m, const Reference& ref, const ExchangeAnalysis& a,
                         ColumnEstimate& c) {
     c.E_raw_exact = canonical_average(ref.E, ref.lw_raw, c.T_star);
     c.E_flat_exact = canonical_average(ref.E, ref.lw_flat, c.T_star);
@@ -310,9 +310,9 @@ void compare_with_count(const ExchangeResult& r, std::size_t m, const Reference&
     for (std::size_t s = 0; s < ref.E.size(); ++s) z += std::exp(ref.lw_raw[s] - ref.E[s] / c.T_star - top);
     for (std::size_t s = 0; s < ref.E.size(); ++s)
         c.reference_p_raw.push_back(std::exp(ref.lw_raw[s] - ref.E[s] / c.T_star - top) / z);
-    c.raw_ok = std::abs(c.E_raw - c.E_raw_exact) <= prm.sigma_tolerance * c.E_raw_err;
-    c.flat_ok = std::abs(c.E_flat - c.E_flat_exact) <= prm.sigma_tolerance * c.E_flat_err;
-    frequency_test(c, visit_inefficiency(r.visits[m], r.states.size()), prm.chi2_p_min);
+    c.raw_ok = std::abs(c.E_raw - c.E_raw_exact) <= a.exact_sigma * c.E_raw_err;
+    c.flat_ok = std::abs(c.E_flat - c.E_flat_exact) <= a.exact_sigma * c.E_flat_err;
+    frequency_test(c, visit_inefficiency(r.visits[m], r.states.size()), a.exact_p_min);
 }
 
 /// The round-trip statistics: fewest and mean per replica, and the two verdicts made of them.
@@ -357,7 +357,10 @@ void diagnose(const ExchangeResult& r, const ExchangeAnalysisParams& prm, Exchan
                                      c.T_star, c.top_unseen.size(), c.top_unseen_shift,
                                      c.top_unseen_shift / c.E_raw_err);
     if (a.has_reference)
-        a.verdict += a.exact_passed ? "; exact test passed" : "; exact test FAILED (see the columns)";
+        a.verdict += fmt::format("; exact test {} ({} comparisons with the count, each within {:.2f} sigma or "
+                                 "above p = {:.2g}: {:g}% family-wise)",
+                                 a.exact_passed ? "passed" : "FAILED (see the columns)", 3 * a.columns.size(),
+                                 a.exact_sigma, a.exact_p_min, 100 * a.exact_alpha);
 }
 
 }  // namespace
@@ -367,6 +370,11 @@ ExchangeAnalysis analyse_exchange(const ExchangeResult& r, const EnumerationResu
     ExchangeAnalysis a;
     const ExchangeLadder& ladder = r.params.ladder;
     a.has_reference = reference != nullptr;
+    if (reference) {  // Bonferroni over the 3 comparisons of every column
+        a.exact_alpha = prm.exact_alpha;
+        a.exact_p_min = prm.exact_alpha / (3.0 * double(std::max<std::size_t>(ladder.columns(), 1)));
+        a.exact_sigma = gsl_cdf_ugaussian_Qinv(0.5 * a.exact_p_min);
+    }
     round_trip_statistics(r, prm, a);
     const Reference ref(r, reference);
     for (std::size_t m = 0; m < ladder.columns(); ++m) {
@@ -377,7 +385,7 @@ ExchangeAnalysis analyse_exchange(const ExchangeResult& r, const EnumerationResu
         top_mobility(r, m, c);
         unseen_top_basins(r, m, c);
         if (reference) {
-            compare_with_count(r, m, ref, prm, c);
+            compare_with_count(r, m, ref, a, c);
             if (std::abs(c.E_raw_exact - c.E_flat_exact) > 3 * std::max(c.E_raw_err, c.E_flat_err))
                 a.exact_distinguishable = true;
         }

@@ -181,6 +181,9 @@ nlohmann::json exchange_json(const ExchangeResult& r, const ExchangeAnalysis& a,
     if (reference) {
         j["exact_test"] = exact;
         j["exact_passed"] = a.exact_passed;
+        j["exact_thresholds"] = {{"alpha", finite_or_null(a.exact_alpha)},
+                                 {"sigma", finite_or_null(a.exact_sigma)},
+                                 {"chi2_p_min", finite_or_null(a.exact_p_min)}};
         j["exact_distinguishable"] = a.exact_distinguishable;
         j["reference_states"] = reference->states.size();
         j["reference_quenches"] = reference->outcome.size();

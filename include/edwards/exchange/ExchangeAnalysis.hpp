@@ -34,8 +34,12 @@ struct ExchangeAnalysisParams {
     /// visits to the bottom, time blocks share it and underestimate instead (test_exchange_errors.cpp).
     std::size_t min_error_replicas = 8;
     long min_round_trips = 5;           ///< per replica, for the verdict "equilibrated"
-    double chi2_p_min = 0.01;           ///< the frequency test passes above this p-value
-    double sigma_tolerance = 2;         ///< the exact test: |estimate - exact| <= this many sigma
+    /// The exact test's family-wise false-alarm rate: a run of C columns makes 3C comparisons with the
+    /// count (raw <E>, flat <E>, the visit frequencies' chi-squared), each at alpha / 3C (Bonferroni):
+    /// |estimate - exact| <= z sigma with z = Phi^-1(1 - alpha / 6C), and p > alpha / 3C. With 2 sigma
+    /// and p > 0.01 per comparison, as before, a calibrated run of 4 columns failed about a third of
+    /// the time (1 - 0.954^8 0.99^4); z = 2.64 at C = 2, 2.86 at C = 4.
+    double exact_alpha = 0.05;
     std::size_t curve_points = 9;       ///< MBAR curve points (0: none)
     /// Bootstrap resamples of the MBAR curve, the state weights and X_E (ExchangeInverse.hpp). Their
     /// units are the replicas, each with all its samples on every column's bottom rung, where at least
@@ -145,6 +149,9 @@ struct ExchangeAnalysis {
     bool has_reference = false;
     bool exact_distinguishable = false;  ///< |E_raw_exact - E_flat_exact| > 3 sigma in some column
     bool exact_passed = false;           ///< every column raw_ok, flat_ok and frequencies_ok
+    /// The exact test's family-wise alpha (ExchangeAnalysisParams::exact_alpha) and the threshold of each
+    /// comparison it gives: within exact_sigma errors, p above exact_p_min.
+    double exact_alpha = NAN, exact_sigma = NAN, exact_p_min = NAN;
     std::string verdict;
 };
 

@@ -68,6 +68,20 @@ TEST_CASE("analyse_exchange: exact values from the reference count's weights") {
     CHECK(c.E_raw_exact == Approx((w0 + 2 * w1 / 3) / (w0 + w1 / 3)).epsilon(1e-12));
     CHECK(c.reference_visits == std::vector<std::size_t>{150, 150});
     CHECK(c.unknown == 0);
+    // One column: 3 comparisons at 5% family-wise, each at 5% / 3 (two-sided for <E>: Phi^-1(1 - 0.05 / 6)).
+    CHECK(a.exact_p_min == Approx(0.05 / 3).epsilon(1e-14));
+    CHECK(a.exact_sigma == Approx(2.3939797998185104).epsilon(1e-10));
+    CHECK(c.raw_ok == (std::abs(c.E_raw - c.E_raw_exact) <= a.exact_sigma * c.E_raw_err));
+    CHECK(c.frequencies_ok == (c.chi2_p > a.exact_p_min));
+    ExchangeAnalysisParams four;  // the family grows with the columns: 2 columns, 6 comparisons
+    four.exact_alpha = 0.05;
+    ExchangeResult r2 = r;
+    r2.params.ladder = geometric_ladder({1.0, 2.0}, 0.1, 1.0, 2);
+    r2.series.resize(4);
+    r2.visits.resize(2);
+    r2.visits[1] = r2.visits[0];
+    r2.series[2] = r2.series[0];
+    CHECK(analyse_exchange(r2, &ref, four).exact_sigma == Approx(2.6382572734767).epsilon(1e-10));
 }
 
 TEST_CASE("analyse_exchange: the top row's basins that the bottom never weighed, with their predicted share and shift") {
