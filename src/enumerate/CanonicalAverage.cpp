@@ -36,10 +36,22 @@ std::vector<double> basin_log_weights(const EnumerationResult& r) {
     for (const auto& s : r.states) w.push_back(std::log(double(s.count)));
     return w;
 }
+double det_h_log_weight(const EnumeratedState& s) { return std::log(s.flat_weight()) - s.analysis.ln_det_H; }
+
 std::vector<double> det_h_log_weights(const EnumerationResult& r) {
     std::vector<double> w;
-    for (const auto& s : r.states) w.push_back(std::log(s.flat_weight()) - s.analysis.ln_det_H);
+    for (const auto& s : r.states) w.push_back(det_h_log_weight(s));
     return w;
+}
+
+std::vector<double> canonical_probabilities(const std::vector<double>& E, const std::vector<double>& log_w, double X) {
+    constexpr double none = -std::numeric_limits<double>::infinity();
+    double top = none, z = 0;
+    for (std::size_t s = 0; s < E.size(); ++s) top = std::max(top, log_w[s] - E[s] / X);
+    for (std::size_t s = 0; s < E.size(); ++s) z += log_w[s] > none ? std::exp(log_w[s] - E[s] / X - top) : 0.0;
+    std::vector<double> p;
+    for (std::size_t s = 0; s < E.size(); ++s) p.push_back(log_w[s] > none ? std::exp(log_w[s] - E[s] / X - top) / z : 0.0);
+    return p;
 }
 
 std::vector<double> measure_log_weights(const EnumerationResult& r, const std::string& measure) {

@@ -36,6 +36,7 @@ struct Sums {
 /// Per-sample inputs of one column, rigid samples only carry weight.
 struct ColumnSeries {
     std::vector<std::uint8_t> rigid;
+    std::vector<std::uint8_t> states_seen;  ///< per run state: visited by this column's bottom
     std::vector<double> E, ln_det;
     std::vector<std::int32_t> replica;  ///< the replica on the bottom rung at each sample
 };
@@ -167,9 +168,10 @@ void frequency_test(ColumnEstimate& c, double g, double p_min) {
     c.frequencies_ok = c.chi2_p > p_min;
 }
 
-/// The top rung's basin statistics of column m (see ColumnEstimate).
-void top_mobility(const ExchangeResult& r, std::size_t m, ColumnEstimate& c) {
-    if (m >= r.top_basins.size()) return;
+/// The top rung's basin statistics of column m (see ColumnEstimate); returns which top basins it found
+/// (one flag per ExchangeResult::top_states, empty without top samples).
+std::vector<std::uint8_t> top_mobility(const ExchangeResult& r, std::size_t m, ColumnEstimate& c) {
+    if (m >= r.top_basins.size()) return {};
     const auto& b = r.top_basins[m];
     const auto& rep = r.top_replicas[m];
     c.top_samples = b.size();
@@ -184,48 +186,38 @@ void top_mobility(const ExchangeResult& r, std::size_t m, ColumnEstimate& c) {
             changes += b[t] != b[t - 1];
         }
     c.top_change_fraction = pairs > 0 ? double(changes) / double(pairs) : NAN;
+    return seen;
 }
 
-/// ln of the raw T_aux -> 0 weight of a state at T* if it weighs as each labelled state does.
-double flat_prior_raw_log_weight(const EnumeratedState& s, double T_star) {
-    return std::log(s.flat_weight()) - s.analysis.ln_det_H - s.analysis.E / T_star;
-}
-
-/// The top row's basins of column m that its bottom never weighed, with their predicted shares and
-/// shifts of <E>_raw (ColumnEstimate::top_unseen; after averages and top_mobility).
-void unseen_top_basins(const ExchangeResult& r, std::size_t m, ColumnEstimate& c) {
-    if (m >= r.top_basins.size() || !std::isfinite(c.E_raw)) return;
-    std::vector<std::uint8_t> bottom_seen(r.states.size(), 0), top_seen(r.top_states.size(), 0);
-    for (std::int32_t code : r.visits[m])
-        if (code >= 0) bottom_seen[std::size_t(code)] = 1;
-    for (std::int32_t x : r.top_basins[m])
-        if (x >= 0) top_seen[std::size_t(x)] = 1;
-    StateCatalogue cat(r.params.energy_tol, r.params.spectrum_tol);
-    for (const auto& s : r.states) cat.add(s.analysis);
-    std::vector<double> lw;  // the bottom's visited states, then the unseen top basins
-    for (std::size_t k = 0; k < r.states.size(); ++k)
-        if (bottom_seen[k]) lw.push_back(flat_prior_raw_log_weight(r.states[k], c.T_star));
-    const std::size_t n_seen = lw.size();
-    std::vector<const EnumeratedState*> unseen;
-    for (std::size_t k = 0; k < r.top_states.size(); ++k) {
-        if (!top_seen[k]) continue;
-        const std::ptrdiff_t j = cat.find(r.top_states[k].analysis);
-        if (j >= 0 && bottom_seen[std::size_t(j)]) continue;
-        unseen.push_back(&r.top_states[k]);
-        lw.push_back(flat_prior_raw_log_weight(r.top_states[k], c.T_star));
+/// The top row's basins (`top_seen`, from top_mobility) that the column's bottom never weighed
+/// (`bottom_seen`, per run state; `bottom` the run states' catalogue), with their predicted shares and
+/// shifts of <E>_raw (ColumnEstimate::top_unseen; after averages).
+void unseen_top_basins(const ExchangeResult& r, const StateCatalogue& bottom,
+                       const std::vector<std::uint8_t>& bottom_seen, const std::vector<std::uint8_t>& top_seen,
+                       ColumnEstimate& c) {
+    if (!std::isfinite(c.E_raw)) return;  // a finite <E>_raw means the bottom visited some state
+    std::vector<double> E, lw;              // the bottom's visited states, then the unseen top basins
+    for (std::size_t k = 0; k < r.states.size(); ++k) {
+        if (!bottom_seen[k]) continue;
+        E.push_back(r.states[k].analysis.E);
+        lw.push_back(det_h_log_weight(r.states[k]));
     }
-    if (unseen.empty() || n_seen == 0) return;
-    const double top = *std::max_element(lw.begin(), lw.end());
-    double z = 0;
-    for (double x : lw) z += std::exp(x - top);
-    for (std::size_t u = 0; u < unseen.size(); ++u) {
-        ColumnEstimate::UnseenBasin b;
-        b.E = unseen[u]->analysis.E;
-        b.ln_det_H = unseen[u]->analysis.ln_det_H;
-        b.predicted_share = std::exp(lw[n_seen + u] - top) / z;
+    const std::size_t n_seen = E.size();
+    for (std::size_t k = 0; k < top_seen.size(); ++k) {
+        if (!top_seen[k]) continue;
+        const std::ptrdiff_t j = bottom.find(r.top_states[k].analysis);
+        if (j >= 0 && bottom_seen[std::size_t(j)]) continue;
+        E.push_back(r.top_states[k].analysis.E);
+        lw.push_back(det_h_log_weight(r.top_states[k]));
+        c.top_unseen.push_back({E.back(), r.top_states[k].analysis.ln_det_H, NAN, NAN});
+    }
+    if (c.top_unseen.empty()) return;
+    const std::vector<double> p = canonical_probabilities(E, lw, c.T_star);
+    for (std::size_t u = 0; u < c.top_unseen.size(); ++u) {
+        ColumnEstimate::UnseenBasin& b = c.top_unseen[u];
+        b.predicted_share = p[n_seen + u];
         b.predicted_shift = b.predicted_share * (b.E - c.E_raw);
         c.top_unseen_shift += b.predicted_shift;
-        c.top_unseen.push_back(b);
     }
 }
 
@@ -297,6 +289,7 @@ ColumnSeries count_visits(const ExchangeResult& r, std::size_t m, const Referenc
         }
     }
     for (auto s : seen) c.distinct_states += s;
+    cs.states_seen = std::move(seen);
     return cs;
 }
 
@@ -305,11 +298,7 @@ void compare_with_count(const ExchangeResult& r, std::size_t m, const Reference&
                         ColumnEstimate& c) {
     c.E_raw_exact = canonical_average(ref.E, ref.lw_raw, c.T_star);
     c.E_flat_exact = canonical_average(ref.E, ref.lw_flat, c.T_star);
-    double top = -std::numeric_limits<double>::infinity(), z = 0;
-    for (std::size_t s = 0; s < ref.E.size(); ++s) top = std::max(top, ref.lw_raw[s] - ref.E[s] / c.T_star);
-    for (std::size_t s = 0; s < ref.E.size(); ++s) z += std::exp(ref.lw_raw[s] - ref.E[s] / c.T_star - top);
-    for (std::size_t s = 0; s < ref.E.size(); ++s)
-        c.reference_p_raw.push_back(std::exp(ref.lw_raw[s] - ref.E[s] / c.T_star - top) / z);
+    c.reference_p_raw = canonical_probabilities(ref.E, ref.lw_raw, c.T_star);
     c.raw_ok = std::abs(c.E_raw - c.E_raw_exact) <= a.exact_sigma * c.E_raw_err;
     c.flat_ok = std::abs(c.E_flat - c.E_flat_exact) <= a.exact_sigma * c.E_flat_err;
     frequency_test(c, visit_inefficiency(r.visits[m], r.states.size()), a.exact_p_min);
@@ -377,13 +366,15 @@ ExchangeAnalysis analyse_exchange(const ExchangeResult& r, const EnumerationResu
     }
     round_trip_statistics(r, prm, a);
     const Reference ref(r, reference);
+    StateCatalogue bottom(r.params.energy_tol, r.params.spectrum_tol);  // the run's states, for the top's
+    for (const auto& s : r.states) bottom.add(s.analysis);
     for (std::size_t m = 0; m < ladder.columns(); ++m) {
         ColumnEstimate c;
         c.T_star = ladder.T_star[m];
         const ColumnSeries cs = count_visits(r, m, ref, c);
         averages(cs, prm, r.series[ladder.rung(m, 0)].E, a.mean_round_trips, c);
-        top_mobility(r, m, c);
-        unseen_top_basins(r, m, c);
+        const std::vector<std::uint8_t> top_seen = top_mobility(r, m, c);
+        unseen_top_basins(r, bottom, cs.states_seen, top_seen, c);
         if (reference) {
             compare_with_count(r, m, ref, a, c);
             if (std::abs(c.E_raw_exact - c.E_flat_exact) > 3 * std::max(c.E_raw_err, c.E_flat_err))

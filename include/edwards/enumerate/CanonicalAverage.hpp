@@ -14,6 +14,10 @@ namespace edwards {
 /// X = +inf gives the plain weighted mean. NaN for an empty list or all weights 0.
 double canonical_average(const std::vector<double>& E, const std::vector<double>& log_w, double X);
 
+/// The probabilities p_s = w_s e^{-E_s/X} / sum_t w_t e^{-E_t/X} that canonical_average averages over
+/// (log-sum-exp; log_w = -inf is 0), for a finite X > 0. Empty for an empty list, NaN where every weight is 0.
+std::vector<double> canonical_probabilities(const std::vector<double>& E, const std::vector<double>& log_w, double X);
+
 /// <E>_X under the three measures at one X, each with a bootstrap standard error over quenches.
 struct CanonicalPoint {
     double X = 0;  ///< [G d_L^3]
@@ -37,6 +41,8 @@ void resampled_state_counts(const EnumerationResult& r, const Resample& resample
 std::vector<double> flat_log_weights(const EnumerationResult& r);
 std::vector<double> basin_log_weights(const EnumerationResult& r);
 std::vector<double> det_h_log_weights(const EnumerationResult& r);
+/// One state's log weight under the raw (T_aux -> 0) measure: ln(48 / |Aut s|) - ln |det' H_s|.
+double det_h_log_weight(const EnumeratedState& s);
 /// The log weights of a measure by name: "flat", "raw" (det_h) or "basin"; InputError otherwise.
 std::vector<double> measure_log_weights(const EnumerationResult& r, const std::string& measure);
 

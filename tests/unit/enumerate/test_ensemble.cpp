@@ -34,6 +34,18 @@ TEST_CASE("Canonical averages of a hand-built list: exact values and the limits 
     CHECK(std::isnan(canonical_average(E, {ninf, ninf, ninf}, 1.0)));
 }
 
+TEST_CASE("Canonical probabilities: by hand, what canonical_average averages over, zero weights") {
+    const std::vector<double> E{1.0, 2.0, 4.0}, lw{0.0, std::log(2.0), std::log(0.5)};
+    const double w[3] = {std::exp(-1.0), 2 * std::exp(-2.0), 0.5 * std::exp(-4.0)};
+    const std::vector<double> p = canonical_probabilities(E, lw, 1.0);
+    REQUIRE(p.size() == 3);
+    for (int s = 0; s < 3; ++s) CHECK(p[s] == Approx(w[s] / (w[0] + w[1] + w[2])).epsilon(1e-14));
+    CHECK(p[0] * E[0] + p[1] * E[1] + p[2] * E[2] == Approx(canonical_average(E, lw, 1.0)).epsilon(1e-14));
+    const double ninf = -std::numeric_limits<double>::infinity();
+    CHECK(canonical_probabilities(E, {ninf, 0, 921.0}, 1.0) == std::vector<double>{0.0, 0.0, 1.0});
+    CHECK(canonical_probabilities({}, {}, 1.0).empty());
+}
+
 TEST_CASE("Canonical table over quenches: the three measures and their bootstrap errors") {
     // Three states found 50, 30 and 20 times in 100 quenches; symmetry and ln det chosen by hand.
     EnumerationResult r;
