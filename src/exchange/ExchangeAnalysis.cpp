@@ -293,6 +293,14 @@ void diagnose(const ExchangeResult& r, const ExchangeAnalysisParams& prm, Exchan
                                      "its errors do not cover them (more round trips)",
                                      c.T_star, c.top_unseen.size(), c.top_unseen_shift,
                                      c.top_unseen_shift / c.E_raw_err);
+    for (const auto& c : a.columns)
+        if (std::abs(c.E_raw - c.E_raw_predicted) > a.prediction_sigma * c.E_raw_err)
+            a.verdict += fmt::format("; T* {:.3g}: <E>_raw is {:+.1f} errors from the {:.6e} its {} basins predict at "
+                                     "the flat measure's weights (threshold {:.2f}: {:g}% family-wise): a state "
+                                     "its bottom visited too rarely, or a raw measure that is not the flat one "
+                                     "over 1/|det' H|",
+                                     c.T_star, (c.E_raw - c.E_raw_predicted) / c.E_raw_err, c.E_raw_predicted,
+                                     c.predicted_basins, a.prediction_sigma, 100 * a.prediction_alpha);
     if (a.has_reference)
         a.verdict += fmt::format("; exact test {} ({} comparisons with the count, each within {:.2f} sigma or "
                                  "above p = {:.2g}: {:g}% family-wise)",
@@ -312,6 +320,9 @@ ExchangeAnalysis analyse_exchange(const ExchangeResult& r, const EnumerationResu
         a.exact_p_min = prm.exact_alpha / (3.0 * double(std::max<std::size_t>(ladder.columns(), 1)));
         a.exact_sigma = gsl_cdf_ugaussian_Qinv(0.5 * a.exact_p_min);
     }
+    a.prediction_alpha = prm.prediction_alpha;  // Bonferroni over the columns
+    a.prediction_sigma =
+        gsl_cdf_ugaussian_Qinv(0.5 * prm.prediction_alpha / double(std::max<std::size_t>(ladder.columns(), 1)));
     round_trip_statistics(r, prm, a);
     const Reference ref(r, reference);
     StateCatalogue bottom(r.params.energy_tol, r.params.spectrum_tol);  // the run's states, for the top's
@@ -322,7 +333,7 @@ ExchangeAnalysis analyse_exchange(const ExchangeResult& r, const EnumerationResu
         const ColumnSeries cs = count_visits(r, m, ref, c);
         averages(cs, prm, r.series[ladder.rung(m, 0)].E, a.mean_round_trips, c);
         const std::vector<std::uint8_t> top_seen = top_mobility(r, m, c);
-        unseen_top_basins(r, bottom, cs.states_seen, top_seen, c);
+        basin_prediction(r, bottom, cs.states_seen, top_seen, c);
         if (reference) {
             compare_with_count(r, m, ref, a, c);
             if (std::abs(c.E_raw_exact - c.E_flat_exact) > 3 * std::max(c.E_raw_err, c.E_flat_err))

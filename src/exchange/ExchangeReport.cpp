@@ -59,6 +59,8 @@ nlohmann::json column_json(const ColumnEstimate& c, const ExchangeResult& r, std
             {"top_basin_change_fraction", finite_or_null(c.top_change_fraction)},
             {"top_unseen", unseen_json(c)},
             {"top_unseen_shift", c.top_unseen_shift},
+            {"E_raw_predicted", finite_or_null(c.E_raw_predicted)},
+            {"predicted_basins", c.predicted_basins},
             {"E_jammed_over_T_aux_bottom", finite_or_null(equipartition(r, bottom))},
             {"E_jammed_over_T_aux_harmonic", 0.5 * double(3 * (r.states.empty() ? 0 : r.states[0].x.size()) - 3)}};
 }
@@ -175,6 +177,8 @@ nlohmann::json exchange_json(const ExchangeResult& r, const ExchangeAnalysis& a,
         {"curve_error_replicas", a.curve_error_replicas},
         {"states", states},
         {"verdict", a.verdict},
+        {"prediction_thresholds", {{"alpha", finite_or_null(a.prediction_alpha)},
+                                   {"sigma", finite_or_null(a.prediction_sigma)}}},
         {"units", {{"E", "G d_L^3"}, {"T", "G d_L^3"}, {"dt", "t0"}, {"ln_det_H", "ln of the product of the non-zero "
                                                                                   "backbone eigenvalues, each in G d_L"}}},
     };
@@ -238,6 +242,10 @@ std::string exchange_table(const ExchangeResult& r, const ExchangeAnalysis& a) {
         t += fmt::format("T* {:.3g}: {} basins{}, changes {:.3f};  ", c.T_star, c.top_basins,
                          c.top_unseen.empty() ? "" : fmt::format(" ({} never at its bottom)", c.top_unseen.size()),
                          c.top_change_fraction);
+    t += "\n  <E>_raw predicted by the basins each column found (flat measure's weights): ";
+    for (const auto& c : a.columns)
+        t += fmt::format("T* {:.3g}: {:.6e} ({} basins, {:+.1f} errors);  ", c.T_star, c.E_raw_predicted,
+                         c.predicted_basins, (c.E_raw - c.E_raw_predicted) / c.E_raw_err);
     t += "\n  " + a.verdict + "\n";
     return t;
 }

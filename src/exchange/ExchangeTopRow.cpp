@@ -26,9 +26,9 @@ std::vector<std::uint8_t> top_mobility(const ExchangeResult& r, std::size_t m, C
     return seen;
 }
 
-void unseen_top_basins(const ExchangeResult& r, const StateCatalogue& bottom,
-                       const std::vector<std::uint8_t>& bottom_seen, const std::vector<std::uint8_t>& top_seen,
-                       ColumnEstimate& c) {
+void basin_prediction(const ExchangeResult& r, const StateCatalogue& bottom,
+                      const std::vector<std::uint8_t>& bottom_seen, const std::vector<std::uint8_t>& top_seen,
+                      ColumnEstimate& c) {
     if (!std::isfinite(c.E_raw)) return;  // a finite <E>_raw means the bottom visited some state
     std::vector<double> E, lw;              // the bottom's visited states, then the unseen top basins
     for (std::size_t k = 0; k < r.states.size(); ++k) {
@@ -45,8 +45,10 @@ void unseen_top_basins(const ExchangeResult& r, const StateCatalogue& bottom,
         lw.push_back(det_h_log_weight(r.top_states[k]));
         c.top_unseen.push_back({E.back(), r.top_states[k].analysis.ln_det_H, NAN, NAN});
     }
-    if (c.top_unseen.empty()) return;
     const std::vector<double> p = canonical_probabilities(E, lw, c.T_star);
+    c.predicted_basins = E.size();
+    c.E_raw_predicted = 0;
+    for (std::size_t s = 0; s < E.size(); ++s) c.E_raw_predicted += p[s] * E[s];
     for (std::size_t u = 0; u < c.top_unseen.size(); ++u) {
         ColumnEstimate::UnseenBasin& b = c.top_unseen[u];
         b.predicted_share = p[n_seen + u];

@@ -63,6 +63,13 @@ struct ExchangeAnalysisParams {
     /// The verdict says a column's <E>_raw misses basins its top row found where their predicted shift
     /// (ColumnEstimate::top_unseen_shift) is at least this many of its errors.
     double unseen_shift_sigmas = 1;
+    /// The verdict says a column's <E>_raw is off the value its basins predict (ColumnEstimate::
+    /// E_raw_predicted) where they differ by more than z errors, z = Phi^-1(1 - alpha / 2C) for C
+    /// columns: 5% false alarms per run if the errors are right, the prediction holds and its basins
+    /// carry the weight; 2.24 at C = 2, 2.50 at C = 4. On exchange_xe's 20 reruns (README "Error bars")
+    /// it flags each of the top column's 10 misses (3.5-9.3 errors below the count) and none of the other
+    /// 70 columns (|z| <= 2.4).
+    double prediction_alpha = 0.05;
 };
 
 /// What the bottom rung of one T* column reports (energies in G d_L^3).
@@ -94,6 +101,14 @@ struct ColumnEstimate {
     };
     std::vector<UnseenBasin> top_unseen;
     double top_unseen_shift = 0;  ///< the sum of their predicted shifts [G d^3]
+    /// <E>_raw as the basins this column found predict it: the canonical average at this T* of the raw
+    /// measure's weights (48 / |Aut|) e^{-E/T*} / |det' H| (the flat hypothesis: exact for the counts)
+    /// over the states its bottom weighed and the unseen top basins above (predicted_basins of them).
+    /// Without a count this is the run's own check of its bottom's visit shares: a state that the
+    /// bottom visited too rarely, or never, pulls E_raw off it, as would a raw measure that is not
+    /// the flat one over 1/|det' H|. No error of its own: it is a function of the basins found.
+    double E_raw_predicted = NAN;
+    std::size_t predicted_basins = 0;
     // Against a reference count (NaN / 0 without one):
     double E_raw_exact = NAN, E_flat_exact = NAN;
     std::size_t unknown = 0;    ///< rigid samples in states the reference does not hold
@@ -152,6 +167,9 @@ struct ExchangeAnalysis {
     /// The exact test's family-wise alpha (ExchangeAnalysisParams::exact_alpha) and the threshold of each
     /// comparison it gives: within exact_sigma errors, p above exact_p_min.
     double exact_alpha = NAN, exact_sigma = NAN, exact_p_min = NAN;
+    /// The prediction check's family-wise alpha (ExchangeAnalysisParams::prediction_alpha) and the
+    /// threshold of each column, in errors of <E>_raw.
+    double prediction_alpha = NAN, prediction_sigma = NAN;
     std::string verdict;
 };
 

@@ -119,3 +119,50 @@ TEST_CASE("analyse_exchange: the top row's basins that the bottom never weighed,
     r.top_basins = {{0, 0, 0, 0, 0}};
     CHECK(analyse_exchange(r, nullptr, prm).columns[0].top_unseen.empty());
 }
+
+TEST_CASE("analyse_exchange: <E>_raw against what the basins found predict, and the verdict at its threshold") {
+    ExchangeResult r = two_state_run(10);
+    // Visits of E = 1 and E = 2 in the shares 0.75 / 0.25, irregular so that <E>_raw has an error.
+    for (std::size_t t = 0; t < r.visits[0].size(); ++t)
+        if (r.visits[0][t] >= 0) {
+            r.visits[0][t] = ((t * 2654435761u) >> 9) % 4 == 0 ? 1 : 0;
+            r.series[0].E[t] = 1.0 + r.visits[0][t];
+        }
+    // The top row found a third basin (E = 3, ln|det' H| = ln 2, |Aut| = 2) the bottom never weighed.
+    r.top_states = {r.states[0], test::synthetic_state(3.0, std::log(2.0))};
+    r.top_states[1].automorphisms = 2;
+    r.top_basins = {{0, 1, visit_saddle}};
+    r.top_replicas = {{0, 0, 0}};
+    ExchangeAnalysisParams prm;
+    const ExchangeAnalysis a = analyse_exchange(r, nullptr, prm);
+    const ColumnEstimate& c = a.columns[0];
+    // T* = 1, raw weights (48 / |Aut|) e^{-E} / |det' H| over the three: 48 e^-1, 16 e^-2, 12 e^-3.
+    const double w0 = 48 * std::exp(-1.0), w1 = 16 * std::exp(-2.0), wx = 12 * std::exp(-3.0);
+    CHECK(c.predicted_basins == 3);
+    CHECK(c.E_raw_predicted == Approx((w0 + 2 * w1 + 3 * wx) / (w0 + w1 + wx)).epsilon(1e-12));
+    // One column: the threshold is Phi^-1(1 - alpha / 2), 1.96 at 5%; four columns: 2.50.
+    CHECK(a.prediction_sigma == Approx(1.959963984540054).epsilon(1e-10));
+    const double z = (c.E_raw - c.E_raw_predicted) / c.E_raw_err;
+    REQUIRE(std::isfinite(z));
+    REQUIRE(std::abs(z) > 0.1);
+    prm.prediction_alpha = std::erfc(0.5 * std::abs(z) / std::sqrt(2.0));  // threshold |z| / 2: flagged
+    const ExchangeAnalysis flagged = analyse_exchange(r, nullptr, prm);
+    CHECK(flagged.prediction_sigma == Approx(0.5 * std::abs(z)).epsilon(1e-9));
+    CHECK(flagged.verdict.find("basins predict") != std::string::npos);
+    prm.prediction_alpha = std::erfc(2 * std::abs(z) / std::sqrt(2.0));  // threshold 2 |z|: not flagged
+    CHECK(analyse_exchange(r, nullptr, prm).verdict.find("basins predict") == std::string::npos);
+    // Without top samples the prediction is over the bottom's own states: its visit shares against their
+    // weights.
+    r.top_basins.clear();
+    r.top_replicas.clear();
+    const ColumnEstimate& own = analyse_exchange(r, nullptr, prm).columns[0];
+    CHECK(own.predicted_basins == 2);
+    CHECK(own.E_raw_predicted == Approx((w0 + 2 * w1) / (w0 + w1)).epsilon(1e-12));
+    ExchangeResult r4 = r;  // the family grows with the columns
+    r4.params.ladder = geometric_ladder({1.0, 2.0, 3.0, 4.0}, 0.1, 1.0, 2);
+    r4.series.resize(8);
+    r4.visits.assign(4, r.visits[0]);
+    for (std::size_t m = 1; m < 4; ++m) r4.series[2 * m] = r4.series[0];
+    CHECK(analyse_exchange(r4, nullptr, ExchangeAnalysisParams{}).prediction_sigma ==
+          Approx(2.497705474412374).epsilon(1e-10));
+}
