@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "edwards/core/Error.hpp"
+#include "edwards/enumerate/StateAnalysis.hpp"
 #include "edwards/io/Scene.hpp"
 #include "edwards/protocol/PackingFile.hpp"
 
@@ -25,6 +26,14 @@ EnumerationConfig read_small_system(Scene& s, const Material& material) {
     e.poisson_ratio = material.poisson_ratio;
     e.seed = static_cast<std::uint64_t>(s.get_int("seed", 1, IntRange::non_negative()));
     return e;
+}
+
+std::size_t read_dense_n(Scene& s, const std::string& key, std::int64_t fallback, const std::string& why) {
+    const auto n = s.get_int(key, fallback, IntRange::at_least(2));
+    if (n > static_cast<std::int64_t>(enumeration_dense_limit))
+        throw InputError(fmt::format("scene file '{}': key '{}' must be in [2, {}] ({}), got {}", s.source(), key,
+                                     enumeration_dense_limit, why, n));
+    return static_cast<std::size_t>(n);
 }
 
 std::vector<double> read_ascending_list(Scene& s, const std::string& key, std::size_t min_size) {

@@ -14,12 +14,8 @@ EnumerateScene read_enumerate_scene(Scene& s) {
     c.material = read_material(s);
     c.config = read_small_system(s, c.material);
     EnumerationConfig& e = c.config;
-    const auto n = s.get_int("enumerate.n", 8, IntRange::at_least(2));
-    if (n > static_cast<std::int64_t>(enumeration_dense_limit))
-        throw InputError(fmt::format("scene file '{}': key 'enumerate.n' must be in [2, {}] (the dense-Hessian "
-                                     "limit: every state's 3N x 3N Hessian is diagonalised), got {}",
-                                     s.source(), enumeration_dense_limit, n));
-    e.n = static_cast<std::size_t>(n);
+    e.n = read_dense_n(s, "enumerate.n", 8,
+                       "the dense-Hessian limit: every state's 3N x 3N Hessian is diagonalised");
     e.phi = s.get_double("enumerate.phi", 0.7, Range::open(0, 1));
     // 1e9 quenches is years of CPU time at N = 8 (4e5 take about 200 s).
     e.quenches = static_cast<std::size_t>(

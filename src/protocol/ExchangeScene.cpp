@@ -91,12 +91,7 @@ ExchangeScene read_exchange_scene(Scene& s) {
     c.material = read_material(s);
     c.system = read_small_system(s, c.material);
     EnumerationConfig& e = c.system;
-    const auto n = s.get_int("exchange.n", 6, IntRange::at_least(2));
-    if (n > static_cast<std::int64_t>(enumeration_dense_limit))
-        throw InputError(fmt::format("scene file '{}': key 'exchange.n' must be in [2, {}] (the dense-Hessian limit "
-                                     "of the state assignment), got {}",
-                                     s.source(), enumeration_dense_limit, n));
-    e.n = static_cast<std::size_t>(n);
+    e.n = read_dense_n(s, "exchange.n", 6, "the dense-Hessian limit of the state assignment");
     e.phi = s.get_double("exchange.phi", 0.8, Range::open(0, 1));
     const std::vector<double> T_star = read_ascending_list(s, "exchange.T_star", 1);
     read_exchange_keys(s, "exchange.", c);

@@ -21,6 +21,10 @@ Material read_material(Scene& scene);
 /// scenes.
 EnumerationConfig read_small_system(Scene& scene, const Material& material);
 
+/// A small system's sphere count under `key` (default `fallback`), in [2, enumeration_dense_limit];
+/// InputError naming the file, the key, the range and `why` the limit applies otherwise.
+std::size_t read_dense_n(Scene& scene, const std::string& key, std::int64_t fallback, const std::string& why);
+
 /// A required list of positive, strictly ascending numbers (at least `min_size` of them) under `key`
 /// (T* columns, say); InputError naming the file, the key and the offending pair otherwise.
 std::vector<double> read_ascending_list(Scene& scene, const std::string& key, std::size_t min_size);
