@@ -85,26 +85,12 @@ nlohmann::json VerifySummary::states_json() const {
 }
 
 std::string VerifySummary::states_table() const {
-    const ShearSummary::Run& sh = shear.first();
-    const ResponseEstimate& e = sh.estimate;
-    const bool quenched = quenched_target();
+    const ResponseEstimate& e = shear.first().estimate;
     const CompactivityEstimate* m = main_estimate();
     const bool given = diagnostics_pass && m && m->found();
     const char* source = measure == "count" ? "the count" : "the exchange sampler";
     std::string t;
-    t += fmt::format("{:<34} {:>12} {:>12}  {}\n", "quantity", "value", "error", "unit / meaning");
-    t += fmt::format("{:<34} {:>12.4g} {:>12.2g}  G d^3 (D/chi, sheared, vorticity direction)\n", "T_eff",
-                     e.T_eff.value, e.T_eff.error);
-    t += fmt::format("{:<34} {:>12.4g} {:>12.2g}  G d^3 (slope of <dz^2> vs <dz>/F over 2)\n", "T_eff parametric",
-                     e.T_eff_parametric.value, e.T_eff_parametric.error);
-    t += fmt::format("{:<34} {:>12.6g} {:>12.2g}  G d^3 (sheared mean elastic energy; std {:.3g})\n",
-                     quenched ? "<E> sheared" : "<E> sheared (E_target)", sh.energy.mean, sh.energy.standard_error,
-                     std::sqrt(sh.energy.variance));
-    if (const auto& is = sh.inherent_structures)
-        t += fmt::format("{:<34} {:>12.6g} {:>12.2g}  G d^3 (sheared states quenched in the cubic box, once per "
-                         "strain unit; std {:.3g}, {} quenches)\n",
-                         quenched ? "<E> quenched (E_target)" : "<E> quenched", is->energy.mean,
-                         is->energy.standard_error, std::sqrt(is->energy.variance), static_cast<int>(is->count));
+    t += shear_rows();
     t += fmt::format("{:<34} {:>12.4g} {:>12.2g}  G d^3 (flat measure, <E>_flat(X_E) = E_target, from {})\n", "X_E",
                      given ? m->X : NAN, given ? m->X_err : NAN, source);
     t += fmt::format("{:<34} {:>12.4g} {:>12.2g}  -\n", "X_E / T_eff", comparison.ratio, comparison.ratio_err);

@@ -31,26 +31,33 @@ void VerifySummary::write_h5(H5Output& h5) const {
     h5.write_series("verify/search", "E_err", hEe, "G d_L^3");
 }
 
-std::string VerifySummary::table() const {
-    if (measure != "anneal") return states_table();
+std::string VerifySummary::shear_rows() const {
     const ShearSummary::Run& sh = shear.first();
     const ResponseEstimate& e = sh.estimate;
     const bool quenched = quenched_target();
+    std::string t;
+    t += fmt::format("{:<34} {:>12} {:>12}  {}\n", "quantity", "value", "error", "unit / meaning");
+    t += fmt::format("{:<34} {:>12.4g} {:>12.2g}  G d^3 (D/chi, sheared, vorticity direction)\n", "T_eff",
+                     e.T_eff.value, e.T_eff.error);
+    t += fmt::format("{:<34} {:>12.4g} {:>12.2g}  G d^3 (slope of <dz^2> vs <dz>/F over 2)\n", "T_eff parametric",
+                     e.T_eff_parametric.value, e.T_eff_parametric.error);
+    t += fmt::format("{:<34} {:>12.6g} {:>12.2g}  G d^3 (sheared mean elastic energy; std {:.3g})\n",
+                     quenched ? "<E> sheared" : "<E> sheared (E_target)", sh.energy.mean, sh.energy.standard_error,
+                     std::sqrt(sh.energy.variance));
+    if (const auto& is = sh.inherent_structures)
+        t += fmt::format("{:<34} {:>12.6g} {:>12.2g}  G d^3 (sheared states quenched in the cubic box, once per "
+                         "strain unit; std {:.3g}, {} quenches)\n",
+                         quenched ? "<E> quenched (E_target)" : "<E> quenched", is->energy.mean,
+                         is->energy.standard_error, std::sqrt(is->energy.variance), static_cast<int>(is->count));
+    return t;
+}
+
+std::string VerifySummary::table() const {
+    if (measure != "anneal") return states_table();
+    const bool quenched = quenched_target();
     const InverseSearchResult& s = search;
     std::string table;
-    table += fmt::format("{:<34} {:>12} {:>12}  {}\n", "quantity", "value", "error", "unit / meaning");
-    table += fmt::format("{:<34} {:>12.4g} {:>12.2g}  G d^3 (D/chi, sheared, vorticity direction)\n", "T_eff",
-                         e.T_eff.value, e.T_eff.error);
-    table += fmt::format("{:<34} {:>12.4g} {:>12.2g}  G d^3 (slope of <dz^2> vs <dz>/F over 2)\n", "T_eff parametric",
-                         e.T_eff_parametric.value, e.T_eff_parametric.error);
-    table += fmt::format("{:<34} {:>12.4g} {:>12.2g}  G d^3 (sheared mean elastic energy; std {:.3g})\n",
-                         quenched ? "<E> sheared" : "<E> sheared (E_target)", sh.energy.mean,
-                         sh.energy.standard_error, std::sqrt(sh.energy.variance));
-    if (const auto& is = sh.inherent_structures)
-        table += fmt::format("{:<34} {:>12.4g} {:>12.2g}  G d^3 (sheared states quenched to force balance; std {:.3g}, "
-                             "{} quenches)\n",
-                             quenched ? "<E> quenched (E_target)" : "<E> quenched", is->energy.mean,
-                             is->energy.standard_error, std::sqrt(is->energy.variance), static_cast<int>(is->count));
+    table += shear_rows();
     table += fmt::format("{:<34} {:>12.4g} {:>12.2g}  G d^3 (T* whose annealed end energy is <E>; {})\n", "X_E",
                          s.converged ? s.T_star : NAN, s.converged ? s.T_star_err : NAN, s.outcome);
     table += fmt::format("{:<34} {:>12.4g} {:>12.2g}  -\n", "X_E / T_eff", comparison.ratio, comparison.ratio_err);

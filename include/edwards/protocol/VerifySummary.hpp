@@ -80,6 +80,9 @@ struct VerifySummary {
     /// to_json() and table() for measure = "count" or "exchange".
     nlohmann::json states_json() const;
     std::string states_table() const;
+    /// The tables' first rows: the header and the shear stage's T_eff, T_eff parametric, <E> sheared
+    /// and quenched.
+    std::string shear_rows() const;
 };
 
 }  // namespace edwards
