@@ -271,7 +271,10 @@ void diagnose(const ExchangeResult& r, const ExchangeAnalysisParams& prm, Exchan
         r.md_seconds > 0 ? r.atom_steps / r.md_seconds / double(std::max<std::size_t>(1, r.params.ladder.rungs())) : NAN;
     a.seconds_to_5_round_trips = a.min_round_trips > 0 ? r.wall_seconds * 5.0 / double(a.min_round_trips) : NAN;
     if (!a.any_round_trip) {
-        for (auto& c : a.columns) c.E_raw = c.E_raw_err = c.E_flat = c.E_flat_err = NAN;
+        for (auto& c : a.columns) {
+            c.E_raw = c.E_raw_err = c.E_flat = c.E_flat_err = c.E_raw_predicted_z = NAN;
+            c.prediction_ok = true;
+        }
         a.curve.clear();
         a.state_weights.clear();
         a.verdict = fmt::format("not equilibrated: a replica made no round trip bottom -> top -> bottom in {} rounds; "
@@ -294,12 +297,12 @@ void diagnose(const ExchangeResult& r, const ExchangeAnalysisParams& prm, Exchan
                                      c.T_star, c.top_unseen.size(), c.top_unseen_shift,
                                      c.top_unseen_shift / c.E_raw_err);
     for (const auto& c : a.columns)
-        if (std::abs(c.E_raw - c.E_raw_predicted) > a.prediction_sigma * c.E_raw_err)
+        if (!c.prediction_ok)
             a.verdict += fmt::format("; T* {:.3g}: <E>_raw is {:+.1f} errors from the {:.6e} its {} basins predict at "
                                      "the flat measure's weights (threshold {:.2f}: {:g}% family-wise): a state "
                                      "its bottom visited too rarely, or a raw measure that is not the flat one "
                                      "over 1/|det' H|",
-                                     c.T_star, (c.E_raw - c.E_raw_predicted) / c.E_raw_err, c.E_raw_predicted,
+                                     c.T_star, c.E_raw_predicted_z, c.E_raw_predicted,
                                      c.predicted_basins, a.prediction_sigma, 100 * a.prediction_alpha);
     if (a.has_reference)
         a.verdict += fmt::format("; exact test {} ({} comparisons with the count, each within {:.2f} sigma or "
@@ -334,6 +337,8 @@ ExchangeAnalysis analyse_exchange(const ExchangeResult& r, const EnumerationResu
         averages(cs, prm, r.series[ladder.rung(m, 0)].E, a.mean_round_trips, c);
         const std::vector<std::uint8_t> top_seen = top_mobility(r, m, c);
         basin_prediction(r, bottom, cs.states_seen, top_seen, c);
+        c.E_raw_predicted_z = (c.E_raw - c.E_raw_predicted) / c.E_raw_err;
+        c.prediction_ok = !(std::abs(c.E_raw_predicted_z) > a.prediction_sigma);
         if (reference) {
             compare_with_count(r, m, ref, a, c);
             if (std::abs(c.E_raw_exact - c.E_flat_exact) > 3 * std::max(c.E_raw_err, c.E_flat_err))

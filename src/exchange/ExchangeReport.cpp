@@ -61,6 +61,8 @@ nlohmann::json column_json(const ColumnEstimate& c, const ExchangeResult& r, std
             {"top_unseen_shift", c.top_unseen_shift},
             {"E_raw_predicted", finite_or_null(c.E_raw_predicted)},
             {"predicted_basins", c.predicted_basins},
+            {"E_raw_predicted_z", finite_or_null(c.E_raw_predicted_z)},
+            {"E_raw_predicted_ok", c.prediction_ok},
             {"E_jammed_over_T_aux_bottom", finite_or_null(equipartition(r, bottom))},
             {"E_jammed_over_T_aux_harmonic", 0.5 * double(3 * (r.states.empty() ? 0 : r.states[0].x.size()) - 3)}};
 }
@@ -245,7 +247,7 @@ std::string exchange_table(const ExchangeResult& r, const ExchangeAnalysis& a) {
     t += "\n  <E>_raw predicted by the basins each column found (flat measure's weights): ";
     for (const auto& c : a.columns)
         t += fmt::format("T* {:.3g}: {:.6e} ({} basins, {:+.1f} errors);  ", c.T_star, c.E_raw_predicted,
-                         c.predicted_basins, (c.E_raw - c.E_raw_predicted) / c.E_raw_err);
+                         c.predicted_basins, c.E_raw_predicted_z);
     t += "\n  " + a.verdict + "\n";
     return t;
 }

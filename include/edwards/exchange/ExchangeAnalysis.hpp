@@ -109,6 +109,8 @@ struct ColumnEstimate {
     /// the flat one over 1/|det' H|. No error of its own: it is a function of the basins found.
     double E_raw_predicted = NAN;
     std::size_t predicted_basins = 0;
+    double E_raw_predicted_z = NAN;  ///< (E_raw - E_raw_predicted) / E_raw_err
+    bool prediction_ok = true;       ///< |z| within ExchangeAnalysis::prediction_sigma (or no z)
     // Against a reference count (NaN / 0 without one):
     double E_raw_exact = NAN, E_flat_exact = NAN;
     std::size_t unknown = 0;    ///< rigid samples in states the reference does not hold

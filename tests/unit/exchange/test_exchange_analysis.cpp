@@ -145,12 +145,17 @@ TEST_CASE("analyse_exchange: <E>_raw against what the basins found predict, and 
     const double z = (c.E_raw - c.E_raw_predicted) / c.E_raw_err;
     REQUIRE(std::isfinite(z));
     REQUIRE(std::abs(z) > 0.1);
+    CHECK(c.E_raw_predicted_z == z);
+    CHECK(c.prediction_ok == (std::abs(z) <= a.prediction_sigma));
     prm.prediction_alpha = std::erfc(0.5 * std::abs(z) / std::sqrt(2.0));  // threshold |z| / 2: flagged
     const ExchangeAnalysis flagged = analyse_exchange(r, nullptr, prm);
     CHECK(flagged.prediction_sigma == Approx(0.5 * std::abs(z)).epsilon(1e-9));
     CHECK(flagged.verdict.find("basins predict") != std::string::npos);
+    CHECK_FALSE(flagged.columns[0].prediction_ok);
     prm.prediction_alpha = std::erfc(2 * std::abs(z) / std::sqrt(2.0));  // threshold 2 |z|: not flagged
-    CHECK(analyse_exchange(r, nullptr, prm).verdict.find("basins predict") == std::string::npos);
+    const ExchangeAnalysis quiet = analyse_exchange(r, nullptr, prm);
+    CHECK(quiet.verdict.find("basins predict") == std::string::npos);
+    CHECK(quiet.columns[0].prediction_ok);
     // Without top samples the prediction is over the bottom's own states: its visit shares against their
     // weights.
     r.top_basins.clear();
