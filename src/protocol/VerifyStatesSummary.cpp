@@ -90,7 +90,7 @@ std::string VerifySummary::states_table() const {
     const bool given = diagnostics_pass && m && m->found();
     const char* source = measure == "count" ? "the count" : "the exchange sampler";
     std::string t;
-    t += shear_rows();
+    t += shear_rows("quenched in the cubic box, once per strain unit");
     t += fmt::format("{:<34} {:>12.4g} {:>12.2g}  G d^3 (flat measure, <E>_flat(X_E) = E_target, from {})\n", "X_E",
                      given ? m->X : NAN, given ? m->X_err : NAN, source);
     t += fmt::format("{:<34} {:>12.4g} {:>12.2g}  -\n", "X_E / T_eff", comparison.ratio, comparison.ratio_err);

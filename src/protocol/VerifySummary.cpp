@@ -31,7 +31,7 @@ void VerifySummary::write_h5(H5Output& h5) const {
     h5.write_series("verify/search", "E_err", hEe, "G d_L^3");
 }
 
-std::string VerifySummary::shear_rows() const {
+std::string VerifySummary::shear_rows(const std::string& quench) const {
     const ShearSummary::Run& sh = shear.first();
     const ResponseEstimate& e = sh.estimate;
     const bool quenched = quenched_target();
@@ -45,10 +45,9 @@ std::string VerifySummary::shear_rows() const {
                      quenched ? "<E> sheared" : "<E> sheared (E_target)", sh.energy.mean, sh.energy.standard_error,
                      std::sqrt(sh.energy.variance));
     if (const auto& is = sh.inherent_structures)
-        t += fmt::format("{:<34} {:>12.6g} {:>12.2g}  G d^3 (sheared states quenched in the cubic box, once per "
-                         "strain unit; std {:.3g}, {} quenches)\n",
+        t += fmt::format("{:<34} {:>12.6g} {:>12.2g}  G d^3 (sheared states {}; std {:.3g}, {} quenches)\n",
                          quenched ? "<E> quenched (E_target)" : "<E> quenched", is->energy.mean,
-                         is->energy.standard_error, std::sqrt(is->energy.variance), static_cast<int>(is->count));
+                         is->energy.standard_error, quench, std::sqrt(is->energy.variance), static_cast<int>(is->count));
     return t;
 }
 
@@ -57,7 +56,7 @@ std::string VerifySummary::table() const {
     const bool quenched = quenched_target();
     const InverseSearchResult& s = search;
     std::string table;
-    table += shear_rows();
+    table += shear_rows("quenched to force balance");
     table += fmt::format("{:<34} {:>12.4g} {:>12.2g}  G d^3 (T* whose annealed end energy is <E>; {})\n", "X_E",
                          s.converged ? s.T_star : NAN, s.converged ? s.T_star_err : NAN, s.outcome);
     table += fmt::format("{:<34} {:>12.4g} {:>12.2g}  -\n", "X_E / T_eff", comparison.ratio, comparison.ratio_err);

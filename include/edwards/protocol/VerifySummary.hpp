@@ -81,8 +81,8 @@ struct VerifySummary {
     nlohmann::json states_json() const;
     std::string states_table() const;
     /// The tables' first rows: the header and the shear stage's T_eff, T_eff parametric, <E> sheared
-    /// and quenched.
-    std::string shear_rows() const;
+    /// and quenched (`quench` says how the quenched states were made).
+    std::string shear_rows(const std::string& quench) const;
 };
 
 }  // namespace edwards
