@@ -5,7 +5,8 @@ Usage:
   calibrate_errors.py shear    [--edwards BIN] [--runs 20] [--n 200] [--strain 4] [--replicas 2] [--first-run 0] [--work DIR]
   calibrate_errors.py exchange [--edwards BIN] [--runs 20] [--work DIR]
   calibrate_errors.py xe       [--edwards BIN] [--runs 20] [--work DIR]
-  calibrate_errors.py table DIR [DIR ...] [--keys exchange]   (the table again, from finished campaigns)
+  calibrate_errors.py table DIR [DIR ...] [--keys exchange] [--pool]   (the table again, from finished
+                                        campaigns; --pool: one table over all their runs, printed only)
 
 exchange reports the two columns' <E> (raw and flat), the MBAR curve at its 9 points ("curve raw [i]", T* =
 1.0e-3 to 1.4e-3 log-spaced) and the flat weights ln g of the five visited states (found by their energy),
@@ -103,21 +104,29 @@ def stats(values, errors, replicas):
             "rel_spread": sd / abs(mean) if mean else float("nan")}
 
 
-def collect(work):
-    runs = []
-    for name in sorted(os.listdir(work)):
-        p = os.path.join(work, name, "summary.json")
-        if name.startswith("seed_") and os.path.exists(p):
-            with open(p) as f:
-                runs.append(json.load(f))
+def collect(works):
+    """The finished runs' summaries of one or more campaign directories (a seed in two of them is refused:
+    pooled campaigns must be independent)."""
+    runs, seen = [], {}
+    for work in works:
+        for name in sorted(os.listdir(work)):
+            p = os.path.join(work, name, "summary.json")
+            if name.startswith("seed_") and os.path.exists(p):
+                if name in seen:
+                    sys.exit(f"calibrate_errors.py: {name} is in both {seen[name]} and {work}: pooled campaigns "
+                             "must not share seeds")
+                seen[name] = work
+                with open(p) as f:
+                    runs.append(json.load(f))
     return runs
 
 
-def table(work, keys):
-    runs = collect(work)
-    meta_path = os.path.join(work, "campaign.json")
+def table(works, keys):
+    """The calibration table over the runs of `works` (one campaign directory, or several pooled)."""
+    runs = collect(works)
+    meta_path = os.path.join(works[0], "campaign.json")
     meta = json.load(open(meta_path)) if os.path.exists(meta_path) else {}
-    lines = [f"campaign {work}: {len(runs)} runs  {json.dumps(meta.get('settings', {}))}",
+    lines = [f"campaign {' + '.join(works)}: {len(runs)} runs  {json.dumps(meta.get('settings', {}))}",
              f"  {'quantity':<18} {'K':>3} {'mean':>11} {'rel.spread':>10} {'sigma_rep':>11} {'sigma_spread':>12} "
              f"{'ratio':>14} {'cov 1.96':>9} {'cov t':>7}"]
     rows = {}
@@ -158,8 +167,9 @@ def table(work, keys):
     cpu = [c for c in cpu if isinstance(c, (int, float))]
     if cpu:
         lines.append(f"  shear CPU seconds per run: {sum(cpu) / len(cpu):.1f} (total {sum(cpu) / 60:.1f} min)")
-    with open(os.path.join(work, "calibration.json"), "w") as f:
-        json.dump({"settings": meta.get("settings", {}), "rows": rows}, f, indent=1)
+    if len(works) == 1:  # a pooled table is printed only: no campaign's own calibration.json is replaced
+        with open(os.path.join(works[0], "calibration.json"), "w") as f:
+            json.dump({"settings": meta.get("settings", {}), "rows": rows}, f, indent=1)
     return "\n".join(lines)
 
 
@@ -183,7 +193,7 @@ def run_campaign(args, scene, sets, seed_step, keys):
         if rc != 0:
             print(open(out + ".log").read()[-2000:], file=sys.stderr)
             sys.exit(1)
-    print(table(args.work, keys))
+    print(table([args.work], keys))
 
 
 def main(argv):
@@ -206,10 +216,13 @@ def main(argv):
     t = sub.add_parser("table")
     t.add_argument("dirs", nargs="+")
     t.add_argument("--keys", choices=("shear", "exchange", "xe"), default="shear")
+    t.add_argument("--pool", action="store_true", help="one table over the runs of all DIRs (same settings, "
+                   "different seeds)")
     a = p.parse_args(argv)
     if a.what == "table":
-        for d in a.dirs:
-            print(table(d, {"shear": SHEAR_KEYS, "exchange": EXCHANGE_KEYS, "xe": XE_KEYS}[a.keys]))
+        keys = {"shear": SHEAR_KEYS, "exchange": EXCHANGE_KEYS, "xe": XE_KEYS}[a.keys]
+        for works in ([a.dirs] if a.pool else [[d] for d in a.dirs]):
+            print(table(works, keys))
         return 0
     if a.what == "shear":
         samples = a.samples or int(round(200 * a.strain))
