@@ -3,8 +3,8 @@
 
 Usage:
   calibrate_errors.py shear    [--edwards BIN] [--runs 20] [--n 200] [--strain 4] [--replicas 2] [--first-run 0] [--work DIR]
-  calibrate_errors.py exchange [--edwards BIN] [--runs 20] [--work DIR]
-  calibrate_errors.py xe       [--edwards BIN] [--runs 20] [--work DIR]
+  calibrate_errors.py exchange [--edwards BIN] [--runs 20] [--first-run 0] [--work DIR]
+  calibrate_errors.py xe       [--edwards BIN] [--runs 20] [--first-run 0] [--work DIR]
   calibrate_errors.py table DIR [DIR ...] [--keys exchange] [--pool]   (the table again, from finished
                                         campaigns; --pool: one table over all their runs, printed only)
 
