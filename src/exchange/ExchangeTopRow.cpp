@@ -45,10 +45,10 @@ void basin_prediction(const ExchangeResult& r, const StateCatalogue& bottom,
         lw.push_back(det_h_log_weight(r.top_states[k]));
         c.top_unseen.push_back({E.back(), r.top_states[k].analysis.ln_det_H, NAN, NAN});
     }
-    const std::vector<double> p = canonical_probabilities(E, lw, c.T_star);
     c.predicted_basins = E.size();
-    c.E_raw_predicted = 0;
-    for (std::size_t s = 0; s < E.size(); ++s) c.E_raw_predicted += p[s] * E[s];
+    c.E_raw_predicted = canonical_average(E, lw, c.T_star);
+    if (c.top_unseen.empty()) return;
+    const std::vector<double> p = canonical_probabilities(E, lw, c.T_star);
     for (std::size_t u = 0; u < c.top_unseen.size(); ++u) {
         ColumnEstimate::UnseenBasin& b = c.top_unseen[u];
         b.predicted_share = p[n_seen + u];
