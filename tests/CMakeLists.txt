@@ -51,6 +51,13 @@ add_test(NAME python:plot
                  $<TARGET_FILE:edwards_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/python_plot)
 set_tests_properties(python:plot PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
+# scripts/calibrate_errors.py table (the error-bar calibration's tables) on hand-made campaigns: ratios and
+# coverage against values worked out by hand, --pool over two campaigns, a seed in both refused.
+add_test(NAME python:calibrate_errors_table
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_calibrate_errors.py ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/python_calibrate)
+set_tests_properties(python:calibrate_errors_table PROPERTIES TIMEOUT 60)
+
 # Two MPI ranks against one (README "Ranks (MPI)"): shear, anneal, enumerate and exchange scenes give identical
 # summaries and run.h5 datasets; an input error stops both ranks; --resume is refused on two ranks.
 if(EDWARDS_WITH_MPI AND MPIEXEC_EXECUTABLE)
