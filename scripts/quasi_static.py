@@ -8,7 +8,7 @@ Usage (the runs: docs/quasi_static_runs.txt, README "Quasi-static shear"):
 For the pressure-controlled series (qs_P10_I*) it prints per rate T_eff, <E> sheared, <E> of the inherent
 structures (FIRE quenches of the sheared states), their gap, phi and the CPU seconds of the run; then the
 chi-square test that T_eff is one value over the lowest 2, 3 and 4 rates and over all, and the same for
-the gap. For the fixed-phi series (qs_phi*) P(I). Errors: the engine's (replica spread where larger);
+the gap. For each fixed-phi series (qs_phi<phi>_I*) P(I). Errors: the engine's (replica spread where larger);
 the gap's error combines the two in quadrature (they come from the same replicas, so it is an upper bound).
 """
 import argparse
@@ -121,8 +121,15 @@ def main(argv):
             series[P] = pc
             print(f"\n{P} MPa:\n")
             pressure_series(a.study, pc)
-    fp = load(a.study, "qs_phi")
-    if fp:
+    fixed = {}  # one fixed-phi series per prefix qs_phi<phi>_ (0.647 at 10 MPa, 0.6879 at 100 MPa)
+    for _, name, r in load(a.study, "qs_phi"):
+        fixed.setdefault(name[:name.index("_I")], [])
+    prepared = {}  # the preparation pressure of each series [MPa] (its scene's shear.pressure_MPa)
+    for prefix in sorted(fixed):
+        fp = fixed[prefix] = load(a.study, prefix + "_")
+        with open(os.path.join(a.study, "runs", fp[0][1], "summary.json")) as f:
+            prepared[prefix] = json.load(f)["scene"]["shear"]["pressure_MPa"]
+        print(f"\n{prefix}: P(I) at phi = {fp[0][2]['phi_mean']:.4f}, prepared at {prepared[prefix]:g} MPa")
         print("\n| I (fixed phi) | P [MPa] | <E> [G d^3] | phi | CPU s |\n|---|---|---|---|---|")
         for i, name, r in fp:
             print(f"| {i:g} | {r['pressure'] / 1e6:.2f} +- {r['pressure_err'] / 1e6:.2f} | ({r['E_mean'] * 1e4:.2f} +- "
@@ -137,7 +144,7 @@ def main(argv):
         import matplotlib
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
-        fig, ax = plt.subplots(1, 3 if fp else 2, figsize=(13 if fp else 9, 3.6))
+        fig, ax = plt.subplots(1, 3 if fixed else 2, figsize=(13 if fixed else 9, 3.6))
         for P, pc in series.items():
             I = [i for i, _, _ in pc]
             ax[0].errorbar(I, [r["T_eff"] / (P * 1e6 / 29e9) for _, _, r in pc],
@@ -151,9 +158,14 @@ def main(argv):
         ax[0].legend()
         ax[1].set(xscale="log", yscale="log", xlabel="I", ylabel="<E> [G d^3]", title="<E> sheared and quenched")
         ax[1].legend(fontsize=7)
-        if fp:
-            ax[2].errorbar([i for i, _, _ in fp], [p / 1e6 for p in Pf], [e / 1e6 for e in Pfe], fmt="o-", capsize=3)
-            ax[2].set(xscale="log", xlabel="I", ylabel="P [MPa]", title=f"P at phi = {fp[0][2]['phi_mean']:.4f}")
+        for prefix, fp in sorted(fixed.items()):
+            P0 = prepared[prefix]
+            ax[2].errorbar([i for i, _, _ in fp], [r["pressure"] / 1e6 / P0 for _, _, r in fp],
+                           [r["pressure_err"] / 1e6 / P0 for _, _, r in fp], fmt="o-", capsize=3,
+                           label=f"phi = {fp[0][2]['phi_mean']:.4f} (prepared at {P0:g} MPa)")
+        if fixed:
+            ax[2].set(xscale="log", xlabel="I", ylabel="P / P_prepared", title="P at a fixed phi")
+            ax[2].legend(fontsize=7)
         fig.tight_layout()
         fig.savefig(a.figure, dpi=110)
         print(f"\nwrote {a.figure}")
