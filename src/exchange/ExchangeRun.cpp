@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -99,6 +100,7 @@ struct ExchangeState {
     StateAssigner top_assigner;  ///< the top rungs' quenched basins (the mobility diagnostic)
     ExchangeResult res;
     long round = 0;  ///< rounds done, equilibration included
+    long total = 0;  ///< rounds to run, equilibration included: rounds, plus the extensions granted so far
 
     ExchangeState(const ExchangeParams& p, const PeriodicBox& b, HertzNormal l)
         : prm(p), box(b), law(l), exchange(p.ladder, p.seed, p.swap_sweeps), assigner(p, b.lengths().x(), l), top_assigner(p, b.lengths().x(), l) {}
@@ -109,8 +111,13 @@ struct ExchangeState {
         return v;
     }
 
+    /// The most rounds the run may reach: equilibration, then rounds or the extensions' budget max_rounds.
+    long budget() const { return prm.equilibration_rounds + std::max(prm.rounds, prm.max_rounds); }
+
     void save(ArchiveWriter& a) const {
         a.put(static_cast<std::int64_t>(round));
+        a.put(static_cast<std::int64_t>(total));
+        a.put(static_cast<std::int64_t>(res.extension_blocks));
         exchange.save(a);
         for (const auto& s : samplers) s.save(a);
         for (const auto& r : res.series) {
@@ -134,12 +141,18 @@ struct ExchangeState {
     void load(ArchiveReader& a, const Particles& like) {
         const std::string where = fmt::format("checkpoint '{}'", a.path().string());
         round = a.get_int();
-        if (round < 0 || round > prm.equilibration_rounds + prm.rounds)
-            throw InputError(fmt::format("{}: round {} is outside [0, {}]", where, round,
-                                         prm.equilibration_rounds + prm.rounds));
+        total = a.get_int();
+        res.extension_blocks = a.get_int();
+        if (total < prm.equilibration_rounds + prm.rounds || total > budget())
+            throw InputError(fmt::format("{}: {} rounds to run is outside [{}, {}]", where, total,
+                                         prm.equilibration_rounds + prm.rounds, budget()));
+        if (round < 0 || round > total)
+            throw InputError(fmt::format("{}: round {} is outside [0, {}]", where, round, total));
+        if (res.extension_blocks < 0 || res.extension_blocks > total)
+            throw InputError(fmt::format("{}: {} extension blocks is out of range", where, res.extension_blocks));
         exchange.load(a);
         for (auto& s : samplers) s.load(a);
-        const long samples_max = prm.rounds / prm.sample_every + 1;
+        const long samples_max = (budget() - prm.equilibration_rounds) / prm.sample_every + 1;
         auto bounded = [&](std::size_t n) {
             if (n > static_cast<std::size_t>(samples_max))
                 throw InputError(fmt::format("{}: {} samples, more than the run can take ({})", where, n, samples_max));
@@ -304,11 +317,25 @@ struct ExchangeCheckpoint {
     }
 };
 
+/// The result of the rounds run so far: the series with the catalogues, pair statistics and round trips.
+ExchangeResult finished(const ExchangeState& st, clock_type::time_point t_start) {
+    ExchangeResult res = st.res;
+    res.rounds_done = st.round;
+    res.states = st.assigner.states();
+    res.top_states = st.top_assigner.states();
+    res.pairs = st.exchange.pairs();
+    res.round_trips = st.exchange.round_trips();
+    res.first_top_round = st.exchange.first_top_rounds();
+    res.wall_seconds = seconds_since(t_start);
+    return res;
+}
+
 }  // namespace
 
 ExchangeResult run_exchange(const ExchangeParams& prm, const std::vector<Particles>& starts, const PeriodicBox& box,
                             const HertzNormal& law, const std::function<void(long, long)>& progress,
-                            const CheckpointOptions* checkpoint) {
+                            const CheckpointOptions* checkpoint,
+                            const std::function<long(const ExchangeResult&)>& more_rounds) {
     const auto t_start = clock_type::now();
     check(prm, starts.size());
     const ExchangeLadder& ladder = prm.ladder;
@@ -327,34 +354,37 @@ ExchangeResult run_exchange(const ExchangeParams& prm, const std::vector<Particl
         st.samplers.emplace_back(starts[r % starts.size()], box, law, prm.c, prm.skin, sp, replica_seed(prm.seed, r));
         st.samplers.back().thermalize(ladder.point(r).T_aux);
     }
+    st.total = prm.equilibration_rounds + prm.rounds;
     const ExchangeCheckpoint ck(checkpoint);
     if (ck.load(st, starts[0])) res.rounds_resumed = st.round;
 
-    const long total = prm.equilibration_rounds + prm.rounds;
     auto last_checkpoint = clock_type::now();
     std::vector<PolishedSample> polished(cols);
-    while (st.round < total) {
-        if (any_rank(ck.stop_requested())) agreed([&] { ck.interrupt(st); });  // every rank, the same round
-        advance_round(st);
-        const long production = st.round - prm.equilibration_rounds;
-        if (production > 0 && production % prm.sample_every == 0)
-            take_sample(st, starts[0], production / prm.sample_every, polished);
-        if (progress) progress(st.round, total);
-        if (!ck.path.empty() && checkpoint->interval_seconds > 0 &&
-            seconds_since(last_checkpoint) >= checkpoint->interval_seconds) {
-            ck.save(st);
-            last_checkpoint = clock_type::now();
+    for (;;) {
+        while (st.round < st.total) {
+            if (any_rank(ck.stop_requested())) agreed([&] { ck.interrupt(st); });  // every rank, the same round
+            advance_round(st);
+            const long production = st.round - prm.equilibration_rounds;
+            if (production > 0 && production % prm.sample_every == 0)
+                take_sample(st, starts[0], production / prm.sample_every, polished);
+            if (progress) progress(st.round, st.total);
+            if (!ck.path.empty() && checkpoint->interval_seconds > 0 &&
+                seconds_since(last_checkpoint) >= checkpoint->interval_seconds) {
+                ck.save(st);
+                last_checkpoint = clock_type::now();
+            }
         }
+        // The rounds so far, looked at: more of them (within the budget), or the end. The look sees the
+        // same samples on every rank and after a resume, so it decides alike.
+        if (!more_rounds || st.total >= st.budget()) break;
+        const long more = std::min(more_rounds(finished(st, t_start)), st.budget() - st.total);
+        if (more <= 0) break;
+        st.total += more;
+        ++res.extension_blocks;
+        ck.save(st);
     }
     ck.save(st);
-    res.rounds_done = st.round;
-    res.states = st.assigner.states();
-    res.top_states = st.top_assigner.states();
-    res.pairs = st.exchange.pairs();
-    res.round_trips = st.exchange.round_trips();
-    res.first_top_round = st.exchange.first_top_rounds();
-    res.wall_seconds = seconds_since(t_start);
-    return std::move(st.res);
+    return finished(st, t_start);
 }
 
 }  // namespace edwards

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <cstdio>
+#include <functional>
 #include <optional>
 
 #include "edwards/core/Progress.hpp"
@@ -53,9 +54,20 @@ ExchangeOutcome run_exchange_stage(const ExchangeScene& cfg, RunContext& ctx) {
     }
     const std::vector<Particles> starts = balanced_starts(sys, cfg.starts, box, law);
     Progress progress("exchange", cfg.exchange.equilibration_rounds + cfg.exchange.rounds, !ctx.quiet);
+    std::function<long(const ExchangeResult&)> look;  // with a target: the run so far, more rounds or none
+    if (cfg.target.active())
+        look = [&](const ExchangeResult& sofar) {
+            const ExchangeResult r = without_start_memory(sofar);
+            const ExchangeAnalysis a = analyse_exchange(r, nullptr, cfg.analysis);  // never the exact values
+            const std::vector<TargetCompactivity> c = compactivity_at(r, a, cfg.analysis, nullptr, cfg.E_target);
+            return next_block_rounds(exchange_target_ratios(cfg.target, a, c),
+                                     r.rounds_done - cfg.exchange.equilibration_rounds, cfg.exchange.rounds,
+                                     cfg.exchange.sample_every);
+        };
     o.run = run_exchange(
         cfg.exchange, starts, box, law,
-        [&](long done, long total) { progress.update(done, fmt::format("of {} rounds", total)); }, ck ? &*ck : nullptr);
+        [&](long done, long total) { progress.update(done, fmt::format("of {} rounds", total)); }, ck ? &*ck : nullptr,
+        look);
     progress.finish();
     write_exchange_h5(ctx.h5, o.run);  // every sample, with each replica's first round at the top
     o.run = without_start_memory(o.run);
@@ -78,6 +90,16 @@ nlohmann::json run_exchange_protocol(const ExchangeScene& cfg, RunContext& ctx) 
             o.run, o.analysis, cfg.analysis, o.reference ? &*o.reference : nullptr, cfg.E_target);
         results["compactivity"] = compactivity_json(c);
         text += compactivity_table(c);
+        if (cfg.target.active()) {
+            const ExchangeTargetOutcome t = exchange_target_outcome(cfg.target, o.run, o.analysis, c);
+            results["target"] = exchange_target_json(t);
+            annotate_compactivity(results["compactivity"], t);
+            text += exchange_target_table(t);
+        }
+    } else if (cfg.target.active()) {  // the prediction target alone
+        const ExchangeTargetOutcome t = exchange_target_outcome(cfg.target, o.run, o.analysis, {});
+        results["target"] = exchange_target_json(t);
+        text += exchange_target_table(t);
     }
     std::fputs(text.c_str(), stdout);
     results["table"] = text;

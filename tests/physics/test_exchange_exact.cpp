@@ -61,8 +61,12 @@ void check_compactivity(const nlohmann::json& r) {
 TEST_CASE("exchange_quick.toml: raw and corrected <E>(T*) agree with the count, and the two measures differ") {
     test::ScratchDir dir("exchange_quick");
     const fs::path out = dir.path / "run";
+    // With the prediction check as a target, which the first look finds met (z = +1.4 and +1.3 against
+    // 2.24): the run is the scene's, with the target's outcome. (An X_E target at these energies could not
+    // be met: E_raw_mid is outside the flat measure's range, and a root that is not found never meets one.)
     const std::string cmd = fmt::format("{} run {}/protocols/exchange_quick.toml --out {} --quiet --set "
-                                        "'exchange.E_target=[{:.17g}, {:.17g}]' > {} 2>&1",
+                                        "'exchange.E_target=[{:.17g}, {:.17g}]' --set exchange.target_prediction=true "
+                                        "> {} 2>&1",
                                         EDWARDS_CLI, EDWARDS_SOURCE_DIR, out.string(), E_flat_mid, E_raw_mid,
                                         (dir.path / "log").string());
     REQUIRE(std::system(cmd.c_str()) == 0);
@@ -121,6 +125,14 @@ TEST_CASE("exchange_quick.toml: raw and corrected <E>(T*) agree with the count, 
         CHECK(c.at("unjammed").get<long>() == 0);
     }
     check_compactivity(r);
+    const auto& target = r.at("target");
+    CHECK(target.at("target_met") == true);
+    CHECK(target.at("stopped_by") == "target");
+    CHECK(target.at("blocks") == 0);
+    CHECK(target.at("production_rounds") == 30000);
+    CHECK(target.at("prediction_ok") == true);
+    CHECK(target.at("target_rel_error_X_E").is_null());
+    CHECK(target.at("cost").at("steps") == 31000L * 10 * 56);
     CHECK(fs::exists(out / "states.xyz"));
     CHECK(fs::exists(out / "run.h5"));
 }

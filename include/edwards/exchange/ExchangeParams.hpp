@@ -20,6 +20,9 @@ struct ExchangeParams {
     long steps_per_round = 100;         ///< MD steps of every replica between two exchange rounds
     long equilibration_rounds = 1000;   ///< rounds before the first sample
     long rounds = 10000;                ///< rounds after it (the production)
+    /// The budget of production rounds of a run that is extended (run_exchange's more_rounds): at most
+    /// max(rounds, max_rounds) in all. Without more_rounds it is not used.
+    long max_rounds = 0;
     long sample_every = 10;             ///< rounds between samples of every rung
     int swap_sweeps = 1;                ///< passes over the swap pairs per round (ReplicaExchange)
     /// Every this many samples the top rung of each column is quenched to its basin (0: never), to

@@ -40,7 +40,8 @@ struct ExchangeResult {
     std::vector<std::int64_t> first_top_round;
     /// Per column: the bottom-rung samples removed by without_start_memory (empty before it).
     std::vector<std::size_t> start_memory_samples;
-    long rounds_done = 0, rounds_resumed = 0;
+    long rounds_done = 0, rounds_resumed = 0;  ///< equilibration included
+    long extension_blocks = 0;  ///< blocks of rounds granted by run_exchange's more_rounds after `rounds`
     double md_seconds = 0, exchange_seconds = 0, assign_seconds = 0, wall_seconds = 0;  ///< thread-summed MD
     double atom_steps = 0;  ///< N x steps, all replicas
 };
@@ -52,8 +53,14 @@ struct ExchangeResult {
 /// stream, swaps and assignments are made in a fixed order, so the result does not depend on the
 /// thread count. With checkpoints (CheckpointOptions), the whole state is saved every interval into
 /// DIR/checkpoint/exchange.ckpt and a resume continues it bitwise.
+/// With `more_rounds`, a run that has done its rounds is looked at: more_rounds(the result so far) gives
+/// how many more production rounds to run (<= 0: stop), clipped to the budget prm.max_rounds of
+/// production rounds (no look once it is reached); the run goes on and is looked at again. The rounds
+/// continue the same streams, so a run extended to `n` production rounds is bitwise the run of `rounds` = n;
+/// the blocks granted are in the checkpoint, and a resume continues the block in progress.
 ExchangeResult run_exchange(const ExchangeParams& prm, const std::vector<Particles>& starts, const PeriodicBox& box,
                             const HertzNormal& law, const std::function<void(long, long)>& progress = nullptr,
-                            const CheckpointOptions* checkpoint = nullptr);
+                            const CheckpointOptions* checkpoint = nullptr,
+                            const std::function<long(const ExchangeResult&)>& more_rounds = nullptr);
 
 }  // namespace edwards

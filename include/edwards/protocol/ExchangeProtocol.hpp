@@ -14,6 +14,7 @@
 #include "edwards/exchange/ExchangeAnalysis.hpp"
 #include "edwards/exchange/ExchangeParams.hpp"
 #include "edwards/exchange/ExchangeRun.hpp"
+#include "edwards/protocol/ExchangeTarget.hpp"
 #include "edwards/protocol/RunContext.hpp"
 
 namespace edwards {
@@ -33,6 +34,9 @@ struct ExchangeScene {
     /// exchange.E_target (exchange protocol only, read only when given): energies [G d_L^3] whose X_E
     /// the run reports on both measures, with the reference count's beside them (results.compactivity).
     std::vector<double> E_target;
+    /// exchange.target_rel_error_X_E, exchange.target_prediction (exchange protocol only, read only when
+    /// given) and their budget exchange.max_rounds (exchange.max_rounds, default 4 x rounds).
+    ExchangeTarget target;
     /// The ladder's rows: explicit (rows > 0) or from a target harmonic acceptance.
     double target_acceptance = 0;
     std::array<double, 2> T_aux_over_T_star{1e-5, 10.0};  ///< bottom and top

@@ -126,3 +126,61 @@ TEST_CASE("run_exchange: E_jammed at the bottom rung is equipartitioned over the
     for (auto v : r.visits[0]) classified += v >= visit_rattlers;
     CHECK(classified == r.visits[0].size());
 }
+
+TEST_CASE("run_exchange: a run extended by more_rounds is bitwise the run of its final rounds, and the budget clips it") {
+    const System& s = system6();
+    ExchangeParams prm = small_params(2);  // 120 production rounds
+    prm.max_rounds = 400;
+    std::vector<long> looked_at;  // production rounds of the result each look saw
+    auto more = [&](const ExchangeResult& r) -> long {
+        looked_at.push_back(r.rounds_done - prm.equilibration_rounds);
+        CHECK(r.series[0].E.size() == static_cast<std::size_t>(looked_at.back() / prm.sample_every));
+        CHECK(r.states.size() > 0);  // the look sees the catalogue
+        return looked_at.size() <= 2 ? 60 : 0;
+    };
+    const ExchangeResult extended = run_exchange(prm, s.starts, s.box, hertz, nullptr, nullptr, more);
+    CHECK(looked_at == std::vector<long>{120, 180, 240});
+    CHECK(extended.extension_blocks == 2);
+    CHECK(extended.rounds_done == 20 + 240);
+    ExchangeParams longer = small_params(1);
+    longer.rounds = 240;
+    require_identical(extended, run_exchange(longer, s.starts, s.box, hertz));
+
+    // A look that asks for more than the budget gets what is left, and none once it is spent.
+    looked_at.clear();
+    prm.max_rounds = 200;
+    const ExchangeResult clipped =
+        run_exchange(prm, s.starts, s.box, hertz, nullptr, nullptr, [&](const ExchangeResult& r) -> long {
+            looked_at.push_back(r.rounds_done - prm.equilibration_rounds);
+            return 1000;
+        });
+    CHECK(looked_at == std::vector<long>{120});
+    CHECK(clipped.rounds_done == 20 + 200);
+    CHECK(clipped.extension_blocks == 1);
+}
+
+TEST_CASE("run_exchange: an extended run stopped inside an extension block resumes it bitwise") {
+    const System& s = system6();
+    ExchangeParams prm = small_params(2);
+    prm.max_rounds = 300;
+    auto more = [](const ExchangeResult& r) -> long { return r.rounds_done < 20 + 240 ? 60 : 0; };
+    const ExchangeResult whole = run_exchange(prm, s.starts, s.box, hertz, nullptr, nullptr, more);
+    REQUIRE(whole.rounds_done == 20 + 240);
+    test::ScratchDir dir("exchange_extend_resume");
+    std::atomic<bool> stop{false};
+    CheckpointOptions ck;
+    ck.dir = dir.path;
+    ck.interval_seconds = 1e9;
+    ck.stop = &stop;
+    ck.fingerprint = "test";
+    // Stop after round 190: production 170, inside the first extension (120 -> 180).
+    CHECK_THROWS_AS(run_exchange(prm, s.starts, s.box, hertz, [&](long done, long) { stop = done >= 190; }, &ck, more),
+                    Interrupted);
+    stop = false;
+    ck.resume = true;
+    const ExchangeResult resumed = run_exchange(prm, s.starts, s.box, hertz, nullptr, &ck, more);
+    CHECK(resumed.rounds_resumed == 190);
+    CHECK(resumed.extension_blocks == whole.extension_blocks);
+    CHECK(resumed.rounds_done == whole.rounds_done);
+    require_identical(whole, resumed);
+}

@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include <string>
+#include <vector>
 
 #include "edwards/core/Error.hpp"
 #include "edwards/io/Scene.hpp"
@@ -74,4 +75,35 @@ TEST_CASE("exchange: a bad ladder or too few samples is refused when the scene i
     const ExchangeScene c = read_exchange_scene(ok);
     CHECK(c.exchange.ladder.rows() == 28);  // from target_acceptance 0.4 over 15 modes and 5 decades
     CHECK(c.exchange.ladder.columns() == 2);
+}
+
+TEST_CASE("exchange: the target keys are read only when given, need what they target, and bound their budget") {
+    auto scene = [](const std::vector<std::string>& overrides) {
+        Scene s = Scene::from_file(shipped("exchange_quick.toml"));
+        for (const auto& o : overrides) s.set_override(o);
+        return s;
+    };
+    auto msg_for = [&](const std::vector<std::string>& overrides) {
+        Scene s = scene(overrides);
+        return error_of([&] { read_exchange_scene(s); });
+    };
+    CHECK_THAT(msg_for({"exchange.target_rel_error_X_E=0.1"}),
+               Catch::Contains("exchange_quick.toml") && Catch::Contains("exchange.target_rel_error_X_E") &&
+                   Catch::Contains("exchange.E_target"));
+    CHECK_THAT(msg_for({"exchange.E_target=[0.0189]", "exchange.target_rel_error_X_E=1.5"}),
+               Catch::Contains("exchange.target_rel_error_X_E") && Catch::Contains("(0, 1)"));
+    CHECK_THAT(msg_for({"exchange.max_rounds=100000"}),
+               Catch::Contains("exchange.max_rounds") && Catch::Contains("budget") &&
+                   Catch::Contains("exchange.target_prediction"));
+    CHECK_THAT(msg_for({"exchange.target_prediction=true", "exchange.max_rounds=20000"}),
+               Catch::Contains("exchange.max_rounds") && Catch::Contains("[30000, 1000000000]"));
+    Scene plain = scene({});
+    const ExchangeScene p = read_exchange_scene(plain);
+    CHECK_FALSE(p.target.active());
+    CHECK(p.exchange.max_rounds == 0);
+    CHECK_FALSE(plain.resolved().at("exchange").contains("max_rounds"));  // scenes without a target resolve as before
+    Scene t = scene({"exchange.target_prediction=true"});
+    const ExchangeScene c = read_exchange_scene(t);
+    CHECK(c.target.prediction);
+    CHECK(c.exchange.max_rounds == 4 * 30000);  // the default budget
 }

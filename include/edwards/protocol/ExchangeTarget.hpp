@@ -1,0 +1,60 @@
+// An exchange run that goes on until its X_E errors reach a target (and, if asked, until every column's
+// <E>_raw agrees with what its basins predict): the scene's target, the look at a run so far, the outcome.
+#pragma once
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "edwards/exchange/ExchangeAnalysis.hpp"
+#include "edwards/exchange/ExchangeCompactivity.hpp"
+#include "edwards/protocol/ShearTarget.hpp"
+
+namespace edwards {
+
+/// exchange.target_rel_error_X_E and exchange.target_prediction, with the budget exchange.max_rounds
+/// (ExchangeParams::max_rounds). With a target the run first does its `rounds`, then is looked at
+/// (without the reference count: the exact values never steer it) and extended in blocks
+/// (next_block_rounds) until every target is met or the budget is spent.
+struct ExchangeTarget {
+    /// X_E_err / |X_E| to reach at every exchange.E_target on the flat measure, in (0, 1); 0: none.
+    double rel_error_X_E = 0;
+    /// Also every column's prediction check (ColumnEstimate::prediction_ok): a column whose <E>_raw is
+    /// off what its basins predict has visited some of them too rarely, and its error bar does not hold.
+    bool prediction = false;
+    bool active() const { return rel_error_X_E > 0 || prediction; }
+};
+
+/// The achieved-to-target ratios of a run so far (<= 1: met): per flat-measure energy,
+/// (X_E_err / |X_E|) / rel_error_X_E (infinite where no root was found); with `prediction`, per column
+/// |E_raw_predicted_z| / prediction_sigma (infinite for a column without z: without an error there is
+/// nothing to claim yet).
+std::vector<double> exchange_target_ratios(const ExchangeTarget& t, const ExchangeAnalysis& a,
+                                           const std::vector<TargetCompactivity>& c);
+
+/// The production rounds of the next block after `done` of them: next_block_strain in rounds (the
+/// missing rounds if the error falls as rounds^-1/2, clamped to [rounds / 4, rounds]), at least one
+/// sample interval; 0 where every ratio is <= 1. run_exchange clips it to the budget.
+long next_block_rounds(const std::vector<double>& ratios, long done, long rounds, long sample_every);
+
+/// What a run with a target reached, from the analysis it reports.
+struct ExchangeTargetOutcome {
+    ExchangeTarget target;
+    double rel_error_X_E = 0;   ///< the largest X_E_err / |X_E| over the flat-measure energies (inf: a root missing)
+    bool prediction_ok = true;  ///< every column has a z within the prediction check's threshold
+    bool met = false;           ///< every target the scene set
+    std::string stopped_by;     ///< "target" (met) or "max_rounds" (the budget ran out)
+    long blocks = 0;            ///< extensions after `rounds`
+    long production_rounds = 0, max_rounds = 0;
+    RunCost cost;               ///< MD steps of all replicas, x N, and the run's seconds (looks included)
+};
+
+ExchangeTargetOutcome exchange_target_outcome(const ExchangeTarget& t, const ExchangeResult& r,
+                                              const ExchangeAnalysis& a, const std::vector<TargetCompactivity>& c);
+/// results.target, and the same target_met / cost beside each flat-measure entry of results.compactivity.
+nlohmann::json exchange_target_json(const ExchangeTargetOutcome& o);
+void annotate_compactivity(nlohmann::json& compactivity, const ExchangeTargetOutcome& o);
+/// The stdout table's line.
+std::string exchange_target_table(const ExchangeTargetOutcome& o);
+
+}  // namespace edwards
