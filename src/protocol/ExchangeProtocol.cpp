@@ -11,6 +11,7 @@
 #include "edwards/enumerate/Quench.hpp"
 #include "edwards/enumerate/RandomStart.hpp"
 #include "edwards/exchange/ExchangeCompactivity.hpp"
+#include "edwards/exchange/ExchangeInverse.hpp"
 #include "edwards/exchange/ExchangeReport.hpp"
 #include "edwards/exchange/StartMemory.hpp"
 #include "edwards/protocol/CountStage.hpp"
@@ -35,7 +36,7 @@ std::vector<Particles> balanced_starts(const EnumerationConfig& sys, std::size_t
 
 }  // namespace
 
-ExchangeOutcome run_exchange_stage(const ExchangeScene& cfg, RunContext& ctx) {
+ExchangeOutcome run_exchange_stage(const ExchangeScene& cfg, RunContext& ctx, const std::vector<EnergyTarget>& targets) {
     const EnumerationConfig& sys = cfg.system;
     const double L = enumeration_box_length(sys.n, sys.radius_ratio, sys.phi);
     const PeriodicBox box(Vec3(L, L, L));
@@ -59,8 +60,10 @@ ExchangeOutcome run_exchange_stage(const ExchangeScene& cfg, RunContext& ctx) {
         look = [&](const ExchangeResult& sofar) {
             const ExchangeResult r = without_start_memory(sofar);
             const ExchangeAnalysis a = analyse_exchange(r, nullptr, cfg.analysis);  // never the exact values
-            const std::vector<TargetCompactivity> c = compactivity_at(r, a, cfg.analysis, nullptr, cfg.E_target);
-            return next_block_rounds(exchange_target_ratios(cfg.target, a, c),
+            const std::vector<CompactivityEstimate> x =
+                cfg.target.rel_error_X_E > 0 ? invert_exchange(r, a, cfg.analysis, targets)
+                                             : std::vector<CompactivityEstimate>{};
+            return next_block_rounds(exchange_target_ratios(cfg.target, a, x),
                                      r.rounds_done - cfg.exchange.equilibration_rounds, cfg.exchange.rounds,
                                      cfg.exchange.sample_every);
         };
@@ -72,17 +75,27 @@ ExchangeOutcome run_exchange_stage(const ExchangeScene& cfg, RunContext& ctx) {
     write_exchange_h5(ctx.h5, o.run);  // every sample, with each replica's first round at the top
     o.run = without_start_memory(o.run);
     o.analysis = analyse_exchange(o.run, o.reference ? &*o.reference : nullptr, cfg.analysis);
+    if (cfg.target.active()) {
+        const std::vector<CompactivityEstimate> x = cfg.target.rel_error_X_E > 0
+                                                        ? invert_exchange(o.run, o.analysis, cfg.analysis, targets)
+                                                        : std::vector<CompactivityEstimate>{};
+        o.target = exchange_target_outcome(cfg.target, o.run, o.analysis, x);
+    }
     return o;
 }
 
 nlohmann::json exchange_stage_json(const ExchangeOutcome& o) {
     nlohmann::json results = exchange_json(o.run, o.analysis, o.reference ? &*o.reference : nullptr);
     if (o.reference) results["states_xyz"] = "states.xyz";
+    if (o.target) results["target"] = exchange_target_json(*o.target);
     return results;
 }
 
 nlohmann::json run_exchange_protocol(const ExchangeScene& cfg, RunContext& ctx) {
-    const ExchangeOutcome o = run_exchange_stage(cfg, ctx);
+    std::vector<EnergyTarget> targets;  // exchange.E_target, given without error
+    for (std::size_t k = 0; k < cfg.E_target.size(); ++k)
+        targets.push_back({fmt::format("E_target[{}]", k), cfg.E_target[k], 0});
+    const ExchangeOutcome o = run_exchange_stage(cfg, ctx, targets);
     std::string text = exchange_table(o.run, o.analysis);
     nlohmann::json results = exchange_stage_json(o);
     if (!cfg.E_target.empty()) {
@@ -90,17 +103,9 @@ nlohmann::json run_exchange_protocol(const ExchangeScene& cfg, RunContext& ctx) 
             o.run, o.analysis, cfg.analysis, o.reference ? &*o.reference : nullptr, cfg.E_target);
         results["compactivity"] = compactivity_json(c);
         text += compactivity_table(c);
-        if (cfg.target.active()) {
-            const ExchangeTargetOutcome t = exchange_target_outcome(cfg.target, o.run, o.analysis, c);
-            results["target"] = exchange_target_json(t);
-            annotate_compactivity(results["compactivity"], t);
-            text += exchange_target_table(t);
-        }
-    } else if (cfg.target.active()) {  // the prediction target alone
-        const ExchangeTargetOutcome t = exchange_target_outcome(cfg.target, o.run, o.analysis, {});
-        results["target"] = exchange_target_json(t);
-        text += exchange_target_table(t);
+        if (o.target) annotate_estimates(results["compactivity"], *o.target);
     }
+    if (o.target) text += exchange_target_table(*o.target);
     std::fputs(text.c_str(), stdout);
     results["table"] = text;
     return results;

@@ -42,30 +42,24 @@ void read_ladder_rows(Scene& s, const std::string& prefix, ExchangeScene& c) {
     c.rows = k;
 }
 
-/// The target keys, each read only when given (scenes without them resolve as before).
-void read_target_keys(Scene& s, ExchangeScene& c) {
+/// The target keys under `prefix`, each read only when given (scenes without them resolve as before).
+void read_target_keys(Scene& s, const std::string& prefix, ExchangeScene& c) {
     ExchangeTarget& t = c.target;
-    if (s.has("exchange.target_rel_error_X_E")) {
-        t.rel_error_X_E = s.get_double("exchange.target_rel_error_X_E", std::nullopt, Range::open(0, 1));
-        if (c.E_target.empty())
-            throw InputError(fmt::format("scene file '{}': key 'exchange.target_rel_error_X_E' is the error of X_E at "
-                                         "the energies of 'exchange.E_target', which the scene does not give",
-                                         s.source()));
-    }
-    if (s.has("exchange.target_prediction")) t.prediction = s.get_bool("exchange.target_prediction", std::nullopt);
+    const std::string rel = prefix + "target_rel_error_X_E", pred = prefix + "target_prediction",
+                      budget = prefix + "max_rounds";
+    if (s.has(rel)) t.rel_error_X_E = s.get_double(rel, std::nullopt, Range::open(0, 1));
+    if (s.has(pred)) t.prediction = s.get_bool(pred, std::nullopt);
     if (!t.active()) {
-        if (s.has("exchange.max_rounds"))
-            throw InputError(fmt::format("scene file '{}': key 'exchange.max_rounds' is the budget of a target; it needs "
-                                         "'exchange.target_rel_error_X_E' in (0, 1) or 'exchange.target_prediction' = true",
-                                         s.source()));
+        if (s.has(budget))
+            throw InputError(fmt::format("scene file '{}': key '{}' is the budget of a target; it needs '{}' in (0, 1) "
+                                         "or '{}' = true",
+                                         s.source(), budget, rel, pred));
         return;
     }
     // Default budget: four times the first production (the error can fall by about half).
     ExchangeParams& x = c.exchange;
     const long def = x.rounds > 250000000 ? 1000000000 : 4 * x.rounds;
-    x.max_rounds = s.has("exchange.max_rounds")
-                       ? s.get_int("exchange.max_rounds", std::nullopt, IntRange::between(x.rounds, 1000000000))
-                       : def;
+    x.max_rounds = s.has(budget) ? s.get_int(budget, std::nullopt, IntRange::between(x.rounds, 1000000000)) : def;
 }
 
 }  // namespace
@@ -110,6 +104,7 @@ void read_exchange_keys(Scene& s, const std::string& prefix, ExchangeScene& c) {
     a.min_round_trips = s.get_int(key("min_round_trips"), 5, IntRange::between(1, 1000000));
     c.checkpoint_seconds = s.get_double(key("checkpoint_seconds"), 300, Range::positive());
     s.mark_execution_only(key("checkpoint_seconds"));
+    read_target_keys(s, prefix, c);
 }
 
 ExchangeScene read_exchange_scene(Scene& s) {
@@ -122,7 +117,10 @@ ExchangeScene read_exchange_scene(Scene& s) {
     const std::vector<double> T_star = read_ascending_list(s, "exchange.T_star", 1);
     read_exchange_keys(s, "exchange.", c);
     if (s.has("exchange.E_target")) c.E_target = s.get_double_list("exchange.E_target", std::nullopt, Range::positive());
-    read_target_keys(s, c);
+    if (c.target.rel_error_X_E > 0 && c.E_target.empty())
+        throw InputError(fmt::format("scene file '{}': key 'exchange.target_rel_error_X_E' is the error of X_E at the "
+                                     "energies of 'exchange.E_target', which the scene does not give",
+                                     s.source()));
     c.exchange.ladder = c.ladder_for(T_star);
     return c;
 }

@@ -13,9 +13,9 @@ namespace {
 
 constexpr double inf = std::numeric_limits<double>::infinity();
 
-/// X_E_err / |X_E| of a flat-measure estimate (inf without a root).
-double flat_rel_error(const TargetCompactivity& t) {
-    return t.sampler.found() ? relative_error(t.sampler.X, t.sampler.X_err) : inf;
+/// X_E_err_method / |X_E| of an estimate (inf without a root or an error).
+double method_rel_error(const CompactivityEstimate& e) {
+    return e.found() ? relative_error(e.X, e.X_err_method) : inf;
 }
 
 /// |z| / threshold of a column's prediction check; inf without a z (no error yet: nothing to claim).
@@ -27,11 +27,11 @@ double prediction_ratio(const ColumnEstimate& col, const ExchangeAnalysis& a) {
 }  // namespace
 
 std::vector<double> exchange_target_ratios(const ExchangeTarget& t, const ExchangeAnalysis& a,
-                                           const std::vector<TargetCompactivity>& c) {
+                                           const std::vector<CompactivityEstimate>& x) {
     std::vector<double> ratios;
     if (t.rel_error_X_E > 0)
-        for (const TargetCompactivity& x : c)
-            if (x.sampler.measure == "flat") ratios.push_back(flat_rel_error(x) / t.rel_error_X_E);
+        for (const CompactivityEstimate& e : x)
+            if (e.measure == "flat") ratios.push_back(method_rel_error(e) / t.rel_error_X_E);
     if (t.prediction)
         for (const ColumnEstimate& col : a.columns) ratios.push_back(prediction_ratio(col, a));
     return ratios;
@@ -44,13 +44,13 @@ long next_block_rounds(const std::vector<double>& ratios, long done, long rounds
 }
 
 ExchangeTargetOutcome exchange_target_outcome(const ExchangeTarget& t, const ExchangeResult& r,
-                                              const ExchangeAnalysis& a, const std::vector<TargetCompactivity>& c) {
+                                              const ExchangeAnalysis& a, const std::vector<CompactivityEstimate>& x) {
     ExchangeTargetOutcome o;
     o.target = t;
-    for (const TargetCompactivity& x : c)
-        if (x.sampler.measure == "flat") o.rel_error_X_E = std::max(o.rel_error_X_E, flat_rel_error(x));
+    for (const CompactivityEstimate& e : x)
+        if (e.measure == "flat") o.rel_error_X_E = std::max(o.rel_error_X_E, method_rel_error(e));
     for (const ColumnEstimate& col : a.columns) o.prediction_ok = o.prediction_ok && prediction_ratio(col, a) <= 1.0;
-    std::vector<double> ratios = exchange_target_ratios(t, a, c);
+    std::vector<double> ratios = exchange_target_ratios(t, a, x);
     o.met = std::all_of(ratios.begin(), ratios.end(), [](double q) { return q <= 1.0; });
     o.stopped_by = o.met ? "target" : "max_rounds";
     o.blocks = r.extension_blocks;
@@ -80,13 +80,14 @@ nlohmann::json exchange_target_json(const ExchangeTargetOutcome& o) {
     return j;
 }
 
-void annotate_compactivity(nlohmann::json& compactivity, const ExchangeTargetOutcome& o) {
+void annotate_estimates(nlohmann::json& estimates, const ExchangeTargetOutcome& o) {
     if (!(o.target.rel_error_X_E > 0)) return;
-    for (nlohmann::json& e : compactivity) {
+    const auto number = [](const nlohmann::json& e, const char* k) {
+        return e.contains(k) && e[k].is_number() ? e[k].get<double>() : NAN;
+    };
+    for (nlohmann::json& e : estimates) {
         if (e.value("measure", "") != "flat") continue;
-        const double X = e["X_E"].is_number() ? e["X_E"].get<double>() : NAN;
-        const double err = e["X_E_err"].is_number() ? e["X_E_err"].get<double>() : NAN;
-        const double rel = relative_error(X, err);
+        const double rel = relative_error(number(e, "X_E"), number(e, "X_E_err_method"));
         e["target_rel_error"] = o.target.rel_error_X_E;
         e["rel_error"] = std::isfinite(rel) ? nlohmann::json(rel) : nlohmann::json(nullptr);
         e["target_met"] = rel <= o.target.rel_error_X_E;
@@ -97,7 +98,8 @@ void annotate_compactivity(nlohmann::json& compactivity, const ExchangeTargetOut
 std::string exchange_target_table(const ExchangeTargetOutcome& o) {
     std::string what;
     if (o.target.rel_error_X_E > 0)
-        what += fmt::format("X_E (flat) to {:.3g} relative: reached {:.3g}; ", o.target.rel_error_X_E, o.rel_error_X_E);
+        what += fmt::format("X_E (flat, the sampler's error) to {:.3g} relative: reached {:.3g}; ", o.target.rel_error_X_E,
+                            o.rel_error_X_E);
     if (o.target.prediction) what += fmt::format("prediction check {}; ", o.prediction_ok ? "passed" : "FAILED");
     return fmt::format("target {}: {}{} production rounds after {} block(s) (budget {}), stopped by {}; cost {} steps, "
                        "{:.3g} atom-steps, {:.1f} s\n",

@@ -59,7 +59,7 @@ void on_exchange(const VerifyScene& cfg, double T_eff, const std::vector<EnergyT
     std::vector<double> T_star;
     for (double f : cfg.T_star_over_T_eff) T_star.push_back(f * T_eff);
     x.exchange.ladder = x.ladder_for(T_star);
-    const ExchangeOutcome o = run_exchange_stage(x, ctx);
+    const ExchangeOutcome o = run_exchange_stage(x, ctx, targets);
     out.estimates = invert_exchange(o.run, o.analysis, x.analysis, targets);
     if (o.reference) {
         out.reference_estimates = invert_count(*o.reference, targets, T_star.front(), T_star.back(),
@@ -71,6 +71,9 @@ void on_exchange(const VerifyScene& cfg, double T_eff, const std::vector<EnergyT
     if (o.reference && !o.analysis.exact_passed)
         out.caveats.push_back("the sampler's own exact test against the reference count failed in some column "
                               "(exchange.exact_test)");
+    if (o.target && !o.target->met)
+        out.caveats.push_back(fmt::format("the exchange's target was not met in its budget of {} rounds "
+                                          "(exchange.target)", o.target->max_rounds));
     out.states_results = exchange_stage_json(o);
 }
 

@@ -65,7 +65,7 @@ nlohmann::json VerifySummary::states_json() const {
     for (const auto& e : reference_estimates) ref.push_back(estimate_json(e, r.T_eff.value, r.T_eff.error));
     nlohmann::json fits = nlohmann::json::array();
     for (const auto& f : canonical_fits) fits.push_back(fit_json(f));
-    return {{"measure", measure}, {"target", target},
+    nlohmann::json out = {{"measure", measure}, {"target", target},
             {"T_eff", r.T_eff.value}, {"T_eff_err", r.T_eff.error}, {"T_eff_parametric", r.T_eff_parametric.value},
             {"T_eff_parametric_err", r.T_eff_parametric.error},
             {"X_E", given ? m->X : NAN}, {"X_E_err", given ? m->X_err : NAN},
@@ -82,6 +82,12 @@ nlohmann::json VerifySummary::states_json() const {
             {"units", {{"T_eff", "G d_L^3"}, {"X_E", "G d_L^3"}, {"E_target", "G d_L^3"}, {"ratio", "1"}}},
             {"stages", {{"shear", shear.to_json()}}},
             {"table", states_table()}};
+    if (states_results.contains("target")) {  // an exchange run to a target: its outcome beside X_E
+        const nlohmann::json& t = states_results.at("target");
+        out["target_met"] = t.at("target_met");
+        out["cost"] = t.at("cost");
+    }
+    return out;
 }
 
 std::string VerifySummary::states_table() const {

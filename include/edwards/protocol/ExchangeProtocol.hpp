@@ -34,8 +34,8 @@ struct ExchangeScene {
     /// exchange.E_target (exchange protocol only, read only when given): energies [G d_L^3] whose X_E
     /// the run reports on both measures, with the reference count's beside them (results.compactivity).
     std::vector<double> E_target;
-    /// exchange.target_rel_error_X_E, exchange.target_prediction (exchange protocol only, read only when
-    /// given) and their budget exchange.max_rounds (exchange.max_rounds, default 4 x rounds).
+    /// PREFIX.target_rel_error_X_E, PREFIX.target_prediction (read only when given) and their budget
+    /// PREFIX.max_rounds (default 4 x rounds), PREFIX "exchange." or "verify.exchange.".
     ExchangeTarget target;
     /// The ladder's rows: explicit (rows > 0) or from a target harmonic acceptance.
     double target_acceptance = 0;
@@ -58,12 +58,16 @@ struct ExchangeOutcome {
     std::optional<EnumerationResult> reference;
     ExchangeResult run;  ///< without_start_memory of the run (run.h5 holds every sample)
     ExchangeAnalysis analysis;
+    std::optional<ExchangeTargetOutcome> target;  ///< with cfg.target: what the run reached
 };
 
 /// The count (if cfg.system.quenches > 0; DIR/states.xyz), the balanced starts, the exchange (with
-/// ctx's checkpoints) and its analysis; the series into run.h5 under exchange/.
-ExchangeOutcome run_exchange_stage(const ExchangeScene& cfg, RunContext& ctx);
-/// The JSON of an exchange stage (results of the exchange protocol, without the table).
+/// ctx's checkpoints) and its analysis; the series into run.h5 under exchange/. With cfg.target the
+/// run is extended until it is met at `targets` (X_E by invert_exchange) or the budget is spent.
+ExchangeOutcome run_exchange_stage(const ExchangeScene& cfg, RunContext& ctx,
+                                   const std::vector<EnergyTarget>& targets = {});
+/// The JSON of an exchange stage (results of the exchange protocol, without the table; with a target,
+/// results.target).
 nlohmann::json exchange_stage_json(const ExchangeOutcome& o);
 
 /// Run it: the count (if asked), the exchange, the analysis; DIR/states.xyz (the reference) and the

@@ -7,17 +7,20 @@
 #include <nlohmann/json.hpp>
 
 #include "edwards/exchange/ExchangeAnalysis.hpp"
-#include "edwards/exchange/ExchangeCompactivity.hpp"
+#include "edwards/match/CompactivityEstimate.hpp"
 #include "edwards/protocol/ShearTarget.hpp"
 
 namespace edwards {
 
-/// exchange.target_rel_error_X_E and exchange.target_prediction, with the budget exchange.max_rounds
-/// (ExchangeParams::max_rounds). With a target the run first does its `rounds`, then is looked at
-/// (without the reference count: the exact values never steer it) and extended in blocks
-/// (next_block_rounds) until every target is met or the budget is spent.
+/// PREFIX.target_rel_error_X_E and PREFIX.target_prediction (PREFIX "exchange." or "verify.exchange."),
+/// with the budget PREFIX.max_rounds (ExchangeParams::max_rounds). With a target the run first does its
+/// `rounds`, then is looked at (without the reference count: the exact values never steer it) and
+/// extended in blocks (next_block_rounds) until every target is met or the budget is spent.
 struct ExchangeTarget {
-    /// X_E_err / |X_E| to reach at every exchange.E_target on the flat measure, in (0, 1); 0: none.
+    /// X_E_err_method / |X_E| to reach on the flat measure at every energy the stage inverts
+    /// (exchange.E_target, or verify's sheared and quenched <E>), in (0, 1); 0: none. The method's
+    /// error, the sampler's share: a target energy's own error (verify's, through the slope) does not
+    /// fall with rounds. For exchange.E_target, given without error, it is X_E_err.
     double rel_error_X_E = 0;
     /// Also every column's prediction check (ColumnEstimate::prediction_ok): a column whose <E>_raw is
     /// off what its basins predict has visited some of them too rarely, and its error bar does not hold.
@@ -25,12 +28,12 @@ struct ExchangeTarget {
     bool active() const { return rel_error_X_E > 0 || prediction; }
 };
 
-/// The achieved-to-target ratios of a run so far (<= 1: met): per flat-measure energy,
-/// (X_E_err / |X_E|) / rel_error_X_E (infinite where no root was found); with `prediction`, per column
+/// The achieved-to-target ratios of a run so far (<= 1: met): per flat-measure estimate,
+/// (X_E_err_method / |X_E|) / rel_error_X_E (infinite where no root or no error); with `prediction`, per column
 /// |E_raw_predicted_z| / prediction_sigma (infinite for a column without z: without an error there is
 /// nothing to claim yet).
 std::vector<double> exchange_target_ratios(const ExchangeTarget& t, const ExchangeAnalysis& a,
-                                           const std::vector<TargetCompactivity>& c);
+                                           const std::vector<CompactivityEstimate>& x);
 
 /// The production rounds of the next block after `done` of them: next_block_strain in rounds (the
 /// missing rounds if the error falls as rounds^-1/2, clamped to [rounds / 4, rounds]), at least one
@@ -40,7 +43,7 @@ long next_block_rounds(const std::vector<double>& ratios, long done, long rounds
 /// What a run with a target reached, from the analysis it reports.
 struct ExchangeTargetOutcome {
     ExchangeTarget target;
-    double rel_error_X_E = 0;   ///< the largest X_E_err / |X_E| over the flat-measure energies (inf: a root missing)
+    double rel_error_X_E = 0;   ///< the largest X_E_err_method / |X_E| on the flat measure (inf: a root or error missing; 0: no energy)
     bool prediction_ok = true;  ///< every column has a z within the prediction check's threshold
     bool met = false;           ///< every target the scene set
     std::string stopped_by;     ///< "target" (met) or "max_rounds" (the budget ran out)
@@ -50,10 +53,12 @@ struct ExchangeTargetOutcome {
 };
 
 ExchangeTargetOutcome exchange_target_outcome(const ExchangeTarget& t, const ExchangeResult& r,
-                                              const ExchangeAnalysis& a, const std::vector<TargetCompactivity>& c);
-/// results.target, and the same target_met / cost beside each flat-measure entry of results.compactivity.
+                                              const ExchangeAnalysis& a, const std::vector<CompactivityEstimate>& x);
+/// results.target of the stage.
 nlohmann::json exchange_target_json(const ExchangeTargetOutcome& o);
-void annotate_compactivity(nlohmann::json& compactivity, const ExchangeTargetOutcome& o);
+/// target_rel_error, rel_error (X_E_err_method / |X_E|), target_met and cost beside each flat-measure
+/// entry of a list of estimates' JSON (results.compactivity; verify's compactivity).
+void annotate_estimates(nlohmann::json& estimates, const ExchangeTargetOutcome& o);
 /// The stdout table's line.
 std::string exchange_target_table(const ExchangeTargetOutcome& o);
 

@@ -122,7 +122,8 @@ TEST_CASE("verify_quick.toml (the count), shrunk to N = 6: X_E solves the flat a
     CHECK(fs::exists(out / "states.xyz"));
 }
 
-TEST_CASE("verify_exchange.toml, shrunk below equilibration: no X_E, the reason, and the count beside it") {
+TEST_CASE("verify_exchange.toml, shrunk below equilibration: no X_E, the reason, the count beside it, and a target "
+          "its budget stops") {
     edwards::test::ScratchDir tmp("verify_exchange");
     const fs::path out = tmp.path / "out";
     const std::string cmd = std::string(EDWARDS_CLI) + " run " + EDWARDS_SOURCE_DIR +
@@ -130,7 +131,8 @@ TEST_CASE("verify_exchange.toml, shrunk below equilibration: no X_E, the reason,
                             " --quiet --set verify.shear.measure_strain=3 --set verify.shear.samples=600"
                             " --set verify.shear.replicas=4 --set verify.exchange.rounds=400"
                             " --set verify.exchange.equilibration_rounds=50 --set verify.exchange.reference_quenches=3000"
-                            " --set verify.exchange.T_aux_over_T_star=[1e-5,1e-3] --set verify.exchange.rows=6 > " +
+                            " --set verify.exchange.T_aux_over_T_star=[1e-5,1e-3] --set verify.exchange.rows=6"
+                            " --set verify.exchange.target_rel_error_X_E=0.05 --set verify.exchange.max_rounds=600 > " +
                             (out.string() + ".log") + " 2>&1";
     REQUIRE(std::system(cmd.c_str()) == 0);
     std::ifstream in(out / "summary.json");
@@ -145,4 +147,15 @@ TEST_CASE("verify_exchange.toml, shrunk below equilibration: no X_E, the reason,
     CHECK(r.at("reference_estimates").size() == 6);
     CHECK(r.at("exchange").contains("diagnostics"));
     CHECK(fs::exists(out / "states.xyz"));
+    // X_E to 5%: without a round trip there is no error to meet it, so the run extends to its budget
+    // (400 + a block of 400 cut to 200 rounds), says so beside X_E, and costs 650 rounds x 10 steps x 24 rungs.
+    const nlohmann::json& t = r.at("exchange").at("target");
+    CHECK(t.at("target_met") == false);
+    CHECK(t.at("stopped_by") == "max_rounds");
+    CHECK(t.at("blocks") == 1);
+    CHECK(t.at("production_rounds") == 600);
+    CHECK(r.at("target_met") == false);
+    CHECK(t.at("cost").at("steps") == 650L * 10 * 24);
+    CHECK(r.at("cost").at("steps") == t.at("cost").at("steps"));
+    CHECK(r.at("exchange").at("rounds") == 650);
 }

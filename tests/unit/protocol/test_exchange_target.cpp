@@ -14,13 +14,16 @@ namespace {
 
 const double inf = std::numeric_limits<double>::infinity();
 
-TargetCompactivity estimate(const char* measure, double X, double X_err, bool found = true) {
-    TargetCompactivity t;
-    t.sampler.measure = measure;
-    t.sampler.X = X;
-    t.sampler.X_err = X_err;
-    t.sampler.outcome = found ? "found" : "target below the range";
-    return t;
+/// An estimate whose method error is `X_err_method`; its total error (with a target energy's own,
+/// through the slope) is twice that, which the target must not use.
+CompactivityEstimate estimate(const char* measure, double X, double X_err_method, bool found = true) {
+    CompactivityEstimate e;
+    e.measure = measure;
+    e.X = X;
+    e.X_err_method = X_err_method;
+    e.X_err = 2 * X_err_method;
+    e.outcome = found ? "found" : "target below the range";
+    return e;
 }
 
 ExchangeAnalysis columns_with_z(const std::vector<double>& z, double sigma) {
@@ -37,8 +40,8 @@ ExchangeAnalysis columns_with_z(const std::vector<double>& z, double sigma) {
 
 }  // namespace
 
-TEST_CASE("exchange_target_ratios: flat X_E's relative error over its target, |z| over the prediction threshold") {
-    const std::vector<TargetCompactivity> c = {estimate("flat", 2.0e-5, 0.4e-5), estimate("raw", 1.0e-5, 0.9e-5),
+TEST_CASE("exchange_target_ratios: flat X_E's relative method error over its target, |z| over the prediction threshold") {
+    const std::vector<CompactivityEstimate> c = {estimate("flat", 2.0e-5, 0.4e-5), estimate("raw", 1.0e-5, 0.9e-5),
                                                estimate("flat", 3.0e-5, 0.3e-5)};
     const ExchangeAnalysis a = columns_with_z({1.0, -3.0}, 2.5);
     ExchangeTarget t;
@@ -89,7 +92,7 @@ TEST_CASE("exchange_target_outcome: met only where every ratio is, with the roun
     ExchangeTarget t;
     t.rel_error_X_E = 0.1;
     t.prediction = true;
-    const std::vector<TargetCompactivity> c = {estimate("flat", 2.0e-5, 0.15e-5)};
+    const std::vector<CompactivityEstimate> c = {estimate("flat", 2.0e-5, 0.15e-5)};
     ExchangeTargetOutcome o = exchange_target_outcome(t, r, columns_with_z({1.0, 2.0}, 2.5), c);
     CHECK(o.met);
     CHECK(o.stopped_by == "target");
@@ -105,9 +108,10 @@ TEST_CASE("exchange_target_outcome: met only where every ratio is, with the roun
     CHECK_FALSE(o.met);
     CHECK_FALSE(o.prediction_ok);
     CHECK(o.stopped_by == "max_rounds");
-    nlohmann::json j = nlohmann::json::array({{{"measure", "flat"}, {"X_E", 2.0e-5}, {"X_E_err", 0.3e-5}},
-                                              {{"measure", "raw"}, {"X_E", 1.0e-5}, {"X_E_err", 0.01e-5}}});
-    annotate_compactivity(j, o);
+    nlohmann::json j = nlohmann::json::array(
+        {{{"measure", "flat"}, {"X_E", 2.0e-5}, {"X_E_err", 0.6e-5}, {"X_E_err_method", 0.3e-5}},
+         {{"measure", "raw"}, {"X_E", 1.0e-5}, {"X_E_err", 0.01e-5}, {"X_E_err_method", 0.01e-5}}});
+    annotate_estimates(j, o);
     CHECK(j[0].at("target_met") == false);
     CHECK(j[0].at("rel_error").get<double>() == Approx(0.15));
     CHECK(j[0].at("cost").at("steps") == 2600 * 10 * 6);
