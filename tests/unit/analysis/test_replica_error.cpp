@@ -166,6 +166,13 @@ TEST_CASE("replica_blocking: no bias up when the replicas share their mean, none
         CHECK(c.now > 0.9);
         CHECK(c.now < 1.1);
     }
+    // Four replicas at one volume: the test's false alarms pick a spread of 3 degrees of freedom, less
+    // extreme than one of 1, so the bias up is about halved (shear_200 at a fixed phi, 40 reruns: <E> and
+    // P 1.23 / 1.26 with 2 replicas, 0.98 / 0.98 with 4; README "Error bars"). Measured: 1.039 (2: 1.081).
+    const PairCalibration four = ar1_pairs(seeds, 4, 800, 0.9, 0.0);
+    INFO("no offsets, 4 replicas: now " << four.now);
+    CHECK(four.now < same.now - 0.02);
+    CHECK(four.now > 0.95);
 }
 
 // Tracer walks in 4 replicas whose drift velocities (mobilities) differ by 20% rms from replica to
