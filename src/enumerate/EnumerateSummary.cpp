@@ -144,7 +144,35 @@ nlohmann::json entropy_json(const EntropyCurve& entropy) {
 
 }  // namespace
 
+nlohmann::json EnumerateSummary::target_json() const {
+    const EnumerationResult& r = result;
+    const EnumerationConfig& c = r.config;
+    const bool met = richness.coverage >= c.target_coverage;
+    const double K = double(r.outcome.size());
+    const long steps = std::lround((r.mean_fire_iterations + r.mean_newton_iterations) * K);
+    return {{"target_coverage", c.target_coverage},
+            {"coverage", richness.coverage},
+            {"target_met", met},
+            {"stopped_by", met ? "target" : "max_quenches"},
+            {"blocks", r.extension_blocks},
+            {"quenches", r.outcome.size()},
+            {"max_quenches", std::max(c.quenches, c.max_quenches)},
+            {"cost", {{"steps", steps}, {"atom_steps", steps * static_cast<long>(c.n)}, {"wall_seconds", r.seconds}}},
+            {"cost_definition", "steps: FIRE and Newton iterations of every quench; atom_steps: steps x N; "
+                                "wall_seconds: the quenches and their deduplication"}};
+}
+
 nlohmann::json EnumerateSummary::json() const {
+    nlohmann::json j = json_without_target();
+    if (result.config.target_coverage > 0) {
+        j["target"] = target_json();
+        j["target_met"] = j["target"]["target_met"];  // beside coverage
+        j["cost"] = j["target"]["cost"];
+    }
+    return j;
+}
+
+nlohmann::json EnumerateSummary::json_without_target() const {
     const EnumerationResult& r = result;
     return {
         {"n", r.config.n},
@@ -198,6 +226,15 @@ std::string EnumerateSummary::table() const {
         richness.chao1_hi, r.last_discovery(), r.outcome.size(),
         2 * r.last_discovery() <= r.outcome.size() ? " (none in the last half)" : "", r.max_residual,
         c.quench.force_tol);
+    if (c.target_coverage > 0) {
+        const nlohmann::json g = target_json();
+        t += fmt::format("  target coverage {}: {} (reached {:.6f}) after {} block(s) of {} quenches, {} quenches (budget "
+                         "{}), stopped by {}; cost {} steps, {:.1f} s\n",
+                         c.target_coverage, g["target_met"].get<bool>() ? "met" : "NOT met", richness.coverage,
+                         r.extension_blocks, std::max<std::size_t>(1, c.quenches / 4), r.outcome.size(),
+                         g["max_quenches"].get<std::size_t>(), g["stopped_by"].get<std::string>(),
+                         g["cost"]["steps"].get<long>(), r.seconds);
+    }
     std::vector<std::size_t> idx(r.states.size());
     std::iota(idx.begin(), idx.end(), 0);
     std::sort(idx.begin(), idx.end(), [&](auto a, auto b) { return r.states[a].analysis.E < r.states[b].analysis.E; });

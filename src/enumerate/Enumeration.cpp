@@ -10,6 +10,7 @@
 #include "edwards/core/Random.hpp"
 #include "edwards/enumerate/CubeSymmetry.hpp"
 #include "edwards/enumerate/EnumerationResult.hpp"
+#include "edwards/enumerate/RichnessEstimate.hpp"
 #include "edwards/enumerate/Quench.hpp"
 #include "edwards/enumerate/RandomStart.hpp"
 #include "edwards/enumerate/StateCatalogue.hpp"
@@ -119,6 +120,12 @@ void record_outcome(const EnumerationConfig& cfg, const QuenchRecord& r, std::si
 
 }  // namespace
 
+double count_coverage(const EnumerationResult& r) {
+    std::vector<std::size_t> counts;
+    for (const EnumeratedState& st : r.states) counts.push_back(st.count);
+    return estimate_richness(counts, r.outcome.size()).coverage;
+}
+
 EnumerationResult run_enumeration(const EnumerationConfig& cfg, const std::function<void(std::size_t)>& progress) {
     check_config(cfg);
     const auto t0 = std::chrono::steady_clock::now();
@@ -132,8 +139,12 @@ EnumerationResult run_enumeration(const EnumerationConfig& cfg, const std::funct
     double fire_sum = 0, newton_sum = 0;
 
     std::vector<QuenchRecord> batch;
-    for (std::size_t first = 0; first < cfg.quenches; first += cfg.batch) {
-        const std::size_t m = std::min(cfg.batch, cfg.quenches - first);
+    // With a coverage target: looked at when `total` quenches are done, then a block more, to the budget.
+    std::size_t total = cfg.quenches;
+    const std::size_t block = std::max<std::size_t>(1, cfg.quenches / 4);
+    const std::size_t budget = std::max(cfg.quenches, cfg.max_quenches);
+    for (std::size_t first = 0; first < total; first += batch.size()) {
+        const std::size_t m = std::min(cfg.batch, total - first);
         batch.assign(m, QuenchRecord{});
         // Each quench on its rank (Distributed.hpp); every rank then catalogues the batch alike.
         run_distributed(
@@ -154,9 +165,14 @@ EnumerationResult run_enumeration(const EnumerationConfig& cfg, const std::funct
             record_outcome(cfg, batch[j], first + j, catalogue, res);
         }
         if (progress) progress(first + m);
+        if (first + m == total && cfg.target_coverage > 0 && total < budget &&
+            count_coverage(res) < cfg.target_coverage) {
+            total = std::min(budget, total + block);
+            ++res.extension_blocks;
+        }
     }
-    res.mean_fire_iterations = fire_sum / double(cfg.quenches);
-    res.mean_newton_iterations = newton_sum / double(cfg.quenches);
+    res.mean_fire_iterations = fire_sum / double(res.outcome.size());
+    res.mean_newton_iterations = newton_sum / double(res.outcome.size());
     res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return res;
 }

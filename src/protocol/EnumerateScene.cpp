@@ -1,4 +1,7 @@
 // Enumerate protocol: the scene's keys ([enumerate], [material], seed) read into an EnumerateScene.
+#include <algorithm>
+#include <cstdint>
+
 #include <fmt/format.h>
 
 #include "edwards/core/Error.hpp"
@@ -20,6 +23,17 @@ EnumerateScene read_enumerate_scene(Scene& s) {
     // 1e9 quenches is years of CPU time at N = 8 (4e5 take about 200 s).
     e.quenches = static_cast<std::size_t>(
         s.get_int("enumerate.quenches", 1000, IntRange::between(1, 1'000'000'000)));
+    // A coverage target and its budget, read only when given (scenes without them resolve as before).
+    if (s.has("enumerate.target_coverage")) {
+        e.target_coverage = s.get_double("enumerate.target_coverage", std::nullopt, Range::open(0, 1));
+        const std::int64_t def = std::min<std::int64_t>(1'000'000'000, 10 * static_cast<std::int64_t>(e.quenches));
+        e.max_quenches = static_cast<std::size_t>(
+            s.get_int("enumerate.max_quenches", def, IntRange::between(static_cast<std::int64_t>(e.quenches), 1'000'000'000)));
+    } else if (s.has("enumerate.max_quenches")) {
+        throw InputError(fmt::format("scene file '{}': key 'enumerate.max_quenches' is the budget of a target; it needs "
+                                     "'enumerate.target_coverage' in (0, 1)",
+                                     s.source()));
+    }
     e.threads = static_cast<int>(s.get_int("enumerate.threads", 0, IntRange::between(0, 1024)));
     s.mark_execution_only("enumerate.threads");
     QuenchParams& q = e.quench;

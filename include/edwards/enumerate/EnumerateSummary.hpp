@@ -33,8 +33,15 @@ struct EnumerateSummary {
     std::vector<CanonicalPoint> canonical;
     EntropyCurve entropy;
 
+    /// results of the enumerate protocol; with a coverage target also `target` (target_coverage,
+    /// coverage, target_met, stopped_by, blocks, quenches, max_quenches, cost) and target_met and cost
+    /// beside `coverage`.
     nlohmann::json json() const;
     std::string table() const;
+
+  private:
+    nlohmann::json json_without_target() const;
+    nlohmann::json target_json() const;
 };
 
 /// Richness, canonical averages on the X grid and S(E) of an enumeration.

@@ -16,6 +16,13 @@ struct EnumerationConfig {
     std::uint64_t seed = 1;       ///< quench k starts from the stream quench_seed(seed, k)
     int threads = 0;              ///< 0: all cores (results do not depend on it)
     std::size_t batch = 1024;     ///< quenches run in parallel between two (ordered) deduplication passes
+    /// A target on the count's Good-Turing coverage 1 - n1 / K (RichnessEstimate), in (0, 1); 0: none.
+    /// With it, after `quenches` the count goes on in blocks of quenches / 4 (at least 1) until the
+    /// coverage reaches it or max(quenches, max_quenches) quenches are done (enumerate.target_coverage,
+    /// enumerate.max_quenches). Quench k is the same stream in any case, so an extended count of K
+    /// quenches is bitwise the count of quenches = K.
+    double target_coverage = 0;
+    std::size_t max_quenches = 0;
     QuenchParams quench;
     /// Zero modes: |lambda| <= zero_tol lambda_max (round-off of the eigenvalues is ~1e-15 lambda_max,
     /// the residual's effect ~1e-12 of it; the softest real modes of small packings are >~1e-6).

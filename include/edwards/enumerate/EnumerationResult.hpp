@@ -27,6 +27,7 @@ struct EnumerationResult {
     double max_residual = 0;             ///< largest final residual of a converged quench
     double mean_fire_iterations = 0, mean_newton_iterations = 0;
     double seconds = 0;                  ///< wall time of the quenches and deduplication
+    std::size_t extension_blocks = 0;    ///< blocks after `quenches` (config.target_coverage)
 
     /// Distinct rigid states after each quench (the discovery curve), K entries.
     std::vector<std::size_t> discovery_curve() const;
@@ -35,10 +36,14 @@ struct EnumerationResult {
 };
 
 /// Runs cfg.quenches quenches from uniform random starts (threads over batches), classifies and
-/// deduplicates them in quench order: the result does not depend on the thread count.
+/// deduplicates them in quench order: the result does not depend on the thread count (nor on the
+/// batch). With cfg.target_coverage, more quenches in blocks until the coverage meets it or the budget.
 /// Throws InputError for a bad configuration (n outside [2, enumeration_dense_limit], phi outside
 /// (0, 1), no quench).
 EnumerationResult run_enumeration(const EnumerationConfig& cfg,
                                   const std::function<void(std::size_t done)>& progress = nullptr);
+
+/// The Good-Turing coverage 1 - n1 / K of a count so far (estimate_richness over all its quenches).
+double count_coverage(const EnumerationResult& r);
 
 }  // namespace edwards

@@ -139,3 +139,37 @@ TEST_CASE("entropy_quick.toml, shrunk: per N the binned Sigma adds up to the cou
     }
     CHECK_FALSE(r.contains("sampler"));
 }
+
+TEST_CASE("enumerate.target_coverage: a count its budget stops is the plain count of its quenches, with the target's "
+          "outcome and cost") {
+    test::ScratchDir dir("enumerate_target");
+    const fs::path target = dir.path / "target", plain = dir.path / "plain";
+    // Coverage 1 - 1e-9 is out of reach of a few hundred quenches: blocks of 100 up to the budget, 600.
+    REQUIRE(run(fmt::format("run {}/protocols/enumerate_quick.toml --out {} --quiet --set enumerate.target_coverage=0.999999999 "
+                            "--set enumerate.max_quenches=600",
+                            EDWARDS_SOURCE_DIR, target.string()),
+                dir.path / "target.log") == 0);
+    REQUIRE(run(fmt::format("run {}/protocols/enumerate_quick.toml --out {} --quiet --set enumerate.quenches=600",
+                            EDWARDS_SOURCE_DIR, plain.string()),
+                dir.path / "plain.log") == 0);
+    auto results = [](const fs::path& d) {
+        std::ifstream in(d / "summary.json");
+        return nlohmann::json::parse(in).at("results");
+    };
+    nlohmann::json t = results(target), p = results(plain);
+    const nlohmann::json g = t.at("target");
+    CHECK(g.at("target_met") == false);
+    CHECK(g.at("stopped_by") == "max_quenches");
+    CHECK(g.at("blocks") == 2);
+    CHECK(g.at("quenches") == 600);
+    CHECK(g.at("coverage") == t.at("coverage"));
+    CHECK(t.at("target_met") == false);
+    CHECK(t.at("cost") == g.at("cost"));
+    // steps: every quench's FIRE and Newton iterations (at least one each); atom_steps: x N
+    CHECK(g.at("cost").at("steps").get<long>() >= 2 * 600);
+    CHECK(g.at("cost").at("atom_steps").get<long>() == t.at("n").get<long>() * g.at("cost").at("steps").get<long>());
+    CHECK(t.at("table").get<std::string>().find("target coverage") != std::string::npos);
+    for (auto* r : {&t, &p})
+        for (const char* k : {"target", "target_met", "cost", "table", "quench_seconds", "quenches_per_second"}) r->erase(k);
+    CHECK(t == p);
+}

@@ -136,3 +136,40 @@ TEST_CASE("The enumeration does not depend on the thread count (1 vs 2 threads b
         CHECK(one.states[s].count == two.states[s].count);
     }
 }
+
+TEST_CASE("A count to a coverage target goes on in blocks of quenches / 4, bitwise the longer count, to its budget") {
+    EnumerationConfig c;
+    c.n = 6;
+    c.phi = 0.7;
+    c.quenches = 40;
+    c.batch = 16;
+    c.seed = 8;
+    c.threads = 2;
+    const EnumerationResult plain = run_enumeration(c);
+    const double coverage = count_coverage(plain);
+    REQUIRE(coverage < 1.0);  // singletons at 40 quenches: a target of 1 - 1e-9 is out of reach
+    // A target the first 40 quenches meet: nothing more.
+    c.target_coverage = coverage;
+    c.max_quenches = 400;
+    const EnumerationResult met = run_enumeration(c);
+    CHECK(met.outcome.size() == 40);
+    CHECK(met.extension_blocks == 0);
+    // One out of reach: blocks of 10 up to the budget of 70 (40 + 10 + 10 + 10), batches of 16 within.
+    c.target_coverage = 1 - 1e-9;
+    c.max_quenches = 70;
+    const EnumerationResult extended = run_enumeration(c);
+    CHECK(extended.outcome.size() == 70);
+    CHECK(extended.extension_blocks == 3);
+    EnumerationConfig longer = c;
+    longer.target_coverage = 0;
+    longer.quenches = 70;
+    longer.batch = 7;  // another batch: the same count
+    const EnumerationResult reference = run_enumeration(longer);
+    CHECK(extended.outcome == reference.outcome);
+    REQUIRE(extended.states.size() == reference.states.size());
+    for (std::size_t s = 0; s < extended.states.size(); ++s) {
+        CHECK(extended.states[s].x == reference.states[s].x);
+        CHECK(extended.states[s].count == reference.states[s].count);
+    }
+    CHECK(extended.mean_fire_iterations == reference.mean_fire_iterations);
+}

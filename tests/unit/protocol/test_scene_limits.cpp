@@ -7,6 +7,7 @@
 #include "edwards/core/Error.hpp"
 #include "edwards/io/Scene.hpp"
 #include "edwards/protocol/AnnealProtocol.hpp"
+#include "edwards/protocol/EnumerateProtocol.hpp"
 #include "edwards/protocol/ExchangeProtocol.hpp"
 #include "edwards/protocol/ShearProtocol.hpp"
 
@@ -106,4 +107,31 @@ TEST_CASE("exchange: the target keys are read only when given, need what they ta
     const ExchangeScene c = read_exchange_scene(t);
     CHECK(c.target.prediction);
     CHECK(c.exchange.max_rounds == 4 * 30000);  // the default budget
+}
+
+TEST_CASE("enumerate: the coverage target is read only when given, and its budget needs it and is bounded") {
+    auto scene = [](const std::vector<std::string>& overrides) {
+        Scene s = Scene::from_file(shipped("enumerate_quick.toml"));
+        for (const auto& o : overrides) s.set_override(o);
+        return s;
+    };
+    auto msg_for = [&](const std::vector<std::string>& overrides) {
+        Scene s = scene(overrides);
+        return error_of([&] { read_enumerate_scene(s); });
+    };
+    CHECK_THAT(msg_for({"enumerate.max_quenches=100000"}),
+               Catch::Contains("enumerate_quick.toml") && Catch::Contains("enumerate.max_quenches") &&
+                   Catch::Contains("enumerate.target_coverage"));
+    CHECK_THAT(msg_for({"enumerate.target_coverage=1.0"}),
+               Catch::Contains("enumerate.target_coverage") && Catch::Contains("(0, 1)"));
+    Scene plain = scene({});
+    const EnumerateScene p = read_enumerate_scene(plain);
+    CHECK(p.config.target_coverage == 0);
+    CHECK_FALSE(plain.resolved().at("enumerate").contains("target_coverage"));
+    Scene t = scene({"enumerate.target_coverage=0.999"});
+    const EnumerateScene c = read_enumerate_scene(t);
+    CHECK(c.config.target_coverage == 0.999);
+    CHECK(c.config.max_quenches == 10 * c.config.quenches);  // the default budget
+    CHECK_THAT(msg_for({"enumerate.target_coverage=0.999", "enumerate.max_quenches=1"}),
+               Catch::Contains("enumerate.max_quenches"));
 }
