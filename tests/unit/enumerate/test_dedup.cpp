@@ -117,34 +117,39 @@ TEST_CASE("Distinct states stay apart: the closest pair of real states, and a pe
     CHECK(cat.find(near) == -1);
 }
 
-TEST_CASE("The enumeration does not depend on the thread count (1 vs 2 threads bitwise)") {
+namespace {
+
+/// N = 6 at phi = 0.7, `quenches` quenches in batches of 16 on `threads` threads.
+EnumerationConfig small_count(std::size_t quenches, int threads) {
     EnumerationConfig c;
     c.n = 6;
     c.phi = 0.7;
-    c.quenches = 60;
+    c.quenches = quenches;
     c.batch = 16;
     c.seed = 8;
-    c.threads = 1;
-    const EnumerationResult one = run_enumeration(c);
-    c.threads = 2;
-    const EnumerationResult two = run_enumeration(c);
-    CHECK(one.outcome == two.outcome);
-    REQUIRE(one.states.size() == two.states.size());
-    for (std::size_t s = 0; s < one.states.size(); ++s) {
-        CHECK(one.states[s].analysis.E == two.states[s].analysis.E);
-        CHECK(one.states[s].x == two.states[s].x);
-        CHECK(one.states[s].count == two.states[s].count);
+    c.threads = threads;
+    return c;
+}
+
+/// The same quench outcomes and states, to the bit.
+void require_same_count(const EnumerationResult& a, const EnumerationResult& b) {
+    CHECK(a.outcome == b.outcome);
+    REQUIRE(a.states.size() == b.states.size());
+    for (std::size_t s = 0; s < a.states.size(); ++s) {
+        CHECK(a.states[s].analysis.E == b.states[s].analysis.E);
+        CHECK(a.states[s].x == b.states[s].x);
+        CHECK(a.states[s].count == b.states[s].count);
     }
 }
 
+}  // namespace
+
+TEST_CASE("The enumeration does not depend on the thread count (1 vs 2 threads bitwise)") {
+    require_same_count(run_enumeration(small_count(60, 1)), run_enumeration(small_count(60, 2)));
+}
+
 TEST_CASE("A count to a coverage target goes on in blocks of quenches / 4, bitwise the longer count, to its budget") {
-    EnumerationConfig c;
-    c.n = 6;
-    c.phi = 0.7;
-    c.quenches = 40;
-    c.batch = 16;
-    c.seed = 8;
-    c.threads = 2;
+    EnumerationConfig c = small_count(40, 2);
     const EnumerationResult plain = run_enumeration(c);
     const double coverage = count_coverage(plain);
     REQUIRE(coverage < 1.0);  // singletons at 40 quenches: a target of 1 - 1e-9 is out of reach
@@ -165,11 +170,6 @@ TEST_CASE("A count to a coverage target goes on in blocks of quenches / 4, bitwi
     longer.quenches = 70;
     longer.batch = 7;  // another batch: the same count
     const EnumerationResult reference = run_enumeration(longer);
-    CHECK(extended.outcome == reference.outcome);
-    REQUIRE(extended.states.size() == reference.states.size());
-    for (std::size_t s = 0; s < extended.states.size(); ++s) {
-        CHECK(extended.states[s].x == reference.states[s].x);
-        CHECK(extended.states[s].count == reference.states[s].count);
-    }
+    require_same_count(extended, reference);
     CHECK(extended.mean_fire_iterations == reference.mean_fire_iterations);
 }

@@ -52,6 +52,16 @@ ExchangeParams small_params(int threads) {
     return p;
 }
 
+/// Checkpoints into `dir` only when `stop` is raised (and at the end), fingerprint "test".
+CheckpointOptions stop_checkpoint(const test::ScratchDir& dir, std::atomic<bool>& stop) {
+    CheckpointOptions ck;
+    ck.dir = dir.path;
+    ck.interval_seconds = 1e9;
+    ck.stop = &stop;
+    ck.fingerprint = "test";
+    return ck;
+}
+
 bool same(const std::vector<double>& a, const std::vector<double>& b) {
     return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
 }
@@ -85,11 +95,7 @@ TEST_CASE("run_exchange: a run stopped, checkpointed and resumed is bitwise the 
     const ExchangeResult whole = run_exchange(prm, s.starts, s.box, hertz);
     test::ScratchDir dir("exchange_resume");
     std::atomic<bool> stop{false};
-    CheckpointOptions ck;
-    ck.dir = dir.path;
-    ck.interval_seconds = 1e9;
-    ck.stop = &stop;
-    ck.fingerprint = "test";
+    CheckpointOptions ck = stop_checkpoint(dir, stop);
     // Stop after round 77 (mid-production, between two samples).
     CHECK_THROWS_AS(run_exchange(prm, s.starts, s.box, hertz, [&](long done, long) { stop = done >= 77; }, &ck),
                     Interrupted);
@@ -168,11 +174,7 @@ TEST_CASE("run_exchange: an extended run stopped inside an extension block resum
     REQUIRE(whole.rounds_done == 20 + 240);
     test::ScratchDir dir("exchange_extend_resume");
     std::atomic<bool> stop{false};
-    CheckpointOptions ck;
-    ck.dir = dir.path;
-    ck.interval_seconds = 1e9;
-    ck.stop = &stop;
-    ck.fingerprint = "test";
+    CheckpointOptions ck = stop_checkpoint(dir, stop);
     // Stop after round 190: production 170, inside the first extension (120 -> 180).
     CHECK_THROWS_AS(run_exchange(prm, s.starts, s.box, hertz, [&](long done, long) { stop = done >= 190; }, &ck, more),
                     Interrupted);
