@@ -149,7 +149,10 @@ nlohmann::json EnumerateSummary::target_json() const {
     const EnumerationConfig& c = r.config;
     const bool met = richness.coverage >= c.target_coverage;
     const double K = double(r.outcome.size());
-    const long steps = std::lround((r.mean_fire_iterations + r.mean_newton_iterations) * K);
+    RunCost cost;
+    cost.steps = std::lround((r.mean_fire_iterations + r.mean_newton_iterations) * K);
+    cost.atom_steps = cost.steps * static_cast<long>(c.n);
+    cost.wall_seconds = r.seconds;
     return {{"target_coverage", c.target_coverage},
             {"coverage", richness.coverage},
             {"target_met", met},
@@ -157,7 +160,7 @@ nlohmann::json EnumerateSummary::target_json() const {
             {"blocks", r.extension_blocks},
             {"quenches", r.outcome.size()},
             {"max_quenches", std::max(c.quenches, c.max_quenches)},
-            {"cost", {{"steps", steps}, {"atom_steps", steps * static_cast<long>(c.n)}, {"wall_seconds", r.seconds}}},
+            {"cost", cost_json(cost)},
             {"cost_definition", "steps: FIRE and Newton iterations of every quench; atom_steps: steps x N; "
                                 "wall_seconds: the quenches and their deduplication"}};
 }

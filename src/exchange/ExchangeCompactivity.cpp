@@ -6,7 +6,6 @@
 #include <fmt/format.h>
 
 #include "edwards/enumerate/CountInverse.hpp"
-#include "edwards/exchange/ExchangeInverse.hpp"
 #include "edwards/io/Summary.hpp"
 
 namespace edwards {
@@ -17,17 +16,21 @@ constexpr std::size_t count_bootstrap = 200;  // as verify's count (VerifyScene:
 
 }  // namespace
 
-std::vector<TargetCompactivity> compactivity_at(const ExchangeResult& r, const ExchangeAnalysis& a,
-                                                const ExchangeAnalysisParams& prm, const EnumerationResult* reference,
-                                                const std::vector<double>& E_target) {
+std::vector<EnergyTarget> energy_targets(const std::vector<double>& E_target) {
     std::vector<EnergyTarget> targets;
     for (std::size_t k = 0; k < E_target.size(); ++k) targets.push_back({fmt::format("E_target[{}]", k), E_target[k], 0});
+    return targets;
+}
+
+std::vector<TargetCompactivity> compactivity_at(const ExchangeResult& r, const std::vector<CompactivityEstimate>& sampler,
+                                                const std::vector<EnergyTarget>& targets,
+                                                const EnumerationResult* reference) {
     const std::vector<double>& T_star = r.params.ladder.T_star;
     std::vector<CompactivityEstimate> exact;
     if (reference)
         exact = invert_count(*reference, targets, T_star.front(), T_star.back(), count_bootstrap, count_inverse_seed);
     std::vector<TargetCompactivity> out;
-    for (const CompactivityEstimate& e : invert_exchange(r, a, prm, targets)) {
+    for (const CompactivityEstimate& e : sampler) {
         TargetCompactivity t{e, std::nullopt, NAN};
         for (const CompactivityEstimate& x : exact)
             if (x.target == e.target && x.measure == e.measure) t.exact = x;

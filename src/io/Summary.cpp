@@ -38,4 +38,8 @@ nlohmann::json finite_or_null(const std::vector<double>& v) {
     return a;
 }
 
+nlohmann::json cost_json(const RunCost& cost) {
+    return {{"steps", cost.steps}, {"atom_steps", cost.atom_steps}, {"wall_seconds", cost.wall_seconds}};
+}
+
 }  // namespace edwards

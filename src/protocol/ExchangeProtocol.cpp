@@ -75,12 +75,8 @@ ExchangeOutcome run_exchange_stage(const ExchangeScene& cfg, RunContext& ctx, co
     write_exchange_h5(ctx.h5, o.run);  // every sample, with each replica's first round at the top
     o.run = without_start_memory(o.run);
     o.analysis = analyse_exchange(o.run, o.reference ? &*o.reference : nullptr, cfg.analysis);
-    if (cfg.target.active()) {
-        const std::vector<CompactivityEstimate> x = cfg.target.rel_error_X_E > 0
-                                                        ? invert_exchange(o.run, o.analysis, cfg.analysis, targets)
-                                                        : std::vector<CompactivityEstimate>{};
-        o.target = exchange_target_outcome(cfg.target, o.run, o.analysis, x);
-    }
+    if (!targets.empty()) o.estimates = invert_exchange(o.run, o.analysis, cfg.analysis, targets);
+    if (cfg.target.active()) o.target = exchange_target_outcome(cfg.target, o.run, o.analysis, o.estimates);
     return o;
 }
 
@@ -92,18 +88,16 @@ nlohmann::json exchange_stage_json(const ExchangeOutcome& o) {
 }
 
 nlohmann::json run_exchange_protocol(const ExchangeScene& cfg, RunContext& ctx) {
-    std::vector<EnergyTarget> targets;  // exchange.E_target, given without error
-    for (std::size_t k = 0; k < cfg.E_target.size(); ++k)
-        targets.push_back({fmt::format("E_target[{}]", k), cfg.E_target[k], 0});
+    const std::vector<EnergyTarget> targets = energy_targets(cfg.E_target);
     const ExchangeOutcome o = run_exchange_stage(cfg, ctx, targets);
     std::string text = exchange_table(o.run, o.analysis);
     nlohmann::json results = exchange_stage_json(o);
-    if (!cfg.E_target.empty()) {
-        const std::vector<TargetCompactivity> c = compactivity_at(
-            o.run, o.analysis, cfg.analysis, o.reference ? &*o.reference : nullptr, cfg.E_target);
+    if (!targets.empty()) {
+        const std::vector<TargetCompactivity> c =
+            compactivity_at(o.run, o.estimates, targets, o.reference ? &*o.reference : nullptr);
         results["compactivity"] = compactivity_json(c);
         text += compactivity_table(c);
-        if (o.target) annotate_estimates(results["compactivity"], *o.target);
+        if (o.target) annotate_estimates(results["compactivity"], o.estimates, *o.target);
     }
     if (o.target) text += exchange_target_table(*o.target);
     std::fputs(text.c_str(), stdout);

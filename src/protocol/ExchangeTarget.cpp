@@ -7,6 +7,9 @@
 
 #include <fmt/format.h>
 
+#include "edwards/io/Summary.hpp"
+#include "edwards/protocol/TargetBlocks.hpp"
+
 namespace edwards {
 
 namespace {
@@ -63,35 +66,32 @@ ExchangeTargetOutcome exchange_target_outcome(const ExchangeTarget& t, const Exc
 }
 
 nlohmann::json exchange_target_json(const ExchangeTargetOutcome& o) {
-    nlohmann::json j;
-    j["target_rel_error_X_E"] = o.target.rel_error_X_E > 0 ? nlohmann::json(o.target.rel_error_X_E) : nlohmann::json(nullptr);
-    j["target_prediction"] = o.target.prediction;
-    j["rel_error_X_E"] = std::isfinite(o.rel_error_X_E) ? nlohmann::json(o.rel_error_X_E) : nlohmann::json(nullptr);
-    j["prediction_ok"] = o.prediction_ok;
-    j["target_met"] = o.met;
-    j["stopped_by"] = o.stopped_by;
-    j["blocks"] = o.blocks;
-    j["production_rounds"] = o.production_rounds;
-    j["max_rounds"] = o.max_rounds;
-    j["cost"] = {{"steps", o.cost.steps}, {"atom_steps", o.cost.atom_steps}, {"wall_seconds", o.cost.wall_seconds}};
-    j["cost_definition"] = "steps: MD steps of every replica, equilibration included (the count and the starts' quenches "
-                           "not counted); atom_steps: steps x N; wall_seconds: the exchange run's, its looks at the "
-                           "errors included";
-    return j;
+    return {{"target_rel_error_X_E", o.target.rel_error_X_E > 0 ? nlohmann::json(o.target.rel_error_X_E) : nullptr},
+            {"target_prediction", o.target.prediction},
+            {"rel_error_X_E", finite_or_null(o.rel_error_X_E)},
+            {"prediction_ok", o.prediction_ok},
+            {"target_met", o.met},
+            {"stopped_by", o.stopped_by},
+            {"blocks", o.blocks},
+            {"production_rounds", o.production_rounds},
+            {"max_rounds", o.max_rounds},
+            {"cost", cost_json(o.cost)},
+            {"cost_definition", "steps: MD steps of every replica, equilibration included (the count and the starts' "
+                                "quenches not counted); atom_steps: steps x N; wall_seconds: the exchange run's, its "
+                                "looks at the errors included"}};
 }
 
-void annotate_estimates(nlohmann::json& estimates, const ExchangeTargetOutcome& o) {
+void annotate_estimates(nlohmann::json& json, const std::vector<CompactivityEstimate>& estimates,
+                        const ExchangeTargetOutcome& o) {
     if (!(o.target.rel_error_X_E > 0)) return;
-    const auto number = [](const nlohmann::json& e, const char* k) {
-        return e.contains(k) && e[k].is_number() ? e[k].get<double>() : NAN;
-    };
-    for (nlohmann::json& e : estimates) {
-        if (e.value("measure", "") != "flat") continue;
-        const double rel = relative_error(number(e, "X_E"), number(e, "X_E_err_method"));
+    for (std::size_t k = 0; k < estimates.size() && k < json.size(); ++k) {
+        if (estimates[k].measure != "flat") continue;
+        const double rel = method_rel_error(estimates[k]);
+        nlohmann::json& e = json[k];
         e["target_rel_error"] = o.target.rel_error_X_E;
-        e["rel_error"] = std::isfinite(rel) ? nlohmann::json(rel) : nlohmann::json(nullptr);
+        e["rel_error"] = finite_or_null(rel);
         e["target_met"] = rel <= o.target.rel_error_X_E;
-        e["cost"] = {{"steps", o.cost.steps}, {"atom_steps", o.cost.atom_steps}, {"wall_seconds", o.cost.wall_seconds}};
+        e["cost"] = cost_json(o.cost);
     }
 }
 

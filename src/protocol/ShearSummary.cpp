@@ -86,7 +86,7 @@ nlohmann::json target_json(const std::optional<TargetResult>& t) {
 /// the measurement did to get there.
 void add_target(const ShearTargetOutcome& o, nlohmann::json& run) {
     run["target_met"] = o.met();
-    run["cost"] = {{"steps", o.cost.steps}, {"atom_steps", o.cost.atom_steps}, {"wall_seconds", o.cost.wall_seconds}};
+    run["cost"] = cost_json(o.cost);
     run["target"] = {{"T_eff", target_json(o.T_eff)},
                      {"E_mean", target_json(o.E_mean)},
                      {"measure_strain", o.measure_strain},

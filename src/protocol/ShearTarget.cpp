@@ -7,19 +7,6 @@
 
 namespace edwards {
 
-double relative_error(double value, double error) {
-    if (!(std::isfinite(value) && std::isfinite(error)) || value == 0.0) return std::numeric_limits<double>::infinity();
-    return error / std::abs(value);
-}
-
-double next_block_strain(double strain, const std::vector<double>& ratios, double measure_strain) {
-    double worst = 0;
-    for (double r : ratios) worst = std::max(worst, r);  // inf (a zero or non-finite result) wins
-    if (!(worst > 1.0)) return 0.0;
-    const double projected = std::isfinite(worst) ? strain * (worst * worst - 1.0) : measure_strain;
-    return std::clamp(projected, 0.25 * measure_strain, measure_strain);
-}
-
 long next_block_samples(const ShearTarget& tg, double measure_strain, const std::vector<double>& ratios,
                         double strain_per_sample, long done, double seconds, std::string& stopped_by) {
     const double block = next_block_strain(strain_per_sample * done, ratios, measure_strain);

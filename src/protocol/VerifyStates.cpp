@@ -6,7 +6,6 @@
 #include "edwards/enumerate/CanonicalAverage.hpp"
 #include "edwards/enumerate/CountInverse.hpp"
 #include "edwards/enumerate/EnumerateSummary.hpp"
-#include "edwards/exchange/ExchangeInverse.hpp"
 #include "edwards/protocol/CountStage.hpp"
 
 namespace edwards {
@@ -60,7 +59,7 @@ void on_exchange(const VerifyScene& cfg, double T_eff, const std::vector<EnergyT
     for (double f : cfg.T_star_over_T_eff) T_star.push_back(f * T_eff);
     x.exchange.ladder = x.ladder_for(T_star);
     const ExchangeOutcome o = run_exchange_stage(x, ctx, targets);
-    out.estimates = invert_exchange(o.run, o.analysis, x.analysis, targets);
+    out.estimates = o.estimates;
     if (o.reference) {
         out.reference_estimates = invert_count(*o.reference, targets, T_star.front(), T_star.back(),
                                                cfg.count_bootstrap, count_inverse_seed);

@@ -20,13 +20,16 @@ struct TargetCompactivity {
     double z = NAN;
 };
 
-/// For each energy E (G d_L^3, given without error: X_E_err is the sampler's own) and each of the flat
-/// and raw measures: invert_exchange's root in the columns' range [T*_min, T*_max] and, if `reference`
-/// is given, invert_count's root over the counted states in the same range (200 resamples of its
-/// quenches, as verify's count). The targets are named "E_target[k]".
-std::vector<TargetCompactivity> compactivity_at(const ExchangeResult& r, const ExchangeAnalysis& a,
-                                                const ExchangeAnalysisParams& prm, const EnumerationResult* reference,
-                                                const std::vector<double>& E_target);
+/// exchange.E_target as energy targets "E_target[k]", given without error (X_E_err is the sampler's own).
+std::vector<EnergyTarget> energy_targets(const std::vector<double>& E_target);
+
+/// Each of the sampler's estimates (invert_exchange's at `targets`: per target, flat then raw, roots in
+/// the columns' range [T*_min, T*_max]) beside, if `reference` is given, invert_count's root over the
+/// counted states for the same energy, measure and range (200 resamples of its quenches, as verify's
+/// count), and z.
+std::vector<TargetCompactivity> compactivity_at(const ExchangeResult& r, const std::vector<CompactivityEstimate>& sampler,
+                                                const std::vector<EnergyTarget>& targets,
+                                                const EnumerationResult* reference);
 
 /// results.compactivity: [{target, measure, E_target, X_E, X_E_err, ..., exact: {...} or null, z}].
 nlohmann::json compactivity_json(const std::vector<TargetCompactivity>& c);

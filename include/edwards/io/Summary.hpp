@@ -6,6 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "edwards/core/RunCost.hpp"
+
 namespace edwards {
 
 /// Write `summary` to `dir / "summary.json"`, pretty-printed (indent 2, final
@@ -27,5 +29,8 @@ nlohmann::json value_with_unit(double value, std::string unit);
 nlohmann::json finite_or_null(double x);
 /// An array of finite_or_null(x) over v.
 nlohmann::json finite_or_null(const std::vector<double>& v);
+
+/// `{"steps", "atom_steps", "wall_seconds"}` of a run with a target error (its `cost`).
+nlohmann::json cost_json(const RunCost& cost);
 
 }  // namespace edwards

@@ -58,12 +58,13 @@ struct ExchangeOutcome {
     std::optional<EnumerationResult> reference;
     ExchangeResult run;  ///< without_start_memory of the run (run.h5 holds every sample)
     ExchangeAnalysis analysis;
+    std::vector<CompactivityEstimate> estimates;  ///< invert_exchange at the stage's energies (none: empty)
     std::optional<ExchangeTargetOutcome> target;  ///< with cfg.target: what the run reached
 };
 
 /// The count (if cfg.system.quenches > 0; DIR/states.xyz), the balanced starts, the exchange (with
-/// ctx's checkpoints) and its analysis; the series into run.h5 under exchange/. With cfg.target the
-/// run is extended until it is met at `targets` (X_E by invert_exchange) or the budget is spent.
+/// ctx's checkpoints), its analysis and X_E at `targets` (invert_exchange); the series into run.h5
+/// under exchange/. With cfg.target the run is extended until it is met or the budget is spent.
 ExchangeOutcome run_exchange_stage(const ExchangeScene& cfg, RunContext& ctx,
                                    const std::vector<EnergyTarget>& targets = {});
 /// The JSON of an exchange stage (results of the exchange protocol, without the table; with a target,

@@ -6,9 +6,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "edwards/core/RunCost.hpp"
 #include "edwards/exchange/ExchangeAnalysis.hpp"
 #include "edwards/match/CompactivityEstimate.hpp"
-#include "edwards/protocol/ShearTarget.hpp"
 
 namespace edwards {
 
@@ -57,8 +57,9 @@ ExchangeTargetOutcome exchange_target_outcome(const ExchangeTarget& t, const Exc
 /// results.target of the stage.
 nlohmann::json exchange_target_json(const ExchangeTargetOutcome& o);
 /// target_rel_error, rel_error (X_E_err_method / |X_E|), target_met and cost beside each flat-measure
-/// entry of a list of estimates' JSON (results.compactivity; verify's compactivity).
-void annotate_estimates(nlohmann::json& estimates, const ExchangeTargetOutcome& o);
+/// entry of `json`, the JSON of `estimates` entry by entry (results.compactivity).
+void annotate_estimates(nlohmann::json& json, const std::vector<CompactivityEstimate>& estimates,
+                        const ExchangeTargetOutcome& o);
 /// The stdout table's line.
 std::string exchange_target_table(const ExchangeTargetOutcome& o);
 

@@ -5,6 +5,9 @@
 #include <string>
 #include <vector>
 
+#include "edwards/core/RunCost.hpp"
+#include "edwards/protocol/TargetBlocks.hpp"
+
 namespace edwards {
 
 /// shear.target_rel_error (on T_eff) and shear.target_rel_error_E (on <E>), with their budget. With
@@ -18,15 +21,6 @@ struct ShearTarget {
     bool active() const { return rel_error_T_eff > 0 || rel_error_E > 0; }
 };
 
-/// What a result cost: MD steps of its shear runs (pre-shear, transient and measurement, summed over
-/// replicas; the preparation is not counted), steps x N, and their seconds summed over replicas plus
-/// the seconds of the stopping rule's estimates.
-struct RunCost {
-    long steps = 0;
-    long atom_steps = 0;
-    double wall_seconds = 0;
-};
-
 /// One result's target and the relative error it reached.
 struct TargetResult {
     double target_rel_error = 0;
@@ -37,6 +31,9 @@ struct TargetResult {
 /// The outcome of a (model, rate) that had a target.
 struct ShearTargetOutcome {
     std::optional<TargetResult> T_eff, E_mean;
+    /// MD steps of its shear runs (pre-shear, transient and measurement, summed over replicas; the
+    /// preparation is not counted), steps x N, and their seconds summed over replicas plus the seconds
+    /// of the stopping rule's estimates.
     RunCost cost;
     double measure_strain = 0;  ///< reached by each replica
     int blocks = 0;             ///< extensions after the first measure_strain
@@ -50,17 +47,6 @@ struct ShearTargetOutcome {
     /// Every target met.
     bool met() const { return (!T_eff || T_eff->met()) && (!E_mean || E_mean->met()); }
 };
-
-/// error / |value| (inf when the value is 0 or either is not finite).
-double relative_error(double value, double error);
-
-/// The strain of the next measurement block, per replica, for results whose achieved/target error
-/// ratios are `ratios` (the largest decides; <= 1 for all: 0, no block). With error ~ strain^-1/2 the
-/// missing strain is strain (ratio^2 - 1); that projection is clamped to
-/// [measure_strain / 4, measure_strain]: the lower bound limits how often the rule looks at its own
-/// noisy error (each look that may stop biases the achieved error low), the upper bound how far one
-/// pessimistic error estimate commits the run. The caller clips it to the budget.
-double next_block_strain(double strain, const std::vector<double>& ratios, double measure_strain);
 
 /// How many more samples each replica of a (model, rate) measures next, `done` samples
 /// `strain_per_sample` apart measured and `seconds` spent: next_block_strain in samples, clipped to

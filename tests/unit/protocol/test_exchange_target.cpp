@@ -108,10 +108,8 @@ TEST_CASE("exchange_target_outcome: met only where every ratio is, with the roun
     CHECK_FALSE(o.met);
     CHECK_FALSE(o.prediction_ok);
     CHECK(o.stopped_by == "max_rounds");
-    nlohmann::json j = nlohmann::json::array(
-        {{{"measure", "flat"}, {"X_E", 2.0e-5}, {"X_E_err", 0.6e-5}, {"X_E_err_method", 0.3e-5}},
-         {{"measure", "raw"}, {"X_E", 1.0e-5}, {"X_E_err", 0.01e-5}, {"X_E_err_method", 0.01e-5}}});
-    annotate_estimates(j, o);
+    nlohmann::json j = nlohmann::json::array({{{"measure", "flat"}}, {{"measure", "raw"}}});
+    annotate_estimates(j, {estimate("flat", 2.0e-5, 0.3e-5), estimate("raw", 1.0e-5, 0.01e-5)}, o);
     CHECK(j[0].at("target_met") == false);
     CHECK(j[0].at("rel_error").get<double>() == Approx(0.15));
     CHECK(j[0].at("cost").at("steps") == 2600 * 10 * 6);
