@@ -144,15 +144,21 @@ nlohmann::json entropy_json(const EntropyCurve& entropy) {
 
 }  // namespace
 
+bool EnumerateSummary::target_met() const { return richness.coverage >= result.config.target_coverage; }
+
+RunCost EnumerateSummary::cost() const {
+    const EnumerationResult& r = result;
+    RunCost cost;
+    cost.steps = std::lround((r.mean_fire_iterations + r.mean_newton_iterations) * double(r.outcome.size()));
+    cost.atom_steps = cost.steps * static_cast<long>(r.config.n);
+    cost.wall_seconds = r.seconds;
+    return cost;
+}
+
 nlohmann::json EnumerateSummary::target_json() const {
     const EnumerationResult& r = result;
     const EnumerationConfig& c = r.config;
-    const bool met = richness.coverage >= c.target_coverage;
-    const double K = double(r.outcome.size());
-    RunCost cost;
-    cost.steps = std::lround((r.mean_fire_iterations + r.mean_newton_iterations) * K);
-    cost.atom_steps = cost.steps * static_cast<long>(c.n);
-    cost.wall_seconds = r.seconds;
+    const bool met = target_met();
     return {{"target_coverage", c.target_coverage},
             {"coverage", richness.coverage},
             {"target_met", met},
@@ -160,7 +166,7 @@ nlohmann::json EnumerateSummary::target_json() const {
             {"blocks", r.extension_blocks},
             {"quenches", r.outcome.size()},
             {"max_quenches", std::max(c.quenches, c.max_quenches)},
-            {"cost", cost_json(cost)},
+            {"cost", cost_json(cost())},
             {"cost_definition", "steps: FIRE and Newton iterations of every quench; atom_steps: steps x N; "
                                 "wall_seconds: the quenches and their deduplication"}};
 }
@@ -230,13 +236,12 @@ std::string EnumerateSummary::table() const {
         2 * r.last_discovery() <= r.outcome.size() ? " (none in the last half)" : "", r.max_residual,
         c.quench.force_tol);
     if (c.target_coverage > 0) {
-        const nlohmann::json g = target_json();
+        const bool met = target_met();
         t += fmt::format("  target coverage {}: {} (reached {:.6f}) after {} block(s) of {} quenches, {} quenches (budget "
                          "{}), stopped by {}; cost {} steps, {:.1f} s\n",
-                         c.target_coverage, g["target_met"].get<bool>() ? "met" : "NOT met", richness.coverage,
-                         r.extension_blocks, std::max<std::size_t>(1, c.quenches / 4), r.outcome.size(),
-                         g["max_quenches"].get<std::size_t>(), g["stopped_by"].get<std::string>(),
-                         g["cost"]["steps"].get<long>(), r.seconds);
+                         c.target_coverage, met ? "met" : "NOT met", richness.coverage, r.extension_blocks,
+                         std::max<std::size_t>(1, c.quenches / 4), r.outcome.size(), std::max(c.quenches, c.max_quenches),
+                         met ? "target" : "max_quenches", cost().steps, r.seconds);
     }
     std::vector<std::size_t> idx(r.states.size());
     std::iota(idx.begin(), idx.end(), 0);

@@ -7,6 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "edwards/core/RunCost.hpp"
+
 #include "edwards/enumerate/CanonicalAverage.hpp"
 #include "edwards/enumerate/EntropyCurve.hpp"
 #include "edwards/enumerate/EnumerationResult.hpp"
@@ -42,6 +44,8 @@ struct EnumerateSummary {
   private:
     nlohmann::json json_without_target() const;
     nlohmann::json target_json() const;
+    bool target_met() const;  ///< the coverage reached config.target_coverage
+    RunCost cost() const;     ///< FIRE and Newton iterations of every quench, x N, the count's seconds
 };
 
 /// Richness, canonical averages on the X grid and S(E) of an enumeration.
