@@ -272,8 +272,8 @@ void diagnose(const ExchangeResult& r, const ExchangeAnalysisParams& prm, Exchan
     a.seconds_to_5_round_trips = a.min_round_trips > 0 ? r.wall_seconds * 5.0 / double(a.min_round_trips) : NAN;
     if (!a.any_round_trip) {
         for (auto& c : a.columns) {
-            c.E_raw = c.E_raw_err = c.E_flat = c.E_flat_err = c.E_raw_predicted_z = NAN;
-            c.prediction_ok = true;
+            c.E_raw = c.E_raw_err = c.E_flat = c.E_flat_err = c.E_raw_predicted_z = c.E_flat_predicted_z = NAN;
+            c.prediction_ok = c.flat_prediction_ok = true;
         }
         a.curve.clear();
         a.state_weights.clear();
@@ -304,6 +304,13 @@ void diagnose(const ExchangeResult& r, const ExchangeAnalysisParams& prm, Exchan
                                      "over 1/|det' H|",
                                      c.T_star, c.E_raw_predicted_z, c.E_raw_predicted,
                                      c.predicted_basins, a.prediction_sigma, 100 * a.prediction_alpha);
+    for (const auto& c : a.columns)
+        if (!c.flat_prediction_ok)
+            a.verdict += fmt::format("; T* {:.3g}: <E>_flat is {:+.1f} errors from the {:.6e} its {} basins predict "
+                                     "at the flat measure's weights (threshold {:.2f}): a stiff state its bottom "
+                                     "visited too rarely (more rounds)",
+                                     c.T_star, c.E_flat_predicted_z, c.E_flat_predicted, c.predicted_basins,
+                                     a.prediction_sigma);
     if (a.has_reference)
         a.verdict += fmt::format("; exact test {} ({} comparisons with the count, each within {:.2f} sigma or "
                                  "above p = {:.2g}: {:g}% family-wise)",
@@ -339,6 +346,8 @@ ExchangeAnalysis analyse_exchange(const ExchangeResult& r, const EnumerationResu
         basin_prediction(r, bottom, cs.states_seen, top_seen, c);
         c.E_raw_predicted_z = (c.E_raw - c.E_raw_predicted) / c.E_raw_err;
         c.prediction_ok = !(std::abs(c.E_raw_predicted_z) > a.prediction_sigma);
+        c.E_flat_predicted_z = (c.E_flat - c.E_flat_predicted) / c.E_flat_err;
+        c.flat_prediction_ok = !(std::abs(c.E_flat_predicted_z) > a.prediction_sigma);
         if (reference) {
             compare_with_count(r, m, ref, a, c);
             if (std::abs(c.E_raw_exact - c.E_flat_exact) > 3 * std::max(c.E_raw_err, c.E_flat_err))

@@ -63,6 +63,9 @@ nlohmann::json column_json(const ColumnEstimate& c, const ExchangeResult& r, std
             {"predicted_basins", c.predicted_basins},
             {"E_raw_predicted_z", finite_or_null(c.E_raw_predicted_z)},
             {"E_raw_predicted_ok", c.prediction_ok},
+            {"E_flat_predicted", finite_or_null(c.E_flat_predicted)},
+            {"E_flat_predicted_z", finite_or_null(c.E_flat_predicted_z)},
+            {"E_flat_predicted_ok", c.flat_prediction_ok},
             {"E_jammed_over_T_aux_bottom", finite_or_null(equipartition(r, bottom))},
             {"E_jammed_over_T_aux_harmonic", 0.5 * double(3 * (r.states.empty() ? 0 : r.states[0].x.size()) - 3)}};
 }
@@ -248,6 +251,9 @@ std::string exchange_table(const ExchangeResult& r, const ExchangeAnalysis& a) {
     for (const auto& c : a.columns)
         t += fmt::format("T* {:.3g}: {:.6e} ({} basins, {:+.1f} errors);  ", c.T_star, c.E_raw_predicted,
                          c.predicted_basins, c.E_raw_predicted_z);
+    t += "\n  <E>_flat predicted by the same basins: ";
+    for (const auto& c : a.columns)
+        t += fmt::format("T* {:.3g}: {:.6e} ({:+.1f} errors);  ", c.T_star, c.E_flat_predicted, c.E_flat_predicted_z);
     t += "\n  " + a.verdict + "\n";
     return t;
 }

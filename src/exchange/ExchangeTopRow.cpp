@@ -30,11 +30,12 @@ void basin_prediction(const ExchangeResult& r, const StateCatalogue& bottom,
                       const std::vector<std::uint8_t>& bottom_seen, const std::vector<std::uint8_t>& top_seen,
                       ColumnEstimate& c) {
     if (!std::isfinite(c.E_raw)) return;  // a finite <E>_raw means the bottom visited some state
-    std::vector<double> E, lw;              // the bottom's visited states, then the unseen top basins
+    std::vector<double> E, lw, lw_flat;     // the bottom's visited states, then the unseen top basins
     for (std::size_t k = 0; k < r.states.size(); ++k) {
         if (!bottom_seen[k]) continue;
         E.push_back(r.states[k].analysis.E);
         lw.push_back(det_h_log_weight(r.states[k]));
+        lw_flat.push_back(std::log(r.states[k].flat_weight()));
     }
     const std::size_t n_seen = E.size();
     for (std::size_t k = 0; k < top_seen.size(); ++k) {
@@ -43,10 +44,12 @@ void basin_prediction(const ExchangeResult& r, const StateCatalogue& bottom,
         if (j >= 0 && bottom_seen[std::size_t(j)]) continue;
         E.push_back(r.top_states[k].analysis.E);
         lw.push_back(det_h_log_weight(r.top_states[k]));
+        lw_flat.push_back(std::log(r.top_states[k].flat_weight()));
         c.top_unseen.push_back({E.back(), r.top_states[k].analysis.ln_det_H, NAN, NAN});
     }
     c.predicted_basins = E.size();
     c.E_raw_predicted = canonical_average(E, lw, c.T_star);
+    c.E_flat_predicted = canonical_average(E, lw_flat, c.T_star);
     if (c.top_unseen.empty()) return;
     const std::vector<double> p = canonical_probabilities(E, lw, c.T_star);
     for (std::size_t u = 0; u < c.top_unseen.size(); ++u) {

@@ -21,10 +21,12 @@ double method_rel_error(const CompactivityEstimate& e) {
     return e.found() ? relative_error(e.X, e.X_err_method) : inf;
 }
 
-/// |z| / threshold of a column's prediction check; inf without a z (no error yet: nothing to claim).
+/// |z| / threshold of a column's prediction checks, the larger of the raw and the flat one; inf without
+/// a z (no error yet: nothing to claim).
 double prediction_ratio(const ColumnEstimate& col, const ExchangeAnalysis& a) {
-    const double q = std::abs(col.E_raw_predicted_z) / a.prediction_sigma;
-    return std::isfinite(q) ? q : inf;
+    const double raw = std::abs(col.E_raw_predicted_z) / a.prediction_sigma;
+    const double flat = std::abs(col.E_flat_predicted_z) / a.prediction_sigma;
+    return std::isfinite(raw) && std::isfinite(flat) ? std::max(raw, flat) : inf;
 }
 
 }  // namespace

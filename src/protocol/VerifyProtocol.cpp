@@ -156,24 +156,8 @@ VerifySummary::PathTest path_test(const std::vector<double>& end_energies, const
     return p;
 }
 
-VerifySummary::Comparison no_estimate(const std::string& why) {
-    VerifySummary::Comparison c;
-    c.verdict = "no X_E: " + why;
-    return c;
-}
-
-/// compare() with the ratio in the verdict; an X_E without an error is stated as such.
-VerifySummary::Comparison compare_estimate(const CompactivityEstimate& e, double T_eff, double T_eff_err) {
-    if (!std::isfinite(e.X_err))
-        return no_estimate(fmt::format("X_E = {:.4g} G d^3 has no error ({} of {} bootstrap replicates without a root)",
-                                       e.X, e.failed_replicates, e.replicates));
-    VerifySummary::Comparison c = VerifySummary::compare(e.X, e.X_err, T_eff, T_eff_err);
-    c.verdict += fmt::format(": X_E / T_eff = {:.3g} +- {:.2g}", c.ratio, c.ratio_err);
-    return c;
-}
-
 VerifySummary::Comparison compare(const InverseSearchResult& s, double T_eff, double T_eff_err) {
-    if (!s.converged) return no_estimate("the inverse search ended with '" + s.outcome + "'");
+    if (!s.converged) return VerifySummary::none("the inverse search ended with '" + s.outcome + "'");
     return VerifySummary::compare(s.T_star, s.T_star_err, T_eff, T_eff_err);
 }
 
@@ -191,17 +175,7 @@ VerifySummary run_verify_protocol(const VerifyScene& cfg, RunContext& ctx) {
     out.measure = cfg.measure;
     if (cfg.measure != "anneal") {
         verify_on_states(cfg, T_eff, ctx, out);
-        const CompactivityEstimate* m = out.main_estimate();
-        out.comparison = !out.diagnostics_pass ? no_estimate("the " + cfg.measure + "'s diagnostics fail: " + out.diagnostics)
-                         : !m                  ? no_estimate("no estimate for the target")
-                         : !m->found()         ? no_estimate(m->outcome)
-                                               : compare_estimate(*m, T_eff, T_eff_err);
-        if (m && m->found() && m->failed_replicates * 20 > m->replicates)
-            out.caveats.push_back(fmt::format("{} of {} bootstrap replicates had no root in range, so the error is "
-                                              "understated",
-                                              m->failed_replicates, m->replicates));
-        if (std::isfinite(out.comparison.ratio))  // an X_E was given
-            for (const std::string& c : out.caveats) out.comparison.verdict += "; " + c;
+        out.conclude_states(T_eff, T_eff_err);
         out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         std::fputs(out.table().c_str(), stdout);
         return out;

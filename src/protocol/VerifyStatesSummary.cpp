@@ -47,6 +47,34 @@ std::string fit_line(const VerifySummary::CanonicalFit& f) {
 
 }  // namespace
 
+namespace {
+
+/// compare() with the ratio in the verdict; an X_E without an error is stated as such.
+VerifySummary::Comparison compare_estimate(const CompactivityEstimate& e, double T_eff, double T_eff_err) {
+    if (!std::isfinite(e.X_err))
+        return VerifySummary::none(fmt::format("X_E = {:.4g} G d^3 has no error ({} of {} bootstrap replicates "
+                                               "without a root)",
+                                               e.X, e.failed_replicates, e.replicates));
+    VerifySummary::Comparison c = VerifySummary::compare(e.X, e.X_err, T_eff, T_eff_err);
+    c.verdict += fmt::format(": X_E / T_eff = {:.3g} +- {:.2g}", c.ratio, c.ratio_err);
+    return c;
+}
+
+}  // namespace
+
+void VerifySummary::conclude_states(double T_eff, double T_eff_err) {
+    const CompactivityEstimate* m = main_estimate();
+    comparison = !diagnostics_pass ? none("the " + measure + "'s diagnostics fail: " + diagnostics)
+                 : !m              ? none("no estimate for the target")
+                 : !m->found()     ? none(m->outcome)
+                                   : compare_estimate(*m, T_eff, T_eff_err);
+    if (m && m->found() && m->failed_replicates * 20 > m->replicates)
+        caveats.push_back(fmt::format("{} of {} bootstrap replicates had no root in range, so the error is understated",
+                                      m->failed_replicates, m->replicates));
+    if (std::isfinite(comparison.ratio))  // an X_E was given
+        for (const std::string& c : caveats) comparison.verdict += "; " + c;
+}
+
 const CompactivityEstimate* VerifySummary::main_estimate() const {
     for (const auto& e : estimates)
         if (e.target == target && e.measure == "flat") return &e;

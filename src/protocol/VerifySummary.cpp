@@ -19,6 +19,12 @@ VerifySummary::Comparison VerifySummary::compare(double X, double X_err, double 
     return c;
 }
 
+VerifySummary::Comparison VerifySummary::none(const std::string& why) {
+    VerifySummary::Comparison c;
+    c.verdict = "no X_E: " + why;
+    return c;
+}
+
 void VerifySummary::write_h5(H5Output& h5) const {
     std::vector<double> hT, hE, hEe;
     for (const auto& h : search.history) {

@@ -111,6 +111,14 @@ struct ColumnEstimate {
     std::size_t predicted_basins = 0;
     double E_raw_predicted_z = NAN;  ///< (E_raw - E_raw_predicted) / E_raw_err
     bool prediction_ok = true;       ///< |z| within ExchangeAnalysis::prediction_sigma (or no z)
+    /// The same check of <E>_flat: the canonical average at this T* of the flat weights (48 / |Aut|)
+    /// e^{-E/T*} over the same basins. <E>_flat weighs each sample by |det' H| on top of the raw
+    /// measure, so a stiff state its bottom visited too rarely moves it far more than <E>_raw, and the
+    /// raw check does not see that (exchange_xe seed 2001 after its prediction target: <E>_raw -0.7,
+    /// <E>_flat -5.0 errors from the count). Same threshold, ExchangeAnalysis::prediction_sigma.
+    double E_flat_predicted = NAN;
+    double E_flat_predicted_z = NAN;  ///< (E_flat - E_flat_predicted) / E_flat_err
+    bool flat_prediction_ok = true;   ///< |z| within ExchangeAnalysis::prediction_sigma (or no z)
     // Against a reference count (NaN / 0 without one):
     double E_raw_exact = NAN, E_flat_exact = NAN;
     std::size_t unknown = 0;    ///< rigid samples in states the reference does not hold

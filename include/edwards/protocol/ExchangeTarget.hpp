@@ -22,16 +22,17 @@ struct ExchangeTarget {
     /// error, the sampler's share: a target energy's own error (verify's, through the slope) does not
     /// fall with rounds. For exchange.E_target, given without error, it is X_E_err.
     double rel_error_X_E = 0;
-    /// Also every column's prediction check (ColumnEstimate::prediction_ok): a column whose <E>_raw is
-    /// off what its basins predict has visited some of them too rarely, and its error bar does not hold.
+    /// Also every column's two prediction checks (ColumnEstimate::prediction_ok, flat_prediction_ok): a
+    /// column whose <E>_raw or <E>_flat is off what its basins predict has visited some of them too
+    /// rarely, and its error bar does not hold.
     bool prediction = false;
     bool active() const { return rel_error_X_E > 0 || prediction; }
 };
 
 /// The achieved-to-target ratios of a run so far (<= 1: met): per flat-measure estimate,
 /// (X_E_err_method / |X_E|) / rel_error_X_E (infinite where no root or no error); with `prediction`, per column
-/// |E_raw_predicted_z| / prediction_sigma (infinite for a column without z: without an error there is
-/// nothing to claim yet).
+/// max(|E_raw_predicted_z|, |E_flat_predicted_z|) / prediction_sigma (infinite for a column without
+/// either z: without an error there is nothing to claim yet).
 std::vector<double> exchange_target_ratios(const ExchangeTarget& t, const ExchangeAnalysis& a,
                                            const std::vector<CompactivityEstimate>& x);
 
@@ -44,7 +45,7 @@ long next_block_rounds(const std::vector<double>& ratios, long done, long rounds
 struct ExchangeTargetOutcome {
     ExchangeTarget target;
     double rel_error_X_E = 0;   ///< the largest X_E_err_method / |X_E| on the flat measure (inf: a root or error missing; 0: no energy)
-    bool prediction_ok = true;  ///< every column has a z within the prediction check's threshold
+    bool prediction_ok = true;  ///< every column has both z within the prediction check's threshold
     bool met = false;           ///< every target the scene set
     std::string stopped_by;     ///< "target" (met) or "max_rounds" (the budget ran out)
     long blocks = 0;            ///< extensions after `rounds`

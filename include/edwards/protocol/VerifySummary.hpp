@@ -32,6 +32,8 @@ struct VerifySummary {
     };
     /// X_E / T_eff with its error (independent errors in quadrature), the sigmas apart and the verdict.
     static Comparison compare(double X, double X_err, double T_eff, double T_eff_err);
+    /// No X_E, and why ("no X_E: <why>").
+    static Comparison none(const std::string& why);
 
     std::string measure = "anneal";       ///< VerifyScene::measure
     ShearSummary shear;                   ///< T_eff and the sheared (and quenched) energies
@@ -69,6 +71,10 @@ struct VerifySummary {
     std::vector<std::string> caveats;
     /// The estimate X_E is: the scene's target on the flat measure (null if absent).
     const CompactivityEstimate* main_estimate() const;
+    /// measure = "count" or "exchange", after the stage: the comparison of main_estimate() with T_eff, or
+    /// why there is none (diagnostics failed, no estimate, no root, no error). Where an X_E is given,
+    /// the caveats (with one for bootstrap replicates without a root, above 5% of them) end its verdict.
+    void conclude_states(double T_eff, double T_eff_err);
 
     bool quenched_target() const { return target == "quenched"; }
     /// results of summary.json (the shear's own under stages.shear).

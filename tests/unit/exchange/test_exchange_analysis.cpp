@@ -171,3 +171,51 @@ TEST_CASE("analyse_exchange: <E>_raw against what the basins found predict, and 
     CHECK(analyse_exchange(r4, nullptr, ExchangeAnalysisParams{}).prediction_sigma ==
           Approx(2.497705474412374).epsilon(1e-10));
 }
+
+TEST_CASE("analyse_exchange: <E>_flat against the flat weights of the same basins, which a stiff unseen basin moves") {
+    ExchangeResult r = two_state_run(10);
+    // Visits of E = 1 and E = 2 in the shares 0.75 / 0.25, and |det' H| of the second 3 / e, so that the
+    // raw measure's shares, (48 e^-1) : (48 e^-2 e / 3), are 0.75 / 0.25 too: the raw check holds.
+    r.states[1] = test::synthetic_state(2.0, std::log(3.0) - 1.0);
+    for (std::size_t t = 0; t < r.visits[0].size(); ++t)
+        if (r.visits[0][t] >= 0) {
+            r.visits[0][t] = ((t * 2654435761u) >> 9) % 4 == 0 ? 1 : 0;
+            r.series[0].E[t] = 1.0 + r.visits[0][t];
+        }
+    // The top row found a stiff basin (E = 1.5, |det' H| = 1e4) the bottom never weighed: it hardly moves
+    // the raw prediction (its raw weight is 1e-4 of its flat one), but takes a third of the flat one.
+    r.top_states = {r.states[0], test::synthetic_state(1.5, std::log(1e4))};
+    r.top_basins = {{0, 1, visit_saddle}};
+    r.top_replicas = {{0, 0, 0}};
+    ExchangeAnalysisParams prm;
+    const ExchangeAnalysis a = analyse_exchange(r, nullptr, prm);
+    const ColumnEstimate& c = a.columns[0];
+    REQUIRE(c.predicted_basins == 3);
+    // T* = 1, flat weights 48 e^{-E} over the three basins.
+    const double f0 = std::exp(-1.0), f1 = std::exp(-2.0), fx = std::exp(-1.5);
+    CHECK(c.E_flat_predicted == Approx((f0 + 2 * f1 + 1.5 * fx) / (f0 + f1 + fx)).epsilon(1e-12));
+    const double z_flat = (c.E_flat - c.E_flat_predicted) / c.E_flat_err;
+    REQUIRE(std::isfinite(z_flat));
+    CHECK(c.E_flat_predicted_z == z_flat);
+    CHECK(c.flat_prediction_ok == (std::abs(z_flat) <= a.prediction_sigma));
+    // The flat check sees what the raw one does not: a threshold between the two flags only the flat.
+    const double z_raw = c.E_raw_predicted_z;
+    REQUIRE(std::abs(z_flat) > 3 * std::abs(z_raw));
+    const double between = std::sqrt(std::abs(z_flat * z_raw)) + 0.5 * std::abs(z_raw);
+    prm.prediction_alpha = std::erfc(between / std::sqrt(2.0));
+    const ExchangeAnalysis flagged = analyse_exchange(r, nullptr, prm);
+    REQUIRE(flagged.prediction_sigma == Approx(between).epsilon(1e-9));
+    CHECK(flagged.columns[0].prediction_ok);
+    CHECK_FALSE(flagged.columns[0].flat_prediction_ok);
+    CHECK(flagged.verdict.find("<E>_flat is") != std::string::npos);
+    CHECK(flagged.verdict.find("<E>_raw is") == std::string::npos);
+    // Without the top's basin the flat prediction is over the bottom's own states and holds as the raw one.
+    r.top_basins = {{0, 0, 0}};
+    const ColumnEstimate& own = analyse_exchange(r, nullptr, prm).columns[0];
+    CHECK(own.E_flat_predicted == Approx((f0 + 2 * f1) / (f0 + f1)).epsilon(1e-12));
+    CHECK(own.flat_prediction_ok);
+    // No round trip: both z withdrawn and neither check flags.
+    const ColumnEstimate& none = analyse_exchange(two_state_run(0), nullptr, prm).columns[0];
+    CHECK(std::isnan(none.E_flat_predicted_z));
+    CHECK(none.flat_prediction_ok);
+}

@@ -26,13 +26,16 @@ CompactivityEstimate estimate(const char* measure, double X, double X_err_method
     return e;
 }
 
-ExchangeAnalysis columns_with_z(const std::vector<double>& z, double sigma) {
+/// Columns whose raw prediction checks have the z `z` and whose flat ones `z_flat` (0 where not given).
+ExchangeAnalysis columns_with_z(const std::vector<double>& z, double sigma, const std::vector<double>& z_flat = {}) {
     ExchangeAnalysis a;
     a.prediction_sigma = sigma;
-    for (double x : z) {
+    for (std::size_t k = 0; k < z.size(); ++k) {
         ColumnEstimate c;
-        c.E_raw_predicted_z = x;
-        c.prediction_ok = !(std::abs(x) > sigma);
+        c.E_raw_predicted_z = z[k];
+        c.prediction_ok = !(std::abs(z[k]) > sigma);
+        c.E_flat_predicted_z = k < z_flat.size() ? z_flat[k] : 0.0;
+        c.flat_prediction_ok = !(std::abs(c.E_flat_predicted_z) > sigma);
         a.columns.push_back(c);
     }
     return a;
@@ -56,9 +59,17 @@ TEST_CASE("exchange_target_ratios: flat X_E's relative method error over its tar
     REQUIRE(r.size() == 4);
     CHECK(r[2] == Approx(0.4));
     CHECK(r[3] == Approx(1.2));
-    // No root, or a column without z: not met (nothing to claim yet).
+    // A column's ratio is its larger |z| of the raw and the flat check.
+    r = exchange_target_ratios(t, columns_with_z({1.0, -3.0}, 2.5, {-2.0, 0.5}), c);
+    REQUIRE(r.size() == 4);
+    CHECK(r[2] == Approx(0.8));
+    CHECK(r[3] == Approx(1.2));
+    // No root, or a column without either z: not met (nothing to claim yet).
     t.rel_error_X_E = 0;
     r = exchange_target_ratios(t, columns_with_z({NAN}, 2.5), {});
+    REQUIRE(r.size() == 1);
+    CHECK(r[0] == inf);
+    r = exchange_target_ratios(t, columns_with_z({0.5}, 2.5, {NAN}), {});
     REQUIRE(r.size() == 1);
     CHECK(r[0] == inf);
     t.rel_error_X_E = 0.1;
@@ -104,6 +115,10 @@ TEST_CASE("exchange_target_outcome: met only where every ratio is, with the roun
     CHECK(o.cost.steps == 2600 * 10 * 6);
     CHECK(o.cost.atom_steps == 6L * 2600 * 10 * 6);
     CHECK(o.cost.wall_seconds == 12.5);
+    // The flat check alone off (the raw one within): not met.
+    const ExchangeTargetOutcome flat_off = exchange_target_outcome(t, r, columns_with_z({1.0, 2.0}, 2.5, {0.3, 2.7}), c);
+    CHECK_FALSE(flat_off.met);
+    CHECK_FALSE(flat_off.prediction_ok);
     o = exchange_target_outcome(t, r, columns_with_z({1.0, -2.6}, 2.5), c);
     CHECK_FALSE(o.met);
     CHECK_FALSE(o.prediction_ok);
