@@ -22,8 +22,6 @@ nlohmann::json checkpoint_fingerprint(const nlohmann::json& results_fingerprint)
     return {{"scene", results_fingerprint}, {"engine", {{"version", version}, {"git_hash", git_hash}}}};
 }
 
-namespace {
-
 std::string differing_keys(const nlohmann::json& then, const nlohmann::json& now) {
     const nlohmann::json a = then.flatten(), b = now.flatten();
     std::string keys;
@@ -41,6 +39,8 @@ std::string differing_keys(const nlohmann::json& then, const nlohmann::json& now
         if (!a.contains(it.key())) add(it.key());
     return keys;
 }
+
+namespace {
 
 /// verify's evaluation cache (DIR/checkpoint/evaluations.json, written atomically by VerifyProtocol):
 /// an array of {T_star > 0, E_end: finite numbers, steps >= 0, packing: object or null}. It carries no

@@ -53,12 +53,28 @@ ShearStatesScene read_shear_states_scene(Scene& s) {
                                              "(the volume is ramped in during it)",
                                              s.source(), k));
         }
+        if (s.has(k + ".from")) st.from = s.get_string(k + ".from", std::nullopt);
         c.states.push_back(st);
     }
     if (c.states.empty())
         throw InputError(fmt::format("scene file '{}': the shear_states protocol needs at least one state "
                                      "[states.<name>] with pressure_MPa or phi",
                                      s.source()));
+    if (s.has("only_state")) {
+        std::vector<std::string> names;
+        for (const ShearState& st : c.states) names.push_back(st.name);
+        c.only_state = s.get_string("only_state", std::nullopt, names);
+        for (const ShearState& st : c.states)
+            if (st.name == c.only_state && !st.from.empty())
+                throw InputError(fmt::format("scene file '{}': key 'only_state' = '{}' names a state taken from a "
+                                             "file (states.{}.from): nothing would run",
+                                             s.source(), c.only_state, c.only_state));
+    }
+    // Every key is read: the states taken from earlier runs are loaded and checked against this scene now,
+    // before any work.
+    for (ShearState& st : c.states)
+        if (!st.from.empty() && (c.only_state.empty() || c.only_state == st.name))
+            st.loaded = load_shear_state(st.from, st.name, "states." + st.name + ".from", s);
     return c;
 }
 

@@ -25,14 +25,23 @@ nlohmann::json ShearStatesSummary::to_json() const {
     nlohmann::json states_json = nlohmann::json::array(), verdicts = nlohmann::json::array();
     for (std::size_t k = 0; k < states.size(); ++k) {
         const ShearState& st = states[k];
-        const ShearSummary& s = summaries[k];
+        if (st.loaded) {
+            nlohmann::json e = st.loaded->entry;
+            e["from"] = {{"file", st.loaded->file}, {"engine", st.loaded->engine}};
+            states_json.push_back(e);
+            for (const nlohmann::json& v : st.loaded->verdicts) verdicts.push_back(v);
+            continue;
+        }
+        const ShearSummary& s = *summaries[k];
         nlohmann::json results = s.to_json();
+        const std::string state_table = results.at("table").get<std::string>();
         results.erase("table");
         nlohmann::json e = {{"name", st.name},
                             {"pressure_MPa", st.pressure_Pa > 0 ? nlohmann::json(st.pressure_Pa / 1e6) : nullptr},
                             {"phi", st.phi > 0 ? nlohmann::json(st.phi) : nullptr},
                             {"preparation_pressure_MPa", s.pressure * Units(s.material).stress / 1e6},
-                            {"results", results}};
+                            {"results", results},
+                            {"table", state_table}};
         states_json.push_back(e);
         for (const ShearSummary::RateSweep& rs : s.rate_sweep)
             verdicts.push_back({{"state", st.name}, {"model", rs.model}, {"chi2", rs.test.chi2}, {"dof", rs.test.dof},
@@ -60,8 +69,15 @@ nlohmann::json ShearStatesSummary::to_json() const {
 
 std::string ShearStatesSummary::table() const {
     std::string out;
-    for (std::size_t k = 0; k < states.size(); ++k)
-        out += fmt::format("state {} ({}):\n{}", states[k].name, state_label(states[k]), summaries[k].table());
+    for (std::size_t k = 0; k < states.size(); ++k) {
+        const ShearState& st = states[k];
+        if (st.loaded)
+            out += fmt::format("state {} ({}; from {}, engine {}):\n{}", st.name, state_label(st), st.loaded->file,
+                               st.loaded->engine.is_object() ? st.loaded->engine.value("git_hash", "?") : "?",
+                               st.loaded->entry.at("table").get<std::string>());
+        else
+            out += fmt::format("state {} ({}):\n{}", st.name, state_label(st), summaries[k]->table());
+    }
     for (const PhiTrend& t : trends)
         out += fmt::format("{} I = {:g}{}: d ln T_eff / d phi = {:.3g} +- {:.2g} ({}), d ln T_k / d phi = {:.3g} +- {:.2g} "
                            "({})\n",

@@ -30,6 +30,10 @@ inline constexpr const char* job_checkpoint_kind = "anneal-job";
 /// so the same build).
 nlohmann::json checkpoint_fingerprint(const nlohmann::json& results_fingerprint);
 
+/// The keys where two scene fingerprints differ ("a.b (then, now)"; at most 5 named), for the errors
+/// that refuse a resume or a state from another run.
+std::string differing_keys(const nlohmann::json& then, const nlohmann::json& now);
+
 /// The previous checkpoint kept beside a job checkpoint: NAME.ckpt.prev (the archive NAME.ckpt held
 /// before its last save; see keep_previous_file).
 std::filesystem::path previous_checkpoint(const std::filesystem::path& ckpt);

@@ -16,6 +16,9 @@ class Scene;
 struct ShearStatesScene {
     ShearScene shear;  ///< every [shear] key as the shear protocol reads it; each state overrides its volume
     std::vector<ShearState> states;
+    /// only_state = "<name>": run that state alone (a piece of a sweep too long for one session; no trends),
+    /// its results bitwise those of the whole scene's run. Empty: every state.
+    std::string only_state;
     /// The shear scene of one state: shear with the state's pressure, or with its phi (common_phi off).
     ShearScene state_scene(const ShearState& s) const;
 };

@@ -1,12 +1,14 @@
 // The shear_states protocol's result, typed: per state the shear protocol's summary, and the trends of
 // T_eff and T_k against the states' volume fractions.
 #pragma once
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "edwards/analysis/Trend.hpp"
+#include "edwards/protocol/ShearStatePiece.hpp"
 #include "edwards/protocol/ShearSummary.hpp"
 
 namespace edwards {
@@ -18,6 +20,10 @@ struct ShearState {
     /// A state at a volume fraction (above or below jamming): prepared and pre-sheared at the scene's
     /// shear.pressure_MPa, brought to phi affinely over the transient (ShearConfig::phi) and sheared there.
     double phi = 0;
+    /// [states.<name>] from = "PATH": the state is not run but taken from that earlier run's summary.json
+    /// (read and checked with the scene: ShearStatePiece.hpp).
+    std::string from;
+    std::optional<LoadedShearState> loaded;
 };
 
 struct ShearStatesSummary {
@@ -31,10 +37,13 @@ struct ShearStatesSummary {
         Trend T_eff_trend, T_k_trend;
     };
     std::vector<ShearState> states;
-    std::vector<ShearSummary> summaries;  ///< per state, in scene order
-    std::vector<PhiTrend> trends;         ///< per model and rate
-    /// states, their shear results (each as the shear protocol's, without its table), the rate-independence
-    /// verdicts per state and model, the trends against phi, and the table.
+    /// Per state, in scene order: the shear protocol's summary where the state ran here, empty where it
+    /// was taken from an earlier run (ShearState::loaded).
+    std::vector<std::optional<ShearSummary>> summaries;
+    std::vector<PhiTrend> trends;  ///< per model and rate
+    /// states, their shear results (each as the shear protocol's, its table apart; a loaded state's as its
+    /// file holds them, with the file and its engine), the rate-independence verdicts per state and model,
+    /// the trends against phi, and the table.
     nlohmann::json to_json() const;
     std::string table() const;
 };

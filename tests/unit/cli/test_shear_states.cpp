@@ -115,3 +115,57 @@ TEST_CASE("edwards run: a shear_states scene gives, per state, the shear protoco
         CHECK(one.at("trends_against_phi")[0].at("one_shear_rate").get<bool>());
     }
 }
+
+TEST_CASE("edwards run: a shear_states sweep run one state at a time (only_state) and put back together (from) "
+          "gives the one-run summary bitwise") {
+    TempDir work("shear_states_pieces");
+    const std::string states = "[states.P10]\npressure_MPa = 10.0\n[states.loose]\nphi = 0.62\n";
+    const std::string scene = shear_keys("shear_states") + states;
+    const nlohmann::json whole = run_results(work, "whole", scene);
+    // Each piece: one state, its results and verdicts those of the whole run, no trends.
+    const nlohmann::json p10 = run_results(work, "piece_P10", "only_state = \"P10\"\n" + scene);
+    const nlohmann::json loose = run_results(work, "piece_loose", "only_state = \"loose\"\n" + scene);
+    REQUIRE(p10.at("states").size() == 1);
+    CHECK(p10.at("trends_against_phi").empty());
+    CHECK(without_clocks(p10.at("states")[0]) == without_clocks(whole.at("states")[0]));
+    CHECK(loose.at("rate_independence")[0] == whole.at("rate_independence")[1]);
+    // Put back together, with the state's key after the piece's own; the threads are not part of it.
+    std::string combined = shear_keys("shear_states");
+    combined.replace(combined.find("replicas = 2"), 12, "replicas = 2\nthreads = 2");
+    combined += "[states.P10]\npressure_MPa = 10.0\nfrom = \"" + (work / "piece_P10" / "summary.json").string() +
+                "\"\n[states.loose]\nphi = 0.62\nfrom = \"" + (work / "piece_loose" / "summary.json").string() + "\"\n";
+    const nlohmann::json back = run_results(work, "back", combined);
+    REQUIRE(back.at("states").size() == 2);
+    CHECK(back.at("states")[1].at("from").at("file") == (work / "piece_loose" / "summary.json").string());
+    CHECK(back.at("states")[1].at("from").at("engine").at("git_hash").is_string());
+    nlohmann::json without_from = back;
+    for (auto& st : without_from.at("states")) st.erase("from");
+    CHECK(without_clocks(without_from) == without_clocks(whole));
+    CHECK(back.at("trends_against_phi") == whole.at("trends_against_phi"));  // to the bit, clocks have no part
+
+    SECTION("a piece of another scene, a state it does not hold, or only_state naming a loaded state are refused") {
+        std::string other = combined;
+        other.replace(other.find("seed = 3"), 8, "seed = 4");
+        const fs::path file = work / "other.toml";
+        write_text(file, other);
+        CliResult r = run_cli({"run", file.string(), "--out", (work / "other").string(), "--quiet"}, work);
+        CHECK(r.status != 0);
+        CHECK_THAT(r.err, Catch::Contains("states.P10.from") && Catch::Contains("piece_P10") &&
+                              Catch::Contains("another scene") && Catch::Contains("seed (3 then, 4 now)"));
+        CHECK_FALSE(fs::exists(work / "other" / "summary.json"));
+        std::string wrong = combined;
+        wrong.replace(wrong.find("piece_loose"), 11, "piece_P10");
+        write_text(file, wrong);
+        r = run_cli({"run", file.string(), "--out", (work / "wrong").string(), "--quiet"}, work);
+        CHECK(r.status != 0);
+        CHECK_THAT(r.err, Catch::Contains("states.loose.from") && Catch::Contains("no state 'loose'"));
+        write_text(file, "only_state = \"P10\"\n" + combined);
+        r = run_cli({"run", file.string(), "--out", (work / "only").string(), "--quiet"}, work);
+        CHECK(r.status != 0);
+        CHECK_THAT(r.err, Catch::Contains("only_state") && Catch::Contains("nothing would run"));
+        write_text(file, "only_state = \"P30\"\n" + scene);
+        r = run_cli({"run", file.string(), "--out", (work / "unknown").string(), "--quiet"}, work);
+        CHECK(r.status != 0);
+        CHECK_THAT(r.err, Catch::Contains("only_state") && Catch::Contains("P10") && Catch::Contains("loose"));
+    }
+}
