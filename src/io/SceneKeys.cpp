@@ -177,6 +177,10 @@ nlohmann::json Scene::results_fingerprint() const {
     return out;
 }
 
+std::vector<std::string> Scene::execution_only_keys() const {
+    return {m_impl->execution_only.begin(), m_impl->execution_only.end()};
+}
+
 nlohmann::json Scene::resolved() const {
     nlohmann::json out = nlohmann::json::object();
     for (const auto& [key, value] : m_impl->declared) {

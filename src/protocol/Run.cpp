@@ -221,6 +221,7 @@ nlohmann::json run_scene(const std::filesystem::path& scene_file, const RunOptio
                               {"protocol", protocol},
                               {"scene_file", scene_file.string()},
                               {"scene", scene.resolved()},
+                              {"execution_only_keys", scene.execution_only_keys()},
                               {"units", units_info(read_material(scene))},
                               {"results", results},
                               {"wall_seconds", wall}};

@@ -3,8 +3,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <functional>
 
 #include "edwards/core/Error.hpp"
 #include "edwards/io/Scene.hpp"
@@ -13,6 +15,8 @@
 namespace edwards {
 
 namespace {
+
+using Fail = std::function<InputError(const std::string&)>;
 
 double number(const nlohmann::json& j) { return j.is_null() ? NAN : j.get<double>(); }
 
@@ -30,45 +34,29 @@ nlohmann::json comparable(const nlohmann::json& flat, const nlohmann::json& exec
     return out.unflatten();
 }
 
-}  // namespace
-
-std::vector<ShearTrendPoint> trend_points(const ShearSummary& s) {
-    std::vector<ShearTrendPoint> p;
-    for (const ShearSummary::Run& r : s.runs)
-        p.push_back({r.model, r.inertial_number, r.shear_rate, r.phi_mean, r.estimate.T_eff.value,
-                     r.estimate.T_eff.error, r.T_k_large(), r.T_k_large_err()});
-    return p;
-}
-
-LoadedShearState load_shear_state(const std::filesystem::path& file, const std::string& name, const std::string& key,
-                                  const Scene& scene) {
-    auto fail = [&](const std::string& why) {
-        return InputError(fmt::format("scene file '{}': key '{}' = '{}': {}", scene.source(), key, file.string(), why));
-    };
-    std::ifstream in(file);
-    if (!in) throw fail("cannot read the file (an earlier run's summary.json; a relative path is from the working "
-                        "directory)");
-    nlohmann::json summary;
-    try {
-        summary = nlohmann::json::parse(in);
-    } catch (const nlohmann::json::exception& e) {
-        throw fail(std::string("not JSON: ") + e.what());
-    }
-    if (summary.value("protocol", "") != "shear_states" || !summary.contains("scene") || !summary.contains("results"))
-        throw fail("not the summary.json of a shear_states run");
-
-    // The run must have measured this state with this scene.
+/// The run must have measured this state with this scene: its scene, without its own execution-only
+/// keys and this one's, equal to this one's results fingerprint but for the other states.
+void check_same_scene(const nlohmann::json& summary, const std::string& name, const Scene& scene, const Fail& fail) {
     const nlohmann::json now_flat = scene.results_fingerprint().flatten();
     nlohmann::json execution_only = nlohmann::json::object();
     const nlohmann::json resolved_flat = scene.resolved().flatten();
     for (auto it = resolved_flat.begin(); it != resolved_flat.end(); ++it)
         if (!now_flat.contains(it.key())) execution_only[it.key()] = true;
+    for (const nlohmann::json& k : summary.value("execution_only_keys", nlohmann::json::array())) {
+        std::string pointer = "/" + k.get<std::string>();
+        std::replace(pointer.begin(), pointer.end(), '.', '/');
+        execution_only[pointer] = true;
+    }
     const nlohmann::json then = comparable(summary.at("scene").flatten(), execution_only, name);
     const nlohmann::json now = comparable(now_flat, execution_only, name);
     if (then != now)
         throw fail(fmt::format("it was run with another scene (or other --set/--seed options) for this state: {}",
                                differing_keys(then, now)));
+}
 
+LoadedShearState loaded_state(const nlohmann::json& summary, const std::filesystem::path& file,
+                              const std::string& name, const Scene& scene, const Fail& fail) {
+    check_same_scene(summary, name, scene, fail);
     LoadedShearState out;
     out.file = file.string();
     out.engine = summary.value("engine", nlohmann::json(nullptr));
@@ -88,10 +76,46 @@ LoadedShearState load_shear_state(const std::filesystem::path& file, const std::
         const nlohmann::json& large = r.at("species").at("large");
         out.points.push_back({r.at("model").get<std::string>(), r.at("inertial_number").get<double>(),
                               r.at("shear_rate").at("value").get<double>(), number(r.at("phi_mean")),
-                              number(r.at("T_eff")), number(r.at("T_eff_err")), number(large.value("T_k", nlohmann::json())),
+                              number(r.at("T_eff")), number(r.at("T_eff_err")),
+                              number(large.value("T_k", nlohmann::json())),
                               number(large.value("T_k_err", nlohmann::json()))});
     }
     return out;
+}
+
+}  // namespace
+
+std::vector<ShearTrendPoint> trend_points(const ShearSummary& s) {
+    std::vector<ShearTrendPoint> p;
+    for (const ShearSummary::Run& r : s.runs)
+        p.push_back({r.model, r.inertial_number, r.shear_rate, r.phi_mean, r.estimate.T_eff.value,
+                     r.estimate.T_eff.error, r.T_k_large(), r.T_k_large_err()});
+    return p;
+}
+
+LoadedShearState load_shear_state(const std::filesystem::path& file, const std::string& name, const std::string& key,
+                                  const Scene& scene) {
+    const Fail fail = [&](const std::string& why) {
+        return InputError(fmt::format("scene file '{}': key '{}' = '{}': {}", scene.source(), key, file.string(), why));
+    };
+    std::ifstream in(file);
+    if (!in)
+        throw fail("cannot read the file (an earlier run's summary.json; a relative path is from the working "
+                   "directory)");
+    nlohmann::json summary;
+    try {
+        summary = nlohmann::json::parse(in);
+    } catch (const nlohmann::json::exception& e) {
+        throw fail(std::string("not JSON: ") + e.what());
+    }
+    if (!summary.is_object() || summary.value("protocol", "") != "shear_states" || !summary.contains("scene") ||
+        !summary.contains("results"))
+        throw fail("not the summary.json of a shear_states run");
+    try {
+        return loaded_state(summary, file, name, scene, fail);
+    } catch (const nlohmann::json::exception& e) {
+        throw fail(std::string("not a shear_states summary this engine can read: ") + e.what());
+    }
 }
 
 }  // namespace edwards

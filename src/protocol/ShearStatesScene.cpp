@@ -53,7 +53,13 @@ ShearStatesScene read_shear_states_scene(Scene& s) {
                                              "(the volume is ramped in during it)",
                                              s.source(), k));
         }
-        if (s.has(k + ".from")) st.from = s.get_string(k + ".from", std::nullopt);
+        if (s.has(k + ".from")) {
+            st.from = s.get_string(k + ".from", std::nullopt);
+            if (st.from.empty())
+                throw InputError(fmt::format("scene file '{}': key '{}.from' is empty: give the path of an earlier "
+                                             "run's summary.json, or leave the key out to run the state",
+                                             s.source(), k));
+        }
         c.states.push_back(st);
     }
     if (c.states.empty())

@@ -27,7 +27,8 @@ nlohmann::json ShearStatesSummary::to_json() const {
         const ShearState& st = states[k];
         if (st.loaded) {
             nlohmann::json e = st.loaded->entry;
-            e["from"] = {{"file", st.loaded->file}, {"engine", st.loaded->engine}};
+            if (!e.contains("from"))  // loaded from a combined summary: the run that measured it stays named
+                e["from"] = {{"file", st.loaded->file}, {"engine", st.loaded->engine}};
             states_json.push_back(e);
             for (const nlohmann::json& v : st.loaded->verdicts) verdicts.push_back(v);
             continue;
@@ -74,7 +75,7 @@ std::string ShearStatesSummary::table() const {
         if (st.loaded)
             out += fmt::format("state {} ({}; from {}, engine {}):\n{}", st.name, state_label(st), st.loaded->file,
                                st.loaded->engine.is_object() ? st.loaded->engine.value("git_hash", "?") : "?",
-                               st.loaded->entry.at("table").get<std::string>());
+                               st.loaded->entry.value("table", std::string()));
         else
             out += fmt::format("state {} ({}):\n{}", st.name, state_label(st), summaries[k]->table());
     }

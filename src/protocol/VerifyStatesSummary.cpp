@@ -1,4 +1,5 @@
-// The verification on counted or sampled states (measure "count" or "exchange"): summary.json and the table.
+// The verification on counted or sampled states (measure "count" or "exchange"): its conclusion (X_E against
+// T_eff, with the caveats), summary.json and the table.
 #include <cmath>
 
 #include <fmt/format.h>
@@ -44,10 +45,6 @@ std::string fit_line(const VerifySummary::CanonicalFit& f) {
                        f.measure, f.X, f.test.chi2, f.test.dof, f.test.p_value, f.test.matched, f.test.bins,
                        f.test.unmatched ? fmt::format(", {} not a counted state", f.test.unmatched) : std::string());
 }
-
-}  // namespace
-
-namespace {
 
 /// compare() with the ratio in the verdict; an X_E without an error is stated as such.
 VerifySummary::Comparison compare_estimate(const CompactivityEstimate& e, double T_eff, double T_eff_err) {

@@ -167,6 +167,9 @@ public:
     void mark_execution_only(const std::string& key);
     /// resolved() without the execution-only keys: what a resumed run must match.
     nlohmann::json results_fingerprint() const;
+    /// The execution-only keys (dotted, sorted), as summary.json records them ("execution_only_keys"), so
+    /// that a later run can compare its scene with this one's results fingerprint.
+    std::vector<std::string> execution_only_keys() const;
 
     /// The file name (or the source_name given to from_string).
     const std::string& source() const;

@@ -31,7 +31,7 @@ struct ExchangeTarget {
 
 /// The achieved-to-target ratios of a run so far (<= 1: met): per flat-measure estimate,
 /// (X_E_err_method / |X_E|) / rel_error_X_E (infinite where no root or no error); with `prediction`, per column
-/// max(|E_raw_predicted_z|, |E_flat_predicted_z|) / prediction_sigma (infinite for a column without
+/// max(|E_raw_predicted_z|, |E_flat_predicted_z|) / prediction_sigma (infinite for a column missing
 /// either z: without an error there is nothing to claim yet).
 std::vector<double> exchange_target_ratios(const ExchangeTarget& t, const ExchangeAnalysis& a,
                                            const std::vector<CompactivityEstimate>& x);

@@ -123,7 +123,10 @@ TEST_CASE("edwards run: a shear_states sweep run one state at a time (only_state
     const std::string scene = shear_keys("shear_states") + states;
     const nlohmann::json whole = run_results(work, "whole", scene);
     // Each piece: one state, its results and verdicts those of the whole run, no trends.
-    const nlohmann::json p10 = run_results(work, "piece_P10", "only_state = \"P10\"\n" + scene);
+    // The P10 piece with a checkpoint interval the combining scene does not give (an execution-only key).
+    std::string p10_scene = scene;
+    p10_scene.replace(p10_scene.find("replicas = 2"), 12, "replicas = 2\ncheckpoint_seconds = 600");
+    const nlohmann::json p10 = run_results(work, "piece_P10", "only_state = \"P10\"\n" + p10_scene);
     const nlohmann::json loose = run_results(work, "piece_loose", "only_state = \"loose\"\n" + scene);
     REQUIRE(p10.at("states").size() == 1);
     CHECK(p10.at("trends_against_phi").empty());
@@ -159,6 +162,19 @@ TEST_CASE("edwards run: a shear_states sweep run one state at a time (only_state
         r = run_cli({"run", file.string(), "--out", (work / "wrong").string(), "--quiet"}, work);
         CHECK(r.status != 0);
         CHECK_THAT(r.err, Catch::Contains("states.loose.from") && Catch::Contains("no state 'loose'"));
+        std::string moved = combined;  // the state's own key
+        moved.replace(moved.find("pressure_MPa = 10.0\nfrom"), 19, "pressure_MPa = 11.0");
+        write_text(file, moved);
+        r = run_cli({"run", file.string(), "--out", (work / "moved").string(), "--quiet"}, work);
+        CHECK(r.status != 0);
+        CHECK_THAT(r.err, Catch::Contains("states.P10.pressure_MPa (10.0 then, 11.0 now)"));
+        std::string not_json = combined;  // a scene file where a summary is expected
+        not_json.replace(not_json.find((work / "piece_loose" / "summary.json").string()),
+                         (work / "piece_loose" / "summary.json").string().size(), file.string());
+        write_text(file, not_json);
+        r = run_cli({"run", file.string(), "--out", (work / "not_json").string(), "--quiet"}, work);
+        CHECK(r.status != 0);
+        CHECK_THAT(r.err, Catch::Contains("states.loose.from") && Catch::Contains("not JSON"));
         write_text(file, "only_state = \"P10\"\n" + combined);
         r = run_cli({"run", file.string(), "--out", (work / "only").string(), "--quiet"}, work);
         CHECK(r.status != 0);

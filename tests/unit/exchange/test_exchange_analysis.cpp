@@ -160,7 +160,7 @@ TEST_CASE("analyse_exchange: <E>_raw against what the basins found predict, and 
     // weights.
     r.top_basins.clear();
     r.top_replicas.clear();
-    const ColumnEstimate& own = analyse_exchange(r, nullptr, prm).columns[0];
+    const ColumnEstimate own = analyse_exchange(r, nullptr, prm).columns[0];
     CHECK(own.predicted_basins == 2);
     CHECK(own.E_raw_predicted == Approx((w0 + 2 * w1) / (w0 + w1)).epsilon(1e-12));
     ExchangeResult r4 = r;  // the family grows with the columns
@@ -211,11 +211,11 @@ TEST_CASE("analyse_exchange: <E>_flat against the flat weights of the same basin
     CHECK(flagged.verdict.find("<E>_raw is") == std::string::npos);
     // Without the top's basin the flat prediction is over the bottom's own states and holds as the raw one.
     r.top_basins = {{0, 0, 0}};
-    const ColumnEstimate& own = analyse_exchange(r, nullptr, prm).columns[0];
+    const ColumnEstimate own = analyse_exchange(r, nullptr, prm).columns[0];
     CHECK(own.E_flat_predicted == Approx((f0 + 2 * f1) / (f0 + f1)).epsilon(1e-12));
     CHECK(own.flat_prediction_ok);
     // No round trip: both z withdrawn and neither check flags.
-    const ColumnEstimate& none = analyse_exchange(two_state_run(0), nullptr, prm).columns[0];
+    const ColumnEstimate none = analyse_exchange(two_state_run(0), nullptr, prm).columns[0];
     CHECK(std::isnan(none.E_flat_predicted_z));
     CHECK(none.flat_prediction_ok);
 }

@@ -69,10 +69,17 @@ TEST_CASE("conclude_states: an unmet exchange target ends the verdict where an X
     CHECK(below.comparison.verdict == "no X_E: target below the range");
     // A root without an error is not an X_E.
     VerifySummary no_err = with_estimate();
+    no_err.caveats.push_back(caveat);
     no_err.estimates[1].X_err = NAN;
     no_err.conclude_states(1.0, 0.1);
     CHECK(std::isnan(no_err.comparison.ratio));
-    CHECK(no_err.comparison.verdict.rfind("no X_E: X_E = 2 G d^3 has no error", 0) == 0);
+    CHECK(no_err.comparison.verdict == "no X_E: X_E = 2 G d^3 has no error (0 of 200 bootstrap replicates without a root)");
+    // No flat estimate for the scene's target.
+    VerifySummary other = with_estimate();
+    other.caveats.push_back(caveat);
+    other.target = "sheared";
+    other.conclude_states(1.0, 0.1);
+    CHECK(other.comparison.verdict == "no X_E: no estimate for the target");
 }
 
 TEST_CASE("conclude_states: bootstrap replicates without a root are a caveat above 5% of them") {
