@@ -37,18 +37,16 @@ nlohmann::json comparable(const nlohmann::json& flat, const nlohmann::json& exec
 /// The run must have measured this state with this scene: its scene, without its own execution-only
 /// keys and this one's, equal to this one's results fingerprint but for the other states.
 void check_same_scene(const nlohmann::json& summary, const std::string& name, const Scene& scene, const Fail& fail) {
-    const nlohmann::json now_flat = scene.results_fingerprint().flatten();
-    nlohmann::json execution_only = nlohmann::json::object();
-    const nlohmann::json resolved_flat = scene.resolved().flatten();
-    for (auto it = resolved_flat.begin(); it != resolved_flat.end(); ++it)
-        if (!now_flat.contains(it.key())) execution_only[it.key()] = true;
-    for (const nlohmann::json& k : summary.value("execution_only_keys", nlohmann::json::array())) {
-        std::string pointer = "/" + k.get<std::string>();
-        std::replace(pointer.begin(), pointer.end(), '.', '/');
-        execution_only[pointer] = true;
-    }
+    nlohmann::json execution_only = nlohmann::json::object();  // JSON pointers of either run's keys
+    auto mark = [&](std::string key) {
+        std::replace(key.begin(), key.end(), '.', '/');
+        execution_only["/" + key] = true;
+    };
+    for (const std::string& k : scene.execution_only_keys()) mark(k);
+    for (const nlohmann::json& k : summary.value("execution_only_keys", nlohmann::json::array()))
+        mark(k.get<std::string>());
     const nlohmann::json then = comparable(summary.at("scene").flatten(), execution_only, name);
-    const nlohmann::json now = comparable(now_flat, execution_only, name);
+    const nlohmann::json now = comparable(scene.results_fingerprint().flatten(), execution_only, name);
     if (then != now)
         throw fail(fmt::format("it was run with another scene (or other --set/--seed options) for this state: {}",
                                differing_keys(then, now)));
