@@ -145,6 +145,18 @@ TEST_CASE("edwards run: a shear_states sweep run one state at a time (only_state
     for (auto& st : without_from.at("states")) st.erase("from");
     CHECK(without_clocks(without_from) == without_clocks(whole));
     CHECK(back.at("trends_against_phi") == whole.at("trends_against_phi"));  // to the bit, clocks have no part
+    CHECK_THAT(back.at("table").get<std::string>(),
+               Catch::Contains("state P10 (P = 10 MPa; from " + (work / "piece_P10" / "summary.json").string() +
+                               ", engine "));
+    // Loaded again from the combined summary: each state still names the piece that measured it.
+    std::string again = combined;
+    for (const char* piece : {"piece_P10", "piece_loose"}) {
+        const std::string f = (work / piece / "summary.json").string();
+        again.replace(again.find(f), f.size(), (work / "back" / "summary.json").string());
+    }
+    const nlohmann::json twice = run_results(work, "twice", again);
+    CHECK(twice.at("states")[0].at("from").at("file") == (work / "piece_P10" / "summary.json").string());
+    CHECK(twice.at("trends_against_phi") == whole.at("trends_against_phi"));
 
     SECTION("a piece of another scene, a state it does not hold, or only_state naming a loaded state are refused") {
         std::string other = combined;
